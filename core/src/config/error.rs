@@ -1,0 +1,89 @@
+//! [`ConfigError`] and [`Location`]: what went wrong in a configuration file, and where.
+
+use std::path::PathBuf;
+
+/// A position in a configuration file (1-based line and column).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    /// The file, as given by the user.
+    pub path: PathBuf,
+    /// Line, starting at 1.
+    pub line: usize,
+    /// Column, starting at 1.
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.path.display(), self.line, self.column)
+    }
+}
+
+/// A configuration problem. Every variant says where it is and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The text is not valid TOML.
+    #[error("{location}: TOML syntax error: {message}")]
+    Syntax {
+        /// Where.
+        location: Location,
+        /// The parser's message.
+        message: String,
+    },
+    /// A key is unknown, missing, of the wrong type or out of range.
+    #[error("{location}: `{key}`: {message}")]
+    Key {
+        /// Where.
+        location: Location,
+        /// Dotted key path, e.g. `kinematic.sim_time`.
+        key: String,
+        /// What was expected and what was found.
+        message: String,
+    },
+    /// A stage names a plugin nobody registered.
+    #[error("{location}: `{key}`: unknown plugin \"{name}\"; known {stage} plugins: {}", known.join(", "))]
+    UnknownPlugin {
+        /// Where.
+        location: Location,
+        /// Dotted key path, e.g. `forecaster.plugin`.
+        key: String,
+        /// The stage table.
+        stage: String,
+        /// The name that was asked for.
+        name: String,
+        /// The names that exist.
+        known: Vec<String>,
+    },
+    /// A file the configuration refers to is missing or unusable.
+    #[error("{location}: `{key}`: {message}")]
+    File {
+        /// Where the reference is.
+        location: Location,
+        /// Dotted key path.
+        key: String,
+        /// What is wrong with the file.
+        message: String,
+    },
+}
+
+impl ConfigError {
+    /// Where the problem is, when it has a position in a file.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            ConfigError::Io { .. } => None,
+            ConfigError::Syntax { location, .. }
+            | ConfigError::Key { location, .. }
+            | ConfigError::UnknownPlugin { location, .. }
+            | ConfigError::File { location, .. } => Some(location),
+        }
+    }
+}

@@ -1,0 +1,14 @@
+//! TOML configuration whose every error names the file, the line and the key.
+//!
+//! - [`Document`] / [`Section`]: a parsed TOML file and a table inside it; typed parsing with
+//!   `serde` (use `#[serde(deny_unknown_fields)]`) reports the failing key's line.
+//! - [`PipelineConfig`] / [`StageConfig`]: the pipeline file — a `[pipeline]` table (name,
+//!   rate_hz) and one table per stage with `plugin = "name"` plus that plugin's parameters.
+
+mod document;
+mod error;
+mod pipeline;
+
+pub use document::{Document, Section};
+pub use error::{ConfigError, Location};
+pub use pipeline::{PipelineConfig, PipelineInfo, PipelineSection, StageConfig};

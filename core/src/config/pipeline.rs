@@ -1,0 +1,323 @@
+//! The pipeline file: `[pipeline]` plus one table per stage.
+//!
+//! ```toml
+//! [pipeline]
+//! name = "default"
+//! rate_hz = 10.0
+//!
+//! [perception]
+//! plugin = "groundtruth"
+//!
+//! [forecaster]
+//! plugin = "constant-velocity"
+//! horizon_s = 4.8
+//!
+//! [social]
+//! plugin = "goal"
+//!
+//! [kinematic]
+//! plugin = "dwa"
+//! sim_time = 1.7
+//! ```
+
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::document::{Document, Section};
+use super::error::ConfigError;
+use crate::stage::StageKind;
+
+/// The `[pipeline]` table.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PipelineSection {
+    /// Pipeline name; also the prefix of its inter-process service names.
+    pub name: String,
+    /// Control rate, Hz.
+    #[serde(default = "default_rate_hz")]
+    pub rate_hz: f64,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+}
+
+fn default_rate_hz() -> f64 {
+    10.0
+}
+
+/// What every stage may know about the pipeline it runs in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PipelineInfo {
+    /// Pipeline name.
+    pub name: String,
+    /// Control rate, Hz.
+    pub rate_hz: f64,
+}
+
+impl PipelineInfo {
+    /// Control period, s.
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.rate_hz
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)] // the stage tables are read through `Section`s, not these fields
+struct PipelineShape {
+    pipeline: toml::Table,
+    perception: toml::Table,
+    forecaster: toml::Table,
+    social: toml::Table,
+    kinematic: toml::Table,
+}
+
+/// Accepts any keys; only `plugin` is read here.
+#[derive(Deserialize)]
+struct PluginKey {
+    plugin: Option<toml::Value>,
+}
+
+/// One stage's table: which plugin, and that plugin's own parameters.
+#[derive(Clone, Debug)]
+pub struct StageConfig {
+    kind: StageKind,
+    plugin: String,
+    params: Section,
+    pipeline: PipelineInfo,
+}
+
+impl StageConfig {
+    fn from_section(
+        kind: StageKind,
+        section: Section,
+        pipeline: PipelineInfo,
+    ) -> Result<Self, ConfigError> {
+        let key: PluginKey = section.parse()?;
+        let plugin = match key.plugin {
+            Some(toml::Value::String(s)) => s,
+            Some(other) => {
+                return Err(section.error(
+                    "plugin",
+                    format!("expected a plugin name (string), found {}", other.type_str()),
+                ))
+            }
+            None => {
+                return Err(section.error(
+                    "plugin",
+                    format!("missing `plugin = \"name\"` in [{}]", kind.table_name()),
+                ))
+            }
+        };
+        Ok(Self { kind, plugin, params: section.without(&["plugin"]), pipeline })
+    }
+
+    /// A stage config from TOML text (the table body, without `[stage]`), for tests and
+    /// programmatic pipelines. `plugin` must be present.
+    pub fn from_toml_str(
+        kind: StageKind,
+        toml_body: &str,
+        pipeline: PipelineInfo,
+    ) -> Result<Self, ConfigError> {
+        let text = format!("[{}]\n{toml_body}", kind.table_name());
+        let doc = Document::parse(Path::new("<inline>"), text)?;
+        let section = doc.root().subsection(kind.table_name()).expect("table just written");
+        Self::from_section(kind, section, pipeline)
+    }
+
+    /// The stage kind (which table it came from).
+    pub fn kind(&self) -> StageKind {
+        self.kind
+    }
+
+    /// The registry name after `plugin =`.
+    pub fn plugin(&self) -> &str {
+        &self.plugin
+    }
+
+    /// The plugin's parameters (the table minus `plugin`).
+    pub fn params(&self) -> &Section {
+        &self.params
+    }
+
+    /// Parses the plugin's parameters into `T` (use `#[serde(deny_unknown_fields)]`).
+    pub fn parse<T: serde::de::DeserializeOwned>(&self) -> Result<T, ConfigError> {
+        self.params.parse()
+    }
+
+    /// A validation error about one parameter: `cfg.invalid("horizon_s", "must be > 0, got -1")`.
+    pub fn invalid(&self, key: &str, message: impl Into<String>) -> ConfigError {
+        self.params.error(key, message)
+    }
+
+    /// The pipeline this stage belongs to.
+    pub fn pipeline(&self) -> &PipelineInfo {
+        &self.pipeline
+    }
+
+    /// The same config with one parameter replaced (ablations, CLI overrides).
+    pub fn with_param(&self, key: &str, value: toml::Value) -> StageConfig {
+        let mut c = self.clone();
+        c.params = c.params.with_value(key, value);
+        c
+    }
+
+    pub(crate) fn unknown_plugin(&self, known: Vec<String>) -> ConfigError {
+        ConfigError::UnknownPlugin {
+            location: self.params.location_of("plugin"),
+            key: self.params.key_path("plugin"),
+            stage: self.kind.table_name().to_owned(),
+            name: self.plugin.clone(),
+            known,
+        }
+    }
+}
+
+/// A whole pipeline file, checked for shape; each stage's own parameters are checked by its
+/// plugin's factory.
+#[derive(Clone, Debug)]
+pub struct PipelineConfig {
+    /// The `[pipeline]` table.
+    pub pipeline: PipelineSection,
+    /// `[perception]`.
+    pub perception: StageConfig,
+    /// `[forecaster]`.
+    pub forecaster: StageConfig,
+    /// `[social]`.
+    pub social: StageConfig,
+    /// `[kinematic]`.
+    pub kinematic: StageConfig,
+    document: Arc<Document>,
+}
+
+impl PipelineConfig {
+    /// Reads a pipeline file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        Self::from_document(Document::load(path)?)
+    }
+
+    /// Parses pipeline text; `path` names it in messages and anchors relative paths.
+    pub fn parse(path: &Path, text: &str) -> Result<Self, ConfigError> {
+        Self::from_document(Document::parse(path, text.to_owned())?)
+    }
+
+    fn from_document(doc: Arc<Document>) -> Result<Self, ConfigError> {
+        let root = doc.root();
+        root.parse::<PipelineShape>()?;
+        let pipeline_section = root.subsection("pipeline").expect("shape checked");
+        let pipeline: PipelineSection = pipeline_section.parse()?;
+        if !(pipeline.rate_hz.is_finite() && pipeline.rate_hz > 0.0 && pipeline.rate_hz <= 1000.0)
+        {
+            return Err(pipeline_section
+                .error("rate_hz", format!("must be in (0, 1000] Hz, got {}", pipeline.rate_hz)));
+        }
+        if pipeline.name.is_empty()
+            || !pipeline.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(pipeline_section.error(
+                "name",
+                format!("must be non-empty ASCII letters, digits, '-' or '_', got {:?}", pipeline.name),
+            ));
+        }
+        let info = PipelineInfo { name: pipeline.name.clone(), rate_hz: pipeline.rate_hz };
+        let stage = |kind: StageKind| {
+            let section = root.subsection(kind.table_name()).expect("shape checked");
+            StageConfig::from_section(kind, section, info.clone())
+        };
+        Ok(Self {
+            perception: stage(StageKind::Perception)?,
+            forecaster: stage(StageKind::Forecaster)?,
+            social: stage(StageKind::Social)?,
+            kinematic: stage(StageKind::Kinematic)?,
+            pipeline,
+            document: doc,
+        })
+    }
+
+    /// The pipeline's name and rate, as each stage sees them.
+    pub fn info(&self) -> PipelineInfo {
+        PipelineInfo { name: self.pipeline.name.clone(), rate_hz: self.pipeline.rate_hz }
+    }
+
+    /// The stage config of one kind.
+    pub fn stage(&self, kind: StageKind) -> &StageConfig {
+        match kind {
+            StageKind::Perception => &self.perception,
+            StageKind::Forecaster => &self.forecaster,
+            StageKind::Social => &self.social,
+            StageKind::Kinematic => &self.kinematic,
+        }
+    }
+
+    /// Mutable stage config of one kind (to swap a plugin or override a parameter).
+    pub fn stage_mut(&mut self, kind: StageKind) -> &mut StageConfig {
+        match kind {
+            StageKind::Perception => &mut self.perception,
+            StageKind::Forecaster => &mut self.forecaster,
+            StageKind::Social => &mut self.social,
+            StageKind::Kinematic => &mut self.kinematic,
+        }
+    }
+
+    /// The source document.
+    pub fn document(&self) -> &Arc<Document> {
+        &self.document
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+[pipeline]
+name = "t"
+rate_hz = 10.0
+
+[perception]
+plugin = "groundtruth"
+
+[forecaster]
+plugin = "constant-velocity"
+horizon_s = 4.8
+
+[social]
+plugin = "goal"
+
+[kinematic]
+plugin = "dwa"
+"#;
+
+    #[test]
+    fn parses_stage_tables() {
+        let p = PipelineConfig::parse(Path::new("p.toml"), GOOD).unwrap();
+        assert_eq!(p.forecaster.plugin(), "constant-velocity");
+        assert!(p.forecaster.params().table().contains_key("horizon_s"));
+        assert!(!p.forecaster.params().table().contains_key("plugin"));
+        assert_eq!(p.info().rate_hz, 10.0);
+    }
+
+    #[test]
+    fn unknown_top_level_table_is_rejected_with_line() {
+        let text = format!("{GOOD}\n[extra]\nx = 1\n");
+        let err = PipelineConfig::parse(Path::new("p.toml"), &text).unwrap_err().to_string();
+        assert!(err.contains("`extra`") && err.contains("unknown field"), "{err}");
+        assert!(err.starts_with("p.toml:19:2:"), "{err}");
+    }
+
+    #[test]
+    fn missing_plugin_key_is_reported() {
+        let text = GOOD.replace("plugin = \"goal\"", "speed = 1");
+        let err = PipelineConfig::parse(Path::new("p.toml"), &text).unwrap_err().to_string();
+        assert!(err.contains("`social.plugin`") && err.contains("missing"), "{err}");
+    }
+
+    #[test]
+    fn bad_rate_is_reported() {
+        let text = GOOD.replace("rate_hz = 10.0", "rate_hz = -2.0");
+        let err = PipelineConfig::parse(Path::new("p.toml"), &text).unwrap_err().to_string();
+        assert!(err.starts_with("p.toml:4:1: `pipeline.rate_hz`"), "{err}");
+    }
+}

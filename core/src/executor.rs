@@ -1,0 +1,266 @@
+//! The in-process executor: builds a pipeline from its config and runs it tick by tick in the
+//! fixed order perception → forecaster → social → kinematic.
+//!
+//! The executor owns every stage output (the [`Slots`]), times each stage, and contains
+//! faults: a stage error, a panic, or a NaN/inf in any output yields a zero-velocity command
+//! and a [`StageFault`] in the [`TickReport`] — never a crash. A tick allocates nothing unless
+//! a fault has to be described.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::time::Instant;
+
+use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
+use crate::messages::{CheckFinite, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
+use crate::registry::Registry;
+use crate::stage::{
+    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner,
+    StageError, StageKind,
+};
+
+/// The four built stages of one pipeline.
+pub struct Pipeline {
+    /// Name and rate.
+    pub info: PipelineInfo,
+    /// Perception stage.
+    pub perception: Box<dyn Perception>,
+    /// Forecaster stage.
+    pub forecaster: Box<dyn Forecaster>,
+    /// Social planner stage.
+    pub social: Box<dyn SocialPlanner>,
+    /// Kinematic planner stage.
+    pub kinematic: Box<dyn KinematicPlanner>,
+}
+
+impl Pipeline {
+    /// Builds every stage through the registry; the first configuration error is returned.
+    pub fn build(cfg: &PipelineConfig, registry: &Registry) -> Result<Self, ConfigError> {
+        Ok(Self {
+            info: cfg.info(),
+            perception: registry.build_perception(&cfg.perception)?,
+            forecaster: registry.build_forecaster(&cfg.forecaster)?,
+            social: registry.build_social(&cfg.social)?,
+            kinematic: registry.build_kinematic(&cfg.kinematic)?,
+        })
+    }
+}
+
+/// Executor-owned outputs of each stage, reused every tick.
+#[derive(Clone, Debug, Default)]
+pub struct Slots {
+    /// Perception output.
+    pub perceived: Perceived,
+    /// Forecaster output.
+    pub forecast: Forecast,
+    /// Social planner output.
+    pub plan: LocalPlan,
+    /// Kinematic planner output.
+    pub cmd: VelocityCmd,
+}
+
+/// Running timing statistics of one stage, nanoseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StageTiming {
+    /// Number of calls.
+    pub calls: u64,
+    /// Sum of call durations.
+    pub total_ns: u64,
+    /// Longest call.
+    pub max_ns: u64,
+    /// Most recent call.
+    pub last_ns: u64,
+}
+
+impl StageTiming {
+    fn record(&mut self, ns: u64) {
+        self.calls += 1;
+        self.total_ns += ns;
+        self.max_ns = self.max_ns.max(ns);
+        self.last_ns = ns;
+    }
+
+    /// Mean call duration, ns (0 before the first call).
+    pub fn mean_ns(&self) -> f64 {
+        if self.calls == 0 {
+            0.0
+        } else {
+            self.total_ns as f64 / self.calls as f64
+        }
+    }
+}
+
+/// What went wrong in a stage.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FaultKind {
+    /// The stage returned an error.
+    Error(StageError),
+    /// The stage panicked; the panic message.
+    Panic(String),
+    /// The stage's output (or the observation) held NaN or infinity in this field.
+    NonFinite(&'static str),
+}
+
+/// A fault in one stage during one tick.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageFault {
+    /// Which stage.
+    pub stage: StageKind,
+    /// What happened.
+    pub kind: FaultKind,
+}
+
+impl std::fmt::Display for StageFault {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.kind {
+            FaultKind::Error(e) => write!(f, "{} stage failed: {e}", self.stage),
+            FaultKind::Panic(m) => write!(f, "{} stage panicked: {m}", self.stage),
+            FaultKind::NonFinite(field) => {
+                write!(f, "{} stage produced a non-finite value in `{field}`", self.stage)
+            }
+        }
+    }
+}
+
+impl std::error::Error for StageFault {}
+
+/// The outcome of one tick: the command to send, and the fault if one stopped the robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TickReport {
+    /// The command for the base (zero when `fault` is set).
+    pub cmd: VelocityCmd,
+    /// The fault that forced a stop, if any.
+    pub fault: Option<StageFault>,
+}
+
+/// Runs one [`Pipeline`] tick by tick.
+pub struct Executor {
+    pipeline: Pipeline,
+    slots: Box<Slots>,
+    timings: [StageTiming; 4],
+}
+
+impl Executor {
+    /// Wraps a built pipeline.
+    pub fn new(pipeline: Pipeline) -> Self {
+        Self { pipeline, slots: Box::default(), timings: [StageTiming::default(); 4] }
+    }
+
+    /// Builds the pipeline from its config and wraps it.
+    pub fn from_config(cfg: &PipelineConfig, registry: &Registry) -> Result<Self, ConfigError> {
+        Ok(Self::new(Pipeline::build(cfg, registry)?))
+    }
+
+    /// The pipeline's name and rate.
+    pub fn info(&self) -> &PipelineInfo {
+        &self.pipeline.info
+    }
+
+    /// Starts a new episode: resets every stage, the outputs and the timings.
+    pub fn reset(&mut self) {
+        self.pipeline.perception.reset();
+        self.pipeline.forecaster.reset();
+        self.pipeline.social.reset();
+        self.pipeline.kinematic.reset();
+        *self.slots = Slots::default();
+        self.timings = [StageTiming::default(); 4];
+    }
+
+    /// The latest stage outputs.
+    pub fn slots(&self) -> &Slots {
+        &self.slots
+    }
+
+    /// Timing statistics per stage, in [`StageKind::ALL`] order.
+    pub fn timings(&self) -> &[StageTiming; 4] {
+        &self.timings
+    }
+
+    /// Runs perception → forecaster → social → kinematic on one observation.
+    pub fn tick(&mut self, obs: &Observation) -> TickReport {
+        match self.run_stages(obs) {
+            Ok(()) => TickReport { cmd: self.slots.cmd, fault: None },
+            Err(fault) => {
+                self.slots.cmd = VelocityCmd::ZERO;
+                TickReport { cmd: VelocityCmd::ZERO, fault: Some(fault) }
+            }
+        }
+    }
+
+    fn run_stages(&mut self, obs: &Observation) -> Result<(), StageFault> {
+        if let Some(field) = obs.robot.first_non_finite() {
+            return Err(StageFault {
+                stage: StageKind::Perception,
+                kind: FaultKind::NonFinite(field),
+            });
+        }
+        let Self { pipeline, slots, timings } = self;
+        let Slots { perceived, forecast, plan, cmd } = &mut **slots;
+
+        perceived.tracks.clear();
+        timed(&mut timings[0], StageKind::Perception, || {
+            pipeline.perception.perceive(obs, perceived)
+        })?;
+        check(StageKind::Perception, &perceived.tracks)?;
+
+        forecast.clear();
+        timed(&mut timings[1], StageKind::Forecaster, || {
+            pipeline.forecaster.forecast(&obs.robot, &perceived.tracks, forecast)
+        })?;
+        check(StageKind::Forecaster, forecast)?;
+
+        plan.clear();
+        let social_in = SocialInput {
+            robot: &obs.robot,
+            tracks: &perceived.tracks,
+            forecast,
+            image: &perceived.image,
+        };
+        timed(&mut timings[2], StageKind::Social, || pipeline.social.plan(&social_in, plan))?;
+        check(StageKind::Social, plan)?;
+
+        *cmd = VelocityCmd::ZERO;
+        let kin_in = KinematicInput {
+            robot: &obs.robot,
+            plan,
+            tracks: &perceived.tracks,
+            forecast,
+            image: &perceived.image,
+            scan: &obs.scan,
+        };
+        timed(&mut timings[3], StageKind::Kinematic, || pipeline.kinematic.command(&kin_in, cmd))?;
+        check(StageKind::Kinematic, cmd)?;
+        Ok(())
+    }
+}
+
+fn timed(
+    timing: &mut StageTiming,
+    stage: StageKind,
+    f: impl FnOnce() -> Result<(), StageError>,
+) -> Result<(), StageFault> {
+    let start = Instant::now();
+    let result = catch_unwind(AssertUnwindSafe(f));
+    timing.record(start.elapsed().as_nanos() as u64);
+    match result {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(e)) => Err(StageFault { stage, kind: FaultKind::Error(e) }),
+        Err(payload) => Err(StageFault { stage, kind: FaultKind::Panic(panic_message(&payload)) }),
+    }
+}
+
+fn check(stage: StageKind, output: &impl CheckFinite) -> Result<(), StageFault> {
+    match output.first_non_finite() {
+        None => Ok(()),
+        Some(field) => Err(StageFault { stage, kind: FaultKind::NonFinite(field) }),
+    }
+}
+
+/// The text of a panic payload (`&str` or `String`), or a generic description.
+pub fn panic_message(payload: &Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "panic with a non-string payload".to_owned()
+    }
+}

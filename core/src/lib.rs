@@ -1,0 +1,27 @@
+//! socnav core: everything a pipeline and a plugin author share.
+//!
+//! - [`geometry`]: SI-unit 2-D geometry on nalgebra (right-handed world frame, radians).
+//! - [`messages`]: the plain-data, fixed-capacity messages that flow between stages. They are
+//!   `#[repr(C)]` and `Copy` so the same bytes can cross a thread, a process or a C ABI.
+//! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
+//! - [`registry`]: named plugin factories.
+//! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
+//! - [`executor`]: runs one pipeline tick by tick, timing each stage and containing faults.
+#![warn(missing_docs)]
+
+pub mod config;
+pub mod executor;
+pub mod geometry;
+pub mod messages;
+pub mod registry;
+pub mod stage;
+
+pub use config::{ConfigError, PipelineConfig, StageConfig};
+pub use executor::{Executor, FaultKind, StageFault, TickReport};
+pub use geometry::{normalize_angle, Pose2, Vec2};
+pub use messages::*;
+pub use registry::{PluginInfo, Registry};
+pub use stage::{
+    KinematicInput, KinematicPlanner, Perception, Forecaster, SocialInput, SocialPlanner, StageError,
+    StageKind,
+};

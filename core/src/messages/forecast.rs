@@ -1,0 +1,205 @@
+//! [`Forecast`]: predicted future positions of each tracked agent.
+
+use super::{CapacityError, CheckFinite, MAX_AGENTS, MAX_FORECAST_POINTS};
+use crate::geometry::Vec2;
+
+/// One predicted position and its isotropic standard deviation.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ForecastPoint {
+    /// Predicted position in the world frame, m.
+    pub position: Vec2,
+    /// Standard deviation of the prediction, m.
+    pub sigma_m: f64,
+}
+
+/// Prediction for one agent: `points[k]` is its position at `(k + 1) * dt_s` after the
+/// forecast's `time_s`; `start` is where it is at `time_s`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AgentForecast {
+    /// The track id this forecast belongs to.
+    pub id: u32,
+    /// Number of valid future points.
+    pub count: u32,
+    /// Agent radius, m.
+    pub radius_m: f64,
+    /// Position at the forecast time, m.
+    pub start: Vec2,
+    /// Future points; only the first `count` are meaningful.
+    pub points: [ForecastPoint; MAX_FORECAST_POINTS],
+}
+
+impl AgentForecast {
+    /// An empty forecast for no agent.
+    pub const EMPTY: AgentForecast = AgentForecast {
+        id: 0,
+        count: 0,
+        radius_m: 0.0,
+        start: Vec2::ZERO,
+        points: [ForecastPoint { position: Vec2::ZERO, sigma_m: 0.0 }; MAX_FORECAST_POINTS],
+    };
+
+    /// The valid future points.
+    pub fn points(&self) -> &[ForecastPoint] {
+        &self.points[..self.count as usize]
+    }
+
+    /// Predicted position and σ at `t_s` after the forecast time, linearly interpolated
+    /// between points (`dt_s` apart) and held constant after the last one.
+    pub fn at(&self, t_s: f64, dt_s: f64) -> ForecastPoint {
+        let n = self.count as usize;
+        if n == 0 || dt_s <= 0.0 || t_s <= 0.0 {
+            let sigma_m = if n > 0 && t_s > 0.0 { self.points[0].sigma_m } else { 0.0 };
+            return ForecastPoint { position: self.start, sigma_m };
+        }
+        let k = t_s / dt_s; // 0 = start, 1 = points[0], ...
+        if k >= n as f64 {
+            return self.points[n - 1];
+        }
+        let i = k.floor() as usize;
+        let frac = k - i as f64;
+        let (a, a_sigma) = if i == 0 {
+            (self.start, 0.0)
+        } else {
+            (self.points[i - 1].position, self.points[i - 1].sigma_m)
+        };
+        let b = self.points[i];
+        ForecastPoint {
+            position: a.lerp(b.position, frac),
+            sigma_m: a_sigma + (b.sigma_m - a_sigma) * frac,
+        }
+    }
+}
+
+/// Forecasts for every tracked agent at `time_s`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct Forecast {
+    /// Time the forecast starts from, seconds since the episode start.
+    pub time_s: f64,
+    /// Time between consecutive future points, s.
+    pub dt_s: f64,
+    /// Number of valid agent forecasts.
+    pub count: u32,
+    /// Explicit padding.
+    pub _reserved: u32,
+    /// Per-agent forecasts; only the first `count` are meaningful.
+    pub agents: [AgentForecast; MAX_AGENTS],
+}
+
+impl Default for Forecast {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl Forecast {
+    /// No agents.
+    pub const EMPTY: Forecast = Forecast {
+        time_s: 0.0,
+        dt_s: 0.0,
+        count: 0,
+        _reserved: 0,
+        agents: [AgentForecast::EMPTY; MAX_AGENTS],
+    };
+
+    /// Removes every agent forecast.
+    pub fn clear(&mut self) {
+        self.count = 0;
+    }
+
+    /// Appends an agent and returns it for filling in, or fails when full.
+    pub fn push_agent(
+        &mut self,
+        id: u32,
+        start: Vec2,
+        radius_m: f64,
+    ) -> Result<&mut AgentForecast, CapacityError> {
+        let n = self.count as usize;
+        if n >= MAX_AGENTS {
+            return Err(CapacityError { message: "Forecast", capacity: MAX_AGENTS });
+        }
+        self.count += 1;
+        let a = &mut self.agents[n];
+        a.id = id;
+        a.start = start;
+        a.radius_m = radius_m;
+        a.count = 0;
+        Ok(a)
+    }
+
+    /// The valid agent forecasts.
+    pub fn as_slice(&self) -> &[AgentForecast] {
+        &self.agents[..self.count as usize]
+    }
+
+    /// Horizon covered by the forecast, s.
+    pub fn horizon_s(&self) -> f64 {
+        self.as_slice().iter().map(|a| a.count).max().unwrap_or(0) as f64 * self.dt_s
+    }
+}
+
+impl AgentForecast {
+    /// Appends a future point, or fails when [`MAX_FORECAST_POINTS`] are held.
+    pub fn push(&mut self, p: ForecastPoint) -> Result<(), CapacityError> {
+        let n = self.count as usize;
+        if n >= MAX_FORECAST_POINTS {
+            return Err(CapacityError { message: "AgentForecast", capacity: MAX_FORECAST_POINTS });
+        }
+        self.points[n] = p;
+        self.count += 1;
+        Ok(())
+    }
+}
+
+impl CheckFinite for Forecast {
+    fn first_non_finite(&self) -> Option<&'static str> {
+        if !self.dt_s.is_finite() {
+            return Some("forecast.dt_s");
+        }
+        for a in self.as_slice() {
+            if !a.start.is_finite() {
+                return Some("forecast.start");
+            }
+            if a.points().iter().any(|p| !p.position.is_finite()) {
+                return Some("forecast.position");
+            }
+            if a.points().iter().any(|p| !p.sigma_m.is_finite()) {
+                return Some("forecast.sigma_m");
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_between_start_and_points() {
+        let mut f = Forecast::EMPTY;
+        f.dt_s = 0.5;
+        let a = f.push_agent(7, Vec2::new(0.0, 0.0), 0.3).unwrap();
+        a.push(ForecastPoint { position: Vec2::new(1.0, 0.0), sigma_m: 0.2 }).unwrap();
+        a.push(ForecastPoint { position: Vec2::new(2.0, 0.0), sigma_m: 0.4 }).unwrap();
+        let a = &f.as_slice()[0];
+        assert_eq!(a.at(0.0, 0.5).position, Vec2::new(0.0, 0.0));
+        let mid = a.at(0.25, 0.5);
+        assert!((mid.position.x - 0.5).abs() < 1e-12 && (mid.sigma_m - 0.1).abs() < 1e-12);
+        let mid = a.at(0.75, 0.5);
+        assert!((mid.position.x - 1.5).abs() < 1e-12 && (mid.sigma_m - 0.3).abs() < 1e-12);
+        assert_eq!(a.at(9.0, 0.5).position, Vec2::new(2.0, 0.0));
+        assert!((f.horizon_s() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn capacity_is_enforced() {
+        let mut f = Forecast::EMPTY;
+        for i in 0..MAX_AGENTS {
+            f.push_agent(i as u32, Vec2::ZERO, 0.3).unwrap();
+        }
+        assert!(f.push_agent(99, Vec2::ZERO, 0.3).is_err());
+    }
+}

@@ -1,0 +1,65 @@
+//! [`LaserScan`]: one revolution of a planar lidar, as ROS `sensor_msgs/LaserScan`.
+
+use super::{CapacityError, MAX_BEAMS};
+
+/// Ranges measured by a planar lidar mounted at the robot's centre, angles in the robot's
+/// body frame (0 = straight ahead, counter-clockwise positive).
+///
+/// Following REP 117, a beam without a return holds `+inf` and an invalid reading `NaN`;
+/// consumers must handle both.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct LaserScan {
+    /// Time of the scan, seconds since the episode start.
+    pub time_s: f64,
+    /// Angle of beam 0, radians in the body frame.
+    pub angle_min_rad: f64,
+    /// Angle between consecutive beams, radians.
+    pub angle_increment_rad: f64,
+    /// Readings below this are invalid, m.
+    pub range_min_m: f64,
+    /// Readings above this are invalid, m.
+    pub range_max_m: f64,
+    /// Number of valid beams in `ranges_m`.
+    pub count: u32,
+    /// Measured ranges, m; only the first `count` are meaningful.
+    pub ranges_m: [f32; MAX_BEAMS],
+}
+
+impl Default for LaserScan {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl LaserScan {
+    /// A scan with no beams.
+    pub const EMPTY: LaserScan = LaserScan {
+        time_s: 0.0,
+        angle_min_rad: 0.0,
+        angle_increment_rad: 0.0,
+        range_min_m: 0.0,
+        range_max_m: 0.0,
+        count: 0,
+        ranges_m: [0.0; MAX_BEAMS],
+    };
+
+    /// Sets the number of beams, or fails if it exceeds [`MAX_BEAMS`].
+    pub fn set_count(&mut self, beams: usize) -> Result<(), CapacityError> {
+        if beams > MAX_BEAMS {
+            return Err(CapacityError { message: "LaserScan", capacity: MAX_BEAMS });
+        }
+        self.count = beams as u32;
+        Ok(())
+    }
+
+    /// The valid ranges.
+    pub fn ranges(&self) -> &[f32] {
+        &self.ranges_m[..self.count as usize]
+    }
+
+    /// Body-frame angle of beam `i`, radians.
+    pub fn beam_angle_rad(&self, i: usize) -> f64 {
+        self.angle_min_rad + self.angle_increment_rad * i as f64
+    }
+}

@@ -1,0 +1,129 @@
+//! [`OccupancyImage`]: a small top-down raster of the robot's surroundings.
+
+use super::{CapacityError, MAX_IMAGE_SIDE};
+use crate::geometry::Vec2;
+
+/// A row-major `width × height` grid of `u8` cells (0 = free, 255 = occupied; values between
+/// are free for plugins to use as intensities), axis-aligned with the world frame.
+///
+/// Cell `(ix, iy)` covers `[origin.x + ix·res, origin.x + (ix+1)·res) × [origin.y + iy·res, …)`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct OccupancyImage {
+    /// Time of the image, seconds since the episode start.
+    pub time_s: f64,
+    /// Number of columns (x), at most [`MAX_IMAGE_SIDE`].
+    pub width: u32,
+    /// Number of rows (y), at most [`MAX_IMAGE_SIDE`].
+    pub height: u32,
+    /// Side of one cell, m.
+    pub resolution_m: f64,
+    /// World position of the corner of cell (0, 0), m.
+    pub origin: Vec2,
+    /// Cells, row-major: index `iy * width + ix`.
+    pub cells: [u8; MAX_IMAGE_SIDE * MAX_IMAGE_SIDE],
+}
+
+/// Value of an occupied cell.
+pub const OCCUPIED: u8 = 255;
+
+impl Default for OccupancyImage {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl OccupancyImage {
+    /// A 0×0 image.
+    pub const EMPTY: OccupancyImage = OccupancyImage {
+        time_s: 0.0,
+        width: 0,
+        height: 0,
+        resolution_m: 0.0,
+        origin: Vec2::ZERO,
+        cells: [0; MAX_IMAGE_SIDE * MAX_IMAGE_SIDE],
+    };
+
+    /// Value of an occupied cell.
+    pub const OCCUPIED: u8 = OCCUPIED;
+
+    /// Sets the geometry and clears every cell, or fails if a side exceeds the capacity.
+    pub fn reshape(
+        &mut self,
+        width: usize,
+        height: usize,
+        resolution_m: f64,
+        origin: Vec2,
+    ) -> Result<(), CapacityError> {
+        if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+            return Err(CapacityError { message: "OccupancyImage side", capacity: MAX_IMAGE_SIDE });
+        }
+        self.width = width as u32;
+        self.height = height as u32;
+        self.resolution_m = resolution_m;
+        self.origin = origin;
+        self.cells[..width * height].fill(0);
+        Ok(())
+    }
+
+    /// The valid cells, row-major.
+    pub fn data(&self) -> &[u8] {
+        &self.cells[..(self.width * self.height) as usize]
+    }
+
+    /// The valid cells, mutable.
+    pub fn data_mut(&mut self) -> &mut [u8] {
+        let n = (self.width * self.height) as usize;
+        &mut self.cells[..n]
+    }
+
+    /// Cell value, or `None` outside the image.
+    pub fn get(&self, ix: i64, iy: i64) -> Option<u8> {
+        if ix < 0 || iy < 0 || ix >= self.width as i64 || iy >= self.height as i64 {
+            return None;
+        }
+        Some(self.cells[iy as usize * self.width as usize + ix as usize])
+    }
+
+    /// Cell containing a world point (may lie outside the image).
+    pub fn cell_of(&self, p: Vec2) -> (i64, i64) {
+        if self.resolution_m <= 0.0 {
+            return (-1, -1);
+        }
+        (
+            ((p.x - self.origin.x) / self.resolution_m).floor() as i64,
+            ((p.y - self.origin.y) / self.resolution_m).floor() as i64,
+        )
+    }
+
+    /// World position of the centre of a cell.
+    pub fn cell_center(&self, ix: i64, iy: i64) -> Vec2 {
+        Vec2::new(
+            self.origin.x + (ix as f64 + 0.5) * self.resolution_m,
+            self.origin.y + (iy as f64 + 0.5) * self.resolution_m,
+        )
+    }
+
+    /// Value at a world point, `None` outside the image.
+    pub fn at(&self, p: Vec2) -> Option<u8> {
+        let (ix, iy) = self.cell_of(p);
+        self.get(ix, iy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cell_lookup_round_trips() {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(10, 8, 0.5, Vec2::new(-2.5, -2.0)).unwrap();
+        let (ix, iy) = img.cell_of(Vec2::new(0.1, 0.1));
+        assert_eq!((ix, iy), (5, 4));
+        let c = img.cell_center(ix, iy);
+        assert_eq!(img.cell_of(c), (ix, iy));
+        assert_eq!(img.get(10, 0), None);
+        assert!(img.reshape(200, 1, 0.1, Vec2::ZERO).is_err());
+    }
+}

@@ -1,0 +1,98 @@
+//! [`Registry`]: named factories for each stage kind.
+//!
+//! Each plugin crate exposes `pub fn register(r: &mut Registry)`; a binary calls the ones it
+//! wants. A factory receives the stage's [`StageConfig`] and returns the ready stage or a
+//! [`ConfigError`] that names file, line and key.
+
+use std::collections::BTreeMap;
+
+use crate::config::{ConfigError, StageConfig};
+use crate::stage::{Forecaster, KinematicPlanner, Perception, SocialPlanner, StageKind};
+
+/// Builds a stage from its configuration.
+pub type Factory<T> = Box<dyn Fn(&StageConfig) -> Result<Box<T>, ConfigError> + Send + Sync>;
+
+/// What `socnav plugins` shows about a plugin.
+#[derive(Clone, Debug)]
+pub struct PluginInfo {
+    /// Registry name, used as `plugin = "name"`.
+    pub name: String,
+    /// One line on what it does.
+    pub summary: String,
+    /// Its parameters with their defaults, as a TOML table body.
+    pub defaults_toml: String,
+}
+
+impl PluginInfo {
+    /// Describes a plugin whose parameters are the `Default` of `P`.
+    pub fn new<P: serde::Serialize + Default>(name: &str, summary: &str) -> Self {
+        let defaults_toml = toml::to_string(&P::default())
+            .unwrap_or_else(|e| format!("# defaults could not be rendered: {e}\n"));
+        Self { name: name.to_owned(), summary: summary.to_owned(), defaults_toml }
+    }
+}
+
+struct Entry<T: ?Sized> {
+    info: PluginInfo,
+    factory: Factory<T>,
+}
+
+/// Named plugin factories for the four stage kinds.
+#[derive(Default)]
+pub struct Registry {
+    perception: BTreeMap<String, Entry<dyn Perception>>,
+    forecaster: BTreeMap<String, Entry<dyn Forecaster>>,
+    social: BTreeMap<String, Entry<dyn SocialPlanner>>,
+    kinematic: BTreeMap<String, Entry<dyn KinematicPlanner>>,
+}
+
+macro_rules! stage_accessors {
+    ($add:ident, $build:ident, $field:ident, $trait:ident, $kind:expr) => {
+        /// Registers a factory under `info.name`, replacing any earlier one of that name.
+        pub fn $add(
+            &mut self,
+            info: PluginInfo,
+            factory: impl Fn(&StageConfig) -> Result<Box<dyn $trait>, ConfigError>
+                + Send
+                + Sync
+                + 'static,
+        ) {
+            self.$field.insert(info.name.clone(), Entry { info, factory: Box::new(factory) });
+        }
+
+        /// Builds the plugin the stage config names, or explains which names exist.
+        pub fn $build(&self, cfg: &StageConfig) -> Result<Box<dyn $trait>, ConfigError> {
+            match self.$field.get(cfg.plugin()) {
+                Some(e) => (e.factory)(cfg),
+                None => Err(cfg.unknown_plugin(self.names($kind))),
+            }
+        }
+    };
+}
+
+impl Registry {
+    /// An empty registry.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    stage_accessors!(add_perception, build_perception, perception, Perception, StageKind::Perception);
+    stage_accessors!(add_forecaster, build_forecaster, forecaster, Forecaster, StageKind::Forecaster);
+    stage_accessors!(add_social, build_social, social, SocialPlanner, StageKind::Social);
+    stage_accessors!(add_kinematic, build_kinematic, kinematic, KinematicPlanner, StageKind::Kinematic);
+
+    /// Registered names for a stage kind, sorted.
+    pub fn names(&self, kind: StageKind) -> Vec<String> {
+        self.infos(kind).into_iter().map(|i| i.name.clone()).collect()
+    }
+
+    /// Registered plugins of a stage kind, sorted by name.
+    pub fn infos(&self, kind: StageKind) -> Vec<&PluginInfo> {
+        match kind {
+            StageKind::Perception => self.perception.values().map(|e| &e.info).collect(),
+            StageKind::Forecaster => self.forecaster.values().map(|e| &e.info).collect(),
+            StageKind::Social => self.social.values().map(|e| &e.info).collect(),
+            StageKind::Kinematic => self.kinematic.values().map(|e| &e.info).collect(),
+        }
+    }
+}

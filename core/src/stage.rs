@@ -1,0 +1,137 @@
+//! The four stage traits a pipeline is made of, in the order the executor runs them:
+//! [`Perception`] → [`Forecaster`] → [`SocialPlanner`] → [`KinematicPlanner`].
+//!
+//! Contract shared by all four:
+//! - A stage is built by its registry factory from its TOML table; the factory validates every
+//!   parameter and fails with a [`ConfigError`](crate::ConfigError) naming file, line and key.
+//! - [`reset`](Forecaster::reset) is called at the start of every episode.
+//! - Inputs arrive by reference; the output is an executor-owned slot the stage overwrites.
+//!   A stage allocates nothing per tick.
+//! - An error, a panic, or a NaN/inf in the output makes the executor stop the robot for that
+//!   tick and report the fault; the next tick calls the stage again.
+
+use crate::messages::{
+    Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks,
+    VelocityCmd,
+};
+
+/// Which of the four stages a plugin implements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum StageKind {
+    /// Sensors → tracks and local image.
+    Perception,
+    /// Tracks → predicted paths.
+    Forecaster,
+    /// Tracks, forecasts, image → a timed local plan.
+    Social,
+    /// Local plan → velocity command.
+    Kinematic,
+}
+
+impl StageKind {
+    /// All kinds in execution order.
+    pub const ALL: [StageKind; 4] =
+        [StageKind::Perception, StageKind::Forecaster, StageKind::Social, StageKind::Kinematic];
+
+    /// The TOML table name of this stage in a pipeline file.
+    pub fn table_name(self) -> &'static str {
+        match self {
+            StageKind::Perception => "perception",
+            StageKind::Forecaster => "forecaster",
+            StageKind::Social => "social",
+            StageKind::Kinematic => "kinematic",
+        }
+    }
+}
+
+impl std::fmt::Display for StageKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.table_name())
+    }
+}
+
+/// Why a stage could not produce its output this tick.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StageError {
+    /// The inputs were unusable (for example a NaN robot pose).
+    #[error("invalid input: {0}")]
+    InvalidInput(String),
+    /// A message's fixed capacity was exceeded.
+    #[error(transparent)]
+    Capacity(#[from] crate::messages::CapacityError),
+    /// Any other failure, described by the stage.
+    #[error("{0}")]
+    Failed(String),
+}
+
+/// Turns sensor data into tracked agents and an ego-centred image.
+pub trait Perception: Send {
+    /// Called at the start of each episode.
+    fn reset(&mut self) {}
+    /// Writes this tick's tracks and image into `out`.
+    fn perceive(&mut self, obs: &Observation, out: &mut Perceived) -> Result<(), StageError>;
+}
+
+/// Predicts where each tracked pedestrian will be over the horizon.
+pub trait Forecaster: Send {
+    /// Called at the start of each episode.
+    fn reset(&mut self) {}
+    /// Writes one [`AgentForecast`](crate::AgentForecast) per track into `out`.
+    fn forecast(
+        &mut self,
+        robot: &RobotState,
+        tracks: &Tracks,
+        out: &mut Forecast,
+    ) -> Result<(), StageError>;
+}
+
+/// What the social planner sees each tick.
+#[derive(Clone, Copy, Debug)]
+pub struct SocialInput<'a> {
+    /// The robot's state and goal.
+    pub robot: &'a RobotState,
+    /// Tracked agents.
+    pub tracks: &'a Tracks,
+    /// Their forecasts.
+    pub forecast: &'a Forecast,
+    /// Ego-centred image of the static surroundings.
+    pub image: &'a OccupancyImage,
+}
+
+/// Produces a timed local plan that is socially appropriate.
+pub trait SocialPlanner: Send {
+    /// Called at the start of each episode.
+    fn reset(&mut self) {}
+    /// Writes the local plan for the next few seconds into `out`.
+    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError>;
+}
+
+/// What the kinematic planner sees each tick.
+#[derive(Clone, Copy, Debug)]
+pub struct KinematicInput<'a> {
+    /// The robot's state and goal.
+    pub robot: &'a RobotState,
+    /// The local plan to follow.
+    pub plan: &'a LocalPlan,
+    /// Tracked agents.
+    pub tracks: &'a Tracks,
+    /// Their forecasts.
+    pub forecast: &'a Forecast,
+    /// Ego-centred image of the static surroundings.
+    pub image: &'a OccupancyImage,
+    /// The raw scan, for planners that check it directly.
+    pub scan: &'a LaserScan,
+}
+
+/// Tracks the local plan within the robot's dynamics and outputs a velocity command.
+pub trait KinematicPlanner: Send {
+    /// Called at the start of each episode.
+    fn reset(&mut self) {}
+    /// Writes this tick's velocity command into `out`.
+    fn command(
+        &mut self,
+        input: &KinematicInput<'_>,
+        out: &mut VelocityCmd,
+    ) -> Result<(), StageError>;
+}
