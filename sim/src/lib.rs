@@ -1,0 +1,34 @@
+//! socnav-sim: a deterministic 2-D crowd simulator for evaluating navigation pipelines.
+//!
+//! - [`scenario`]: scenario files (map, robot, pedestrians, lidar) and seeded sampling.
+//! - [`map`]: static obstacles (segments, convex polygons, circles) on parry2d, and rasters.
+//! - [`robot`]: unicycle or holonomic base with velocity and acceleration limits.
+//! - [`pedestrians`]: Social Force Model and ORCA crowds.
+//! - [`lidar`]: a 360° planar lidar by ray casting.
+//! - [`world`]: the simulation state and its step; builds each tick's [`Observation`].
+//! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
+//! - [`recording`], [`metrics`], [`picture`]: episode files, the standard metrics, a top-down
+//!   picture.
+//!
+//! Same scenario + same seed + same pipeline = the same episode, bit for bit.
+//!
+//! [`Observation`]: socnav_core::Observation
+//! [`Executor`]: socnav_core::Executor
+#![warn(missing_docs)]
+
+pub mod episode;
+pub mod lidar;
+pub mod map;
+pub mod metrics;
+pub mod pedestrians;
+pub mod picture;
+pub mod recording;
+pub mod robot;
+pub mod scenario;
+pub mod world;
+
+pub use episode::{run_episode, EpisodeOptions, EpisodeOutcome};
+pub use metrics::EpisodeMetrics;
+pub use recording::{Frame, Recording};
+pub use scenario::Scenario;
+pub use world::World;

@@ -264,7 +264,10 @@ impl Section {
 
     fn steps_for(&self, key: &str) -> Vec<Step> {
         let mut steps = self.prefix.clone();
-        steps.extend(key.split('.').filter(|k| !k.is_empty()).map(|k| Step::Key(k.to_owned())));
+        steps.extend(key.split('.').filter(|k| !k.is_empty()).map(|k| match k.parse::<usize>() {
+            Ok(i) => Step::Index(i),
+            Err(_) => Step::Key(k.to_owned()),
+        }));
         steps
     }
 }

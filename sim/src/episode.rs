@@ -1,0 +1,133 @@
+//! Runs one episode: a pipeline [`Executor`] driving the robot of a [`World`] until the goal
+//! is reached or time runs out, recording every step.
+//!
+//! The pipeline ticks every `round(period / dt)` simulation steps (at least every step); a
+//! stage fault stops the robot for that tick and is recorded, the episode goes on.
+
+use socnav_core::executor::StageTiming;
+use socnav_core::{Executor, Observation, VelocityCmd};
+
+use crate::metrics::EpisodeMetrics;
+use crate::recording::{Frame, PedestrianFrame, Recording, RecordingHeader, RobotFrame, FORMAT};
+use crate::scenario::Scenario;
+use crate::world::{SpawnError, World};
+
+/// What to run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EpisodeOptions {
+    /// Seed of the episode's randomisation.
+    pub seed: u64,
+}
+
+/// A stage fault during the episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FaultRecord {
+    /// When, s.
+    pub t_s: f64,
+    /// What the executor reported.
+    pub message: String,
+}
+
+/// Everything one episode produced.
+#[derive(Clone, Debug)]
+pub struct EpisodeOutcome {
+    /// The recording.
+    pub recording: Recording,
+    /// Its metrics.
+    pub metrics: EpisodeMetrics,
+    /// Stage faults, in order.
+    pub faults: Vec<FaultRecord>,
+    /// Per-stage timing, in `StageKind::ALL` order.
+    pub timings: [StageTiming; 4],
+    /// Pipeline ticks run.
+    pub ticks: u64,
+}
+
+/// Simulation steps per pipeline tick for a pipeline rate and a scenario step.
+pub fn steps_per_tick(rate_hz: f64, dt_s: f64) -> usize {
+    ((1.0 / rate_hz) / dt_s).round().max(1.0) as usize
+}
+
+fn frame_of(world: &World, cmd: &VelocityCmd, fault: Option<String>) -> Frame {
+    let r = &world.robot;
+    let v = r.world_velocity();
+    Frame {
+        t_s: world.time_s,
+        robot: RobotFrame {
+            x: r.pose.position.x,
+            y: r.pose.position.y,
+            theta: r.pose.theta_rad,
+            vx: v.x,
+            vy: v.y,
+            omega: r.omega_rad_s,
+        },
+        cmd: [cmd.vx_mps, cmd.vy_mps, cmd.omega_rad_s],
+        pedestrians: world
+            .crowd
+            .pedestrians
+            .iter()
+            .filter(|p| p.active)
+            .map(|p| PedestrianFrame {
+                id: p.id,
+                x: p.position.x,
+                y: p.position.y,
+                vx: p.velocity.x,
+                vy: p.velocity.y,
+                radius_m: p.radius_m,
+            })
+            .collect(),
+        fault,
+    }
+}
+
+/// Runs one episode of `scenario` with `executor`.
+pub fn run_episode(
+    scenario: &Scenario,
+    executor: &mut Executor,
+    options: EpisodeOptions,
+) -> Result<EpisodeOutcome, SpawnError> {
+    let mut world = World::new(scenario, options.seed)?;
+    executor.reset();
+    let dt = scenario.scenario.dt_s;
+    let every = steps_per_tick(executor.info().rate_hz, dt);
+    let header = RecordingHeader {
+        format: FORMAT.into(),
+        scenario: scenario.scenario.name.clone(),
+        pipeline: executor.info().name.clone(),
+        seed: options.seed,
+        dt_s: dt,
+        duration_s: scenario.scenario.duration_s,
+        robot_radius_m: world.robot.radius_m,
+        robot_start: [world.robot.pose.position.x, world.robot.pose.position.y],
+        goal: [world.goal.x, world.goal.y],
+        goal_tolerance_m: scenario.robot.goal_tolerance_m,
+        obstacles: scenario.obstacles.clone(),
+    };
+    let mut frames = vec![frame_of(&world, &VelocityCmd::ZERO, None)];
+    let mut faults = Vec::new();
+    let mut obs = Box::<Observation>::default();
+    let mut cmd = VelocityCmd::ZERO;
+    let mut ticks = 0;
+    for step in 0..scenario.max_steps() {
+        let mut fault = None;
+        if step % every == 0 {
+            world.observe(&mut obs);
+            let report = executor.tick(&obs);
+            ticks += 1;
+            cmd = report.cmd;
+            if let Some(f) = report.fault {
+                let message = f.to_string();
+                faults.push(FaultRecord { t_s: world.time_s, message: message.clone() });
+                fault = Some(message);
+            }
+        }
+        world.step(&cmd);
+        frames.push(frame_of(&world, &cmd, fault));
+        if world.robot_at_goal() {
+            break;
+        }
+    }
+    let recording = Recording { header, frames };
+    let metrics = EpisodeMetrics::compute(&recording);
+    Ok(EpisodeOutcome { recording, metrics, faults, timings: *executor.timings(), ticks })
+}

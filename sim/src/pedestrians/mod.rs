@@ -1,0 +1,202 @@
+//! Pedestrians and the crowd models that move them: [`orca`] and [`sfm`].
+//!
+//! A pedestrian walks its route (start → via points → goal) at its preferred speed; the model
+//! turns the preferred velocity into an actual one that avoids the others, the obstacles and,
+//! when the scenario makes the robot visible, the robot.
+
+pub mod linear_program;
+pub mod orca;
+pub mod sfm;
+
+pub use orca::OrcaParams;
+pub use sfm::SfmParams;
+
+use socnav_core::Vec2;
+
+use crate::map::StaticMap;
+use crate::scenario::{OnGoal, PedestrianModelKind};
+
+/// Another body a pedestrian reacts to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour {
+    /// Position, m.
+    pub position: Vec2,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+    /// Radius, m.
+    pub radius_m: f64,
+}
+
+/// One simulated pedestrian.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pedestrian {
+    /// Stable identity.
+    pub id: u32,
+    /// Position, m.
+    pub position: Vec2,
+    /// Velocity, m/s.
+    pub velocity: Vec2,
+    /// Footprint radius, m.
+    pub radius_m: f64,
+    /// Preferred walking speed, m/s.
+    pub preferred_speed_mps: f64,
+    /// The whole route: start, via points, goal.
+    pub route: Vec<Vec2>,
+    /// Index into `route` of the waypoint being walked to (≥ 1).
+    pub next_waypoint: usize,
+    /// The pedestrian enters the scene at this time, s.
+    pub appear_s: f64,
+    /// In the scene (appeared).
+    pub active: bool,
+    /// At its final goal (and staying there).
+    pub arrived: bool,
+}
+
+impl Pedestrian {
+    /// Where it is heading now.
+    pub fn current_target(&self) -> Vec2 {
+        self.route[self.next_waypoint.min(self.route.len() - 1)]
+    }
+
+    fn preferred_velocity(&self) -> Vec2 {
+        if self.arrived {
+            return Vec2::ZERO;
+        }
+        let to = self.current_target() - self.position;
+        let d = to.norm();
+        let last = self.next_waypoint + 1 >= self.route.len();
+        // Slow down over the last half metre so pedestrians settle on their goal.
+        let speed = if last { self.preferred_speed_mps.min(d / 0.5) } else { self.preferred_speed_mps };
+        to.normalized_or_zero() * speed
+    }
+
+    fn advance_route(&mut self, on_goal: OnGoal) {
+        if self.arrived {
+            return;
+        }
+        let d = self.position.distance(self.current_target());
+        let last = self.next_waypoint + 1 >= self.route.len();
+        let reach = if last { 0.1 } else { self.radius_m.max(0.3) };
+        if d > reach {
+            return;
+        }
+        if !last {
+            self.next_waypoint += 1;
+            return;
+        }
+        match on_goal {
+            OnGoal::Stop => self.arrived = true,
+            OnGoal::Return => {
+                // Walk the same route back.
+                self.route.reverse();
+                self.next_waypoint = 1;
+            }
+        }
+    }
+}
+
+/// The crowd and the model that moves it.
+#[derive(Debug)]
+pub struct Crowd {
+    /// The pedestrians, in id order.
+    pub pedestrians: Vec<Pedestrian>,
+    model: PedestrianModelKind,
+    orca: OrcaParams,
+    sfm: SfmParams,
+    on_goal: OnGoal,
+    next_velocity: Vec<Vec2>,
+    neighbours: Vec<Neighbour>,
+    obstacle_points: Vec<Vec2>,
+    orca_scratch: orca::OrcaScratch,
+}
+
+impl Crowd {
+    /// A crowd driven by `model`.
+    pub fn new(
+        pedestrians: Vec<Pedestrian>,
+        model: PedestrianModelKind,
+        orca: OrcaParams,
+        sfm: SfmParams,
+        on_goal: OnGoal,
+    ) -> Self {
+        Self {
+            pedestrians,
+            model,
+            orca,
+            sfm,
+            on_goal,
+            next_velocity: Vec::new(),
+            neighbours: Vec::new(),
+            obstacle_points: Vec::new(),
+            orca_scratch: orca::OrcaScratch::default(),
+        }
+    }
+
+    /// Advances every pedestrian by `dt_s`; `robot` is `Some` when pedestrians can see it.
+    pub fn step(&mut self, robot: Option<Neighbour>, map: &StaticMap, time_s: f64, dt_s: f64) {
+        for p in &mut self.pedestrians {
+            if !p.active && time_s + 1e-9 >= p.appear_s {
+                p.active = true;
+            }
+        }
+        self.next_velocity.clear();
+        let obstacle_range = match self.model {
+            PedestrianModelKind::Orca => self.orca.time_horizon_obst_s * 1.5 + 1.0,
+            PedestrianModelKind::Sfm => 2.0,
+        };
+        for i in 0..self.pedestrians.len() {
+            let me = &self.pedestrians[i];
+            if !me.active {
+                self.next_velocity.push(Vec2::ZERO);
+                continue;
+            }
+            self.neighbours.clear();
+            for (j, other) in self.pedestrians.iter().enumerate() {
+                if j != i && other.active {
+                    self.neighbours.push(Neighbour {
+                        position: other.position,
+                        velocity: other.velocity,
+                        radius_m: other.radius_m,
+                    });
+                }
+            }
+            if let Some(r) = robot {
+                self.neighbours.push(r);
+            }
+            map.nearby_points(me.position, obstacle_range, &mut self.obstacle_points);
+            let preferred = me.preferred_velocity();
+            let v = match self.model {
+                PedestrianModelKind::Orca => orca::orca_velocity(
+                    &self.orca,
+                    me.position,
+                    me.velocity,
+                    me.radius_m,
+                    preferred,
+                    me.preferred_speed_mps * self.orca.max_speed_factor,
+                    &self.neighbours,
+                    &self.obstacle_points,
+                    dt_s,
+                    &mut self.orca_scratch,
+                ),
+                PedestrianModelKind::Sfm => self.sfm.step_velocity(
+                    me.position,
+                    me.velocity,
+                    preferred,
+                    me.preferred_speed_mps,
+                    &self.neighbours,
+                    &self.obstacle_points,
+                    dt_s,
+                ),
+            };
+            self.next_velocity.push(if v.is_finite() { v } else { Vec2::ZERO });
+        }
+        for (p, v) in self.pedestrians.iter_mut().zip(&self.next_velocity) {
+            if !p.active {
+                continue;
+            }
+            p.velocity = *v;
+            p.position += *v * dt_s;
+            p.advance_route(self.on_goal);
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! The Social Force Model of Helbing & Molnár (1995), "Social force model for pedestrian
+//! dynamics", Phys. Rev. E 51(5).
+//!
+//! Each pedestrian `a` feels
+//! - a driving force `(v0·e − v) / τ` towards its waypoint,
+//! - a repulsion from each other pedestrian `b`, `f_ab = −∇_{r_ab} V0·exp(−b/σ)`, where the
+//!   semi-minor axis `b` of the ellipse around `b`'s next step `s_b = v_b·Δt` is
+//!   `2b = √((|r_ab| + |r_ab − s_b·e_b|)² − s_b²)`,
+//! - a repulsion from the nearest point of each obstacle, `f_aB = (U0/R)·exp(−|r_aB|/R)·r̂_aB`,
+//!
+//! with forces from behind (outside the 2φ field of view) weighted by `c`. Speeds are capped at
+//! `max_speed_factor·v0`. Defaults are the paper's: τ = 0.5 s, V0 = 2.1 m²/s², σ = 0.3 m,
+//! Δt = 2 s, U0 = 10 m²/s², R = 0.2 m, 2φ = 200°, c = 0.5, cap 1.3.
+
+use serde::{Deserialize, Serialize};
+use socnav_core::Vec2;
+
+use super::Neighbour;
+
+/// Social force parameters (Helbing & Molnár 1995 defaults).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SfmParams {
+    /// Relaxation time of the driving force, s.
+    pub tau_s: f64,
+    /// Strength of the pedestrian potential V0, m²/s².
+    pub v0_m2_s2: f64,
+    /// Range of the pedestrian potential σ, m.
+    pub sigma_m: f64,
+    /// Step time Δt of the elliptical potential, s.
+    pub step_time_s: f64,
+    /// Strength of the obstacle potential U0, m²/s².
+    pub u0_m2_s2: f64,
+    /// Range of the obstacle potential R, m.
+    pub obstacle_range_m: f64,
+    /// Full field-of-view angle 2φ, degrees.
+    pub field_of_view_deg: f64,
+    /// Weight of forces from outside the field of view.
+    pub outside_view_weight: f64,
+    /// Speed cap as a multiple of the preferred speed.
+    pub max_speed_factor: f64,
+    /// Interactions beyond this distance are ignored, m.
+    pub cutoff_m: f64,
+}
+
+impl Default for SfmParams {
+    fn default() -> Self {
+        Self {
+            tau_s: 0.5,
+            v0_m2_s2: 2.1,
+            sigma_m: 0.3,
+            step_time_s: 2.0,
+            u0_m2_s2: 10.0,
+            obstacle_range_m: 0.2,
+            field_of_view_deg: 200.0,
+            outside_view_weight: 0.5,
+            max_speed_factor: 1.3,
+            cutoff_m: 8.0,
+        }
+    }
+}
+
+impl SfmParams {
+    fn potential(&self, r_ab: Vec2, step: Vec2) -> f64 {
+        let s = step.norm();
+        let a = r_ab.norm() + (r_ab - step).norm();
+        let b = 0.5 * (a * a - s * s).max(0.0).sqrt();
+        self.v0_m2_s2 * (-b / self.sigma_m).exp()
+    }
+
+    /// Repulsive force on an agent at `r_a` from neighbour `n`, `−∇V`, by central differences.
+    pub fn pedestrian_force(&self, r_a: Vec2, n: &Neighbour) -> Vec2 {
+        let r_ab = r_a - n.position;
+        let step = n.velocity * self.step_time_s;
+        let h = 1e-4;
+        let dx = Vec2::new(h, 0.0);
+        let dy = Vec2::new(0.0, h);
+        let gx = (self.potential(r_ab + dx, step) - self.potential(r_ab - dx, step)) / (2.0 * h);
+        let gy = (self.potential(r_ab + dy, step) - self.potential(r_ab - dy, step)) / (2.0 * h);
+        Vec2::new(-gx, -gy)
+    }
+
+    /// Repulsive force on an agent at `r_a` from an obstacle's closest point `c`.
+    pub fn obstacle_force(&self, r_a: Vec2, c: Vec2) -> Vec2 {
+        let r = r_a - c;
+        let d = r.norm();
+        if d < 1e-9 {
+            return Vec2::ZERO;
+        }
+        r / d * (self.u0_m2_s2 / self.obstacle_range_m * (-d / self.obstacle_range_m).exp())
+    }
+
+    fn view_weight(&self, heading: Vec2, force: Vec2) -> f64 {
+        let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
+        if heading.dot(-force) >= force.norm() * cos_phi {
+            1.0
+        } else {
+            self.outside_view_weight
+        }
+    }
+
+    /// The new velocity after one explicit Euler step of the total force.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_velocity(
+        &self,
+        position: Vec2,
+        velocity: Vec2,
+        preferred: Vec2,
+        preferred_speed: f64,
+        neighbours: &[Neighbour],
+        obstacle_points: &[Vec2],
+        dt_s: f64,
+    ) -> Vec2 {
+        let heading = if velocity.norm() > 1e-6 { velocity.normalized_or_zero() } else { preferred.normalized_or_zero() };
+        let mut force = (preferred - velocity) / self.tau_s;
+        for n in neighbours {
+            if n.position.distance(position) > self.cutoff_m {
+                continue;
+            }
+            let f = self.pedestrian_force(position, n);
+            force += f * self.view_weight(heading, f);
+        }
+        for &c in obstacle_points {
+            let f = self.obstacle_force(position, c);
+            force += f * self.view_weight(heading, f);
+        }
+        let v = velocity + force * dt_s;
+        let cap = self.max_speed_factor * preferred_speed;
+        let speed = v.norm();
+        if speed > cap {
+            v * (cap / speed)
+        } else {
+            v
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn static_neighbour_force_is_radial_and_decays() {
+        let p = SfmParams::default();
+        let n = Neighbour { position: Vec2::ZERO, velocity: Vec2::ZERO, radius_m: 0.3 };
+        let f1 = p.pedestrian_force(Vec2::new(1.0, 0.0), &n);
+        let f2 = p.pedestrian_force(Vec2::new(2.0, 0.0), &n);
+        assert!(f1.x > 0.0 && f1.y.abs() < 1e-6);
+        assert!(f1.x > f2.x);
+        // For a static neighbour b = |r|, so |f| = V0/σ · exp(−|r|/σ).
+        let expected = 2.1 / 0.3 * (-1.0f64 / 0.3).exp();
+        assert!((f1.x - expected).abs() < 1e-4, "{} vs {expected}", f1.x);
+    }
+
+    #[test]
+    fn obstacle_force_matches_formula() {
+        let p = SfmParams::default();
+        let f = p.obstacle_force(Vec2::new(0.0, 0.5), Vec2::ZERO);
+        assert!((f.y - 10.0 / 0.2 * (-0.5f64 / 0.2).exp()).abs() < 1e-9 && f.x == 0.0);
+    }
+
+    #[test]
+    fn free_walker_relaxes_to_preferred_velocity() {
+        let p = SfmParams::default();
+        let mut v = Vec2::ZERO;
+        for _ in 0..400 {
+            v = p.step_velocity(Vec2::ZERO, v, Vec2::new(1.2, 0.0), 1.2, &[], &[], 0.05);
+        }
+        assert!((v.x - 1.2).abs() < 1e-6);
+    }
+}

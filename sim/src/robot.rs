@@ -1,0 +1,211 @@
+//! The robot base: a unicycle (differential drive) or holonomic body that follows velocity
+//! commands within speed and acceleration limits, integrated exactly along arcs.
+
+use socnav_core::{normalize_angle, Kinematics, Pose2, RobotState, Vec2, VelocityCmd};
+
+use crate::scenario::RobotSpec;
+
+/// Speed and acceleration limits of the base.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseLimits {
+    /// Largest forward speed, m/s.
+    pub max_speed_mps: f64,
+    /// Largest reverse speed (≥ 0), m/s.
+    pub max_reverse_mps: f64,
+    /// Largest turn rate, rad/s.
+    pub max_omega_rad_s: f64,
+    /// Largest linear acceleration, m/s².
+    pub max_accel_mps2: f64,
+    /// Largest angular acceleration, rad/s².
+    pub max_alpha_rad_s2: f64,
+}
+
+impl From<&RobotSpec> for BaseLimits {
+    fn from(s: &RobotSpec) -> Self {
+        Self {
+            max_speed_mps: s.max_speed_mps,
+            max_reverse_mps: s.max_reverse_mps,
+            max_omega_rad_s: s.max_omega_rad_s,
+            max_accel_mps2: s.max_accel_mps2,
+            max_alpha_rad_s2: s.max_alpha_rad_s2,
+        }
+    }
+}
+
+/// The robot's body state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotBody {
+    /// Pose in the world frame.
+    pub pose: Pose2,
+    /// Body-frame velocity (forward, left), m/s.
+    pub body_velocity: Vec2,
+    /// Turn rate, rad/s.
+    pub omega_rad_s: f64,
+    /// Footprint radius, m.
+    pub radius_m: f64,
+    /// Kinematic model.
+    pub kinematics: Kinematics,
+    /// Limits.
+    pub limits: BaseLimits,
+}
+
+fn approach(current: f64, target: f64, max_delta: f64) -> f64 {
+    current + (target - current).clamp(-max_delta, max_delta)
+}
+
+impl RobotBody {
+    /// World-frame linear velocity, m/s.
+    pub fn world_velocity(&self) -> Vec2 {
+        self.body_velocity.rotated(self.pose.theta_rad)
+    }
+
+    /// Applies one command for `dt_s`: clamps it to the limits, ramps the velocity within the
+    /// acceleration limits, then integrates the pose. Non-finite commands are treated as stop.
+    pub fn step(&mut self, cmd: &VelocityCmd, dt_s: f64) {
+        let l = self.limits;
+        let finite = cmd.vx_mps.is_finite() && cmd.vy_mps.is_finite() && cmd.omega_rad_s.is_finite();
+        let cmd = if finite { *cmd } else { VelocityCmd::ZERO };
+        let mut target_vx = cmd.vx_mps.clamp(-l.max_reverse_mps, l.max_speed_mps);
+        let mut target_vy = match self.kinematics {
+            Kinematics::Unicycle => 0.0,
+            Kinematics::Holonomic => cmd.vy_mps.clamp(-l.max_speed_mps, l.max_speed_mps),
+        };
+        let target_speed = target_vx.hypot(target_vy);
+        if target_speed > l.max_speed_mps {
+            let s = l.max_speed_mps / target_speed;
+            target_vx *= s;
+            target_vy *= s;
+        }
+        let target_w = cmd.omega_rad_s.clamp(-l.max_omega_rad_s, l.max_omega_rad_s);
+        // Limit the change of the velocity vector; both the current and the target velocity lie
+        // in the (convex) speed disc, so every step between them does too.
+        let current = self.body_velocity;
+        let delta = Vec2::new(target_vx, target_vy) - current;
+        let max_dv = l.max_accel_mps2 * dt_s;
+        let delta = if delta.norm() > max_dv { delta * (max_dv / delta.norm()) } else { delta };
+        let Vec2 { x: vx, y: vy } = current + delta;
+        let w = approach(self.omega_rad_s, target_w, l.max_alpha_rad_s2 * dt_s);
+        self.body_velocity = Vec2::new(vx, vy);
+        self.omega_rad_s = w;
+        self.pose = integrate(self.pose, self.body_velocity, w, dt_s);
+    }
+
+    /// The core message for this body.
+    pub fn state(&self, time_s: f64, goal: Vec2) -> RobotState {
+        RobotState {
+            time_s,
+            pose: self.pose,
+            velocity: self.world_velocity(),
+            omega_rad_s: self.omega_rad_s,
+            goal,
+            radius_m: self.radius_m,
+            kinematics: self.kinematics,
+        }
+    }
+}
+
+/// Integrates a constant body velocity and turn rate for `dt_s`, exactly (along the arc).
+pub fn integrate(pose: Pose2, body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Pose2 {
+    let th = pose.theta_rad;
+    let dth = omega_rad_s * dt_s;
+    // Displacement in the start frame of a body moving at constant (vx, vy, w):
+    // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
+    let (a, b) = if dth.abs() < 1e-9 {
+        (dt_s, 0.0)
+    } else {
+        (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
+    };
+    let local = Vec2::new(
+        a * body_velocity.x - b * body_velocity.y,
+        b * body_velocity.x + a * body_velocity.y,
+    );
+    let d = local.rotated(th);
+    Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + dth) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn body(kinematics: Kinematics) -> RobotBody {
+        RobotBody {
+            pose: Pose2::new(0.0, 0.0, 0.0),
+            body_velocity: Vec2::ZERO,
+            omega_rad_s: 0.0,
+            radius_m: 0.3,
+            kinematics,
+            limits: BaseLimits {
+                max_speed_mps: 1.0,
+                max_reverse_mps: 0.0,
+                max_omega_rad_s: 2.0,
+                max_accel_mps2: 1.0,
+                max_alpha_rad_s2: 3.0,
+            },
+        }
+    }
+
+    #[test]
+    fn quarter_circle_is_exact() {
+        // v = 1, w = π/2 for 1 s: quarter circle of radius 2/π.
+        let r = 2.0 / std::f64::consts::PI;
+        let p = integrate(Pose2::new(0.0, 0.0, 0.0), Vec2::new(1.0, 0.0), std::f64::consts::FRAC_PI_2, 1.0);
+        assert!((p.position.x - r).abs() < 1e-12 && (p.position.y - r).abs() < 1e-12);
+        assert!((p.theta_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn acceleration_is_limited_and_unicycle_ignores_lateral() {
+        let mut b = body(Kinematics::Unicycle);
+        b.step(&VelocityCmd { vx_mps: 5.0, vy_mps: 3.0, omega_rad_s: 0.0 }, 0.1);
+        assert!((b.body_velocity.x - 0.1).abs() < 1e-12);
+        assert_eq!(b.body_velocity.y, 0.0);
+        for _ in 0..100 {
+            b.step(&VelocityCmd::unicycle(5.0, 0.0), 0.1);
+        }
+        assert!((b.body_velocity.x - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn nan_command_stops() {
+        let mut b = body(Kinematics::Holonomic);
+        b.body_velocity = Vec2::new(0.05, 0.0);
+        b.step(&VelocityCmd { vx_mps: f64::NAN, vy_mps: 0.0, omega_rad_s: 0.0 }, 0.1);
+        assert_eq!(b.body_velocity, Vec2::ZERO);
+        assert!(b.pose.is_finite());
+    }
+
+    proptest! {
+        #[test]
+        fn straight_motion_travels_v_dt(v in 0.0f64..2.0, th in -3.0f64..3.0, dt in 0.01f64..1.0) {
+            let p = integrate(Pose2::new(1.0, 2.0, th), Vec2::new(v, 0.0), 0.0, dt);
+            prop_assert!((p.position.distance(Vec2::new(1.0, 2.0)) - v * dt).abs() < 1e-9);
+            prop_assert!((p.theta_rad - normalize_angle(th)).abs() < 1e-12);
+        }
+
+        #[test]
+        fn two_half_steps_equal_one_step(vx in -2.0f64..2.0, vy in -2.0f64..2.0,
+                                         w in -3.0f64..3.0, th in -3.0f64..3.0, dt in 0.01f64..1.0) {
+            let start = Pose2::new(0.5, -0.5, th);
+            let v = Vec2::new(vx, vy);
+            let once = integrate(start, v, w, dt);
+            let twice = integrate(integrate(start, v, w, dt / 2.0), v, w, dt / 2.0);
+            prop_assert!(once.position.distance(twice.position) < 1e-9);
+            prop_assert!(normalize_angle(once.theta_rad - twice.theta_rad).abs() < 1e-9);
+        }
+
+        #[test]
+        fn speed_stays_within_limits(cmds in proptest::collection::vec((-5.0f64..5.0, -5.0f64..5.0, -9.0f64..9.0), 1..50),
+                                     holonomic in any::<bool>()) {
+            let mut b = body(if holonomic { Kinematics::Holonomic } else { Kinematics::Unicycle });
+            for (vx, vy, w) in cmds {
+                let before = b.body_velocity;
+                b.step(&VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }, 0.1);
+                prop_assert!(b.body_velocity.norm() <= b.limits.max_speed_mps + 1e-9);
+                prop_assert!(b.body_velocity.x >= -1e-12);
+                prop_assert!(b.omega_rad_s.abs() <= 2.0 + 1e-9);
+                prop_assert!((b.body_velocity - before).norm() <= 0.1 + 1e-12);
+            }
+        }
+    }
+}

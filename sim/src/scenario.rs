@@ -1,0 +1,516 @@
+//! Scenario files: the map, the robot's start and goal, the pedestrians, the lidar and the
+//! timing, with seed-driven randomisation. Parsed with socnav-core's spanned TOML documents,
+//! so every error names file, line and key.
+//!
+//! ```toml
+//! [scenario]
+//! name = "circle_crossing"
+//! duration_s = 25.0
+//! dt_s = 0.1
+//! robot_visible = false
+//!
+//! [robot]
+//! start = [0.0, -4.0]
+//! goal = [0.0, 4.0]
+//!
+//! [pedestrians]
+//! model = "orca"
+//! [pedestrians.circle]
+//! count = 5
+//! radius_m = 4.0
+//! ```
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use socnav_core::config::{Document, Section};
+use socnav_core::{ConfigError, Kinematics};
+
+use crate::pedestrians::{OrcaParams, SfmParams};
+
+/// `[scenario]`: name, duration and time step.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioMeta {
+    /// Scenario name.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Time limit; the episode is a timeout past it, s.
+    pub duration_s: f64,
+    /// Simulation step, s.
+    #[serde(default = "d_dt")]
+    pub dt_s: f64,
+    /// Whether pedestrians see and avoid the robot (CrowdNav's "invisible robot" when false).
+    #[serde(default)]
+    pub robot_visible: bool,
+}
+
+/// `[robot]`: start, goal, footprint and base limits.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Start position, m.
+    pub start: [f64; 2],
+    /// Goal position, m.
+    pub goal: [f64; 2],
+    /// Half-width of the uniform jitter added to the start per seed, m.
+    #[serde(default)]
+    pub start_jitter_m: f64,
+    /// Half-width of the uniform jitter added to the goal per seed, m.
+    #[serde(default)]
+    pub goal_jitter_m: f64,
+    /// Initial heading; by default the robot faces its goal, rad.
+    #[serde(default)]
+    pub start_yaw_rad: Option<f64>,
+    /// Footprint radius, m.
+    #[serde(default = "d_radius")]
+    pub radius_m: f64,
+    /// Base kinematics.
+    #[serde(default)]
+    pub kinematics: Kinematics,
+    /// Largest forward speed, m/s.
+    #[serde(default = "d_speed")]
+    pub max_speed_mps: f64,
+    /// Largest reverse speed (≥ 0), m/s.
+    #[serde(default)]
+    pub max_reverse_mps: f64,
+    /// Largest turn rate, rad/s.
+    #[serde(default = "d_omega")]
+    pub max_omega_rad_s: f64,
+    /// Largest linear acceleration, m/s².
+    #[serde(default = "d_accel")]
+    pub max_accel_mps2: f64,
+    /// Largest angular acceleration, rad/s².
+    #[serde(default = "d_alpha")]
+    pub max_alpha_rad_s2: f64,
+    /// The goal counts as reached within this distance of the robot's centre, m.
+    #[serde(default = "d_goal_tol")]
+    pub goal_tolerance_m: f64,
+}
+
+/// `[lidar]`: a 360° planar lidar at the robot's centre.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LidarSpec {
+    /// Beams per revolution (≤ 1440).
+    #[serde(default = "d_beams")]
+    pub beams: usize,
+    /// Maximum range, m.
+    #[serde(default = "d_range_max")]
+    pub range_max_m: f64,
+    /// Minimum range, m.
+    #[serde(default = "d_range_min")]
+    pub range_min_m: f64,
+    /// Standard deviation of Gaussian range noise, m.
+    #[serde(default)]
+    pub noise_std_m: f64,
+    /// Probability that a beam returns nothing (NaN), per beam and scan.
+    #[serde(default)]
+    pub dropout_probability: f64,
+    /// Beam height above the floor, m (informational: what a detector sees: legs or torso).
+    #[serde(default = "d_height")]
+    pub height_m: f64,
+}
+
+impl Default for LidarSpec {
+    fn default() -> Self {
+        Self {
+            beams: d_beams(),
+            range_max_m: d_range_max(),
+            range_min_m: d_range_min(),
+            noise_std_m: 0.0,
+            dropout_probability: 0.0,
+            height_m: d_height(),
+        }
+    }
+}
+
+/// Which model drives the pedestrians.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PedestrianModelKind {
+    /// Optimal Reciprocal Collision Avoidance (van den Berg et al. 2011).
+    #[default]
+    Orca,
+    /// Social Force Model (Helbing & Molnár 1995).
+    Sfm,
+}
+
+/// What a pedestrian does when it reaches its last waypoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OnGoal {
+    /// Stand still (and still make way).
+    #[default]
+    Stop,
+    /// Walk the route back, forever.
+    Return,
+}
+
+/// `[pedestrians]`: the model, its parameters, and who walks where.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PedestrianSpec {
+    /// Motion model.
+    #[serde(default)]
+    pub model: PedestrianModelKind,
+    /// Footprint radius, m.
+    #[serde(default = "d_radius")]
+    pub radius_m: f64,
+    /// Preferred walking speed, m/s.
+    #[serde(default = "d_ped_speed")]
+    pub preferred_speed_mps: f64,
+    /// Half-width of the uniform per-pedestrian speed jitter, m/s.
+    #[serde(default)]
+    pub speed_jitter_mps: f64,
+    /// Behaviour at the last waypoint.
+    #[serde(default)]
+    pub on_goal: OnGoal,
+    /// CrowdNav circle crossing: people on a circle walking to the opposite point.
+    #[serde(default)]
+    pub circle: Option<CircleSpec>,
+    /// Explicit pedestrians.
+    #[serde(default)]
+    pub agent: Vec<AgentSpec>,
+    /// ORCA parameters.
+    #[serde(default)]
+    pub orca: OrcaParams,
+    /// Social force parameters.
+    #[serde(default)]
+    pub sfm: SfmParams,
+}
+
+/// CrowdNav's circle-crossing generator.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleSpec {
+    /// Number of people.
+    pub count: usize,
+    /// Circle radius, m.
+    pub radius_m: f64,
+    /// Centre of the circle, m.
+    #[serde(default)]
+    pub center: [f64; 2],
+    /// Half-width of the uniform noise on each start coordinate, m (CrowdNav: 0.5·v_pref).
+    #[serde(default = "d_circle_jitter")]
+    pub jitter_m: f64,
+    /// Extra clearance kept between starts/goals of different agents, m (CrowdNav's
+    /// discomfort distance).
+    #[serde(default = "d_discomfort")]
+    pub discomfort_m: f64,
+}
+
+/// One explicit pedestrian.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentSpec {
+    /// Start position, m.
+    pub start: [f64; 2],
+    /// Final goal, m.
+    pub goal: [f64; 2],
+    /// Intermediate waypoints, in order, m.
+    #[serde(default)]
+    pub via: Vec<[f64; 2]>,
+    /// Half-width of the uniform jitter on the start, m.
+    #[serde(default)]
+    pub start_jitter_m: f64,
+    /// Half-width of the uniform jitter on the goal, m.
+    #[serde(default)]
+    pub goal_jitter_m: f64,
+    /// Preferred speed overriding the crowd's, m/s.
+    #[serde(default)]
+    pub speed_mps: Option<f64>,
+    /// The pedestrian appears this long after the start, s.
+    #[serde(default)]
+    pub start_delay_s: f64,
+}
+
+/// A static obstacle.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A wall segment from `a` to `b`.
+    Segment {
+        /// One end, m.
+        a: [f64; 2],
+        /// Other end, m.
+        b: [f64; 2],
+    },
+    /// A convex polygon (vertices in order, m).
+    Polygon {
+        /// Vertices.
+        points: Vec<[f64; 2]>,
+    },
+    /// A disc.
+    Circle {
+        /// Centre, m.
+        center: [f64; 2],
+        /// Radius, m.
+        radius_m: f64,
+    },
+}
+
+/// `[map]`: how the static map is rasterised for stages.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSpec {
+    /// Cell side of the ego-centred image, m.
+    #[serde(default = "d_image_res")]
+    pub image_resolution_m: f64,
+    /// Side of the ego-centred image in cells (≤ 128).
+    #[serde(default = "d_image_cells")]
+    pub image_cells: usize,
+}
+
+impl Default for MapSpec {
+    fn default() -> Self {
+        Self { image_resolution_m: d_image_res(), image_cells: d_image_cells() }
+    }
+}
+
+/// A whole scenario file.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// `[scenario]`.
+    pub scenario: ScenarioMeta,
+    /// `[robot]`.
+    pub robot: RobotSpec,
+    /// `[lidar]`.
+    #[serde(default)]
+    pub lidar: LidarSpec,
+    /// `[pedestrians]`.
+    pub pedestrians: PedestrianSpec,
+    /// `[[obstacles]]`.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// `[map]`.
+    #[serde(default)]
+    pub map: MapSpec,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        Self::from_document(&Document::load(path)?)
+    }
+
+    /// Parses and validates scenario text; `path` names it in messages.
+    pub fn parse(path: &Path, text: &str) -> Result<Self, ConfigError> {
+        Self::from_document(&Document::parse(path, text.to_owned())?)
+    }
+
+    fn from_document(doc: &std::sync::Arc<Document>) -> Result<Self, ConfigError> {
+        let root = doc.root();
+        let s: Scenario = root.parse()?;
+        s.validate(&root)?;
+        Ok(s)
+    }
+
+    fn validate(&self, root: &Section) -> Result<(), ConfigError> {
+        let positive = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(root.error(key, format!("must be > 0, got {v}")))
+            }
+        };
+        let non_negative = |key: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(root.error(key, format!("must be ≥ 0, got {v}")))
+            }
+        };
+        positive("scenario.duration_s", self.scenario.duration_s)?;
+        positive("scenario.dt_s", self.scenario.dt_s)?;
+        if self.scenario.dt_s > 1.0 {
+            return Err(root.error("scenario.dt_s", format!("must be ≤ 1 s, got {}", self.scenario.dt_s)));
+        }
+        let r = &self.robot;
+        positive("robot.radius_m", r.radius_m)?;
+        positive("robot.max_speed_mps", r.max_speed_mps)?;
+        positive("robot.max_omega_rad_s", r.max_omega_rad_s)?;
+        positive("robot.max_accel_mps2", r.max_accel_mps2)?;
+        positive("robot.max_alpha_rad_s2", r.max_alpha_rad_s2)?;
+        positive("robot.goal_tolerance_m", r.goal_tolerance_m)?;
+        non_negative("robot.max_reverse_mps", r.max_reverse_mps)?;
+        non_negative("robot.start_jitter_m", r.start_jitter_m)?;
+        non_negative("robot.goal_jitter_m", r.goal_jitter_m)?;
+        let l = &self.lidar;
+        if l.beams == 0 || l.beams > socnav_core::MAX_BEAMS {
+            return Err(root.error(
+                "lidar.beams",
+                format!("must be in 1..={}, got {}", socnav_core::MAX_BEAMS, l.beams),
+            ));
+        }
+        positive("lidar.range_max_m", l.range_max_m)?;
+        non_negative("lidar.range_min_m", l.range_min_m)?;
+        non_negative("lidar.noise_std_m", l.noise_std_m)?;
+        if !(0.0..=1.0).contains(&l.dropout_probability) {
+            return Err(root.error("lidar.dropout_probability", "must be in [0, 1]"));
+        }
+        let p = &self.pedestrians;
+        positive("pedestrians.radius_m", p.radius_m)?;
+        positive("pedestrians.preferred_speed_mps", p.preferred_speed_mps)?;
+        non_negative("pedestrians.speed_jitter_mps", p.speed_jitter_mps)?;
+        if p.speed_jitter_mps >= p.preferred_speed_mps {
+            return Err(root.error(
+                "pedestrians.speed_jitter_mps",
+                "must be smaller than preferred_speed_mps",
+            ));
+        }
+        if let Some(c) = &p.circle {
+            positive("pedestrians.circle.radius_m", c.radius_m)?;
+            non_negative("pedestrians.circle.jitter_m", c.jitter_m)?;
+        }
+        for (i, a) in p.agent.iter().enumerate() {
+            if let Some(v) = a.speed_mps {
+                positive(&format!("pedestrians.agent.{i}.speed_mps"), v)?;
+            }
+            non_negative(&format!("pedestrians.agent.{i}.start_delay_s"), a.start_delay_s)?;
+        }
+        if self.pedestrian_count() > socnav_core::MAX_AGENTS {
+            return Err(root.error(
+                "pedestrians",
+                format!(
+                    "{} pedestrians exceed the {} a Tracks message holds",
+                    self.pedestrian_count(),
+                    socnav_core::MAX_AGENTS
+                ),
+            ));
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let key = format!("obstacles.{i}");
+            match o {
+                ObstacleSpec::Polygon { points } => {
+                    if points.len() < 3 || crate::map::convex_polygon(points).is_none() {
+                        return Err(root.error(&key, "polygon must have ≥ 3 vertices and be convex (split concave shapes into several polygons)"));
+                    }
+                }
+                ObstacleSpec::Circle { radius_m, .. } => positive(&format!("{key}.radius_m"), *radius_m)?,
+                ObstacleSpec::Segment { a, b } => {
+                    if a == b {
+                        return Err(root.error(&key, "segment ends must differ"));
+                    }
+                }
+            }
+        }
+        positive("map.image_resolution_m", self.map.image_resolution_m)?;
+        if self.map.image_cells == 0 || self.map.image_cells > socnav_core::MAX_IMAGE_SIDE {
+            return Err(root.error(
+                "map.image_cells",
+                format!("must be in 1..={}", socnav_core::MAX_IMAGE_SIDE),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Number of pedestrians an episode of this scenario has.
+    pub fn pedestrian_count(&self) -> usize {
+        self.pedestrians.agent.len() + self.pedestrians.circle.as_ref().map_or(0, |c| c.count)
+    }
+
+    /// Number of simulation steps before the time limit.
+    pub fn max_steps(&self) -> usize {
+        (self.scenario.duration_s / self.scenario.dt_s).round() as usize
+    }
+}
+
+fn d_dt() -> f64 {
+    0.1
+}
+fn d_radius() -> f64 {
+    0.3
+}
+fn d_speed() -> f64 {
+    1.0
+}
+fn d_omega() -> f64 {
+    2.0
+}
+fn d_accel() -> f64 {
+    1.5
+}
+fn d_alpha() -> f64 {
+    4.0
+}
+fn d_goal_tol() -> f64 {
+    0.3
+}
+fn d_beams() -> usize {
+    720
+}
+fn d_range_max() -> f64 {
+    10.0
+}
+fn d_range_min() -> f64 {
+    0.05
+}
+fn d_height() -> f64 {
+    0.5
+}
+fn d_ped_speed() -> f64 {
+    1.0
+}
+fn d_circle_jitter() -> f64 {
+    0.5
+}
+fn d_discomfort() -> f64 {
+    0.2
+}
+fn d_image_res() -> f64 {
+    0.1
+}
+fn d_image_cells() -> usize {
+    128
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MIN: &str = r#"
+[scenario]
+name = "t"
+duration_s = 10.0
+
+[robot]
+start = [0.0, 0.0]
+goal = [5.0, 0.0]
+
+[pedestrians]
+model = "sfm"
+[[pedestrians.agent]]
+start = [5.0, 0.0]
+goal = [0.0, 0.0]
+"#;
+
+    #[test]
+    fn minimal_scenario_gets_defaults() {
+        let s = Scenario::parse(Path::new("s.toml"), MIN).unwrap();
+        assert_eq!(s.scenario.dt_s, 0.1);
+        assert_eq!(s.pedestrian_count(), 1);
+        assert_eq!(s.lidar.beams, 720);
+        assert_eq!(s.max_steps(), 100);
+    }
+
+    #[test]
+    fn typo_in_agent_is_located() {
+        let text = MIN.replace("goal = [0.0, 0.0]", "goall = [0.0, 0.0]");
+        let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
+        assert!(err.starts_with("s.toml:14:1: `pedestrians.agent[0].goall`"), "{err}");
+    }
+
+    #[test]
+    fn concave_polygon_is_rejected() {
+        // A square with a notch cut into its right side.
+        let text = format!(
+            "{MIN}\n[[obstacles]]\nkind = \"polygon\"\npoints = [[0,0],[2,0],[1,1],[2,2],[0,2]]\n"
+        );
+        let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
+        assert!(err.contains("convex"), "{err}");
+    }
+}

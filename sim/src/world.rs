@@ -1,0 +1,242 @@
+//! The simulation state of one episode — map, robot, crowd, lidar — its time step, and the
+//! [`Observation`] it hands to a pipeline each tick.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use socnav_core::{Observation, Pose2, TrackedAgent, Vec2, VelocityCmd};
+
+use crate::map::{MapRaster, StaticMap};
+use crate::pedestrians::{Crowd, Neighbour, Pedestrian};
+use crate::robot::{BaseLimits, RobotBody};
+use crate::scenario::{CircleSpec, Scenario};
+
+/// Why an episode could not be set up.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SpawnError {
+    /// The random placement could not satisfy the clearance constraints.
+    #[error("scenario {scenario}: could not place pedestrian {index} clear of the others after {tries} tries (seed {seed}); reduce the count or the discomfort distance")]
+    Placement {
+        /// Scenario name.
+        scenario: String,
+        /// Index of the pedestrian.
+        index: usize,
+        /// Tries made.
+        tries: usize,
+        /// Seed.
+        seed: u64,
+    },
+}
+
+/// One running episode.
+#[derive(Debug)]
+pub struct World {
+    /// The scenario being run.
+    pub scenario: Scenario,
+    /// The episode's seed.
+    pub seed: u64,
+    /// Static obstacles.
+    pub map: StaticMap,
+    raster: MapRaster,
+    /// The robot.
+    pub robot: RobotBody,
+    /// The robot's goal (after jitter).
+    pub goal: Vec2,
+    /// The pedestrians.
+    pub crowd: Crowd,
+    /// Simulated time, s.
+    pub time_s: f64,
+    sensor_rng: ChaCha8Rng,
+}
+
+fn jitter(rng: &mut ChaCha8Rng, p: [f64; 2], half_width_m: f64) -> Vec2 {
+    if half_width_m <= 0.0 {
+        return Vec2::from(p);
+    }
+    Vec2::new(
+        p[0] + rng.random_range(-half_width_m..=half_width_m),
+        p[1] + rng.random_range(-half_width_m..=half_width_m),
+    )
+}
+
+impl World {
+    /// Samples the episode of `scenario` for `seed`: the same seed always gives the same world.
+    pub fn new(scenario: &Scenario, seed: u64) -> Result<Self, SpawnError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut sensor_rng = ChaCha8Rng::seed_from_u64(seed);
+        sensor_rng.set_stream(1);
+
+        let r = &scenario.robot;
+        let start = jitter(&mut rng, r.start, r.start_jitter_m);
+        let goal = jitter(&mut rng, r.goal, r.goal_jitter_m);
+        let yaw = r.start_yaw_rad.unwrap_or_else(|| (goal - start).angle());
+        let robot = RobotBody {
+            pose: Pose2::new(start.x, start.y, yaw),
+            body_velocity: Vec2::ZERO,
+            omega_rad_s: 0.0,
+            radius_m: r.radius_m,
+            kinematics: r.kinematics,
+            limits: BaseLimits::from(r),
+        };
+
+        let p = &scenario.pedestrians;
+        let mut peds: Vec<Pedestrian> = Vec::new();
+        let mut speed = |rng: &mut ChaCha8Rng, fixed: Option<f64>| {
+            fixed.unwrap_or(p.preferred_speed_mps)
+                + if p.speed_jitter_mps > 0.0 {
+                    rng.random_range(-p.speed_jitter_mps..=p.speed_jitter_mps)
+                } else {
+                    0.0
+                }
+        };
+        for a in &p.agent {
+            let s = jitter(&mut rng, a.start, a.start_jitter_m);
+            let g = jitter(&mut rng, a.goal, a.goal_jitter_m);
+            let mut route = vec![s];
+            route.extend(a.via.iter().map(|v| Vec2::from(*v)));
+            route.push(g);
+            let v = speed(&mut rng, a.speed_mps);
+            peds.push(new_pedestrian(peds.len(), route, p.radius_m, v, a.start_delay_s));
+        }
+        if let Some(c) = &p.circle {
+            place_circle(scenario, c, seed, &mut rng, start, goal, &mut peds, &mut speed)?;
+        }
+
+        let map = StaticMap::new(&scenario.obstacles);
+        let raster = MapRaster::new(&map, scenario.map.image_resolution_m, 8.0);
+        let crowd = Crowd::new(peds, p.model, p.orca.clone(), p.sfm.clone(), p.on_goal);
+        Ok(Self {
+            scenario: scenario.clone(),
+            seed,
+            map,
+            raster,
+            robot,
+            goal,
+            crowd,
+            time_s: 0.0,
+            sensor_rng,
+        })
+    }
+
+    /// Advances the world by one scenario step under `cmd`.
+    pub fn step(&mut self, cmd: &VelocityCmd) {
+        let dt = self.scenario.scenario.dt_s;
+        let robot = self.scenario.scenario.robot_visible.then(|| Neighbour {
+            position: self.robot.pose.position,
+            velocity: self.robot.world_velocity(),
+            radius_m: self.robot.radius_m,
+        });
+        self.crowd.step(robot, &self.map, self.time_s, dt);
+        self.robot.step(cmd, dt);
+        self.time_s += dt;
+    }
+
+    /// Fills `obs` with what the robot's sensors and the oracle report now.
+    pub fn observe(&mut self, obs: &mut Observation) {
+        obs.robot = self.robot.state(self.time_s, self.goal);
+        crate::lidar::scan(
+            &self.scenario.lidar,
+            self.robot.pose,
+            self.time_s,
+            &self.map,
+            &self.crowd.pedestrians,
+            &mut self.sensor_rng,
+            &mut obs.scan,
+        );
+        let truth = &mut obs.ground_truth_agents;
+        truth.clear();
+        truth.time_s = self.time_s;
+        for p in self.crowd.pedestrians.iter().filter(|p| p.active) {
+            let agent = TrackedAgent {
+                id: p.id,
+                _reserved: 0,
+                position: p.position,
+                velocity: p.velocity,
+                radius_m: p.radius_m,
+                position_cov_m2: [0.0; 4],
+            };
+            if truth.push(agent).is_err() {
+                break; // validated: scenarios hold at most MAX_AGENTS pedestrians
+            }
+        }
+        self.raster.window(self.robot.pose.position, self.scenario.map.image_cells, &mut obs.static_map);
+        obs.static_map.time_s = self.time_s;
+    }
+
+    /// The robot is within the goal tolerance.
+    pub fn robot_at_goal(&self) -> bool {
+        self.robot.pose.position.distance(self.goal) <= self.scenario.robot.goal_tolerance_m
+    }
+}
+
+fn new_pedestrian(index: usize, route: Vec<Vec2>, radius_m: f64, speed: f64, appear_s: f64) -> Pedestrian {
+    Pedestrian {
+        id: index as u32,
+        position: route[0],
+        velocity: Vec2::ZERO,
+        radius_m,
+        preferred_speed_mps: speed,
+        route,
+        next_waypoint: 1,
+        appear_s,
+        active: appear_s <= 0.0,
+        arrived: false,
+    }
+}
+
+/// CrowdNav's `generate_circle_crossing_human`: a random angle on the circle plus uniform
+/// noise, the goal opposite; rejected while the start or goal is within
+/// `radius + other radius + discomfort` of the robot's or another human's start or goal.
+#[allow(clippy::too_many_arguments)]
+fn place_circle(
+    scenario: &Scenario,
+    c: &CircleSpec,
+    seed: u64,
+    rng: &mut ChaCha8Rng,
+    robot_start: Vec2,
+    robot_goal: Vec2,
+    peds: &mut Vec<Pedestrian>,
+    speed: &mut impl FnMut(&mut ChaCha8Rng, Option<f64>) -> f64,
+) -> Result<(), SpawnError> {
+    const TRIES: usize = 10_000;
+    let center = Vec2::from(c.center);
+    let radius = scenario.pedestrians.radius_m;
+    for _ in 0..c.count {
+        let mut placed = None;
+        for _ in 0..TRIES {
+            let angle = rng.random::<f64>() * std::f64::consts::TAU;
+            let noise = Vec2::new(
+                (rng.random::<f64>() - 0.5) * 2.0 * c.jitter_m,
+                (rng.random::<f64>() - 0.5) * 2.0 * c.jitter_m,
+            );
+            let start = center + Vec2::from_angle(angle) * c.radius_m + noise;
+            let goal = center - (start - center);
+            let robot_clear = radius + scenario.robot.radius_m + c.discomfort_m;
+            let human_clear = 2.0 * radius + c.discomfort_m;
+            let clear_of = |p: Vec2| {
+                p.distance(robot_start) >= robot_clear
+                    && p.distance(robot_goal) >= robot_clear
+                    && peds.iter().all(|o| {
+                        p.distance(o.route[0]) >= human_clear
+                            && p.distance(*o.route.last().expect("route has a goal")) >= human_clear
+                    })
+            };
+            if clear_of(start) && clear_of(goal) {
+                placed = Some((start, goal));
+                break;
+            }
+        }
+        let Some((start, goal)) = placed else {
+            return Err(SpawnError::Placement {
+                scenario: scenario.scenario.name.clone(),
+                index: peds.len(),
+                tries: TRIES,
+                seed,
+            });
+        };
+        let v = speed(rng, None);
+        let index = peds.len();
+        peds.push(new_pedestrian(index, vec![start, goal], radius, v, 0.0));
+    }
+    Ok(())
+}
