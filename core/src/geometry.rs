@@ -219,6 +219,25 @@ pub fn normalize_angle(angle_rad: f64) -> f64 {
     a
 }
 
+/// Integrates a constant body velocity and turn rate for `dt_s`, exactly (along the arc).
+pub fn integrate_body_velocity(pose: Pose2, body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Pose2 {
+    let th = pose.theta_rad;
+    let dth = omega_rad_s * dt_s;
+    // Displacement in the start frame of a body moving at constant (vx, vy, w):
+    // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
+    let (a, b) = if dth.abs() < 1e-9 {
+        (dt_s, 0.0)
+    } else {
+        (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
+    };
+    let local = Vec2::new(
+        a * body_velocity.x - b * body_velocity.y,
+        b * body_velocity.x + a * body_velocity.y,
+    );
+    let d = local.rotated(th);
+    Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + dth) }
+}
+
 /// Distance from point `p` to the segment `a`–`b`, and the closest point on it.
 pub fn closest_point_on_segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     let ab = b - a;

@@ -1,7 +1,7 @@
 //! The robot base: a unicycle (differential drive) or holonomic body that follows velocity
 //! commands within speed and acceleration limits, integrated exactly along arcs.
 
-use socnav_core::{normalize_angle, Kinematics, Pose2, RobotState, Vec2, VelocityCmd};
+use socnav_core::{Kinematics, Pose2, RobotState, Vec2, VelocityCmd};
 
 use crate::scenario::RobotSpec;
 
@@ -104,29 +104,14 @@ impl RobotBody {
     }
 }
 
-/// Integrates a constant body velocity and turn rate for `dt_s`, exactly (along the arc).
-pub fn integrate(pose: Pose2, body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Pose2 {
-    let th = pose.theta_rad;
-    let dth = omega_rad_s * dt_s;
-    // Displacement in the start frame of a body moving at constant (vx, vy, w):
-    // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
-    let (a, b) = if dth.abs() < 1e-9 {
-        (dt_s, 0.0)
-    } else {
-        (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
-    };
-    let local = Vec2::new(
-        a * body_velocity.x - b * body_velocity.y,
-        b * body_velocity.x + a * body_velocity.y,
-    );
-    let d = local.rotated(th);
-    Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + dth) }
-}
+/// Integrates a constant body velocity and turn rate (re-exported from socnav-core).
+pub use socnav_core::geometry::integrate_body_velocity as integrate;
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+    use socnav_core::normalize_angle;
 
     fn body(kinematics: Kinematics) -> RobotBody {
         RobotBody {

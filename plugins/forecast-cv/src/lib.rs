@@ -1,0 +1,127 @@
+//! `constant-velocity` forecaster: every agent keeps its current velocity,
+//! `p(t) = p0 + v·t`, with σ growing linearly, `σ(t) = sigma0_m + sigma_growth_mps·t`.
+//! The standard baseline of pedestrian forecasting (and a strong one on ETH/UCY).
+#![warn(missing_docs)]
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{
+    ConfigError, Forecast, ForecastPoint, Forecaster, PluginInfo, Registry, RobotState,
+    StageConfig, StageError, Tracks, MAX_FORECAST_POINTS,
+};
+
+/// Parameters of [`ConstantVelocityForecaster`].
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConstantVelocityParams {
+    /// How far ahead to predict, s.
+    pub horizon_s: f64,
+    /// Time between predicted points, s.
+    pub dt_s: f64,
+    /// σ of the first instant, m.
+    pub sigma0_m: f64,
+    /// Growth of σ per second of horizon, m/s.
+    pub sigma_growth_mps: f64,
+}
+
+impl Default for ConstantVelocityParams {
+    fn default() -> Self {
+        // 12 × 0.4 s: the ETH/UCY prediction horizon.
+        Self { horizon_s: 4.8, dt_s: 0.4, sigma0_m: 0.05, sigma_growth_mps: 0.25 }
+    }
+}
+
+/// Extrapolates every track at constant velocity.
+#[derive(Debug)]
+pub struct ConstantVelocityForecaster {
+    params: ConstantVelocityParams,
+    points: usize,
+}
+
+impl ConstantVelocityForecaster {
+    /// Builds the stage from its TOML table.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let p: ConstantVelocityParams = cfg.parse()?;
+        if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
+            return Err(cfg.invalid("dt_s", format!("must be > 0, got {}", p.dt_s)));
+        }
+        if !(p.horizon_s >= p.dt_s && p.horizon_s.is_finite()) {
+            return Err(cfg.invalid("horizon_s", format!("must be ≥ dt_s ({}), got {}", p.dt_s, p.horizon_s)));
+        }
+        let points = (p.horizon_s / p.dt_s).round() as usize;
+        if points > MAX_FORECAST_POINTS {
+            return Err(cfg.invalid(
+                "horizon_s",
+                format!("horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"),
+            ));
+        }
+        for (key, v) in [("sigma0_m", p.sigma0_m), ("sigma_growth_mps", p.sigma_growth_mps)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        Ok(Self { params: p, points })
+    }
+}
+
+impl Forecaster for ConstantVelocityForecaster {
+    fn forecast(&mut self, _robot: &RobotState, tracks: &Tracks, out: &mut Forecast) -> Result<(), StageError> {
+        let p = &self.params;
+        out.clear();
+        out.time_s = tracks.time_s;
+        out.dt_s = p.dt_s;
+        for a in tracks.as_slice() {
+            let f = out.push_agent(a.id, a.position, a.radius_m)?;
+            for k in 1..=self.points {
+                let t = k as f64 * p.dt_s;
+                f.push(ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + p.sigma_growth_mps * t })?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Registers `constant-velocity`.
+pub fn register(r: &mut Registry) {
+    r.add_forecaster(
+        PluginInfo::new::<ConstantVelocityParams>("constant-velocity", "constant-velocity extrapolation, σ growing linearly"),
+        |cfg| Ok(Box::new(ConstantVelocityForecaster::from_config(cfg)?)),
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use socnav_core::config::PipelineInfo;
+    use socnav_core::{StageKind, TrackedAgent, Vec2};
+
+    fn build(body: &str) -> Result<ConstantVelocityForecaster, ConfigError> {
+        let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+        let cfg = StageConfig::from_toml_str(StageKind::Forecaster, &format!("plugin = \"constant-velocity\"\n{body}"), info)?;
+        ConstantVelocityForecaster::from_config(&cfg)
+    }
+
+    #[test]
+    fn extrapolates_linearly() {
+        let mut f = build("horizon_s = 2.0\ndt_s = 0.5").unwrap();
+        let mut tracks = Tracks::EMPTY;
+        tracks
+            .push(TrackedAgent { id: 3, position: Vec2::new(1.0, 2.0), velocity: Vec2::new(1.0, -0.5), radius_m: 0.3, ..Default::default() })
+            .unwrap();
+        let mut out = Forecast::EMPTY;
+        f.forecast(&RobotState::default(), &tracks, &mut out).unwrap();
+        let a = &out.as_slice()[0];
+        assert_eq!(a.count, 4);
+        assert_eq!(a.points()[3].position, Vec2::new(3.0, 1.0));
+        assert!((a.points()[0].sigma_m - (0.05 + 0.125)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rejects_bad_parameters_with_location() {
+        let err = build("horizon_s = -1.0").unwrap_err().to_string();
+        assert!(err.contains("`forecaster.horizon_s`") && err.contains(":3:1:"), "{err}");
+        let err = build("dt_s = 0.01").unwrap_err().to_string();
+        assert!(err.contains("exceeds"), "{err}");
+        let err = build("horizon = 3.0").unwrap_err().to_string();
+        assert!(err.contains("unknown field `horizon`"), "{err}");
+    }
+}

@@ -1,0 +1,75 @@
+//! `groundtruth` perception: the simulator's (or an external tracker's) agent states become
+//! [`Tracks`](socnav_core::Tracks), and the known static map's ego-centred raster becomes the
+//! local image. The oracle baseline every lidar pipeline is compared against.
+//!
+//! Parameters: `max_range_m` (agents farther from the robot are not reported, default 12 m)
+//! and `position_std_m` (the covariance reported with each track, default 0.05 m).
+#![warn(missing_docs)]
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{
+    ConfigError, Observation, Perceived, Perception, PluginInfo, Registry, StageConfig, StageError,
+};
+
+/// Parameters of [`GroundTruthPerception`].
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct GroundTruthParams {
+    /// Agents farther than this from the robot are not reported, m.
+    pub max_range_m: f64,
+    /// Standard deviation written into each track's covariance, m.
+    pub position_std_m: f64,
+}
+
+impl Default for GroundTruthParams {
+    fn default() -> Self {
+        Self { max_range_m: 12.0, position_std_m: 0.05 }
+    }
+}
+
+/// Copies oracle agent states and the static map through.
+#[derive(Debug)]
+pub struct GroundTruthPerception {
+    params: GroundTruthParams,
+}
+
+impl GroundTruthPerception {
+    /// Builds the stage from its TOML table.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let params: GroundTruthParams = cfg.parse()?;
+        if !(params.max_range_m > 0.0) {
+            return Err(cfg.invalid("max_range_m", format!("must be > 0, got {}", params.max_range_m)));
+        }
+        if !(params.position_std_m >= 0.0 && params.position_std_m.is_finite()) {
+            return Err(cfg.invalid("position_std_m", format!("must be ≥ 0, got {}", params.position_std_m)));
+        }
+        Ok(Self { params })
+    }
+}
+
+impl Perception for GroundTruthPerception {
+    fn perceive(&mut self, obs: &Observation, out: &mut Perceived) -> Result<(), StageError> {
+        let robot = obs.robot.pose.position;
+        let var = self.params.position_std_m * self.params.position_std_m;
+        out.tracks.clear();
+        out.tracks.time_s = obs.ground_truth_agents.time_s;
+        for a in obs.ground_truth_agents.as_slice() {
+            if a.position.distance(robot) > self.params.max_range_m {
+                continue;
+            }
+            let mut a = *a;
+            a.position_cov_m2 = [var, 0.0, 0.0, var];
+            out.tracks.push(a)?;
+        }
+        out.image = obs.static_map;
+        Ok(())
+    }
+}
+
+/// Registers `groundtruth`.
+pub fn register(r: &mut Registry) {
+    r.add_perception(
+        PluginInfo::new::<GroundTruthParams>("groundtruth", "oracle agent states and the known static map"),
+        |cfg| Ok(Box::new(GroundTruthPerception::from_config(cfg)?)),
+    );
+}

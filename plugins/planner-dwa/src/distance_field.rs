@@ -1,0 +1,166 @@
+//! Exact Euclidean distance transform of an [`OccupancyImage`] (Felzenszwalb & Huttenlocher
+//! 2012, separable 1-D lower envelopes of parabolas), into preallocated buffers.
+
+use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
+
+const CELLS: usize = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE;
+const FAR: f64 = 1e20;
+
+/// Distance from each cell to the nearest occupied cell of an image, in metres.
+pub struct DistanceField {
+    width: usize,
+    height: usize,
+    resolution_m: f64,
+    origin: Vec2,
+    any_occupied: bool,
+    dist_sq_cells: Box<[f64; CELLS]>,
+    f: [f64; MAX_IMAGE_SIDE],
+    d: [f64; MAX_IMAGE_SIDE],
+    v: [usize; MAX_IMAGE_SIDE],
+    z: [f64; MAX_IMAGE_SIDE + 1],
+}
+
+impl std::fmt::Debug for DistanceField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DistanceField").field("width", &self.width).field("height", &self.height).finish()
+    }
+}
+
+impl Default for DistanceField {
+    fn default() -> Self {
+        Self {
+            width: 0,
+            height: 0,
+            resolution_m: 0.0,
+            origin: Vec2::ZERO,
+            any_occupied: false,
+            dist_sq_cells: vec![FAR; CELLS].into_boxed_slice().try_into().expect("fixed size"),
+            f: [0.0; MAX_IMAGE_SIDE],
+            d: [0.0; MAX_IMAGE_SIDE],
+            v: [0; MAX_IMAGE_SIDE],
+            z: [0.0; MAX_IMAGE_SIDE + 1],
+        }
+    }
+}
+
+impl DistanceField {
+    /// Recomputes the field for `image` (cells ≥ `threshold` are obstacles).
+    pub fn update(&mut self, image: &OccupancyImage, threshold: u8) {
+        self.width = image.width as usize;
+        self.height = image.height as usize;
+        self.resolution_m = image.resolution_m;
+        self.origin = image.origin;
+        let (w, h) = (self.width, self.height);
+        let data = image.data();
+        self.any_occupied = false;
+        for (i, &c) in data.iter().enumerate() {
+            let occ = c >= threshold;
+            self.any_occupied |= occ;
+            self.dist_sq_cells[i] = if occ { 0.0 } else { FAR };
+        }
+        if !self.any_occupied || w == 0 || h == 0 {
+            return;
+        }
+        // Columns, then rows.
+        for x in 0..w {
+            for y in 0..h {
+                self.f[y] = self.dist_sq_cells[y * w + x];
+            }
+            edt_1d(&self.f[..h], &mut self.d[..h], &mut self.v, &mut self.z);
+            for y in 0..h {
+                self.dist_sq_cells[y * w + x] = self.d[y];
+            }
+        }
+        for y in 0..h {
+            self.f[..w].copy_from_slice(&self.dist_sq_cells[y * w..y * w + w]);
+            edt_1d(&self.f[..w], &mut self.d[..w], &mut self.v, &mut self.z);
+            self.dist_sq_cells[y * w..y * w + w].copy_from_slice(&self.d[..w]);
+        }
+    }
+
+    /// Distance from world point `p` to the nearest obstacle's boundary, m (∞ when the image
+    /// holds no obstacle; points outside the image read the nearest edge cell).
+    pub fn distance_m(&self, p: Vec2) -> f64 {
+        if !self.any_occupied || self.resolution_m <= 0.0 {
+            return f64::INFINITY;
+        }
+        let fx = (p.x - self.origin.x) / self.resolution_m;
+        let fy = (p.y - self.origin.y) / self.resolution_m;
+        let ix = (fx.floor().max(0.0) as usize).min(self.width - 1);
+        let iy = (fy.floor().max(0.0) as usize).min(self.height - 1);
+        let centers = self.dist_sq_cells[iy * self.width + ix].sqrt() * self.resolution_m;
+        // Centre-to-centre distance, less half a cell: the obstacle fills its cell.
+        (centers - 0.5 * self.resolution_m).max(0.0)
+    }
+}
+
+/// 1-D squared distance transform of sampled function `f` into `d`.
+fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    let mut k = 0usize;
+    v[0] = 0;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in 1..n {
+        let mut s;
+        loop {
+            let p = v[k];
+            s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
+            // z[0] = −∞, so this never steps below the first parabola.
+            if s <= z[k] {
+                k -= 1;
+            } else {
+                break;
+            }
+        }
+        k += 1;
+        v[k] = q;
+        z[k] = s;
+        z[k + 1] = f64::INFINITY;
+    }
+    k = 0;
+    for (q, out) in d.iter_mut().enumerate() {
+        while z[k + 1] < q as f64 {
+            k += 1;
+        }
+        let p = v[k];
+        let dq = q as f64 - p as f64;
+        *out = dq * dq + f[p];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_brute_force() {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(30, 20, 0.1, Vec2::new(-1.5, -1.0)).unwrap();
+        let occupied = [(3usize, 4usize), (20, 15), (25, 2), (10, 10), (11, 10)];
+        for &(x, y) in &occupied {
+            img.cells[y * 30 + x] = 255;
+        }
+        let mut df = DistanceField::default();
+        df.update(&img, 128);
+        for y in 0..20 {
+            for x in 0..30 {
+                let brute = occupied
+                    .iter()
+                    .map(|&(ox, oy)| (((x as f64 - ox as f64).powi(2) + (y as f64 - oy as f64).powi(2)) as f64).sqrt())
+                    .fold(f64::INFINITY, f64::min);
+                let got = df.dist_sq_cells[y * 30 + x].sqrt();
+                assert!((got - brute).abs() < 1e-9, "({x},{y}): {got} vs {brute}");
+            }
+        }
+        let c = img.cell_center(13, 10);
+        assert!((df.distance_m(c) - (0.2 - 0.05)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn empty_image_is_infinitely_far() {
+        let mut df = DistanceField::default();
+        df.update(&OccupancyImage::EMPTY, 128);
+        assert!(df.distance_m(Vec2::ZERO).is_infinite());
+    }
+}

@@ -1,0 +1,174 @@
+//! DWA parameters. Names and defaults follow ROS `dwa_local_planner` / `base_local_planner`
+//! and `costmap_2d`'s inflation layer; the pedestrian terms are socnav's.
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{ConfigError, StageConfig};
+
+/// Parameters of [`DwaPlanner`](crate::DwaPlanner).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct DwaParams {
+    /// Largest forward speed, m/s.
+    pub max_vel_x: f64,
+    /// Smallest forward speed (negative allows reversing), m/s.
+    pub min_vel_x: f64,
+    /// Largest lateral speed (holonomic bases), m/s.
+    pub max_vel_y: f64,
+    /// Smallest lateral speed (holonomic bases), m/s.
+    pub min_vel_y: f64,
+    /// Largest turn rate, rad/s.
+    pub max_vel_theta: f64,
+    /// Forward acceleration limit, m/s².
+    pub acc_lim_x: f64,
+    /// Lateral acceleration limit, m/s².
+    pub acc_lim_y: f64,
+    /// Angular acceleration limit, rad/s².
+    pub acc_lim_theta: f64,
+    /// Forward-simulation time of each sample, s.
+    pub sim_time: f64,
+    /// Step between simulated points, m.
+    pub sim_granularity: f64,
+    /// Step between simulated headings, rad.
+    pub angular_sim_granularity: f64,
+    /// Forward-speed samples.
+    pub vx_samples: usize,
+    /// Lateral-speed samples (1 = none; holonomic bases only).
+    pub vy_samples: usize,
+    /// Turn-rate samples.
+    pub vth_samples: usize,
+    /// Weight of the distance to the local plan.
+    pub path_distance_bias: f64,
+    /// Weight of the distance to the local goal.
+    pub goal_distance_bias: f64,
+    /// Weight of the static obstacle cost (0–254 scale).
+    pub occdist_scale: f64,
+    /// Weight of the pedestrian cost (0–254 scale).
+    pub peddist_scale: f64,
+    /// Weight of going slower than `max_vel_x`.
+    pub speed_bias: f64,
+    /// Weight of |ω| (discourages spinning).
+    pub twirling_scale: f64,
+    /// Distance ahead of the trajectory end used for the goal term, m.
+    pub forward_point_distance: f64,
+    /// Exponential decay rate of the inflation cost, 1/m.
+    pub cost_scaling_factor: f64,
+    /// Distance beyond which obstacles cost nothing, m.
+    pub inflation_radius: f64,
+    /// Extra personal space kept around pedestrians, m.
+    pub ped_margin_m: f64,
+    /// Pedestrian inflation: decay rate, 1/m.
+    pub ped_cost_scaling_factor: f64,
+    /// Pedestrian inflation: cost-free beyond this gap, m.
+    pub ped_inflation_radius: f64,
+    /// How many forecast σ are added to a pedestrian's radius.
+    pub ped_sigma_scale: f64,
+    /// Later pedestrian costs are discounted by exp(−t / ped_time_constant_s).
+    pub ped_time_constant_s: f64,
+    /// Within this distance of the goal the robot stops, m.
+    pub xy_goal_tolerance: f64,
+}
+
+impl Default for DwaParams {
+    fn default() -> Self {
+        Self {
+            max_vel_x: 0.55,
+            min_vel_x: 0.0,
+            max_vel_y: 0.0,
+            min_vel_y: 0.0,
+            max_vel_theta: 1.0,
+            acc_lim_x: 2.5,
+            acc_lim_y: 2.5,
+            acc_lim_theta: 3.2,
+            sim_time: 1.7,
+            sim_granularity: 0.025,
+            angular_sim_granularity: 0.1,
+            vx_samples: 3,
+            vy_samples: 1,
+            vth_samples: 20,
+            path_distance_bias: 32.0,
+            goal_distance_bias: 24.0,
+            occdist_scale: 0.01,
+            peddist_scale: 0.5,
+            speed_bias: 0.0,
+            twirling_scale: 0.0,
+            forward_point_distance: 0.325,
+            cost_scaling_factor: 10.0,
+            inflation_radius: 0.55,
+            ped_margin_m: 0.1,
+            ped_cost_scaling_factor: 3.0,
+            ped_inflation_radius: 1.2,
+            ped_sigma_scale: 1.0,
+            ped_time_constant_s: 2.0,
+            xy_goal_tolerance: 0.1,
+        }
+    }
+}
+
+/// Largest number of samples per axis and of simulated points per trajectory.
+pub const MAX_SAMPLES_PER_AXIS: usize = 64;
+/// Largest number of points one trajectory is simulated with.
+pub const MAX_SIM_STEPS: usize = 400;
+
+impl DwaParams {
+    /// Parses and validates the stage table.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let p: DwaParams = cfg.parse()?;
+        let positive = [
+            ("max_vel_x", p.max_vel_x),
+            ("max_vel_theta", p.max_vel_theta),
+            ("acc_lim_x", p.acc_lim_x),
+            ("acc_lim_y", p.acc_lim_y),
+            ("acc_lim_theta", p.acc_lim_theta),
+            ("sim_time", p.sim_time),
+            ("sim_granularity", p.sim_granularity),
+            ("angular_sim_granularity", p.angular_sim_granularity),
+            ("cost_scaling_factor", p.cost_scaling_factor),
+            ("ped_cost_scaling_factor", p.ped_cost_scaling_factor),
+            ("ped_time_constant_s", p.ped_time_constant_s),
+        ];
+        for (key, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+            }
+        }
+        let non_negative = [
+            ("path_distance_bias", p.path_distance_bias),
+            ("goal_distance_bias", p.goal_distance_bias),
+            ("occdist_scale", p.occdist_scale),
+            ("peddist_scale", p.peddist_scale),
+            ("speed_bias", p.speed_bias),
+            ("twirling_scale", p.twirling_scale),
+            ("forward_point_distance", p.forward_point_distance),
+            ("inflation_radius", p.inflation_radius),
+            ("ped_margin_m", p.ped_margin_m),
+            ("ped_inflation_radius", p.ped_inflation_radius),
+            ("ped_sigma_scale", p.ped_sigma_scale),
+            ("xy_goal_tolerance", p.xy_goal_tolerance),
+        ];
+        for (key, v) in non_negative {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        if !(p.min_vel_x <= p.max_vel_x && p.min_vel_x.is_finite()) {
+            return Err(cfg.invalid("min_vel_x", format!("must be ≤ max_vel_x ({}), got {}", p.max_vel_x, p.min_vel_x)));
+        }
+        if !(p.min_vel_y <= p.max_vel_y && p.min_vel_y.is_finite() && p.max_vel_y.is_finite()) {
+            return Err(cfg.invalid("min_vel_y", format!("must be ≤ max_vel_y ({}), got {}", p.max_vel_y, p.min_vel_y)));
+        }
+        for (key, n) in [("vx_samples", p.vx_samples), ("vy_samples", p.vy_samples), ("vth_samples", p.vth_samples)] {
+            if n == 0 || n > MAX_SAMPLES_PER_AXIS {
+                return Err(cfg.invalid(key, format!("must be in 1..={MAX_SAMPLES_PER_AXIS}, got {n}")));
+            }
+        }
+        let steps = (p.max_vel_x.max(-p.min_vel_x) * p.sim_time / p.sim_granularity)
+            .max(p.max_vel_theta * p.sim_time / p.angular_sim_granularity);
+        if steps > MAX_SIM_STEPS as f64 {
+            return Err(cfg.invalid(
+                "sim_granularity",
+                format!("sim_time / granularity needs {steps:.0} points per trajectory; at most {MAX_SIM_STEPS}"),
+            ));
+        }
+        Ok(p)
+    }
+}

@@ -1,0 +1,165 @@
+//! Forward simulation and scoring of one DWA velocity sample.
+
+use socnav_core::geometry::{closest_point_on_segment, integrate_body_velocity};
+use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
+
+use crate::distance_field::DistanceField;
+use crate::params::DwaParams;
+
+/// ROS costmap value inside an obstacle.
+pub const LETHAL: f64 = 254.0;
+/// ROS costmap value within the robot's inscribed radius of an obstacle.
+pub const INSCRIBED: f64 = 253.0;
+
+/// The ROS inflation curve: cost of a clearance `d` (centre to obstacle) for a robot of
+/// radius `r`.
+pub fn inflation_cost(d: f64, r: f64, scaling: f64, inflation_radius: f64) -> f64 {
+    if d <= 0.0 {
+        LETHAL
+    } else if d < r {
+        INSCRIBED
+    } else if d <= inflation_radius.max(r) {
+        252.0 * (-scaling * (d - r)).exp()
+    } else {
+        0.0
+    }
+}
+
+/// Cost of an edge-to-edge gap to a pedestrian: the inflation curve `252·exp(−k·gap)` out to
+/// `inflation_radius`, continued (and growing) into overlap so that deeper predicted
+/// collisions cost more; capped at 1 m of overlap.
+pub fn pedestrian_cost(gap_m: f64, scaling: f64, inflation_radius: f64) -> f64 {
+    if gap_m < inflation_radius {
+        252.0 * (-scaling * gap_m.max(-1.0)).exp()
+    } else {
+        0.0
+    }
+}
+
+/// Everything a trajectory is scored against this tick.
+pub struct Scene<'a> {
+    /// Parameters.
+    pub p: &'a DwaParams,
+    /// Start pose.
+    pub start: Pose2,
+    /// Robot radius, m.
+    pub radius_m: f64,
+    /// Static distance field.
+    pub field: &'a DistanceField,
+    /// Clearance at the start (when already inside the radius, trajectories only need not
+    /// get deeper).
+    pub start_clearance_m: f64,
+    /// Pedestrian forecasts.
+    pub forecast: &'a Forecast,
+    /// Plan to follow.
+    pub plan: &'a LocalPlan,
+    /// The end of the plan (or the goal).
+    pub local_goal: Vec2,
+}
+
+/// The terms of one scored trajectory.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Score {
+    /// Total cost (lower is better).
+    pub total: f64,
+    /// Distance to the plan beyond its σ, m.
+    pub path_m: f64,
+    /// Forward point to local goal, m.
+    pub goal_m: f64,
+    /// Worst static-obstacle cost.
+    pub obstacle: f64,
+    /// Time-discounted pedestrian cost, averaged over the trajectory.
+    pub pedestrian: f64,
+}
+
+impl Scene<'_> {
+    /// Simulates `(vx, vy, ω)` for `sim_time` and scores it; `None` when it hits a static
+    /// obstacle.
+    pub fn score(&self, vx: f64, vy: f64, w: f64) -> Option<Score> {
+        let p = self.p;
+        let speed = vx.hypot(vy);
+        let steps = ((speed * p.sim_time / p.sim_granularity).ceil())
+            .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
+            .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize;
+        let dt = p.sim_time / steps as f64;
+        let body = Vec2::new(vx, vy);
+        let mut pose = self.start;
+        let mut obstacle: f64 = 0.0;
+        let mut pedestrian: f64 = 0.0;
+        let already_inside = self.start_clearance_m < self.radius_m;
+        for k in 1..=steps {
+            pose = integrate_body_velocity(pose, body, w, dt);
+            let t = k as f64 * dt;
+            let d = self.field.distance_m(pose.position);
+            if already_inside {
+                if d + 1e-3 < self.start_clearance_m {
+                    return None;
+                }
+            } else {
+                let c = inflation_cost(d, self.radius_m, p.cost_scaling_factor, p.inflation_radius);
+                if c >= INSCRIBED {
+                    return None;
+                }
+                obstacle = obstacle.max(c);
+            }
+            let discount = (-t / p.ped_time_constant_s).exp();
+            for a in self.forecast.as_slice() {
+                let f = a.at(t, self.forecast.dt_s);
+                let gap = pose.position.distance(f.position)
+                    - self.radius_m
+                    - a.radius_m
+                    - p.ped_margin_m
+                    - p.ped_sigma_scale * f.sigma_m;
+                pedestrian += discount * pedestrian_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
+            }
+        }
+        pedestrian /= steps as f64;
+        let end = pose.position;
+        let forward = end + pose.heading() * p.forward_point_distance;
+        let path_m = self.plan_deviation(end);
+        let goal_m = forward.distance(self.local_goal);
+        let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
+        let total = p.path_distance_bias * path_m
+            + p.goal_distance_bias * goal_m
+            + p.occdist_scale * obstacle
+            + p.peddist_scale * pedestrian
+            + p.speed_bias * slowness
+            + p.twirling_scale * w.abs();
+        Some(Score { total, path_m, goal_m, obstacle, pedestrian })
+    }
+
+    /// Distance from `q` to the plan polyline (starting at the robot), less the σ of the
+    /// nearest waypoint, never negative.
+    fn plan_deviation(&self, q: Vec2) -> f64 {
+        let pts = self.plan.as_slice();
+        if pts.is_empty() {
+            return 0.0;
+        }
+        let mut best = (f64::INFINITY, 0.0);
+        let mut prev = self.start.position;
+        for wp in pts {
+            let (d, _) = closest_point_on_segment(q, prev, wp.position);
+            if d < best.0 {
+                best = (d, wp.sigma_m);
+            }
+            prev = wp.position;
+        }
+        (best.0 - best.1).max(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inflation_curve_matches_ros() {
+        assert_eq!(inflation_cost(0.0, 0.3, 10.0, 0.55), LETHAL);
+        assert_eq!(inflation_cost(0.2, 0.3, 10.0, 0.55), INSCRIBED);
+        assert!((inflation_cost(0.4, 0.3, 10.0, 0.55) - 252.0 * (-1.0f64).exp()).abs() < 1e-9);
+        assert_eq!(inflation_cost(0.6, 0.3, 10.0, 0.55), 0.0);
+        assert!(pedestrian_cost(-0.1, 3.0, 1.2) > pedestrian_cost(0.0, 3.0, 1.2));
+        assert!((pedestrian_cost(0.0, 3.0, 1.2) - 252.0).abs() < 1e-9);
+        assert_eq!(pedestrian_cost(1.5, 3.0, 1.2), 0.0);
+    }
+}
