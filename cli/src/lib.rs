@@ -1,0 +1,63 @@
+//! The library side of the `socnav` command line: the built-in plugin registry and one-call
+//! helpers to load a pipeline and a scenario and run an episode. Integration tests and
+//! examples use the same functions the CLI does.
+#![warn(missing_docs)]
+
+pub mod bench;
+pub mod report;
+
+use std::path::Path;
+
+use socnav_core::{ConfigError, Executor, PipelineConfig, Registry};
+use socnav_sim::episode::{run_episode, EpisodeOptions, EpisodeOutcome};
+use socnav_sim::world::SpawnError;
+use socnav_sim::Scenario;
+
+/// The default pipeline, embedded for `socnav demo`.
+pub const DEFAULT_PIPELINE_TOML: &str = include_str!("../../configs/pipelines/default.toml");
+/// The default scenario, embedded for `socnav demo`.
+pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../configs/scenarios/circle_crossing.toml");
+
+/// Every plugin compiled into socnav.
+pub fn builtin_registry() -> Registry {
+    let mut r = Registry::new();
+    socnav_perception_groundtruth::register(&mut r);
+    socnav_forecast_cv::register(&mut r);
+    socnav_social_goal::register(&mut r);
+    socnav_planner_dwa::register(&mut r);
+    r
+}
+
+/// Anything that stops an episode from running.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// A pipeline or scenario file is wrong.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The scenario could not be sampled.
+    #[error(transparent)]
+    Spawn(#[from] SpawnError),
+}
+
+/// Loads a pipeline file and builds its stages with the built-in plugins.
+pub fn load_executor(pipeline: &Path) -> Result<(PipelineConfig, Executor), ConfigError> {
+    let cfg = PipelineConfig::load(pipeline)?;
+    let exec = Executor::from_config(&cfg, &builtin_registry())?;
+    Ok((cfg, exec))
+}
+
+/// Runs one episode of `scenario` under `pipeline` with `seed`.
+pub fn run_files(pipeline: &Path, scenario: &Path, seed: u64) -> Result<EpisodeOutcome, RunError> {
+    let (_, mut exec) = load_executor(pipeline)?;
+    let scenario = Scenario::load(scenario)?;
+    Ok(run_episode(&scenario, &mut exec, EpisodeOptions { seed })?)
+}
+
+/// Runs the embedded default pipeline on the embedded circle crossing.
+pub fn run_default(seed: u64) -> Result<EpisodeOutcome, RunError> {
+    let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
+    let mut exec = Executor::from_config(&cfg, &builtin_registry())?;
+    let scenario = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
+    Ok(run_episode(&scenario, &mut exec, EpisodeOptions { seed })?)
+}

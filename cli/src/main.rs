@@ -1,1 +1,52 @@
-fn main() {}
+//! `socnav`: run socially aware navigation pipelines composed in TOML.
+//!
+//! - `socnav run PIPELINE --scenario SCENARIO [--seed N] [--record FILE] [--picture FILE] [--json]`
+//! - `socnav demo [--out DIR] [--seed N]`
+//! - `socnav plugins`
+//! - `socnav bench [--pedestrians 5,20,50] [--ticks N] [--json]`
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "socnav", version, about = "Socially compliant robot navigation: pipelines from TOML, a crowd simulator, metrics.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one episode of a scenario under a pipeline and print its metrics.
+    Run(commands::run::RunArgs),
+    /// Run the default pipeline on the circle crossing, print metrics, write a picture.
+    Demo(commands::demo::DemoArgs),
+    /// List the registered plugins with their parameters and defaults.
+    Plugins,
+    /// Time the default pipeline's control tick and the simulator at several crowd sizes.
+    Bench(commands::bench::BenchArgs),
+}
+
+fn main() -> std::process::ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("SOCNAV_LOG").unwrap_or_else(|_| "warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => commands::run::run(a),
+        Command::Demo(a) => commands::demo::run(a),
+        Command::Plugins => commands::plugins::run(),
+        Command::Bench(a) => commands::bench::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

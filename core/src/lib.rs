@@ -6,10 +6,12 @@
 //! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
 //! - [`registry`]: named plugin factories.
 //! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
+//! - [`distance_field`]: clearance to static obstacles from an occupancy image.
 //! - [`executor`]: runs one pipeline tick by tick, timing each stage and containing faults.
 #![warn(missing_docs)]
 
 pub mod config;
+pub mod distance_field;
 pub mod executor;
 pub mod geometry;
 pub mod messages;

@@ -44,8 +44,10 @@ pub struct World {
     pub goal: Vec2,
     /// The pedestrians.
     pub crowd: Crowd,
-    /// Simulated time, s.
+    /// Simulated time, s (`steps · dt`, so it never drifts).
     pub time_s: f64,
+    /// Steps taken.
+    pub steps: u64,
     sensor_rng: ChaCha8Rng,
 }
 
@@ -114,6 +116,7 @@ impl World {
             goal,
             crowd,
             time_s: 0.0,
+            steps: 0,
             sensor_rng,
         })
     }
@@ -128,7 +131,8 @@ impl World {
         });
         self.crowd.step(robot, &self.map, self.time_s, dt);
         self.robot.step(cmd, dt);
-        self.time_s += dt;
+        self.steps += 1;
+        self.time_s = self.steps as f64 * dt;
     }
 
     /// Fills `obs` with what the robot's sensors and the oracle report now.

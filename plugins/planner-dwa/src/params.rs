@@ -42,8 +42,10 @@ pub struct DwaParams {
     pub goal_distance_bias: f64,
     /// Weight of the static obstacle cost (0–254 scale).
     pub occdist_scale: f64,
-    /// Weight of the pedestrian cost (0–254 scale).
+    /// Weight of the worst predicted intrusion into a pedestrian's space (253+ scale).
     pub peddist_scale: f64,
+    /// Weight of the mean pedestrian comfort (inflation) cost (0–252 scale).
+    pub ped_comfort_scale: f64,
     /// Weight of going slower than `max_vel_x`.
     pub speed_bias: f64,
     /// Weight of |ω| (discourages spinning).
@@ -54,7 +56,7 @@ pub struct DwaParams {
     pub cost_scaling_factor: f64,
     /// Distance beyond which obstacles cost nothing, m.
     pub inflation_radius: f64,
-    /// Extra personal space kept around pedestrians, m.
+    /// Extra personal space kept around pedestrians (an intrusion starts here), m.
     pub ped_margin_m: f64,
     /// Pedestrian inflation: decay rate, 1/m.
     pub ped_cost_scaling_factor: f64,
@@ -89,12 +91,13 @@ impl Default for DwaParams {
             goal_distance_bias: 24.0,
             occdist_scale: 0.01,
             peddist_scale: 0.5,
+            ped_comfort_scale: 0.02,
             speed_bias: 0.0,
             twirling_scale: 0.0,
             forward_point_distance: 0.325,
             cost_scaling_factor: 10.0,
             inflation_radius: 0.55,
-            ped_margin_m: 0.1,
+            ped_margin_m: 0.2,
             ped_cost_scaling_factor: 3.0,
             ped_inflation_radius: 1.2,
             ped_sigma_scale: 1.0,
@@ -136,6 +139,7 @@ impl DwaParams {
             ("goal_distance_bias", p.goal_distance_bias),
             ("occdist_scale", p.occdist_scale),
             ("peddist_scale", p.peddist_scale),
+            ("ped_comfort_scale", p.ped_comfort_scale),
             ("speed_bias", p.speed_bias),
             ("twirling_scale", p.twirling_scale),
             ("forward_point_distance", p.forward_point_distance),

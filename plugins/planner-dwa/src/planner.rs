@@ -5,7 +5,7 @@ use socnav_core::{
     StageError, VelocityCmd,
 };
 
-use crate::distance_field::DistanceField;
+use socnav_core::distance_field::DistanceField;
 use crate::params::DwaParams;
 use crate::scoring::{Scene, Score};
 
@@ -96,6 +96,7 @@ impl KinematicPlanner for DwaPlanner {
             forecast: input.forecast,
             plan: input.plan,
             local_goal,
+            goal: robot.goal,
         };
 
         let mut best: Option<(Score, VelocityCmd)> = None;

@@ -3,7 +3,7 @@
 use socnav_core::geometry::{closest_point_on_segment, integrate_body_velocity};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
-use crate::distance_field::DistanceField;
+use socnav_core::distance_field::DistanceField;
 use crate::params::DwaParams;
 
 /// ROS costmap value inside an obstacle.
@@ -25,12 +25,24 @@ pub fn inflation_cost(d: f64, r: f64, scaling: f64, inflation_radius: f64) -> f6
     }
 }
 
-/// Cost of an edge-to-edge gap to a pedestrian: the inflation curve `252·exp(−k·gap)` out to
-/// `inflation_radius`, continued (and growing) into overlap so that deeper predicted
-/// collisions cost more; capped at 1 m of overlap.
-pub fn pedestrian_cost(gap_m: f64, scaling: f64, inflation_radius: f64) -> f64 {
-    if gap_m < inflation_radius {
-        252.0 * (-scaling * gap_m.max(-1.0)).exp()
+/// Cost of a predicted intrusion into a pedestrian's space (gap ≤ 0, the gap already
+/// counting radii, margin and σ): 253, growing linearly with the depth of the intrusion
+/// (+253 per 0.3 m, capped at 1 m) so that shallower or later intrusions are preferred.
+pub fn intrusion_cost(gap_m: f64) -> f64 {
+    if gap_m <= 0.0 {
+        INSCRIBED * (1.0 + (-gap_m).min(1.0) / 0.3)
+    } else {
+        0.0
+    }
+}
+
+/// Comfort cost of a positive gap to a pedestrian: the inflation curve `252·exp(−k·gap)` out
+/// to `inflation_radius`.
+pub fn comfort_cost(gap_m: f64, scaling: f64, inflation_radius: f64) -> f64 {
+    if gap_m <= 0.0 {
+        252.0
+    } else if gap_m < inflation_radius {
+        252.0 * (-scaling * gap_m).exp()
     } else {
         0.0
     }
@@ -55,6 +67,9 @@ pub struct Scene<'a> {
     pub plan: &'a LocalPlan,
     /// The end of the plan (or the goal).
     pub local_goal: Vec2,
+    /// The navigation goal: a trajectory that reaches it (within `xy_goal_tolerance`) ends
+    /// there, because the robot stops at its goal.
+    pub goal: Vec2,
 }
 
 /// The terms of one scored trajectory.
@@ -64,12 +79,14 @@ pub struct Score {
     pub total: f64,
     /// Distance to the plan beyond its σ, m.
     pub path_m: f64,
-    /// Forward point to local goal, m.
+    /// Closest approach of the trajectory to the local goal, m.
     pub goal_m: f64,
     /// Worst static-obstacle cost.
     pub obstacle: f64,
-    /// Time-discounted pedestrian cost, averaged over the trajectory.
-    pub pedestrian: f64,
+    /// Worst time-discounted intrusion into a pedestrian's space.
+    pub intrusion: f64,
+    /// Pedestrian comfort cost, averaged over the trajectory.
+    pub comfort: f64,
 }
 
 impl Scene<'_> {
@@ -85,10 +102,14 @@ impl Scene<'_> {
         let body = Vec2::new(vx, vy);
         let mut pose = self.start;
         let mut obstacle: f64 = 0.0;
-        let mut pedestrian: f64 = 0.0;
+        let mut intrusion: f64 = 0.0;
+        let mut comfort: f64 = 0.0;
         let already_inside = self.start_clearance_m < self.radius_m;
+        let mut simulated = 0;
+        let mut closest_to_goal = f64::INFINITY;
         for k in 1..=steps {
             pose = integrate_body_velocity(pose, body, w, dt);
+            simulated = k;
             let t = k as f64 * dt;
             let d = self.field.distance_m(pose.position);
             if already_inside {
@@ -110,22 +131,36 @@ impl Scene<'_> {
                     - a.radius_m
                     - p.ped_margin_m
                     - p.ped_sigma_scale * f.sigma_m;
-                pedestrian += discount * pedestrian_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
+                intrusion = intrusion.max(discount * intrusion_cost(gap));
+                comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
+            }
+            closest_to_goal = closest_to_goal.min(pose.position.distance(self.local_goal));
+            if pose.position.distance(self.goal) <= p.xy_goal_tolerance {
+                break;
             }
         }
-        pedestrian /= steps as f64;
+        comfort /= simulated as f64;
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
-        let path_m = self.plan_deviation(end);
-        let goal_m = forward.distance(self.local_goal);
+        // As ROS: the forward point keeps the heading aligned with the plan, except close to
+        // the goal, where only reaching it matters.
+        let near_goal = self.start.position.distance(self.local_goal) <= p.forward_point_distance * 2.0;
+        let path_m = if near_goal {
+            self.plan_deviation(end)
+        } else {
+            self.plan_deviation(end).max(self.plan_deviation(forward))
+        };
+        // Closest approach: a trajectory that passes the local goal has made that progress.
+        let goal_m = closest_to_goal;
         let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
         let total = p.path_distance_bias * path_m
             + p.goal_distance_bias * goal_m
             + p.occdist_scale * obstacle
-            + p.peddist_scale * pedestrian
+            + p.peddist_scale * intrusion
+            + p.ped_comfort_scale * comfort
             + p.speed_bias * slowness
             + p.twirling_scale * w.abs();
-        Some(Score { total, path_m, goal_m, obstacle, pedestrian })
+        Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
     }
 
     /// Distance from `q` to the plan polyline (starting at the robot), less the σ of the
@@ -158,8 +193,11 @@ mod tests {
         assert_eq!(inflation_cost(0.2, 0.3, 10.0, 0.55), INSCRIBED);
         assert!((inflation_cost(0.4, 0.3, 10.0, 0.55) - 252.0 * (-1.0f64).exp()).abs() < 1e-9);
         assert_eq!(inflation_cost(0.6, 0.3, 10.0, 0.55), 0.0);
-        assert!(pedestrian_cost(-0.1, 3.0, 1.2) > pedestrian_cost(0.0, 3.0, 1.2));
-        assert!((pedestrian_cost(0.0, 3.0, 1.2) - 252.0).abs() < 1e-9);
+        assert!(intrusion_cost(-0.1) > intrusion_cost(0.0));
+        assert_eq!(intrusion_cost(0.0), INSCRIBED);
+        assert_eq!(intrusion_cost(0.1), 0.0);
+        assert!((comfort_cost(0.1, 3.0, 1.2) - 252.0 * (-0.3f64).exp()).abs() < 1e-9);
+        assert_eq!(comfort_cost(1.5, 3.0, 1.2), 0.0);
         assert_eq!(pedestrian_cost(1.5, 3.0, 1.2), 0.0);
     }
 }

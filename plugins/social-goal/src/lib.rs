@@ -1,13 +1,22 @@
 //! `goal` social planner: the "no social module" baseline. The local plan is the straight line
 //! from the robot towards its goal, timed at `speed_mps` and clipped at the goal, with a
 //! constant σ. Every ablation needs it as the reference the social planners must beat.
+//!
+//! It ignores people entirely. With `avoid_obstacles = true` (the default) a straight line
+//! that would cross a static obstacle of the local image is replaced by the shortest route
+//! around it (A* on the image, see [`grid_route`]), as a global planner would provide in ROS;
+//! `avoid_obstacles = false` gives the pure straight line.
 #![warn(missing_docs)]
+
+pub mod grid_route;
 
 use serde::{Deserialize, Serialize};
 use socnav_core::{
     ConfigError, LocalPlan, PlanPoint, PluginInfo, Registry, SocialInput, SocialPlanner,
-    StageConfig, StageError, MAX_PLAN_POINTS,
+    StageConfig, StageError, Vec2, MAX_PLAN_POINTS,
 };
+
+use grid_route::GridRouter;
 
 /// Parameters of [`GoalPlanner`].
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -21,19 +30,25 @@ pub struct GoalParams {
     pub speed_mps: f64,
     /// σ written on every waypoint: how far a tracker may stray from the line, m.
     pub sigma_m: f64,
+    /// Route around static obstacles of the local image instead of through them.
+    pub avoid_obstacles: bool,
+    /// Clearance the route keeps beyond the robot's radius, m.
+    pub obstacle_margin_m: f64,
 }
 
 impl Default for GoalParams {
     fn default() -> Self {
-        Self { horizon_s: 3.0, dt_s: 0.25, speed_mps: 1.0, sigma_m: 0.5 }
+        Self { horizon_s: 3.0, dt_s: 0.25, speed_mps: 1.0, sigma_m: 0.5, avoid_obstacles: true, obstacle_margin_m: 0.1 }
     }
 }
 
-/// Plans straight at the goal.
+/// Plans straight at the goal (around static obstacles when asked).
 #[derive(Debug)]
 pub struct GoalPlanner {
     params: GoalParams,
     points: usize,
+    router: Box<GridRouter>,
+    route: Vec<Vec2>,
 }
 
 impl GoalPlanner {
@@ -45,8 +60,10 @@ impl GoalPlanner {
                 return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
             }
         }
-        if !(p.sigma_m >= 0.0 && p.sigma_m.is_finite()) {
-            return Err(cfg.invalid("sigma_m", format!("must be ≥ 0, got {}", p.sigma_m)));
+        for (key, v) in [("sigma_m", p.sigma_m), ("obstacle_margin_m", p.obstacle_margin_m)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
         }
         let points = (p.horizon_s / p.dt_s).round() as usize;
         if points == 0 || points > MAX_PLAN_POINTS {
@@ -55,7 +72,7 @@ impl GoalPlanner {
                 format!("horizon_s / dt_s = {points} waypoints; must be in 1..={MAX_PLAN_POINTS}"),
             ));
         }
-        Ok(Self { params: p, points })
+        Ok(Self { params: p, points, router: Box::default(), route: Vec::with_capacity(MAX_PLAN_POINTS * 4) })
     }
 }
 
@@ -63,16 +80,43 @@ impl SocialPlanner for GoalPlanner {
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
         let robot = input.robot;
         let from = robot.pose.position;
-        let to_goal = robot.goal - from;
-        let dist = to_goal.norm();
-        let dir = to_goal.normalized_or_zero();
-        let heading = if dist > 1e-9 { dir.angle() } else { robot.pose.theta_rad };
+        if self.params.avoid_obstacles {
+            let clearance = robot.radius_m + self.params.obstacle_margin_m;
+            self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
+        } else {
+            self.route.clear();
+            self.route.push(robot.goal);
+        }
         out.clear();
         out.time_s = robot.time_s;
+        // Walk the polyline from → route[0] → … at speed_mps.
+        let mut seg_start = from;
+        let mut seg = 0;
+        let mut walked_before_seg = 0.0;
         for k in 1..=self.points {
             let t_s = k as f64 * self.params.dt_s;
-            let s = (self.params.speed_mps * t_s).min(dist);
-            out.push(PlanPoint { t_s, position: from + dir * s, heading_rad: heading, sigma_m: self.params.sigma_m })?;
+            let s = self.params.speed_mps * t_s;
+            while seg < self.route.len() && walked_before_seg + seg_start.distance(self.route[seg]) < s {
+                walked_before_seg += seg_start.distance(self.route[seg]);
+                seg_start = self.route[seg];
+                seg += 1;
+            }
+            let (position, heading_rad) = match self.route.get(seg) {
+                Some(&end) => {
+                    let len = seg_start.distance(end);
+                    let frac = if len > 1e-12 { ((s - walked_before_seg) / len).clamp(0.0, 1.0) } else { 1.0 };
+                    let dir = end - seg_start;
+                    let heading = if len > 1e-9 { dir.angle() } else { robot.pose.theta_rad };
+                    (seg_start.lerp(end, frac), heading)
+                }
+                None => {
+                    let last = *self.route.last().unwrap_or(&robot.goal);
+                    let before = if self.route.len() >= 2 { self.route[self.route.len() - 2] } else { from };
+                    let heading = if last.distance(before) > 1e-9 { (last - before).angle() } else { robot.pose.theta_rad };
+                    (last, heading)
+                }
+            };
+            out.push(PlanPoint { t_s, position, heading_rad, sigma_m: self.params.sigma_m })?;
         }
         Ok(())
     }

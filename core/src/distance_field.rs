@@ -1,7 +1,9 @@
-//! Exact Euclidean distance transform of an [`OccupancyImage`] (Felzenszwalb & Huttenlocher
+//! Exact Euclidean distance transform of an [`OccupancyImage`], shared by planners that need
+//! clearance to static obstacles (Felzenszwalb & Huttenlocher
 //! 2012, separable 1-D lower envelopes of parabolas), into preallocated buffers.
 
-use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
+use crate::geometry::Vec2;
+use crate::messages::{OccupancyImage, MAX_IMAGE_SIDE};
 
 const CELLS: usize = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE;
 const FAR: f64 = 1e20;
@@ -78,19 +80,32 @@ impl DistanceField {
         }
     }
 
+    /// Distance from cell `(ix, iy)`'s centre to the nearest obstacle's boundary, m
+    /// (∞ without obstacles; cells outside the image read the nearest edge cell).
+    pub fn cell_distance_m(&self, ix: i64, iy: i64) -> f64 {
+        if !self.any_occupied || self.width == 0 {
+            return f64::INFINITY;
+        }
+        let ix = ix.clamp(0, self.width as i64 - 1) as usize;
+        let iy = iy.clamp(0, self.height as i64 - 1) as usize;
+        let centers = self.dist_sq_cells[iy * self.width + ix].sqrt() * self.resolution_m;
+        (centers - 0.5 * self.resolution_m).max(0.0)
+    }
+
     /// Distance from world point `p` to the nearest obstacle's boundary, m (∞ when the image
     /// holds no obstacle; points outside the image read the nearest edge cell).
     pub fn distance_m(&self, p: Vec2) -> f64 {
         if !self.any_occupied || self.resolution_m <= 0.0 {
             return f64::INFINITY;
         }
-        let fx = (p.x - self.origin.x) / self.resolution_m;
-        let fy = (p.y - self.origin.y) / self.resolution_m;
-        let ix = (fx.floor().max(0.0) as usize).min(self.width - 1);
-        let iy = (fy.floor().max(0.0) as usize).min(self.height - 1);
-        let centers = self.dist_sq_cells[iy * self.width + ix].sqrt() * self.resolution_m;
-        // Centre-to-centre distance, less half a cell: the obstacle fills its cell.
-        (centers - 0.5 * self.resolution_m).max(0.0)
+        let ix = ((p.x - self.origin.x) / self.resolution_m).floor() as i64;
+        let iy = ((p.y - self.origin.y) / self.resolution_m).floor() as i64;
+        self.cell_distance_m(ix, iy)
+    }
+
+    /// True when the image the field was built from held an obstacle.
+    pub fn has_obstacles(&self) -> bool {
+        self.any_occupied
     }
 }
 

@@ -1,0 +1,116 @@
+//! `socnav bench`: control-tick latency of the default pipeline and simulator throughput at
+//! several crowd sizes, measured side by side in one run. Figures, not assertions.
+//!
+//! Each case is the default circle crossing with `n` people on a circle of radius
+//! `max(4, 0.3·n)` m. Episodes restart with the next seed until `ticks` pipeline ticks have
+//! been timed. The tick time covers all four stages; the simulator time covers `World::step`
+//! and `World::observe` (crowd model, lidar, rasters).
+
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+use socnav_core::{Executor, Observation, PipelineConfig, VelocityCmd};
+use socnav_sim::episode::steps_per_tick;
+use socnav_sim::{Scenario, World};
+
+use crate::{builtin_registry, RunError, DEFAULT_PIPELINE_TOML, DEFAULT_SCENARIO_TOML};
+
+/// One crowd size's figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    /// People in the scene.
+    pub pedestrians: usize,
+    /// Pipeline ticks timed.
+    pub ticks: usize,
+    /// Median tick latency, µs.
+    pub tick_p50_us: f64,
+    /// 99th-percentile tick latency, µs.
+    pub tick_p99_us: f64,
+    /// Mean tick latency, µs.
+    pub tick_mean_us: f64,
+    /// Simulator steps per second (step + observe), single thread.
+    pub sim_steps_per_s: f64,
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i]
+}
+
+/// Runs the benchmark for each crowd size.
+pub fn run(pedestrian_counts: &[usize], ticks: usize) -> Result<Vec<BenchRow>, RunError> {
+    let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
+    let base = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
+    let registry = builtin_registry();
+    let mut rows = Vec::new();
+    for &n in pedestrian_counts {
+        let mut scenario = base.clone();
+        let radius = (0.3 * n as f64).max(4.0);
+        if let Some(c) = scenario.pedestrians.circle.as_mut() {
+            c.count = n;
+            c.radius_m = radius;
+        }
+        scenario.robot.start = [0.0, -radius];
+        scenario.robot.goal = [0.0, radius];
+        let mut exec = Executor::from_config(&cfg, &registry)?;
+        let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
+        let mut obs = Box::<Observation>::default();
+        let mut tick_us = Vec::with_capacity(ticks);
+        let (mut sim_steps, mut sim_s) = (0usize, 0.0f64);
+        let mut seed = 0u64;
+        while tick_us.len() < ticks {
+            let mut world = World::new(&scenario, seed)?;
+            exec.reset();
+            let mut cmd = VelocityCmd::ZERO;
+            for step in 0..scenario.max_steps() {
+                if tick_us.len() >= ticks {
+                    break;
+                }
+                if step % every == 0 {
+                    let t = Instant::now();
+                    world.observe(&mut obs);
+                    sim_s += t.elapsed().as_secs_f64();
+                    let t = Instant::now();
+                    cmd = exec.tick(&obs).cmd;
+                    tick_us.push(t.elapsed().as_secs_f64() * 1e6);
+                }
+                let t = Instant::now();
+                world.step(&cmd);
+                sim_s += t.elapsed().as_secs_f64();
+                sim_steps += 1;
+                if world.robot_at_goal() {
+                    break;
+                }
+            }
+            seed += 1;
+        }
+        let mean = tick_us.iter().sum::<f64>() / tick_us.len() as f64;
+        tick_us.sort_by(f64::total_cmp);
+        rows.push(BenchRow {
+            pedestrians: n,
+            ticks: tick_us.len(),
+            tick_p50_us: percentile(&tick_us, 0.5),
+            tick_p99_us: percentile(&tick_us, 0.99),
+            tick_mean_us: mean,
+            sim_steps_per_s: sim_steps as f64 / sim_s,
+        });
+    }
+    Ok(rows)
+}
+
+/// The rows as an aligned table.
+pub fn to_text(rows: &[BenchRow]) -> String {
+    let mut s = String::from("default pipeline (groundtruth → constant-velocity → goal → dwa), circle crossing\n");
+    s.push_str("people  ticks  tick p50 [µs]  tick p99 [µs]  tick mean [µs]  sim steps/s\n");
+    for r in rows {
+        s.push_str(&format!(
+            "{:>6}  {:>5}  {:>13.1}  {:>13.1}  {:>14.1}  {:>11.0}\n",
+            r.pedestrians, r.ticks, r.tick_p50_us, r.tick_p99_us, r.tick_mean_us, r.sim_steps_per_s
+        ));
+    }
+    s
+}

@@ -1,0 +1,71 @@
+//! `socnav run`: one episode, its metrics, and optionally its recording and picture.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+use socnav_cli::report::RunReport;
+use socnav_sim::episode::EpisodeOutcome;
+use socnav_sim::picture::write_picture;
+
+/// Arguments of `socnav run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// Pipeline TOML file.
+    pub pipeline: PathBuf,
+    /// Scenario TOML file.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    /// Seed of the scenario's randomisation.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write the episode recording (JSON Lines) here.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Write a top-down picture here (.svg or .png).
+    #[arg(long)]
+    pub picture: Option<PathBuf>,
+    /// Print the metrics as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Writes the optional outputs and prints the report.
+pub fn finish(outcome: &EpisodeOutcome, record: Option<&PathBuf>, pictures: &[PathBuf], json: bool) -> anyhow::Result<()> {
+    if let Some(path) = record {
+        outcome.recording.write_jsonl(path).with_context(|| format!("writing the recording {}", path.display()))?;
+    }
+    let report = RunReport::new(outcome);
+    for path in pictures {
+        let h = &outcome.recording.header;
+        let title = format!(
+            "{} · {} · seed {} · {}",
+            h.pipeline,
+            h.scenario,
+            h.seed,
+            if report.success { "success" } else { "failure" }
+        );
+        write_picture(&outcome.recording, path, &title)?;
+    }
+    if json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        print!("{}", report.to_text());
+        if let Some(p) = record {
+            println!("recording        {}", p.display());
+        }
+        for p in pictures {
+            println!("picture          {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+/// Runs `socnav run`.
+pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let outcome = socnav_cli::run_files(&a.pipeline, &a.scenario, a.seed)?;
+    let pictures: Vec<PathBuf> = a.picture.into_iter().collect();
+    finish(&outcome, a.record.as_ref(), &pictures, a.json)?;
+    Ok(ExitCode::SUCCESS)
+}

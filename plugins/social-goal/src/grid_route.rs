@@ -1,0 +1,206 @@
+//! Obstacle-aware routing for the goal planner: when the straight line to the goal crosses a
+//! static obstacle of the local image, an 8-connected A* (Euclidean step cost and heuristic)
+//! over cells with enough clearance, shortened by line-of-sight string pulling. When the goal
+//! lies outside the image, the route ends at the reachable cell nearest to it.
+//!
+//! All buffers are sized once for the largest image, so routing allocates nothing per tick.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use socnav_core::distance_field::DistanceField;
+use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
+
+const CELLS: usize = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE;
+const NONE: u32 = u32::MAX;
+
+#[derive(Clone, Copy, PartialEq)]
+struct Open {
+    f: f64,
+    idx: u32,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Min-heap on f, ties by index for determinism.
+        o.f.total_cmp(&self.f).then_with(|| o.idx.cmp(&self.idx))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// Reusable A* router over an occupancy image.
+pub struct GridRouter {
+    field: Box<DistanceField>,
+    g: Vec<f64>,
+    parent: Vec<u32>,
+    closed: Vec<bool>,
+    heap: BinaryHeap<Open>,
+    cells: Vec<u32>,
+}
+
+impl std::fmt::Debug for GridRouter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GridRouter").finish_non_exhaustive()
+    }
+}
+
+impl Default for GridRouter {
+    fn default() -> Self {
+        Self {
+            field: Box::default(),
+            g: vec![f64::INFINITY; CELLS],
+            parent: vec![NONE; CELLS],
+            closed: vec![false; CELLS],
+            heap: BinaryHeap::with_capacity(CELLS * 8),
+            cells: Vec::with_capacity(CELLS),
+        }
+    }
+}
+
+impl GridRouter {
+    /// Writes the route's waypoints after `start` into `out` (the last is the goal, or the
+    /// reachable point nearest to it). `clearance_m` is the least distance to obstacles.
+    pub fn route(&mut self, image: &OccupancyImage, start: Vec2, goal: Vec2, clearance_m: f64, out: &mut Vec<Vec2>) {
+        out.clear();
+        self.field.update(image, 128);
+        if !self.field.has_obstacles() || self.line_clear(image, start, goal, clearance_m) {
+            out.push(goal);
+            return;
+        }
+        let (w, h) = (image.width as i64, image.height as i64);
+        let index = |ix: i64, iy: i64| (iy * w + ix) as usize;
+        let (sx, sy) = image.cell_of(start);
+        let (sx, sy) = (sx.clamp(0, w - 1), sy.clamp(0, h - 1));
+        let n = (w * h) as usize;
+        self.g[..n].fill(f64::INFINITY);
+        self.parent[..n].fill(NONE);
+        self.closed[..n].fill(false);
+        self.heap.clear();
+        let res = image.resolution_m;
+        let start_idx = index(sx, sy);
+        self.g[start_idx] = 0.0;
+        let heuristic = |ix: i64, iy: i64| image.cell_center(ix, iy).distance(goal);
+        self.heap.push(Open { f: heuristic(sx, sy), idx: start_idx as u32 });
+        let mut best = (heuristic(sx, sy), start_idx);
+        let (gx, gy) = image.cell_of(goal);
+        while let Some(Open { idx, .. }) = self.heap.pop() {
+            let idx = idx as usize;
+            if self.closed[idx] {
+                continue;
+            }
+            self.closed[idx] = true;
+            let (ix, iy) = ((idx as i64) % w, (idx as i64) / w);
+            let hh = heuristic(ix, iy);
+            if hh < best.0 {
+                best = (hh, idx);
+            }
+            if ix == gx && iy == gy {
+                best = (0.0, idx);
+                break;
+            }
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
+                let (nx, ny) = (ix + dx, iy + dy);
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                    continue;
+                }
+                let ni = index(nx, ny);
+                if self.closed[ni] || self.field.cell_distance_m(nx, ny) < clearance_m {
+                    continue;
+                }
+                let step = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * res;
+                let g = self.g[idx] + step;
+                if g < self.g[ni] {
+                    self.g[ni] = g;
+                    self.parent[ni] = idx as u32;
+                    self.heap.push(Open { f: g + heuristic(nx, ny), idx: ni as u32 });
+                }
+            }
+        }
+        // Cells from start to the best reached cell.
+        self.cells.clear();
+        let mut c = best.1 as u32;
+        while c != NONE {
+            self.cells.push(c);
+            c = self.parent[c as usize];
+        }
+        self.cells.reverse();
+        let center = |c: u32| image.cell_center(c as i64 % w, c as i64 / w);
+        // String pulling: keep only the cells where line of sight breaks.
+        let mut anchor = start;
+        let mut i = 1;
+        while i < self.cells.len() {
+            let mut j = i;
+            while j + 1 < self.cells.len() && self.line_clear(image, anchor, center(self.cells[j + 1]), clearance_m) {
+                j += 1;
+            }
+            anchor = center(self.cells[j]);
+            out.push(anchor);
+            i = j + 1;
+        }
+        let reached_goal = best.1 == index(gx.clamp(0, w - 1), gy.clamp(0, h - 1)) && gx >= 0 && gy >= 0 && gx < w && gy < h;
+        if reached_goal {
+            out.pop();
+            out.push(goal);
+        }
+        if out.is_empty() {
+            out.push(goal);
+        }
+    }
+
+    /// The segment keeps `clearance_m` from obstacles inside the image.
+    fn line_clear(&self, image: &OccupancyImage, a: Vec2, b: Vec2, clearance_m: f64) -> bool {
+        let len = a.distance(b);
+        let steps = (len / (image.resolution_m * 0.5)).ceil().max(1.0) as usize;
+        (1..=steps).all(|k| {
+            let p = a.lerp(b, k as f64 / steps as f64);
+            let (ix, iy) = image.cell_of(p);
+            let outside = ix < 0 || iy < 0 || ix >= image.width as i64 || iy >= image.height as i64;
+            outside || self.field.distance_m(p) >= clearance_m
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wall_with_door() -> OccupancyImage {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(100, 100, 0.1, Vec2::new(-5.0, -5.0)).unwrap();
+        for iy in 0..100 {
+            let y = -5.0 + (iy as f64 + 0.5) * 0.1;
+            if y.abs() > 0.7 {
+                img.cells[iy * 100 + 50] = 255; // wall at x ≈ 0
+            }
+        }
+        img
+    }
+
+    #[test]
+    fn free_line_is_direct() {
+        let mut r = GridRouter::default();
+        let mut out = Vec::new();
+        r.route(&wall_with_door(), Vec2::new(-3.0, 0.0), Vec2::new(3.0, 0.0), 0.35, &mut out);
+        assert_eq!(out, vec![Vec2::new(3.0, 0.0)]);
+    }
+
+    #[test]
+    fn routes_through_the_door() {
+        let mut r = GridRouter::default();
+        let mut out = Vec::new();
+        r.route(&wall_with_door(), Vec2::new(-3.0, 2.0), Vec2::new(3.0, 2.0), 0.35, &mut out);
+        assert_eq!(*out.last().unwrap(), Vec2::new(3.0, 2.0));
+        assert!(out.len() >= 2, "{out:?}");
+        // Some waypoint passes the door.
+        let crossing = out.iter().zip(out.iter().skip(1)).any(|(a, b)| a.x <= 0.05 && b.x >= -0.05 && a.y.abs() < 0.8 && b.y.abs() < 0.8);
+        let first_near_door = out.iter().any(|p| p.y.abs() < 0.6 && p.x.abs() < 0.5);
+        assert!(crossing || first_near_door, "{out:?}");
+    }
+}
