@@ -1,5 +1,7 @@
 //! `constant-velocity` forecaster: every agent keeps its current velocity,
-//! `p(t) = p0 + v·t`, with σ growing linearly, `σ(t) = sigma0_m + sigma_growth_mps·t`.
+//! `p(t) = p0 + v·t`, with σ growing linearly in time and faster for faster walkers,
+//! `σ(t) = sigma0_m + (sigma_growth_mps + sigma_growth_per_speed·|v|)·t`
+//! (a walker's heading is uncertain; a person standing still mostly stays put).
 //! The standard baseline of pedestrian forecasting (and a strong one on ETH/UCY).
 #![warn(missing_docs)]
 
@@ -21,12 +23,14 @@ pub struct ConstantVelocityParams {
     pub sigma0_m: f64,
     /// Growth of σ per second of horizon, m/s.
     pub sigma_growth_mps: f64,
+    /// Extra growth of σ per second and per m/s of the agent's speed (dimensionless).
+    pub sigma_growth_per_speed: f64,
 }
 
 impl Default for ConstantVelocityParams {
     fn default() -> Self {
         // 12 × 0.4 s: the ETH/UCY prediction horizon.
-        Self { horizon_s: 4.8, dt_s: 0.4, sigma0_m: 0.05, sigma_growth_mps: 0.25 }
+        Self { horizon_s: 4.8, dt_s: 0.4, sigma0_m: 0.05, sigma_growth_mps: 0.05, sigma_growth_per_speed: 0.2 }
     }
 }
 
@@ -54,7 +58,11 @@ impl ConstantVelocityForecaster {
                 format!("horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"),
             ));
         }
-        for (key, v) in [("sigma0_m", p.sigma0_m), ("sigma_growth_mps", p.sigma_growth_mps)] {
+        for (key, v) in [
+            ("sigma0_m", p.sigma0_m),
+            ("sigma_growth_mps", p.sigma_growth_mps),
+            ("sigma_growth_per_speed", p.sigma_growth_per_speed),
+        ] {
             if !(v >= 0.0 && v.is_finite()) {
                 return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
             }
@@ -70,10 +78,11 @@ impl Forecaster for ConstantVelocityForecaster {
         out.time_s = tracks.time_s;
         out.dt_s = p.dt_s;
         for a in tracks.as_slice() {
+            let growth = p.sigma_growth_mps + p.sigma_growth_per_speed * a.velocity.norm();
             let f = out.push_agent(a.id, a.position, a.radius_m)?;
             for k in 1..=self.points {
                 let t = k as f64 * p.dt_s;
-                f.push(ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + p.sigma_growth_mps * t })?;
+                f.push(ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + growth * t })?;
             }
         }
         Ok(())
@@ -112,7 +121,9 @@ mod tests {
         let a = &out.as_slice()[0];
         assert_eq!(a.count, 4);
         assert_eq!(a.points()[3].position, Vec2::new(3.0, 1.0));
-        assert!((a.points()[0].sigma_m - (0.05 + 0.125)).abs() < 1e-12);
+        // |v| = √1.25: σ(0.5) = 0.05 + (0.05 + 0.2·1.118…)·0.5.
+        let expected = 0.05 + (0.05 + 0.2 * 1.25f64.sqrt()) * 0.5;
+        assert!((a.points()[0].sigma_m - expected).abs() < 1e-12);
     }
 
     #[test]

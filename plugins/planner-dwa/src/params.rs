@@ -64,6 +64,11 @@ pub struct DwaParams {
     pub ped_inflation_radius: f64,
     /// How many forecast σ are added to a pedestrian's radius.
     pub ped_sigma_scale: f64,
+    /// Pedestrian intrusions are looked for up to this time, the robot braking to a stop
+    /// after the simulated trajectory, s.
+    pub ped_horizon_s: f64,
+    /// Largest σ that inflates a pedestrian, m (far-future σ would block the whole room).
+    pub ped_sigma_cap_m: f64,
     /// Later pedestrian costs are discounted by exp(−t / ped_time_constant_s).
     pub ped_time_constant_s: f64,
     /// Within this distance of the goal the robot stops, m.
@@ -90,7 +95,7 @@ impl Default for DwaParams {
             path_distance_bias: 32.0,
             goal_distance_bias: 24.0,
             occdist_scale: 0.01,
-            peddist_scale: 0.5,
+            peddist_scale: 1.0,
             ped_comfort_scale: 0.02,
             speed_bias: 0.0,
             twirling_scale: 0.0,
@@ -100,8 +105,10 @@ impl Default for DwaParams {
             ped_margin_m: 0.2,
             ped_cost_scaling_factor: 3.0,
             ped_inflation_radius: 1.2,
-            ped_sigma_scale: 1.0,
-            ped_time_constant_s: 2.0,
+            ped_sigma_scale: 1.5,
+            ped_horizon_s: 3.0,
+            ped_sigma_cap_m: 1.0,
+            ped_time_constant_s: 1.0,
             xy_goal_tolerance: 0.1,
         }
     }
@@ -128,6 +135,7 @@ impl DwaParams {
             ("cost_scaling_factor", p.cost_scaling_factor),
             ("ped_cost_scaling_factor", p.ped_cost_scaling_factor),
             ("ped_time_constant_s", p.ped_time_constant_s),
+            ("ped_horizon_s", p.ped_horizon_s),
         ];
         for (key, v) in positive {
             if !(v > 0.0 && v.is_finite()) {
@@ -147,6 +155,7 @@ impl DwaParams {
             ("ped_margin_m", p.ped_margin_m),
             ("ped_inflation_radius", p.ped_inflation_radius),
             ("ped_sigma_scale", p.ped_sigma_scale),
+            ("ped_sigma_cap_m", p.ped_sigma_cap_m),
             ("xy_goal_tolerance", p.xy_goal_tolerance),
         ];
         for (key, v) in non_negative {

@@ -123,23 +123,34 @@ impl Scene<'_> {
                 }
                 obstacle = obstacle.max(c);
             }
-            let discount = (-t / p.ped_time_constant_s).exp();
-            for a in self.forecast.as_slice() {
-                let f = a.at(t, self.forecast.dt_s);
-                let gap = pose.position.distance(f.position)
-                    - self.radius_m
-                    - a.radius_m
-                    - p.ped_margin_m
-                    - p.ped_sigma_scale * f.sigma_m;
-                intrusion = intrusion.max(discount * intrusion_cost(gap));
-                comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
-            }
+            let (i, c) = self.pedestrian_costs(pose.position, t);
+            intrusion = intrusion.max(i);
+            comfort += c;
             closest_to_goal = closest_to_goal.min(pose.position.distance(self.local_goal));
             if pose.position.distance(self.goal) <= p.xy_goal_tolerance {
                 break;
             }
         }
         comfort /= simulated as f64;
+        // Beyond sim_time the robot is assumed to brake to a stop (at acc_lim_x, straight on)
+        // and people are checked against it until ped_horizon_s: the end state must leave a
+        // way to stop without being run into (Fox et al.'s admissibility, for moving people).
+        let end_time = simulated as f64 * dt;
+        if p.ped_horizon_s > end_time {
+            let v_world = body.rotated(pose.theta_rad);
+            let speed = v_world.norm();
+            let dir = v_world.normalized_or_zero();
+            let extra = p.ped_horizon_s - end_time;
+            let extra_steps = (extra / 0.1).ceil().max(1.0) as usize;
+            for k in 1..=extra_steps {
+                let tau = k as f64 * extra / extra_steps as f64;
+                let t_stop = speed / p.acc_lim_x;
+                let tb = tau.min(t_stop);
+                let travelled = speed * tb - 0.5 * p.acc_lim_x * tb * tb;
+                let (i, _) = self.pedestrian_costs(pose.position + dir * travelled, end_time + tau);
+                intrusion = intrusion.max(i);
+            }
+        }
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
         // As ROS: the forward point keeps the heading aligned with the plan, except close to
@@ -161,6 +172,20 @@ impl Scene<'_> {
             + p.speed_bias * slowness
             + p.twirling_scale * w.abs();
         Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
+    }
+
+    /// The discounted intrusion cost and the comfort cost of the robot at `q` at time `t`.
+    fn pedestrian_costs(&self, q: Vec2, t: f64) -> (f64, f64) {
+        let p = self.p;
+        let discount = (-t / p.ped_time_constant_s).exp();
+        let (mut intrusion, mut comfort) = (0.0f64, 0.0);
+        for a in self.forecast.as_slice() {
+            let f = a.at(t, self.forecast.dt_s);
+            let gap = q.distance(f.position) - self.radius_m - a.radius_m - p.ped_margin_m - p.ped_sigma_scale * f.sigma_m.min(p.ped_sigma_cap_m);
+            intrusion = intrusion.max(discount * intrusion_cost(gap));
+            comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
+        }
+        (intrusion, comfort)
     }
 
     /// Distance from `q` to the plan polyline (starting at the robot), less the σ of the
