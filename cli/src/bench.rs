@@ -104,7 +104,8 @@ pub fn run(pedestrian_counts: &[usize], ticks: usize) -> Result<Vec<BenchRow>, R
 
 /// The rows as an aligned table.
 pub fn to_text(rows: &[BenchRow]) -> String {
-    let mut s = String::from("default pipeline (groundtruth → constant-velocity → goal → dwa), circle crossing\n");
+    let mut s =
+        String::from("default pipeline (groundtruth → constant-velocity → goal → dwa), circle crossing\n");
     s.push_str("people  ticks  tick p50 [µs]  tick p99 [µs]  tick mean [µs]  sim steps/s\n");
     for r in rows {
         s.push_str(&format!(

@@ -58,6 +58,7 @@ pub fn run_files(pipeline: &Path, scenario: &Path, seed: u64) -> Result<EpisodeO
 pub fn run_default(seed: u64) -> Result<EpisodeOutcome, RunError> {
     let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
     let mut exec = Executor::from_config(&cfg, &builtin_registry())?;
-    let scenario = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
+    let scenario =
+        Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
     Ok(run_episode(&scenario, &mut exec, EpisodeOptions { seed })?)
 }

@@ -10,7 +10,11 @@ mod commands;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "socnav", version, about = "Socially compliant robot navigation: pipelines from TOML, a crowd simulator, metrics.")]
+#[command(
+    name = "socnav",
+    version,
+    about = "Socially compliant robot navigation: pipelines from TOML, a crowd simulator, metrics."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

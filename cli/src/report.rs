@@ -56,7 +56,12 @@ impl RunReport {
         let stage_time_ms = StageKind::ALL
             .iter()
             .zip(o.timings.iter())
-            .map(|(k, t)| (k.table_name().to_owned(), StageTime { mean_ms: t.mean_ns() / 1e6, max_ms: t.max_ns as f64 / 1e6 }))
+            .map(|(k, t)| {
+                (
+                    k.table_name().to_owned(),
+                    StageTime { mean_ms: t.mean_ns() / 1e6, max_ms: t.max_ns as f64 / 1e6 },
+                )
+            })
             .collect();
         Self {
             success: m.success,
@@ -72,7 +77,12 @@ impl RunReport {
             seed: o.recording.header.seed,
             ticks: o.ticks,
             stage_faults: o.faults.len(),
-            fault_messages: o.faults.iter().take(5).map(|f| format!("t={:.2}s: {}", f.t_s, f.message)).collect(),
+            fault_messages: o
+                .faults
+                .iter()
+                .take(5)
+                .map(|f| format!("t={:.2}s: {}", f.t_s, f.message))
+                .collect(),
             stage_time_ms,
         }
     }
@@ -91,7 +101,13 @@ impl RunReport {
             self.pipeline,
             self.scenario,
             self.seed,
-            if self.success { "yes" } else if self.timeout { "no (timeout)" } else { "no" },
+            if self.success {
+                "yes"
+            } else if self.timeout {
+                "no (timeout)"
+            } else {
+                "no"
+            },
             self.collisions,
             self.human_collisions,
             self.obstacle_collisions,

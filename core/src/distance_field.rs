@@ -162,7 +162,7 @@ mod tests {
             for x in 0..30 {
                 let brute = occupied
                     .iter()
-                    .map(|&(ox, oy)| (((x as f64 - ox as f64).powi(2) + (y as f64 - oy as f64).powi(2)) as f64).sqrt())
+                    .map(|&(ox, oy)| ((x as f64 - ox as f64).powi(2) + (y as f64 - oy as f64).powi(2)).sqrt())
                     .fold(f64::INFINITY, f64::min);
                 let got = df.dist_sq_cells[y * 30 + x].sqrt();
                 assert!((got - brute).abs() < 1e-9, "({x},{y}): {got} vs {brute}");

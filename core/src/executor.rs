@@ -13,8 +13,8 @@ use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
 use crate::messages::{CheckFinite, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
 use crate::registry::Registry;
 use crate::stage::{
-    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner,
-    StageError, StageKind,
+    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
+    StageKind,
 };
 
 /// The four built stages of one pipeline.
@@ -187,18 +187,13 @@ impl Executor {
 
     fn run_stages(&mut self, obs: &Observation) -> Result<(), StageFault> {
         if let Some(field) = obs.robot.first_non_finite() {
-            return Err(StageFault {
-                stage: StageKind::Perception,
-                kind: FaultKind::NonFinite(field),
-            });
+            return Err(StageFault { stage: StageKind::Perception, kind: FaultKind::NonFinite(field) });
         }
         let Self { pipeline, slots, timings } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
 
         perceived.tracks.clear();
-        timed(&mut timings[0], StageKind::Perception, || {
-            pipeline.perception.perceive(obs, perceived)
-        })?;
+        timed(&mut timings[0], StageKind::Perception, || pipeline.perception.perceive(obs, perceived))?;
         check(StageKind::Perception, &perceived.tracks)?;
 
         forecast.clear();
@@ -208,12 +203,8 @@ impl Executor {
         check(StageKind::Forecaster, forecast)?;
 
         plan.clear();
-        let social_in = SocialInput {
-            robot: &obs.robot,
-            tracks: &perceived.tracks,
-            forecast,
-            image: &perceived.image,
-        };
+        let social_in =
+            SocialInput { robot: &obs.robot, tracks: &perceived.tracks, forecast, image: &perceived.image };
         timed(&mut timings[2], StageKind::Social, || pipeline.social.plan(&social_in, plan))?;
         check(StageKind::Social, plan)?;
 
@@ -262,5 +253,127 @@ pub fn panic_message(payload: &Box<dyn std::any::Any + Send>) -> String {
         s.clone()
     } else {
         "panic with a non-string payload".to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::messages::{ForecastPoint, Tracks};
+    use crate::{Pose2, RobotState, Vec2};
+
+    struct Copy;
+    impl Perception for Copy {
+        fn perceive(&mut self, obs: &Observation, out: &mut Perceived) -> Result<(), StageError> {
+            out.tracks = obs.ground_truth_agents;
+            Ok(())
+        }
+    }
+
+    #[derive(Clone, Copy)]
+    enum Mode {
+        Good,
+        Panic,
+        Error,
+        NaN,
+    }
+
+    struct Fore(Mode);
+    impl Forecaster for Fore {
+        fn forecast(&mut self, _r: &RobotState, t: &Tracks, out: &mut Forecast) -> Result<(), StageError> {
+            match self.0 {
+                Mode::Panic => panic!("forecaster exploded"),
+                Mode::Error => Err(StageError::Failed("model file vanished".into())),
+                Mode::NaN => {
+                    let a = out.push_agent(1, Vec2::ZERO, 0.3)?;
+                    a.push(ForecastPoint { position: Vec2::new(f64::NAN, 0.0), sigma_m: 0.1 })?;
+                    Ok(())
+                }
+                Mode::Good => {
+                    for a in t.as_slice() {
+                        out.push_agent(a.id, a.position, a.radius_m)?;
+                    }
+                    Ok(())
+                }
+            }
+        }
+    }
+
+    struct Straight;
+    impl SocialPlanner for Straight {
+        fn plan(&mut self, _i: &SocialInput<'_>, _out: &mut LocalPlan) -> Result<(), StageError> {
+            Ok(())
+        }
+    }
+
+    struct Go;
+    impl KinematicPlanner for Go {
+        fn command(&mut self, _i: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
+            *out = VelocityCmd::unicycle(0.5, 0.1);
+            Ok(())
+        }
+    }
+
+    fn exec(mode: Mode) -> Executor {
+        Executor::new(Pipeline {
+            info: PipelineInfo { name: "t".into(), rate_hz: 10.0 },
+            perception: Box::new(Copy),
+            forecaster: Box::new(Fore(mode)),
+            social: Box::new(Straight),
+            kinematic: Box::new(Go),
+        })
+    }
+
+    fn obs() -> Box<Observation> {
+        let mut o = Box::<Observation>::default();
+        o.robot = RobotState {
+            pose: Pose2::new(0.0, 0.0, 0.0),
+            goal: Vec2::new(1.0, 0.0),
+            radius_m: 0.3,
+            ..Default::default()
+        };
+        o
+    }
+
+    #[test]
+    fn healthy_pipeline_passes_the_command_through() {
+        let mut e = exec(Mode::Good);
+        let r = e.tick(&obs());
+        assert_eq!(r.fault, None);
+        assert_eq!(r.cmd, VelocityCmd::unicycle(0.5, 0.1));
+        assert_eq!(e.timings()[3].calls, 1);
+    }
+
+    #[test]
+    fn panic_stops_the_robot_with_the_message() {
+        let mut e = exec(Mode::Panic);
+        let r = e.tick(&obs());
+        assert_eq!(r.cmd, VelocityCmd::ZERO);
+        let f = r.fault.unwrap();
+        assert_eq!(f.stage, StageKind::Forecaster);
+        assert_eq!(f.to_string(), "forecaster stage panicked: forecaster exploded");
+        // The executor keeps working on the next tick.
+        assert!(e.tick(&obs()).fault.is_some());
+    }
+
+    #[test]
+    fn error_and_nan_output_stop_the_robot() {
+        let r = exec(Mode::Error).tick(&obs());
+        assert_eq!(r.cmd, VelocityCmd::ZERO);
+        assert!(r.fault.unwrap().to_string().contains("model file vanished"));
+        let r = exec(Mode::NaN).tick(&obs());
+        assert_eq!(r.cmd, VelocityCmd::ZERO);
+        assert_eq!(r.fault.unwrap().kind, FaultKind::NonFinite("forecast.position"));
+    }
+
+    #[test]
+    fn non_finite_robot_state_is_refused_before_any_stage_runs() {
+        let mut e = exec(Mode::Good);
+        let mut o = obs();
+        o.robot.pose.position.x = f64::INFINITY;
+        let r = e.tick(&o);
+        assert_eq!(r.cmd, VelocityCmd::ZERO);
+        assert_eq!(r.fault.unwrap().kind, FaultKind::NonFinite("robot.pose"));
+        assert_eq!(e.timings()[0].calls, 0);
     }
 }

@@ -230,10 +230,8 @@ pub fn integrate_body_velocity(pose: Pose2, body_velocity: Vec2, omega_rad_s: f6
     } else {
         (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
     };
-    let local = Vec2::new(
-        a * body_velocity.x - b * body_velocity.y,
-        b * body_velocity.x + a * body_velocity.y,
-    );
+    let local =
+        Vec2::new(a * body_velocity.x - b * body_velocity.y, b * body_velocity.x + a * body_velocity.y);
     let d = local.rotated(th);
     Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + dth) }
 }

@@ -24,6 +24,6 @@ pub use geometry::{normalize_angle, Pose2, Vec2};
 pub use messages::*;
 pub use registry::{PluginInfo, Registry};
 pub use stage::{
-    KinematicInput, KinematicPlanner, Perception, Forecaster, SocialInput, SocialPlanner, StageError,
+    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
     StageKind,
 };

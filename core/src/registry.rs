@@ -52,10 +52,7 @@ macro_rules! stage_accessors {
         pub fn $add(
             &mut self,
             info: PluginInfo,
-            factory: impl Fn(&StageConfig) -> Result<Box<dyn $trait>, ConfigError>
-                + Send
-                + Sync
-                + 'static,
+            factory: impl Fn(&StageConfig) -> Result<Box<dyn $trait>, ConfigError> + Send + Sync + 'static,
         ) {
             self.$field.insert(info.name.clone(), Entry { info, factory: Box::new(factory) });
         }

@@ -11,8 +11,7 @@
 //!   tick and report the fault; the next tick calls the stage again.
 
 use crate::messages::{
-    Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks,
-    VelocityCmd,
+    Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks, VelocityCmd,
 };
 
 /// Which of the four stages a plugin implements.
@@ -78,12 +77,8 @@ pub trait Forecaster: Send {
     /// Called at the start of each episode.
     fn reset(&mut self) {}
     /// Writes one [`AgentForecast`](crate::AgentForecast) per track into `out`.
-    fn forecast(
-        &mut self,
-        robot: &RobotState,
-        tracks: &Tracks,
-        out: &mut Forecast,
-    ) -> Result<(), StageError>;
+    fn forecast(&mut self, robot: &RobotState, tracks: &Tracks, out: &mut Forecast)
+        -> Result<(), StageError>;
 }
 
 /// What the social planner sees each tick.
@@ -129,9 +124,5 @@ pub trait KinematicPlanner: Send {
     /// Called at the start of each episode.
     fn reset(&mut self) {}
     /// Writes this tick's velocity command into `out`.
-    fn command(
-        &mut self,
-        input: &KinematicInput<'_>,
-        out: &mut VelocityCmd,
-    ) -> Result<(), StageError>;
+    fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError>;
 }

@@ -61,11 +61,8 @@ pub fn scan(
         if spec.dropout_probability > 0.0 && rng.random::<f64>() < spec.dropout_probability {
             range = f64::NAN;
         }
-        scan.ranges_m[i] = if range.is_finite() && range > spec.range_max_m {
-            f32::INFINITY
-        } else {
-            range as f32
-        };
+        scan.ranges_m[i] =
+            if range.is_finite() && range > spec.range_max_m { f32::INFINITY } else { range as f32 };
     }
 }
 

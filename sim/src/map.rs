@@ -68,9 +68,7 @@ impl StaticMap {
                         Point::new(b[0] as Real, b[1] as Real),
                     ),
                 )),
-                ObstacleSpec::Polygon { points } => {
-                    convex_polygon(points).map(|s| (Isometry::identity(), s))
-                }
+                ObstacleSpec::Polygon { points } => convex_polygon(points).map(|s| (Isometry::identity(), s)),
                 ObstacleSpec::Circle { center, radius_m } => Some((
                     Isometry::translation(center[0] as Real, center[1] as Real),
                     SharedShape::ball(*radius_m as Real),

@@ -105,13 +105,21 @@ fn draw<DB: DrawingBackend>(
     }
     let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
     if text {
-        chart.configure_mesh().x_desc("x [m]").y_desc("y [m]").light_line_style(WHITE.mix(0.0)).draw().map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m]")
+            .y_desc("y [m]")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(e)?;
     }
     let grey = RGBColor(120, 120, 120);
     for o in &rec.header.obstacles {
         match o {
             ObstacleSpec::Segment { a, b } => {
-                chart.draw_series(LineSeries::new([(a[0], a[1]), (b[0], b[1])], grey.stroke_width(4))).map_err(e)?;
+                chart
+                    .draw_series(LineSeries::new([(a[0], a[1]), (b[0], b[1])], grey.stroke_width(4)))
+                    .map_err(e)?;
             }
             ObstacleSpec::Polygon { points } => {
                 let pts: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
@@ -152,7 +160,11 @@ fn draw<DB: DrawingBackend>(
         }
         let r_px = 5;
         chart
-            .draw_series(path.iter().filter(|(i, _)| i % mark_step == 0).map(|(_, p)| Circle::new(*p, r_px, color.stroke_width(1))))
+            .draw_series(
+                path.iter()
+                    .filter(|(i, _)| i % mark_step == 0)
+                    .map(|(_, p)| Circle::new(*p, r_px, color.stroke_width(1))),
+            )
             .map_err(e)?;
     }
 
@@ -164,10 +176,16 @@ fn draw<DB: DrawingBackend>(
     }
     for (i, (t, p)) in robot.iter().enumerate() {
         if i % mark_step == 0 {
-            chart.draw_series(std::iter::once(Circle::new(*p, 6, time_color(*t, t_max).filled()))).map_err(e)?;
+            chart
+                .draw_series(std::iter::once(Circle::new(*p, 6, time_color(*t, t_max).filled())))
+                .map_err(e)?;
             if text {
                 chart
-                    .draw_series(std::iter::once(Text::new(format!("{t:.0}s"), (p.0 + 0.15, p.1 + 0.15), ("sans-serif", 12))))
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{t:.0}s"),
+                        (p.0 + 0.15, p.1 + 0.15),
+                        ("sans-serif", 12),
+                    )))
                     .map_err(e)?;
             }
         }
@@ -175,12 +193,14 @@ fn draw<DB: DrawingBackend>(
     let s = rec.header.robot_start;
     let g = rec.header.goal;
     chart.draw_series(std::iter::once(Circle::new((s[0], s[1]), 8, BLUE.stroke_width(3)))).map_err(e)?;
-    chart
-        .draw_series(std::iter::once(Cross::new((g[0], g[1]), 10, RED.stroke_width(3))))
-        .map_err(e)?;
+    chart.draw_series(std::iter::once(Cross::new((g[0], g[1]), 10, RED.stroke_width(3)))).map_err(e)?;
     if text {
-        chart.draw_series(std::iter::once(Text::new("goal", (g[0] + 0.2, g[1] - 0.3), ("sans-serif", 14)))).map_err(e)?;
-        chart.draw_series(std::iter::once(Text::new("start", (s[0] + 0.2, s[1] - 0.3), ("sans-serif", 14)))).map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Text::new("goal", (g[0] + 0.2, g[1] - 0.3), ("sans-serif", 14))))
+            .map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Text::new("start", (s[0] + 0.2, s[1] - 0.3), ("sans-serif", 14))))
+            .map_err(e)?;
     }
     Ok(())
 }

@@ -148,7 +148,8 @@ impl Recording {
     /// Reads a file written by [`write_jsonl`](Self::write_jsonl).
     pub fn read_jsonl(path: &Path) -> Result<Self, RecordingError> {
         let name = path.display().to_string();
-        let file = std::fs::File::open(path).map_err(|source| RecordingError::Io { path: name.clone(), source })?;
+        let file =
+            std::fs::File::open(path).map_err(|source| RecordingError::Io { path: name.clone(), source })?;
         let mut lines = std::io::BufReader::new(file).lines();
         let err = |line, message: String| RecordingError::Format { path: name.clone(), line, message };
         let first = lines

@@ -357,10 +357,9 @@ impl Scenario {
         positive("pedestrians.preferred_speed_mps", p.preferred_speed_mps)?;
         non_negative("pedestrians.speed_jitter_mps", p.speed_jitter_mps)?;
         if p.speed_jitter_mps >= p.preferred_speed_mps {
-            return Err(root.error(
-                "pedestrians.speed_jitter_mps",
-                "must be smaller than preferred_speed_mps",
-            ));
+            return Err(
+                root.error("pedestrians.speed_jitter_mps", "must be smaller than preferred_speed_mps")
+            );
         }
         if let Some(c) = &p.circle {
             positive("pedestrians.circle.radius_m", c.radius_m)?;
@@ -400,10 +399,9 @@ impl Scenario {
         }
         positive("map.image_resolution_m", self.map.image_resolution_m)?;
         if self.map.image_cells == 0 || self.map.image_cells > socnav_core::MAX_IMAGE_SIDE {
-            return Err(root.error(
-                "map.image_cells",
-                format!("must be in 1..={}", socnav_core::MAX_IMAGE_SIDE),
-            ));
+            return Err(
+                root.error("map.image_cells", format!("must be in 1..={}", socnav_core::MAX_IMAGE_SIDE))
+            );
         }
         Ok(())
     }
@@ -507,9 +505,8 @@ goal = [0.0, 0.0]
     #[test]
     fn concave_polygon_is_rejected() {
         // A square with a notch cut into its right side.
-        let text = format!(
-            "{MIN}\n[[obstacles]]\nkind = \"polygon\"\npoints = [[0,0],[2,0],[1,1],[2,2],[0,2]]\n"
-        );
+        let text =
+            format!("{MIN}\n[[obstacles]]\nkind = \"polygon\"\npoints = [[0,0],[2,0],[1,1],[2,2],[0,2]]\n");
         let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
         assert!(err.contains("convex"), "{err}");
     }

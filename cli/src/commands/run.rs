@@ -32,9 +32,17 @@ pub struct RunArgs {
 }
 
 /// Writes the optional outputs and prints the report.
-pub fn finish(outcome: &EpisodeOutcome, record: Option<&PathBuf>, pictures: &[PathBuf], json: bool) -> anyhow::Result<()> {
+pub fn finish(
+    outcome: &EpisodeOutcome,
+    record: Option<&PathBuf>,
+    pictures: &[PathBuf],
+    json: bool,
+) -> anyhow::Result<()> {
     if let Some(path) = record {
-        outcome.recording.write_jsonl(path).with_context(|| format!("writing the recording {}", path.display()))?;
+        outcome
+            .recording
+            .write_jsonl(path)
+            .with_context(|| format!("writing the recording {}", path.display()))?;
     }
     let report = RunReport::new(outcome);
     for path in pictures {

@@ -44,11 +44,9 @@ impl Document {
             location: location_in(path, &source, e.span().map_or(0, |s| s.start)),
             message: e.message().to_owned(),
         })?;
-        let spans = toml_edit::ImDocument::parse(source.clone()).map_err(|e| {
-            ConfigError::Syntax {
-                location: location_in(path, &source, e.span().map_or(0, |s| s.start)),
-                message: e.message().to_owned(),
-            }
+        let spans = toml_edit::ImDocument::parse(source.clone()).map_err(|e| ConfigError::Syntax {
+            location: location_in(path, &source, e.span().map_or(0, |s| s.start)),
+            message: e.message().to_owned(),
         })?;
         Ok(Arc::new(Document { path: path.to_owned(), source, values, spans }))
     }
@@ -100,12 +98,10 @@ impl Document {
                     Some((key, v)) => (key.span(), Some(Node::Item(v))),
                     None => (None, None),
                 },
-                (Node::Value(toml_edit::Value::InlineTable(t)), Step::Key(k)) => {
-                    match t.get_key_value(k) {
-                        Some((key, v)) => (key.span(), Some(Node::Item(v))),
-                        None => (None, None),
-                    }
-                }
+                (Node::Value(toml_edit::Value::InlineTable(t)), Step::Key(k)) => match t.get_key_value(k) {
+                    Some((key, v)) => (key.span(), Some(Node::Item(v))),
+                    None => (None, None),
+                },
                 (Node::Value(toml_edit::Value::Array(a)), Step::Index(i)) => match a.get(*i) {
                     Some(v) => (v.span(), Some(Node::Value(v))),
                     None => (None, None),
@@ -208,8 +204,7 @@ impl Section {
                 match seg {
                     serde_path_to_error::Segment::Seq { index } => steps.push(Step::Index(*index)),
                     serde_path_to_error::Segment::Map { key } => steps.push(Step::Key(key.clone())),
-                    serde_path_to_error::Segment::Enum { .. }
-                    | serde_path_to_error::Segment::Unknown => {}
+                    serde_path_to_error::Segment::Enum { .. } | serde_path_to_error::Segment::Unknown => {}
                 }
             }
             let message = e.into_inner().message().to_owned();
@@ -225,21 +220,13 @@ impl Section {
     /// An error about `key` in this section (`key` may be dotted relative to the section).
     pub fn error(&self, key: &str, message: impl Into<String>) -> ConfigError {
         let steps = self.steps_for(key);
-        ConfigError::Key {
-            location: self.doc.locate(&steps),
-            key: dotted(&steps),
-            message: message.into(),
-        }
+        ConfigError::Key { location: self.doc.locate(&steps), key: dotted(&steps), message: message.into() }
     }
 
     /// An error about a file that `key` refers to.
     pub fn file_error(&self, key: &str, message: impl Into<String>) -> ConfigError {
         let steps = self.steps_for(key);
-        ConfigError::File {
-            location: self.doc.locate(&steps),
-            key: dotted(&steps),
-            message: message.into(),
-        }
+        ConfigError::File { location: self.doc.locate(&steps), key: dotted(&steps), message: message.into() }
     }
 
     /// Where `key` is (or this section, when the key is absent).

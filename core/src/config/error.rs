@@ -50,19 +50,8 @@ pub enum ConfigError {
         message: String,
     },
     /// A stage names a plugin nobody registered.
-    #[error("{location}: `{key}`: unknown plugin \"{name}\"; known {stage} plugins: {}", known.join(", "))]
-    UnknownPlugin {
-        /// Where.
-        location: Location,
-        /// Dotted key path, e.g. `forecaster.plugin`.
-        key: String,
-        /// The stage table.
-        stage: String,
-        /// The name that was asked for.
-        name: String,
-        /// The names that exist.
-        known: Vec<String>,
-    },
+    #[error("{}: `{}`: unknown plugin \"{}\"; known {} plugins: {}", .0.location, .0.key, .0.name, .0.stage, .0.known.join(", "))]
+    UnknownPlugin(Box<UnknownPlugin>),
     /// A file the configuration refers to is missing or unusable.
     #[error("{location}: `{key}`: {message}")]
     File {
@@ -82,8 +71,23 @@ impl ConfigError {
             ConfigError::Io { .. } => None,
             ConfigError::Syntax { location, .. }
             | ConfigError::Key { location, .. }
-            | ConfigError::UnknownPlugin { location, .. }
             | ConfigError::File { location, .. } => Some(location),
+            ConfigError::UnknownPlugin(u) => Some(&u.location),
         }
     }
+}
+
+/// The details of [`ConfigError::UnknownPlugin`].
+#[derive(Debug)]
+pub struct UnknownPlugin {
+    /// Where.
+    pub location: Location,
+    /// Dotted key path, e.g. `forecaster.plugin`.
+    pub key: String,
+    /// The stage table.
+    pub stage: String,
+    /// The name that was asked for.
+    pub name: String,
+    /// The names that exist.
+    pub known: Vec<String>,
 }

@@ -10,5 +10,5 @@ mod error;
 mod pipeline;
 
 pub use document::{Document, Section};
-pub use error::{ConfigError, Location};
+pub use error::{ConfigError, Location, UnknownPlugin};
 pub use pipeline::{PipelineConfig, PipelineInfo, PipelineSection, StageConfig};

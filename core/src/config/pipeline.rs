@@ -90,25 +90,17 @@ pub struct StageConfig {
 }
 
 impl StageConfig {
-    fn from_section(
-        kind: StageKind,
-        section: Section,
-        pipeline: PipelineInfo,
-    ) -> Result<Self, ConfigError> {
+    fn from_section(kind: StageKind, section: Section, pipeline: PipelineInfo) -> Result<Self, ConfigError> {
         let key: PluginKey = section.parse()?;
         let plugin = match key.plugin {
             Some(toml::Value::String(s)) => s,
             Some(other) => {
-                return Err(section.error(
-                    "plugin",
-                    format!("expected a plugin name (string), found {}", other.type_str()),
-                ))
+                return Err(section
+                    .error("plugin", format!("expected a plugin name (string), found {}", other.type_str())))
             }
             None => {
-                return Err(section.error(
-                    "plugin",
-                    format!("missing `plugin = \"name\"` in [{}]", kind.table_name()),
-                ))
+                return Err(section
+                    .error("plugin", format!("missing `plugin = \"name\"` in [{}]", kind.table_name())))
             }
         };
         Ok(Self { kind, plugin, params: section.without(&["plugin"]), pipeline })
@@ -165,13 +157,13 @@ impl StageConfig {
     }
 
     pub(crate) fn unknown_plugin(&self, known: Vec<String>) -> ConfigError {
-        ConfigError::UnknownPlugin {
+        ConfigError::UnknownPlugin(Box::new(super::error::UnknownPlugin {
             location: self.params.location_of("plugin"),
             key: self.params.key_path("plugin"),
             stage: self.kind.table_name().to_owned(),
             name: self.plugin.clone(),
             known,
-        }
+        }))
     }
 }
 
@@ -208,8 +200,7 @@ impl PipelineConfig {
         root.parse::<PipelineShape>()?;
         let pipeline_section = root.subsection("pipeline").expect("shape checked");
         let pipeline: PipelineSection = pipeline_section.parse()?;
-        if !(pipeline.rate_hz.is_finite() && pipeline.rate_hz > 0.0 && pipeline.rate_hz <= 1000.0)
-        {
+        if !(pipeline.rate_hz.is_finite() && pipeline.rate_hz > 0.0 && pipeline.rate_hz <= 1000.0) {
             return Err(pipeline_section
                 .error("rate_hz", format!("must be in (0, 1000] Hz, got {}", pipeline.rate_hz)));
         }

@@ -65,10 +65,7 @@ impl AgentForecast {
             (self.points[i - 1].position, self.points[i - 1].sigma_m)
         };
         let b = self.points[i];
-        ForecastPoint {
-            position: a.lerp(b.position, frac),
-            sigma_m: a_sigma + (b.sigma_m - a_sigma) * frac,
-        }
+        ForecastPoint { position: a.lerp(b.position, frac), sigma_m: a_sigma + (b.sigma_m - a_sigma) * frac }
     }
 }
 

@@ -7,8 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 use socnav_core::{
-    ConfigError, Forecast, ForecastPoint, Forecaster, PluginInfo, Registry, RobotState,
-    StageConfig, StageError, Tracks, MAX_FORECAST_POINTS,
+    ConfigError, Forecast, ForecastPoint, Forecaster, PluginInfo, Registry, RobotState, StageConfig,
+    StageError, Tracks, MAX_FORECAST_POINTS,
 };
 
 /// Parameters of [`ConstantVelocityForecaster`].
@@ -30,7 +30,13 @@ pub struct ConstantVelocityParams {
 impl Default for ConstantVelocityParams {
     fn default() -> Self {
         // 12 × 0.4 s: the ETH/UCY prediction horizon.
-        Self { horizon_s: 4.8, dt_s: 0.4, sigma0_m: 0.05, sigma_growth_mps: 0.05, sigma_growth_per_speed: 0.2 }
+        Self {
+            horizon_s: 4.8,
+            dt_s: 0.4,
+            sigma0_m: 0.05,
+            sigma_growth_mps: 0.05,
+            sigma_growth_per_speed: 0.2,
+        }
     }
 }
 
@@ -55,7 +61,9 @@ impl ConstantVelocityForecaster {
         if points > MAX_FORECAST_POINTS {
             return Err(cfg.invalid(
                 "horizon_s",
-                format!("horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"),
+                format!(
+                    "horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"
+                ),
             ));
         }
         for (key, v) in [
@@ -72,7 +80,12 @@ impl ConstantVelocityForecaster {
 }
 
 impl Forecaster for ConstantVelocityForecaster {
-    fn forecast(&mut self, _robot: &RobotState, tracks: &Tracks, out: &mut Forecast) -> Result<(), StageError> {
+    fn forecast(
+        &mut self,
+        _robot: &RobotState,
+        tracks: &Tracks,
+        out: &mut Forecast,
+    ) -> Result<(), StageError> {
         let p = &self.params;
         out.clear();
         out.time_s = tracks.time_s;
@@ -82,7 +95,10 @@ impl Forecaster for ConstantVelocityForecaster {
             let f = out.push_agent(a.id, a.position, a.radius_m)?;
             for k in 1..=self.points {
                 let t = k as f64 * p.dt_s;
-                f.push(ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + growth * t })?;
+                f.push(ForecastPoint {
+                    position: a.position + a.velocity * t,
+                    sigma_m: p.sigma0_m + growth * t,
+                })?;
             }
         }
         Ok(())
@@ -92,7 +108,10 @@ impl Forecaster for ConstantVelocityForecaster {
 /// Registers `constant-velocity`.
 pub fn register(r: &mut Registry) {
     r.add_forecaster(
-        PluginInfo::new::<ConstantVelocityParams>("constant-velocity", "constant-velocity extrapolation, σ growing linearly"),
+        PluginInfo::new::<ConstantVelocityParams>(
+            "constant-velocity",
+            "constant-velocity extrapolation, σ growing linearly",
+        ),
         |cfg| Ok(Box::new(ConstantVelocityForecaster::from_config(cfg)?)),
     );
 }
@@ -105,7 +124,11 @@ mod tests {
 
     fn build(body: &str) -> Result<ConstantVelocityForecaster, ConfigError> {
         let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-        let cfg = StageConfig::from_toml_str(StageKind::Forecaster, &format!("plugin = \"constant-velocity\"\n{body}"), info)?;
+        let cfg = StageConfig::from_toml_str(
+            StageKind::Forecaster,
+            &format!("plugin = \"constant-velocity\"\n{body}"),
+            info,
+        )?;
         ConstantVelocityForecaster::from_config(&cfg)
     }
 
@@ -114,7 +137,13 @@ mod tests {
         let mut f = build("horizon_s = 2.0\ndt_s = 0.5").unwrap();
         let mut tracks = Tracks::EMPTY;
         tracks
-            .push(TrackedAgent { id: 3, position: Vec2::new(1.0, 2.0), velocity: Vec2::new(1.0, -0.5), radius_m: 0.3, ..Default::default() })
+            .push(TrackedAgent {
+                id: 3,
+                position: Vec2::new(1.0, 2.0),
+                velocity: Vec2::new(1.0, -0.5),
+                radius_m: 0.3,
+                ..Default::default()
+            })
             .unwrap();
         let mut out = Forecast::EMPTY;
         f.forecast(&RobotState::default(), &tracks, &mut out).unwrap();

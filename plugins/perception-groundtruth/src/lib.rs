@@ -37,7 +37,7 @@ impl GroundTruthPerception {
     /// Builds the stage from its TOML table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let params: GroundTruthParams = cfg.parse()?;
-        if !(params.max_range_m > 0.0) {
+        if params.max_range_m.is_nan() || params.max_range_m <= 0.0 {
             return Err(cfg.invalid("max_range_m", format!("must be > 0, got {}", params.max_range_m)));
         }
         if !(params.position_std_m >= 0.0 && params.position_std_m.is_finite()) {

@@ -36,7 +36,10 @@ use socnav_core::{PluginInfo, Registry};
 /// Registers `dwa`.
 pub fn register(r: &mut Registry) {
     r.add_kinematic(
-        PluginInfo::new::<DwaParams>("dwa", "Dynamic Window Approach (ROS dwa_local_planner) with forecast pedestrians"),
+        PluginInfo::new::<DwaParams>(
+            "dwa",
+            "Dynamic Window Approach (ROS dwa_local_planner) with forecast pedestrians",
+        ),
         |cfg| Ok(Box::new(DwaPlanner::from_config(cfg)?)),
     );
 }

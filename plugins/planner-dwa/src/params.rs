@@ -164,12 +164,20 @@ impl DwaParams {
             }
         }
         if !(p.min_vel_x <= p.max_vel_x && p.min_vel_x.is_finite()) {
-            return Err(cfg.invalid("min_vel_x", format!("must be ≤ max_vel_x ({}), got {}", p.max_vel_x, p.min_vel_x)));
+            return Err(cfg.invalid(
+                "min_vel_x",
+                format!("must be ≤ max_vel_x ({}), got {}", p.max_vel_x, p.min_vel_x),
+            ));
         }
         if !(p.min_vel_y <= p.max_vel_y && p.min_vel_y.is_finite() && p.max_vel_y.is_finite()) {
-            return Err(cfg.invalid("min_vel_y", format!("must be ≤ max_vel_y ({}), got {}", p.max_vel_y, p.min_vel_y)));
+            return Err(cfg.invalid(
+                "min_vel_y",
+                format!("must be ≤ max_vel_y ({}), got {}", p.max_vel_y, p.min_vel_y),
+            ));
         }
-        for (key, n) in [("vx_samples", p.vx_samples), ("vy_samples", p.vy_samples), ("vth_samples", p.vth_samples)] {
+        for (key, n) in
+            [("vx_samples", p.vx_samples), ("vy_samples", p.vy_samples), ("vth_samples", p.vth_samples)]
+        {
             if n == 0 || n > MAX_SAMPLES_PER_AXIS {
                 return Err(cfg.invalid(key, format!("must be in 1..={MAX_SAMPLES_PER_AXIS}, got {n}")));
             }
@@ -179,7 +187,9 @@ impl DwaParams {
         if steps > MAX_SIM_STEPS as f64 {
             return Err(cfg.invalid(
                 "sim_granularity",
-                format!("sim_time / granularity needs {steps:.0} points per trajectory; at most {MAX_SIM_STEPS}"),
+                format!(
+                    "sim_time / granularity needs {steps:.0} points per trajectory; at most {MAX_SIM_STEPS}"
+                ),
             ));
         }
         Ok(p)

@@ -1,13 +1,13 @@
 //! [`DwaPlanner`]: the dynamic window, the sampling loop and the recovery behaviour.
 
 use socnav_core::{
-    normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, StageConfig,
-    StageError, VelocityCmd,
+    normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, StageConfig, StageError,
+    VelocityCmd,
 };
 
-use socnav_core::distance_field::DistanceField;
 use crate::params::DwaParams;
 use crate::scoring::{Scene, Score};
+use socnav_core::distance_field::DistanceField;
 
 /// The Dynamic Window Approach local planner.
 #[derive(Debug)]
@@ -79,11 +79,8 @@ impl KinematicPlanner for DwaPlanner {
         let (vx_lo, vx_hi) = window(body_v.x, p.acc_lim_x, dt, p.min_vel_x, p.max_vel_x);
         let (w_lo, w_hi) = window(robot.omega_rad_s, p.acc_lim_theta, dt, -p.max_vel_theta, p.max_vel_theta);
         let holonomic = robot.kinematics == Kinematics::Holonomic && p.vy_samples > 1;
-        let (vy_lo, vy_hi) = if holonomic {
-            window(body_v.y, p.acc_lim_y, dt, p.min_vel_y, p.max_vel_y)
-        } else {
-            (0.0, 0.0)
-        };
+        let (vy_lo, vy_hi) =
+            if holonomic { window(body_v.y, p.acc_lim_y, dt, p.min_vel_y, p.max_vel_y) } else { (0.0, 0.0) };
         let vy_n = if holonomic { p.vy_samples } else { 1 };
 
         let local_goal = input.plan.last().map_or(robot.goal, |wp| wp.position);
@@ -128,8 +125,13 @@ impl KinematicPlanner for DwaPlanner {
                 // Nothing admissible: brake, and turn in place towards the plan.
                 let target = (local_goal - robot.pose.position).angle();
                 let err = normalize_angle(target - robot.pose.theta_rad);
-                let w = (2.0 * err).clamp(w_lo.min(0.0).max(-p.max_vel_theta), w_hi.max(0.0).min(p.max_vel_theta));
-                *out = VelocityCmd { vx_mps: vx_lo.min(0.0).max(p.min_vel_x.min(0.0)).max(0.0), vy_mps: 0.0, omega_rad_s: w };
+                let w = (2.0 * err)
+                    .clamp(w_lo.min(0.0).max(-p.max_vel_theta), w_hi.max(0.0).min(p.max_vel_theta));
+                *out = VelocityCmd {
+                    vx_mps: vx_lo.min(0.0).max(p.min_vel_x.min(0.0)).max(0.0),
+                    vy_mps: 0.0,
+                    omega_rad_s: w,
+                };
                 self.last_score = None;
                 self.recovering_ticks += 1;
             }
@@ -146,21 +148,28 @@ mod tests {
     use super::*;
     use socnav_core::config::PipelineInfo;
     use socnav_core::{
-        Forecast, ForecastPoint, LaserScan, LocalPlan, OccupancyImage, PlanPoint, Pose2, RobotState, StageKind,
-        Tracks, Vec2,
+        Forecast, ForecastPoint, LaserScan, LocalPlan, OccupancyImage, PlanPoint, Pose2, RobotState,
+        StageKind, Tracks, Vec2,
     };
 
     fn planner(extra: &str) -> DwaPlanner {
         let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
         let body = format!("plugin = \"dwa\"\nmax_vel_x = 1.0\nvx_samples = 6\n{extra}");
-        DwaPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap()).unwrap()
+        DwaPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap())
+            .unwrap()
     }
 
     fn straight_plan(from: Vec2, to: Vec2) -> LocalPlan {
         let mut plan = LocalPlan::EMPTY;
         for k in 1..=12 {
             let s = k as f64 / 12.0;
-            plan.push(PlanPoint { t_s: k as f64 * 0.25, position: from.lerp(to, s), heading_rad: 0.0, sigma_m: 0.0 }).unwrap();
+            plan.push(PlanPoint {
+                t_s: k as f64 * 0.25,
+                position: from.lerp(to, s),
+                heading_rad: 0.0,
+                sigma_m: 0.0,
+            })
+            .unwrap();
         }
         plan
     }
@@ -189,7 +198,13 @@ mod tests {
             radius_m: 0.3,
             ..Default::default()
         };
-        let cmd = command(&mut dwa, &robot, &straight_plan(Vec2::ZERO, Vec2::new(3.0, 0.0)), &Forecast::EMPTY, &OccupancyImage::EMPTY);
+        let cmd = command(
+            &mut dwa,
+            &robot,
+            &straight_plan(Vec2::ZERO, Vec2::new(3.0, 0.0)),
+            &Forecast::EMPTY,
+            &OccupancyImage::EMPTY,
+        );
         assert!(cmd.vx_mps > 0.5, "{cmd:?}");
         assert!(cmd.omega_rad_s.abs() < 1e-9, "{cmd:?}");
     }
@@ -210,7 +225,13 @@ mod tests {
         for k in 1..=12 {
             a.push(ForecastPoint { position: Vec2::new(2.5 - k as f64 * 0.4, 0.05), sigma_m: 0.0 }).unwrap();
         }
-        let cmd = command(&mut dwa, &robot, &straight_plan(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+        let cmd = command(
+            &mut dwa,
+            &robot,
+            &straight_plan(Vec2::ZERO, Vec2::new(3.0, 0.0)),
+            &forecast,
+            &OccupancyImage::EMPTY,
+        );
         assert!(cmd.omega_rad_s.abs() > 0.05, "kept straight into the pedestrian: {cmd:?}");
     }
 
@@ -229,7 +250,13 @@ mod tests {
             radius_m: 0.3,
             ..Default::default()
         };
-        let cmd = command(&mut dwa, &robot, &straight_plan(Vec2::ZERO, Vec2::new(1.5, 0.0)), &Forecast::EMPTY, &image);
+        let cmd = command(
+            &mut dwa,
+            &robot,
+            &straight_plan(Vec2::ZERO, Vec2::new(1.5, 0.0)),
+            &Forecast::EMPTY,
+            &image,
+        );
         assert!(cmd.vx_mps < 0.11, "{cmd:?}");
         assert!(cmd.vx_mps.is_finite() && cmd.omega_rad_s.is_finite());
     }
@@ -237,8 +264,16 @@ mod tests {
     #[test]
     fn stops_at_goal_and_handles_empty_plan() {
         let mut dwa = planner("");
-        let at_goal = RobotState { pose: Pose2::new(1.0, 1.0, 0.0), goal: Vec2::new(1.0, 1.0), radius_m: 0.3, ..Default::default() };
-        assert_eq!(command(&mut dwa, &at_goal, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY), VelocityCmd::ZERO);
+        let at_goal = RobotState {
+            pose: Pose2::new(1.0, 1.0, 0.0),
+            goal: Vec2::new(1.0, 1.0),
+            radius_m: 0.3,
+            ..Default::default()
+        };
+        assert_eq!(
+            command(&mut dwa, &at_goal, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY),
+            VelocityCmd::ZERO
+        );
         let away = RobotState { goal: Vec2::new(4.0, 1.0), ..at_goal };
         let cmd = command(&mut dwa, &away, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY);
         assert!(cmd.vx_mps > 0.0);

@@ -3,8 +3,8 @@
 use socnav_core::geometry::{closest_point_on_segment, integrate_body_velocity};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
-use socnav_core::distance_field::DistanceField;
 use crate::params::DwaParams;
+use socnav_core::distance_field::DistanceField;
 
 /// ROS costmap value inside an obstacle.
 pub const LETHAL: f64 = 254.0;
@@ -181,7 +181,11 @@ impl Scene<'_> {
         let (mut intrusion, mut comfort) = (0.0f64, 0.0);
         for a in self.forecast.as_slice() {
             let f = a.at(t, self.forecast.dt_s);
-            let gap = q.distance(f.position) - self.radius_m - a.radius_m - p.ped_margin_m - p.ped_sigma_scale * f.sigma_m.min(p.ped_sigma_cap_m);
+            let gap = q.distance(f.position)
+                - self.radius_m
+                - a.radius_m
+                - p.ped_margin_m
+                - p.ped_sigma_scale * f.sigma_m.min(p.ped_sigma_cap_m);
             intrusion = intrusion.max(discount * intrusion_cost(gap));
             comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
         }
@@ -223,6 +227,5 @@ mod tests {
         assert_eq!(intrusion_cost(0.1), 0.0);
         assert!((comfort_cost(0.1, 3.0, 1.2) - 252.0 * (-0.3f64).exp()).abs() < 1e-9);
         assert_eq!(comfort_cost(1.5, 3.0, 1.2), 0.0);
-        assert_eq!(pedestrian_cost(1.5, 3.0, 1.2), 0.0);
     }
 }

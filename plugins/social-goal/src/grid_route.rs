@@ -67,7 +67,14 @@ impl Default for GridRouter {
 impl GridRouter {
     /// Writes the route's waypoints after `start` into `out` (the last is the goal, or the
     /// reachable point nearest to it). `clearance_m` is the least distance to obstacles.
-    pub fn route(&mut self, image: &OccupancyImage, start: Vec2, goal: Vec2, clearance_m: f64, out: &mut Vec<Vec2>) {
+    pub fn route(
+        &mut self,
+        image: &OccupancyImage,
+        start: Vec2,
+        goal: Vec2,
+        clearance_m: f64,
+        out: &mut Vec<Vec2>,
+    ) {
         out.clear();
         self.field.update(image, 128);
         if !self.field.has_obstacles() || self.line_clear(image, start, goal, clearance_m) {
@@ -137,14 +144,17 @@ impl GridRouter {
         let mut i = 1;
         while i < self.cells.len() {
             let mut j = i;
-            while j + 1 < self.cells.len() && self.line_clear(image, anchor, center(self.cells[j + 1]), clearance_m) {
+            while j + 1 < self.cells.len()
+                && self.line_clear(image, anchor, center(self.cells[j + 1]), clearance_m)
+            {
                 j += 1;
             }
             anchor = center(self.cells[j]);
             out.push(anchor);
             i = j + 1;
         }
-        let reached_goal = best.1 == index(gx.clamp(0, w - 1), gy.clamp(0, h - 1)) && gx >= 0 && gy >= 0 && gx < w && gy < h;
+        let reached_goal =
+            best.1 == index(gx.clamp(0, w - 1), gy.clamp(0, h - 1)) && gx >= 0 && gy >= 0 && gx < w && gy < h;
         if reached_goal {
             out.pop();
             out.push(goal);
@@ -199,7 +209,10 @@ mod tests {
         assert_eq!(*out.last().unwrap(), Vec2::new(3.0, 2.0));
         assert!(out.len() >= 2, "{out:?}");
         // Some waypoint passes the door.
-        let crossing = out.iter().zip(out.iter().skip(1)).any(|(a, b)| a.x <= 0.05 && b.x >= -0.05 && a.y.abs() < 0.8 && b.y.abs() < 0.8);
+        let crossing = out
+            .iter()
+            .zip(out.iter().skip(1))
+            .any(|(a, b)| a.x <= 0.05 && b.x >= -0.05 && a.y.abs() < 0.8 && b.y.abs() < 0.8);
         let first_near_door = out.iter().any(|p| p.y.abs() < 0.6 && p.x.abs() < 0.5);
         assert!(crossing || first_near_door, "{out:?}");
     }

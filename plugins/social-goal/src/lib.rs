@@ -12,8 +12,8 @@ pub mod grid_route;
 
 use serde::{Deserialize, Serialize};
 use socnav_core::{
-    ConfigError, LocalPlan, PlanPoint, PluginInfo, Registry, SocialInput, SocialPlanner,
-    StageConfig, StageError, Vec2, MAX_PLAN_POINTS,
+    ConfigError, LocalPlan, PlanPoint, PluginInfo, Registry, SocialInput, SocialPlanner, StageConfig,
+    StageError, Vec2, MAX_PLAN_POINTS,
 };
 
 use grid_route::GridRouter;
@@ -38,7 +38,14 @@ pub struct GoalParams {
 
 impl Default for GoalParams {
     fn default() -> Self {
-        Self { horizon_s: 3.0, dt_s: 0.25, speed_mps: 1.0, sigma_m: 0.5, avoid_obstacles: true, obstacle_margin_m: 0.1 }
+        Self {
+            horizon_s: 3.0,
+            dt_s: 0.25,
+            speed_mps: 1.0,
+            sigma_m: 0.5,
+            avoid_obstacles: true,
+            obstacle_margin_m: 0.1,
+        }
     }
 }
 
@@ -104,7 +111,8 @@ impl SocialPlanner for GoalPlanner {
             let (position, heading_rad) = match self.route.get(seg) {
                 Some(&end) => {
                     let len = seg_start.distance(end);
-                    let frac = if len > 1e-12 { ((s - walked_before_seg) / len).clamp(0.0, 1.0) } else { 1.0 };
+                    let frac =
+                        if len > 1e-12 { ((s - walked_before_seg) / len).clamp(0.0, 1.0) } else { 1.0 };
                     let dir = end - seg_start;
                     let heading = if len > 1e-9 { dir.angle() } else { robot.pose.theta_rad };
                     (seg_start.lerp(end, frac), heading)
@@ -112,7 +120,11 @@ impl SocialPlanner for GoalPlanner {
                 None => {
                     let last = *self.route.last().unwrap_or(&robot.goal);
                     let before = if self.route.len() >= 2 { self.route[self.route.len() - 2] } else { from };
-                    let heading = if last.distance(before) > 1e-9 { (last - before).angle() } else { robot.pose.theta_rad };
+                    let heading = if last.distance(before) > 1e-9 {
+                        (last - before).angle()
+                    } else {
+                        robot.pose.theta_rad
+                    };
                     (last, heading)
                 }
             };
@@ -139,19 +151,34 @@ mod tests {
     #[test]
     fn plan_runs_to_goal_and_stops_there() {
         let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-        let cfg = StageConfig::from_toml_str(StageKind::Social, "plugin = \"goal\"\nspeed_mps = 1.0\ndt_s = 0.5\nhorizon_s = 3.0", info).unwrap();
+        let cfg = StageConfig::from_toml_str(
+            StageKind::Social,
+            "plugin = \"goal\"\nspeed_mps = 1.0\ndt_s = 0.5\nhorizon_s = 3.0",
+            info,
+        )
+        .unwrap();
         let mut g = GoalPlanner::from_config(&cfg).unwrap();
-        let robot = RobotState { pose: Pose2::new(0.0, 0.0, 0.0), goal: Vec2::new(0.0, 2.0), ..Default::default() };
+        let robot =
+            RobotState { pose: Pose2::new(0.0, 0.0, 0.0), goal: Vec2::new(0.0, 2.0), ..Default::default() };
         let (tracks, forecast, image) = (Tracks::EMPTY, Forecast::EMPTY, OccupancyImage::EMPTY);
         let mut plan = LocalPlan::EMPTY;
-        g.plan(&SocialInput { robot: &robot, tracks: &tracks, forecast: &forecast, image: &image }, &mut plan).unwrap();
+        g.plan(
+            &SocialInput { robot: &robot, tracks: &tracks, forecast: &forecast, image: &image },
+            &mut plan,
+        )
+        .unwrap();
         assert_eq!(plan.count, 6);
         assert_eq!(plan.points[0].position, Vec2::new(0.0, 0.5));
         assert_eq!(plan.last().unwrap().position, Vec2::new(0.0, 2.0));
         assert!((plan.points[0].heading_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         // At the goal: every waypoint is the goal, no NaN.
-        let at_goal = RobotState { pose: Pose2::new(0.0, 2.0, 0.3), goal: Vec2::new(0.0, 2.0), ..Default::default() };
-        g.plan(&SocialInput { robot: &at_goal, tracks: &tracks, forecast: &forecast, image: &image }, &mut plan).unwrap();
+        let at_goal =
+            RobotState { pose: Pose2::new(0.0, 2.0, 0.3), goal: Vec2::new(0.0, 2.0), ..Default::default() };
+        g.plan(
+            &SocialInput { robot: &at_goal, tracks: &tracks, forecast: &forecast, image: &image },
+            &mut plan,
+        )
+        .unwrap();
         assert!(plan.as_slice().iter().all(|p| p.position == Vec2::new(0.0, 2.0) && p.heading_rad == 0.3));
     }
 }

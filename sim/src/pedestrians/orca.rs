@@ -67,7 +67,17 @@ pub fn orca_velocity(
 
     // Obstacle lines first: they stay hard in the 3-D fallback.
     for &c in obstacle_points {
-        lines.push(vo_line(position, velocity, radius_m, c, Vec2::ZERO, 0.0, params.time_horizon_obst_s, dt_s, 1.0));
+        lines.push(vo_line(
+            position,
+            velocity,
+            radius_m,
+            c,
+            Vec2::ZERO,
+            0.0,
+            params.time_horizon_obst_s,
+            dt_s,
+            1.0,
+        ));
     }
     let num_obstacle_lines = lines.len();
 
@@ -139,15 +149,11 @@ fn vo_line(
             // Project on a leg.
             let leg = (dist_sq - combined_sq).sqrt();
             direction = if rel_pos.cross(w) > 0.0 {
-                Vec2::new(
-                    rel_pos.x * leg - rel_pos.y * combined,
-                    rel_pos.x * combined + rel_pos.y * leg,
-                ) / dist_sq
+                Vec2::new(rel_pos.x * leg - rel_pos.y * combined, rel_pos.x * combined + rel_pos.y * leg)
+                    / dist_sq
             } else {
-                -Vec2::new(
-                    rel_pos.x * leg + rel_pos.y * combined,
-                    -rel_pos.x * combined + rel_pos.y * leg,
-                ) / dist_sq
+                -Vec2::new(rel_pos.x * leg + rel_pos.y * combined, -rel_pos.x * combined + rel_pos.y * leg)
+                    / dist_sq
             };
             u = direction * rel_vel.dot(direction) - rel_vel;
         }

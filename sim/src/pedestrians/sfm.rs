@@ -111,7 +111,11 @@ impl SfmParams {
         obstacle_points: &[Vec2],
         dt_s: f64,
     ) -> Vec2 {
-        let heading = if velocity.norm() > 1e-6 { velocity.normalized_or_zero() } else { preferred.normalized_or_zero() };
+        let heading = if velocity.norm() > 1e-6 {
+            velocity.normalized_or_zero()
+        } else {
+            preferred.normalized_or_zero()
+        };
         let mut force = (preferred - velocity) / self.tau_s;
         for n in neighbours {
             if n.position.distance(position) > self.cutoff_m {

@@ -1,0 +1,118 @@
+//! The `socnav` binary as a user runs it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn socnav() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
+    c.current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".."));
+    c
+}
+
+#[test]
+fn run_json_has_the_documented_keys() {
+    let out = socnav()
+        .args([
+            "run",
+            "configs/pipelines/default.toml",
+            "--scenario",
+            "configs/scenarios/circle_crossing.toml",
+            "--seed",
+            "1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["success", "collisions", "time_to_goal_s", "path_length_m", "min_ped_dist_m"] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    assert_eq!(v["success"], true, "{v}");
+    assert_eq!(v["collisions"], 0, "{v}");
+}
+
+#[test]
+fn run_writes_recording_and_picture() {
+    let dir = std::env::temp_dir().join(format!("socnav-cli-{}", std::process::id()));
+    let rec = dir.join("ep.jsonl");
+    let svg = dir.join("ep.svg");
+    let png = dir.join("ep.png");
+    for picture in [&svg, &png] {
+        let out = socnav()
+            .args([
+                "run",
+                "configs/pipelines/default.toml",
+                "--scenario",
+                "configs/scenarios/doorway.toml",
+                "--seed",
+                "2",
+            ])
+            .arg("--record")
+            .arg(&rec)
+            .arg("--picture")
+            .arg(picture)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(text.contains("success") && text.contains("min ped distance"), "{text}");
+    }
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("<svg") && svg_text.contains("doorway"), "title in the picture");
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    assert!(std::fs::read_to_string(&rec).unwrap().starts_with("{\"format\":\"socnav-recording/1\""));
+}
+
+#[test]
+fn bad_config_exits_non_zero_with_location() {
+    let out = socnav()
+        .args([
+            "run",
+            "configs/pipelines/missing.toml",
+            "--scenario",
+            "configs/scenarios/circle_crossing.toml",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("configs/pipelines/missing.toml"), "{err}");
+}
+
+#[test]
+fn plugins_lists_every_stage_with_defaults() {
+    let out = socnav().arg("plugins").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for needle in [
+        "[perception]",
+        "plugin = \"groundtruth\"",
+        "plugin = \"constant-velocity\"",
+        "plugin = \"goal\"",
+        "plugin = \"dwa\"",
+        "sim_time = 1.7",
+        "path_distance_bias = 32.0",
+    ] {
+        assert!(text.contains(needle), "missing {needle}:\n{text}");
+    }
+}
+
+#[test]
+fn demo_prints_metrics_and_writes_pictures() {
+    let dir = std::env::temp_dir().join(format!("socnav-demo-{}", std::process::id()));
+    let out = socnav().arg("demo").arg("--out").arg(&dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("success          yes"), "{text}");
+    assert!(dir.join("circle_crossing.svg").exists() && dir.join("circle_crossing.png").exists());
+}
+
+#[test]
+fn bench_prints_figures() {
+    let out = socnav().args(["bench", "--pedestrians", "5", "--ticks", "20", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["pedestrians"], 5);
+    assert!(v[0]["tick_p50_us"].as_f64().unwrap() > 0.0);
+}

@@ -1,0 +1,99 @@
+//! One test per configuration error class: each message names the file, the line and the key.
+
+mod common;
+
+use std::path::Path;
+
+use common::{config, temp_dir};
+use socnav_core::{ConfigError, PipelineConfig};
+
+fn pipeline_with(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(config("pipelines/default.toml")).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+fn line_of(path: &Path, needle: &str) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+fn build_error(path: &Path) -> String {
+    match socnav_cli::load_executor(path) {
+        Ok(_) => panic!("{} should not load", path.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn unknown_key_names_file_line_and_key() {
+    let dir = temp_dir("unknown-key");
+    let p = pipeline_with(&dir, "typo.toml", |t| t.replace("sim_time = 1.7", "sim_tme = 1.7"));
+    let err = build_error(&p);
+    let line = line_of(&p, "sim_tme");
+    assert!(err.starts_with(&format!("{}:{line}:1: `kinematic.sim_tme`", p.display())), "{err}");
+    assert!(err.contains("unknown field `sim_tme`"), "{err}");
+    assert!(err.contains("`sim_time`"), "lists the expected keys: {err}");
+}
+
+#[test]
+fn wrong_type_names_file_line_and_key() {
+    let dir = temp_dir("wrong-type");
+    let p = pipeline_with(&dir, "type.toml", |t| t.replace("vx_samples = 6", "vx_samples = \"six\""));
+    let err = build_error(&p);
+    let line = line_of(&p, "vx_samples");
+    assert!(err.starts_with(&format!("{}:{line}:1: `kinematic.vx_samples`", p.display())), "{err}");
+    assert!(err.contains("invalid type"), "{err}");
+}
+
+#[test]
+fn out_of_range_value_names_file_line_and_key() {
+    let dir = temp_dir("range");
+    let p = pipeline_with(&dir, "range.toml", |t| t.replace("horizon_s = 4.8", "horizon_s = -1.0"));
+    let err = build_error(&p);
+    let line = line_of(&p, "horizon_s = -1.0");
+    assert!(err.starts_with(&format!("{}:{line}:1: `forecaster.horizon_s`", p.display())), "{err}");
+}
+
+#[test]
+fn unknown_plugin_lists_the_known_ones() {
+    let dir = temp_dir("unknown-plugin");
+    let p = pipeline_with(&dir, "plugin.toml", |t| {
+        t.replace("plugin = \"constant-velocity\"", "plugin = \"lstmm\"")
+    });
+    let err = build_error(&p);
+    let line = line_of(&p, "lstmm");
+    assert!(err.starts_with(&format!("{}:{line}:1: `forecaster.plugin`", p.display())), "{err}");
+    assert!(err.contains("unknown plugin \"lstmm\"") && err.contains("constant-velocity"), "{err}");
+}
+
+#[test]
+fn missing_files_are_named() {
+    let missing = Path::new("configs/pipelines/does-not-exist.toml");
+    let err = PipelineConfig::load(missing).unwrap_err();
+    assert!(matches!(err, ConfigError::Io { .. }));
+    assert!(err.to_string().contains("does-not-exist.toml"), "{err}");
+    let err = socnav_cli::run_files(&config("pipelines/default.toml"), Path::new("nope/scenario.toml"), 1)
+        .unwrap_err();
+    assert!(err.to_string().contains("nope/scenario.toml"), "{err}");
+}
+
+#[test]
+fn syntax_error_names_the_line() {
+    let dir = temp_dir("syntax");
+    let p = pipeline_with(&dir, "syntax.toml", |t| t.replace("rate_hz = 10.0", "rate_hz = = 10.0"));
+    let err = build_error(&p);
+    let line = line_of(&p, "rate_hz");
+    assert!(err.starts_with(&format!("{}:{line}:", p.display())), "{err}");
+}
+
+#[test]
+fn scenario_errors_name_file_line_and_key() {
+    let dir = temp_dir("scenario");
+    let text = std::fs::read_to_string(config("scenarios/circle_crossing.toml")).unwrap();
+    let p = dir.join("s.toml");
+    std::fs::write(&p, text.replace("count = 5", "count = 5\nspread = 2")).unwrap();
+    let err = socnav_sim::Scenario::load(&p).unwrap_err().to_string();
+    let line = line_of(&p, "spread");
+    assert!(err.starts_with(&format!("{}:{line}:1: `pedestrians.circle.spread`", p.display())), "{err}");
+}
