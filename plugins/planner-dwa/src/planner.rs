@@ -2,11 +2,11 @@
 
 use socnav_core::{
     normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, StageConfig, StageError,
-    VelocityCmd,
+    VelocityCmd, MAX_AGENTS,
 };
 
 use crate::params::DwaParams;
-use crate::scoring::{Scene, Score};
+use crate::scoring::{relevant_agents, Scene, Score};
 use socnav_core::distance_field::DistanceField;
 
 /// The Dynamic Window Approach local planner.
@@ -17,6 +17,7 @@ pub struct DwaPlanner {
     field: Box<DistanceField>,
     last_score: Option<Score>,
     recovering_ticks: u32,
+    relevant: [u8; MAX_AGENTS],
 }
 
 /// `n` evenly spaced values over `[lo, hi]` (the midpoint when `n == 1`).
@@ -39,6 +40,7 @@ impl DwaPlanner {
             field: Box::default(),
             last_score: None,
             recovering_ticks: 0,
+            relevant: [0; MAX_AGENTS],
         })
     }
 
@@ -84,6 +86,8 @@ impl KinematicPlanner for DwaPlanner {
         let vy_n = if holonomic { p.vy_samples } else { 1 };
 
         let local_goal = input.plan.last().map_or(robot.goal, |wp| wp.position);
+        let n_relevant =
+            relevant_agents(p, robot.pose.position, robot.radius_m, input.forecast, &mut self.relevant);
         let scene = Scene {
             p,
             start: robot.pose,
@@ -91,6 +95,7 @@ impl KinematicPlanner for DwaPlanner {
             field: &self.field,
             start_clearance_m: self.field.distance_m(robot.pose.position),
             forecast: input.forecast,
+            relevant: &self.relevant[..n_relevant],
             plan: input.plan,
             local_goal,
             goal: robot.goal,

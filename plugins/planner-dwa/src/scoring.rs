@@ -48,6 +48,36 @@ pub fn comfort_cost(gap_m: f64, scaling: f64, inflation_radius: f64) -> f64 {
     }
 }
 
+/// Writes into `out` the indices of the agents whose forecast comes close enough to what the
+/// robot can reach within `ped_horizon_s` to cost anything; returns how many. Agents that
+/// cannot matter are skipped for every sample, which keeps the tick cheap in crowds.
+pub fn relevant_agents(
+    p: &DwaParams,
+    start: Vec2,
+    radius_m: f64,
+    forecast: &Forecast,
+    out: &mut [u8],
+) -> usize {
+    let reach = p.max_vel_x.max(p.max_vel_y).max(-p.min_vel_x) * p.ped_horizon_s;
+    let mut n = 0;
+    for (i, a) in forecast.as_slice().iter().enumerate() {
+        let keep_out = reach
+            + radius_m
+            + a.radius_m
+            + p.ped_margin_m
+            + p.ped_sigma_scale * p.ped_sigma_cap_m
+            + p.ped_inflation_radius;
+        let near = std::iter::once(a.start)
+            .chain(a.points().iter().map(|f| f.position))
+            .any(|q| q.distance(start) <= keep_out);
+        if near && n < out.len() {
+            out[n] = i as u8;
+            n += 1;
+        }
+    }
+    n
+}
+
 /// Everything a trajectory is scored against this tick.
 pub struct Scene<'a> {
     /// Parameters.
@@ -63,6 +93,9 @@ pub struct Scene<'a> {
     pub start_clearance_m: f64,
     /// Pedestrian forecasts.
     pub forecast: &'a Forecast,
+    /// Indices into `forecast` of the agents that can matter this tick (see
+    /// [`relevant_agents`]).
+    pub relevant: &'a [u8],
     /// Plan to follow.
     pub plan: &'a LocalPlan,
     /// The end of the plan (or the goal).
@@ -179,7 +212,8 @@ impl Scene<'_> {
         let p = self.p;
         let discount = (-t / p.ped_time_constant_s).exp();
         let (mut intrusion, mut comfort) = (0.0f64, 0.0);
-        for a in self.forecast.as_slice() {
+        for &i in self.relevant {
+            let a = &self.forecast.agents[i as usize];
             let f = a.at(t, self.forecast.dt_s);
             let gap = q.distance(f.position)
                 - self.radius_m
