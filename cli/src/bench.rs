@@ -115,3 +115,90 @@ pub fn to_text(rows: &[BenchRow]) -> String {
     }
     s
 }
+
+/// Per-call cost of a forecaster compiled in vs the same forecaster loaded from a library.
+#[derive(Clone, Debug, Serialize)]
+pub struct AbiRow {
+    /// Tracks per call.
+    pub tracks: usize,
+    /// Calls timed per variant.
+    pub calls: usize,
+    /// Compiled-in mean, ns per call.
+    pub compiled_ns: f64,
+    /// Through the C ABI, ns per call.
+    pub library_ns: f64,
+}
+
+/// Times `constant-velocity` compiled in against `library` (which must export it, e.g.
+/// `libforecast_cv_library.so`), interleaving the two in rounds so machine noise hits both.
+pub fn abi_overhead(library: &Path, track_counts: &[usize], calls: usize) -> Result<Vec<AbiRow>, RunError> {
+    use socnav_core::config::PipelineInfo;
+    use socnav_core::{Forecast, RobotState, StageConfig, StageKind, TrackedAgent, Tracks, Vec2};
+    let info = PipelineInfo { name: "bench".into(), rate_hz: 10.0 };
+    let registry = builtin_registry();
+    let compiled_cfg =
+        StageConfig::from_toml_str(StageKind::Forecaster, "plugin = \"constant-velocity\"", info.clone())?;
+    let library_cfg = StageConfig::from_toml_str(
+        StageKind::Forecaster,
+        &format!("library = {:?}", library.display().to_string()),
+        info,
+    )?;
+    let mut compiled = registry.build_forecaster(&compiled_cfg)?;
+    let mut loaded = registry.build_forecaster(&library_cfg)?;
+    let mut out = Box::<Forecast>::default();
+    let robot = RobotState::default();
+    let mut rows = Vec::new();
+    for &n in track_counts {
+        let mut tracks = Tracks::EMPTY;
+        for i in 0..n.min(socnav_core::MAX_AGENTS) {
+            let a = i as f64;
+            let agent = TrackedAgent {
+                id: i as u32,
+                position: Vec2::new(a, -a),
+                velocity: Vec2::new(1.0, 0.1 * a),
+                radius_m: 0.3,
+                ..Default::default()
+            };
+            tracks.push(agent).expect("within capacity");
+        }
+        let (mut t_compiled, mut t_library) = (0.0f64, 0.0f64);
+        let rounds = 10;
+        for _ in 0..rounds {
+            let t = Instant::now();
+            for _ in 0..calls / rounds {
+                let _ = compiled.forecast(&robot, &tracks, &mut out);
+            }
+            t_compiled += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            for _ in 0..calls / rounds {
+                let _ = loaded.forecast(&robot, &tracks, &mut out);
+            }
+            t_library += t.elapsed().as_secs_f64();
+        }
+        let timed = (calls / rounds * rounds).max(1) as f64;
+        rows.push(AbiRow {
+            tracks: n,
+            calls: calls / rounds * rounds,
+            compiled_ns: t_compiled / timed * 1e9,
+            library_ns: t_library / timed * 1e9,
+        });
+    }
+    Ok(rows)
+}
+
+/// The ABI rows as a table.
+pub fn abi_to_text(rows: &[AbiRow]) -> String {
+    let mut s = String::from("constant-velocity forecaster: compiled in vs loaded through the C ABI\n");
+    s.push_str("tracks   calls  compiled [ns/call]  library [ns/call]  overhead [ns/call]\n");
+    for r in rows {
+        s.push_str(&format!(
+            "{:>6}  {:>6}  {:>18.0}  {:>17.0}  {:>18.0}\n",
+            r.tracks,
+            r.calls,
+            r.compiled_ns,
+            r.library_ns,
+            r.library_ns - r.compiled_ns
+        ));
+    }
+    s
+}

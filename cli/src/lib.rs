@@ -18,9 +18,10 @@ pub const DEFAULT_PIPELINE_TOML: &str = include_str!("../../configs/pipelines/de
 /// The default scenario, embedded for `socnav demo`.
 pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../configs/scenarios/circle_crossing.toml");
 
-/// Every plugin compiled into socnav.
+/// Every plugin compiled into socnav, plus the loader for `library = "…"` stages.
 pub fn builtin_registry() -> Registry {
     let mut r = Registry::new();
+    socnav_plugin_host::install(&mut r);
     socnav_perception_groundtruth::register(&mut r);
     socnav_forecast_cv::register(&mut r);
     socnav_social_goal::register(&mut r);

@@ -116,3 +116,19 @@ fn bench_prints_figures() {
     assert_eq!(v[0]["pedestrians"], 5);
     assert!(v[0]["tick_p50_us"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn bench_times_the_abi_against_compiled_in() {
+    let exe = std::env::current_exe().unwrap();
+    let lib = exe.parent().unwrap().parent().unwrap().join("examples").join(format!(
+        "{}forecast_cv_library{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ));
+    assert!(lib.exists(), "{} missing: cargo test --workspace builds it", lib.display());
+    let out = socnav().args(["bench", "--json", "--abi-library"]).arg(&lib).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 4);
+    assert!(v[2]["library_ns"].as_f64().unwrap() > 0.0);
+}

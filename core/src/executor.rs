@@ -233,6 +233,7 @@ fn timed(
     timing.record(start.elapsed().as_nanos() as u64);
     match result {
         Ok(Ok(())) => Ok(()),
+        Ok(Err(StageError::Panicked(m))) => Err(StageFault { stage, kind: FaultKind::Panic(m) }),
         Ok(Err(e)) => Err(StageFault { stage, kind: FaultKind::Error(e) }),
         Err(payload) => Err(StageFault { stage, kind: FaultKind::Panic(panic_message(&payload)) }),
     }

@@ -7,9 +7,11 @@
 //! - [`registry`]: named plugin factories.
 //! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
 //! - [`distance_field`]: clearance to static obstacles from an occupancy image.
+//! - [`abi`]: the versioned C ABI for plugin libraries and the [`export_plugin!`] macro.
 //! - [`executor`]: runs one pipeline tick by tick, timing each stage and containing faults.
 #![warn(missing_docs)]
 
+pub mod abi;
 pub mod config;
 pub mod distance_field;
 pub mod executor;
@@ -22,7 +24,7 @@ pub use config::{ConfigError, PipelineConfig, StageConfig};
 pub use executor::{Executor, FaultKind, StageFault, TickReport};
 pub use geometry::{normalize_angle, Pose2, Vec2};
 pub use messages::*;
-pub use registry::{PluginInfo, Registry};
+pub use registry::{LibraryLoader, PluginInfo, Registry};
 pub use stage::{
     Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
     StageKind,

@@ -37,17 +37,32 @@ struct Entry<T: ?Sized> {
     factory: Factory<T>,
 }
 
-/// Named plugin factories for the four stage kinds.
+/// Builds stages from shared libraries (`library = "…"` in a stage table). The host crate
+/// `socnav-plugin-host` implements it; `core` itself never opens a library.
+pub trait LibraryLoader: Send + Sync {
+    /// A perception stage from the library `cfg.library()`.
+    fn perception(&self, cfg: &StageConfig) -> Result<Box<dyn Perception>, ConfigError>;
+    /// A forecaster from the library.
+    fn forecaster(&self, cfg: &StageConfig) -> Result<Box<dyn Forecaster>, ConfigError>;
+    /// A social planner from the library.
+    fn social(&self, cfg: &StageConfig) -> Result<Box<dyn SocialPlanner>, ConfigError>;
+    /// A kinematic planner from the library.
+    fn kinematic(&self, cfg: &StageConfig) -> Result<Box<dyn KinematicPlanner>, ConfigError>;
+}
+
+/// Named plugin factories for the four stage kinds, and optionally a loader for plugin
+/// libraries.
 #[derive(Default)]
 pub struct Registry {
     perception: BTreeMap<String, Entry<dyn Perception>>,
     forecaster: BTreeMap<String, Entry<dyn Forecaster>>,
     social: BTreeMap<String, Entry<dyn SocialPlanner>>,
     kinematic: BTreeMap<String, Entry<dyn KinematicPlanner>>,
+    loader: Option<Box<dyn LibraryLoader>>,
 }
 
 macro_rules! stage_accessors {
-    ($add:ident, $build:ident, $field:ident, $trait:ident, $kind:expr) => {
+    ($add:ident, $build:ident, $field:ident, $trait:ident, $kind:expr, $load:ident) => {
         /// Registers a factory under `info.name`, replacing any earlier one of that name.
         pub fn $add(
             &mut self,
@@ -59,6 +74,15 @@ macro_rules! stage_accessors {
 
         /// Builds the plugin the stage config names, or explains which names exist.
         pub fn $build(&self, cfg: &StageConfig) -> Result<Box<dyn $trait>, ConfigError> {
+            if cfg.library().is_some() {
+                return match &self.loader {
+                    Some(l) => l.$load(cfg),
+                    None => {
+                        Err(cfg
+                            .library_error("this program cannot load plugin libraries (no loader installed)"))
+                    }
+                };
+            }
             match self.$field.get(cfg.plugin()) {
                 Some(e) => (e.factory)(cfg),
                 None => Err(cfg.unknown_plugin(self.names($kind))),
@@ -73,10 +97,36 @@ impl Registry {
         Self::default()
     }
 
-    stage_accessors!(add_perception, build_perception, perception, Perception, StageKind::Perception);
-    stage_accessors!(add_forecaster, build_forecaster, forecaster, Forecaster, StageKind::Forecaster);
-    stage_accessors!(add_social, build_social, social, SocialPlanner, StageKind::Social);
-    stage_accessors!(add_kinematic, build_kinematic, kinematic, KinematicPlanner, StageKind::Kinematic);
+    stage_accessors!(
+        add_perception,
+        build_perception,
+        perception,
+        Perception,
+        StageKind::Perception,
+        perception
+    );
+    stage_accessors!(
+        add_forecaster,
+        build_forecaster,
+        forecaster,
+        Forecaster,
+        StageKind::Forecaster,
+        forecaster
+    );
+    stage_accessors!(add_social, build_social, social, SocialPlanner, StageKind::Social, social);
+    stage_accessors!(
+        add_kinematic,
+        build_kinematic,
+        kinematic,
+        KinematicPlanner,
+        StageKind::Kinematic,
+        kinematic
+    );
+
+    /// Installs the loader used for `library = "…"` stages.
+    pub fn set_library_loader(&mut self, loader: Box<dyn LibraryLoader>) {
+        self.loader = Some(loader);
+    }
 
     /// Registered names for a stage kind, sorted.
     pub fn names(&self, kind: StageKind) -> Vec<String> {

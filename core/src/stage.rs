@@ -62,6 +62,10 @@ pub enum StageError {
     /// Any other failure, described by the stage.
     #[error("{0}")]
     Failed(String),
+    /// The stage panicked behind a boundary that turned the panic into a value (a plugin
+    /// library); the executor reports it as a panic.
+    #[error("panicked: {0}")]
+    Panicked(String),
 }
 
 /// Turns sensor data into tracked agents and an ego-centred image.

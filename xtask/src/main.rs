@@ -3,7 +3,8 @@
 //! - `cargo xtask demo`: builds `socnav` (release) and runs the default pipeline on the
 //!   circle crossing: prints the metrics, writes `out/demo/circle_crossing.{svg,png,jsonl}`.
 //! - `cargo xtask test`: every check CI runs — `cargo fmt --check`, `cargo clippy
-//!   --workspace --all-targets -D warnings`, and every test of the workspace.
+//!   --workspace --all-targets -D warnings` (and both on the standalone third-party plugin
+//!   example), then every test of the workspace (which builds and loads plugin libraries).
 //!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
 //! idempotently.
@@ -30,6 +31,9 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// The standalone third-party plugin example (not a workspace member).
+const THIRD_PARTY: &str = "examples/third-party-plugin/Cargo.toml";
 
 fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
@@ -77,8 +81,20 @@ fn test(extra: &[String]) -> Result<()> {
     ensure_component("clippy", "clippy")?;
     step("cargo fmt --check", cargo().args(["fmt", "--all", "--", "--check"]))?;
     step(
+        "cargo fmt --check (examples/third-party-plugin, a crate of its own)",
+        cargo().args(["fmt", "--manifest-path", THIRD_PARTY, "--", "--check"]),
+    )?;
+    step(
         "cargo clippy --workspace --all-targets -- -D warnings",
         cargo().args(["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"]),
+    )?;
+    step(
+        "cargo clippy on examples/third-party-plugin -- -D warnings",
+        cargo().args(["clippy", "--release", "--manifest-path", THIRD_PARTY, "--", "-D", "warnings"]),
+    )?;
+    step(
+        "building examples/third-party-plugin (the plugin library the tests load)",
+        cargo().args(["build", "--release", "--manifest-path", THIRD_PARTY]),
     )?;
     step("cargo test --workspace", cargo().args(["test", "--workspace"]).args(extra))?;
     eprintln!("==> all checks passed");

@@ -16,10 +16,24 @@ pub struct BenchArgs {
     /// Print the rows as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Instead: time the constant-velocity forecaster compiled in against this library build
+    /// of it (`cargo build --release -p socnav-forecast-cv --examples` makes
+    /// `target/release/examples/libforecast_cv_library.so`).
+    #[arg(long)]
+    pub abi_library: Option<std::path::PathBuf>,
 }
 
 /// Runs `socnav bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
+    if let Some(lib) = &a.abi_library {
+        let rows = socnav_cli::bench::abi_overhead(lib, &[0, 5, 20, 50], 200_000)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench::abi_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let rows = socnav_cli::bench::run(&a.pedestrians, a.ticks)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);

@@ -56,6 +56,11 @@ impl Document {
         &self.path
     }
 
+    /// The file's text.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
     /// The folder relative paths in this file are resolved against.
     pub fn base_dir(&self) -> PathBuf {
         self.path.parent().map(Path::to_path_buf).unwrap_or_default()
@@ -185,6 +190,11 @@ impl Section {
             s.table.remove(*k);
         }
         s
+    }
+
+    /// The same section (same positions) holding other values.
+    pub fn with_table(&self, table: toml::Table) -> Section {
+        Section { doc: Arc::clone(&self.doc), prefix: self.prefix.clone(), table }
     }
 
     /// The same section with one value replaced or added (for overrides from code or the CLI;

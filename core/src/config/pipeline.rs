@@ -20,7 +20,7 @@
 //! sim_time = 1.7
 //! ```
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
@@ -74,10 +74,11 @@ struct PipelineShape {
     kinematic: toml::Table,
 }
 
-/// Accepts any keys; only `plugin` is read here.
+/// Accepts any keys; only `plugin` and `library` are read here.
 #[derive(Deserialize)]
 struct PluginKey {
     plugin: Option<toml::Value>,
+    library: Option<toml::Value>,
 }
 
 /// One stage's table: which plugin, and that plugin's own parameters.
@@ -85,6 +86,7 @@ struct PluginKey {
 pub struct StageConfig {
     kind: StageKind,
     plugin: String,
+    library: Option<PathBuf>,
     params: Section,
     pipeline: PipelineInfo,
 }
@@ -92,18 +94,78 @@ pub struct StageConfig {
 impl StageConfig {
     fn from_section(kind: StageKind, section: Section, pipeline: PipelineInfo) -> Result<Self, ConfigError> {
         let key: PluginKey = section.parse()?;
-        let plugin = match key.plugin {
-            Some(toml::Value::String(s)) => s,
-            Some(other) => {
-                return Err(section
-                    .error("plugin", format!("expected a plugin name (string), found {}", other.type_str())))
+        let string = |key: &str, v: toml::Value| match v {
+            toml::Value::String(s) => Ok(s),
+            other => Err(section.error(key, format!("expected a string, found {}", other.type_str()))),
+        };
+        let (plugin, library) = match (key.plugin, key.library) {
+            (Some(p), None) => (string("plugin", p)?, None),
+            (None, Some(l)) => {
+                let written = string("library", l)?;
+                let path = section.resolve_path(&written);
+                (written, Some(path))
             }
-            None => {
-                return Err(section
-                    .error("plugin", format!("missing `plugin = \"name\"` in [{}]", kind.table_name())))
+            (Some(_), Some(_)) => {
+                return Err(section.error("library", "set either `plugin` or `library`, not both"));
+            }
+            (None, None) => {
+                return Err(section.error(
+                    "plugin",
+                    format!(
+                        "missing `plugin = \"name\"` (or `library = \"path/libname.so\"`) in [{}]",
+                        kind.table_name()
+                    ),
+                ))
             }
         };
-        Ok(Self { kind, plugin, params: section.without(&["plugin"]), pipeline })
+        Ok(Self { kind, plugin, library, params: section.without(&["plugin", "library"]), pipeline })
+    }
+
+    /// Rebuilds a stage config on the plugin side of the C ABI from what the host sent: the
+    /// file's path and text (so errors name its lines) and the effective parameter values.
+    pub fn from_abi(
+        kind: StageKind,
+        path: &str,
+        source: &str,
+        params_toml: &str,
+        pipeline: PipelineInfo,
+    ) -> Result<Self, ConfigError> {
+        let doc = Document::parse(Path::new(path), source.to_owned())?;
+        let params: toml::Table = toml::from_str(params_toml).map_err(|e| ConfigError::Syntax {
+            location: super::Location { path: path.into(), line: 1, column: 1 },
+            message: format!("parameters sent by the host are not TOML: {}", e.message()),
+        })?;
+        let section = match doc.root().subsection(kind.table_name()) {
+            Some(s) => s.with_table(params),
+            None => {
+                // Built in code, not from this file: locate errors at the file's start.
+                doc.root().with_table(params)
+            }
+        };
+        Ok(Self {
+            kind,
+            plugin: String::new(),
+            library: None,
+            params: section.without(&["plugin", "library"]),
+            pipeline,
+        })
+    }
+
+    /// What crosses the C ABI: the file's path and text, and the parameters as TOML.
+    pub fn abi_parts(&self) -> (String, String, String) {
+        let doc = self.params.document();
+        let params = toml::to_string(self.params.table()).unwrap_or_default();
+        (doc.path().display().to_string(), doc.source().to_owned(), params)
+    }
+
+    /// The shared library named by `library = "…"`, resolved against the config file's folder.
+    pub fn library(&self) -> Option<&Path> {
+        self.library.as_deref()
+    }
+
+    /// An error about the `library` key (a load, version or create failure).
+    pub fn library_error(&self, message: impl Into<String>) -> ConfigError {
+        self.params.file_error("library", message)
     }
 
     /// A stage config from TOML text (the table body, without `[stage]`), for tests and
@@ -124,12 +186,12 @@ impl StageConfig {
         self.kind
     }
 
-    /// The registry name after `plugin =`.
+    /// The registry name after `plugin =` (or the library path as written).
     pub fn plugin(&self) -> &str {
         &self.plugin
     }
 
-    /// The plugin's parameters (the table minus `plugin`).
+    /// The plugin's parameters (the table minus `plugin` / `library`).
     pub fn params(&self) -> &Section {
         &self.params
     }

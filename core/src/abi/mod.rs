@@ -1,0 +1,236 @@
+//! The versioned C ABI for run-time plugins.
+//!
+//! A plugin shared library exports one symbol, [`DECLARATION_SYMBOL`], a function returning a
+//! pointer to a static [`PluginDeclaration`]: ABI version, a hash of the layout of every
+//! message type ([`LAYOUT_HASH`]), the stage kind, the plugin's name and `extern "C"` shims
+//! (create / reset / step / destroy). The host checks the version and the hash before calling
+//! anything. Only `#[repr(C)]` plain data and raw pointers cross the boundary — never a
+//! `Box<dyn Trait>`, `String` or `Vec` — and every shim catches panics.
+//!
+//! Plugin authors do not touch any of this directly: they implement one of the stage traits
+//! and write one line, [`export_plugin!`](crate::export_plugin).
+
+mod layout;
+#[doc(hidden)]
+pub mod shims;
+
+pub use layout::LAYOUT_HASH;
+
+use std::ffi::c_void;
+
+use crate::messages::{Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, RobotState, Tracks};
+use crate::stage::StageKind;
+
+/// Version of the declaration and of the shims' calling convention. Bumped on any change.
+pub const ABI_VERSION: u32 = 1;
+
+/// The exported symbol (a `extern "C" fn() -> *const PluginDeclaration`), NUL-terminated.
+pub const DECLARATION_SYMBOL: &[u8] = b"socnav_plugin_declaration\0";
+
+/// Capacity of the error buffer the host hands to every shim, bytes.
+pub const ERROR_CAPACITY: usize = 2048;
+
+/// A step succeeded.
+pub const STEP_OK: i32 = 0;
+/// A step returned a stage error; the message is in the error buffer.
+pub const STEP_ERROR: i32 = 1;
+/// A step panicked; the panic message is in the error buffer.
+pub const STEP_PANIC: i32 = 2;
+
+/// A borrowed UTF-8 string: pointer and length, valid for the duration of a call (or for the
+/// life of the library, for the plugin's name).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct StrRef {
+    /// First byte.
+    pub ptr: *const u8,
+    /// Length in bytes.
+    pub len: usize,
+}
+
+impl StrRef {
+    /// Borrows a static string.
+    pub const fn from_static(s: &'static str) -> Self {
+        Self { ptr: s.as_ptr(), len: s.len() }
+    }
+
+    /// Borrows a string for the duration of a call.
+    pub fn new(s: &str) -> Self {
+        Self { ptr: s.as_ptr(), len: s.len() }
+    }
+
+    /// The string.
+    ///
+    /// # Safety
+    /// `ptr` must point to `len` bytes of valid UTF-8 that outlive `'a`.
+    pub unsafe fn as_str<'a>(&self) -> &'a str {
+        if self.len == 0 {
+            return "";
+        }
+        // SAFETY: guaranteed by the caller.
+        unsafe { std::str::from_utf8_unchecked(std::slice::from_raw_parts(self.ptr, self.len)) }
+    }
+}
+
+/// A host-owned buffer into which a shim writes its error message.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct ErrorBuffer {
+    /// Bytes used.
+    pub len: u32,
+    /// UTF-8 message (truncated at a character boundary when too long).
+    pub bytes: [u8; ERROR_CAPACITY],
+}
+
+impl Default for ErrorBuffer {
+    fn default() -> Self {
+        Self { len: 0, bytes: [0; ERROR_CAPACITY] }
+    }
+}
+
+impl std::fmt::Debug for ErrorBuffer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("ErrorBuffer").field(&self.message()).finish()
+    }
+}
+
+impl ErrorBuffer {
+    /// Stores `message`, truncated to the capacity.
+    pub fn set(&mut self, message: &str) {
+        let mut end = message.len().min(ERROR_CAPACITY);
+        while !message.is_char_boundary(end) {
+            end -= 1;
+        }
+        self.bytes[..end].copy_from_slice(&message.as_bytes()[..end]);
+        self.len = end as u32;
+    }
+
+    /// The stored message.
+    pub fn message(&self) -> String {
+        let n = (self.len as usize).min(ERROR_CAPACITY);
+        String::from_utf8_lossy(&self.bytes[..n]).into_owned()
+    }
+}
+
+/// What `create` receives: the stage's configuration, as the host parsed it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct CreateArgs {
+    /// Path of the pipeline file (for error messages).
+    pub config_path: StrRef,
+    /// The whole pipeline file's text (so errors can name lines).
+    pub config_source: StrRef,
+    /// The stage table's effective values (overrides applied), as TOML.
+    pub params_toml: StrRef,
+    /// Pipeline name.
+    pub pipeline_name: StrRef,
+    /// Pipeline rate, Hz.
+    pub rate_hz: f64,
+}
+
+/// Inputs of a perception step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct PerceptionInputs {
+    /// The observation.
+    pub observation: *const Observation,
+}
+
+/// Inputs of a forecaster step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct ForecasterInputs {
+    /// Robot state.
+    pub robot: *const RobotState,
+    /// Tracks.
+    pub tracks: *const Tracks,
+}
+
+/// Inputs of a social planner step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct SocialInputs {
+    /// Robot state.
+    pub robot: *const RobotState,
+    /// Tracks.
+    pub tracks: *const Tracks,
+    /// Forecasts.
+    pub forecast: *const Forecast,
+    /// Local image.
+    pub image: *const OccupancyImage,
+}
+
+/// Inputs of a kinematic planner step.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct KinematicInputs {
+    /// Robot state.
+    pub robot: *const RobotState,
+    /// Local plan.
+    pub plan: *const LocalPlan,
+    /// Tracks.
+    pub tracks: *const Tracks,
+    /// Forecasts.
+    pub forecast: *const Forecast,
+    /// Local image.
+    pub image: *const OccupancyImage,
+    /// Raw scan.
+    pub scan: *const LaserScan,
+}
+
+/// Builds the plugin's stage; null on failure (message in the error buffer).
+pub type CreateFn = unsafe extern "C" fn(args: *const CreateArgs, err: *mut ErrorBuffer) -> *mut c_void;
+/// Starts a new episode.
+pub type ResetFn = unsafe extern "C" fn(state: *mut c_void);
+/// One tick: `inputs` points to the kind's `*Inputs` struct, `output` to its output message.
+/// Returns [`STEP_OK`], [`STEP_ERROR`] or [`STEP_PANIC`].
+pub type StepFn = unsafe extern "C" fn(
+    state: *mut c_void,
+    inputs: *const c_void,
+    output: *mut c_void,
+    err: *mut ErrorBuffer,
+) -> i32;
+/// Frees the stage.
+pub type DestroyFn = unsafe extern "C" fn(state: *mut c_void);
+
+/// The one thing a plugin library exports. `abi_version` and `layout_hash` come first and
+/// stay first in every future version, so a host can always read them safely.
+#[repr(C)]
+#[derive(Debug)]
+pub struct PluginDeclaration {
+    /// [`ABI_VERSION`] of the socnav-core the plugin was built with.
+    pub abi_version: u32,
+    /// [`kind_code`] of the stage kind implemented.
+    pub stage_kind: u32,
+    /// [`LAYOUT_HASH`] of the socnav-core the plugin was built with.
+    pub layout_hash: u64,
+    /// The plugin's name (static).
+    pub name: StrRef,
+    /// Constructor.
+    pub create: CreateFn,
+    /// Episode reset.
+    pub reset: ResetFn,
+    /// Tick.
+    pub step: StepFn,
+    /// Destructor.
+    pub destroy: DestroyFn,
+}
+
+// SAFETY: a declaration is immutable static data (function pointers and a pointer to a static
+// string) that is only ever read.
+unsafe impl Sync for PluginDeclaration {}
+
+/// The ABI code of a stage kind.
+pub const fn kind_code(kind: StageKind) -> u32 {
+    match kind {
+        StageKind::Perception => 1,
+        StageKind::Forecaster => 2,
+        StageKind::Social => 3,
+        StageKind::Kinematic => 4,
+    }
+}
+
+/// The stage kind of an ABI code.
+pub fn kind_from_code(code: u32) -> Option<StageKind> {
+    StageKind::ALL.into_iter().find(|k| kind_code(*k) == code)
+}

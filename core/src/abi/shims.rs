@@ -1,0 +1,324 @@
+//! The `extern "C"` shims behind [`export_plugin!`](crate::export_plugin). Each one catches
+//! panics; errors and panic messages go into the host's [`ErrorBuffer`].
+//!
+//! A stage lives behind the boundary as a thin `*mut Box<dyn Trait>`, created and destroyed on
+//! the plugin's side only.
+
+use std::ffi::c_void;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::{CreateArgs, ErrorBuffer, ForecasterInputs, KinematicInputs, PerceptionInputs, SocialInputs};
+use super::{STEP_ERROR, STEP_OK, STEP_PANIC};
+use crate::config::{ConfigError, PipelineInfo, StageConfig};
+use crate::executor::panic_message;
+use crate::messages::{Forecast, LocalPlan, Perceived, VelocityCmd};
+use crate::stage::{
+    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
+    StageKind,
+};
+
+/// Builds a stage from the host's arguments with `ctor`.
+///
+/// # Safety
+/// `args` and `err` must be valid pointers from the host.
+pub unsafe fn create<T: ?Sized>(
+    args: *const CreateArgs,
+    err: *mut ErrorBuffer,
+    kind: StageKind,
+    ctor: impl FnOnce(&StageConfig) -> Result<Box<T>, ConfigError>,
+) -> *mut c_void {
+    // SAFETY: the host passes valid pointers that outlive the call.
+    let (args, err) = unsafe { (&*args, &mut *err) };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the host passes UTF-8 strings that outlive the call.
+        let (path, source, params, name) = unsafe {
+            (
+                args.config_path.as_str(),
+                args.config_source.as_str(),
+                args.params_toml.as_str(),
+                args.pipeline_name.as_str(),
+            )
+        };
+        let info = PipelineInfo { name: name.to_owned(), rate_hz: args.rate_hz };
+        let cfg = StageConfig::from_abi(kind, path, source, params, info)?;
+        ctor(&cfg)
+    }));
+    match result {
+        Ok(Ok(stage)) => Box::into_raw(Box::new(stage)) as *mut c_void,
+        Ok(Err(e)) => {
+            err.set(&e.to_string());
+            std::ptr::null_mut()
+        }
+        Err(payload) => {
+            err.set(&format!("panicked while being created: {}", panic_message(&payload)));
+            std::ptr::null_mut()
+        }
+    }
+}
+
+fn guarded(err: *mut ErrorBuffer, f: impl FnOnce() -> Result<(), StageError>) -> i32 {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => STEP_OK,
+        Ok(Err(e)) => {
+            // SAFETY: the host passes a valid error buffer.
+            unsafe { (*err).set(&e.to_string()) };
+            STEP_ERROR
+        }
+        Err(payload) => {
+            // SAFETY: as above.
+            unsafe { (*err).set(&panic_message(&payload)) };
+            STEP_PANIC
+        }
+    }
+}
+
+macro_rules! lifecycle_shims {
+    ($trait:ident, $reset:ident, $destroy:ident) => {
+        /// Resets the stage (panics are contained and ignored: the next step reports them).
+        ///
+        /// # Safety
+        /// `state` must come from this library's `create`.
+        pub unsafe extern "C" fn $reset(state: *mut c_void) {
+            // SAFETY: `state` is a `Box<dyn Trait>` made by `create`.
+            let s = unsafe { &mut *(state as *mut Box<dyn $trait>) };
+            let _ = catch_unwind(AssertUnwindSafe(|| s.reset()));
+        }
+
+        /// Frees the stage.
+        ///
+        /// # Safety
+        /// `state` must come from this library's `create` and not be used afterwards.
+        pub unsafe extern "C" fn $destroy(state: *mut c_void) {
+            if state.is_null() {
+                return;
+            }
+            // SAFETY: `state` was made by `Box::into_raw` in `create`.
+            let b = unsafe { Box::from_raw(state as *mut Box<dyn $trait>) };
+            let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
+        }
+    };
+}
+
+lifecycle_shims!(Perception, reset_perception, destroy_perception);
+lifecycle_shims!(Forecaster, reset_forecaster, destroy_forecaster);
+lifecycle_shims!(SocialPlanner, reset_social, destroy_social);
+lifecycle_shims!(KinematicPlanner, reset_kinematic, destroy_kinematic);
+
+/// One perception tick.
+///
+/// # Safety
+/// Pointers from the host: `state` from `create`, `inputs` a [`PerceptionInputs`], `output` a
+/// [`Perceived`], `err` an [`ErrorBuffer`].
+pub unsafe extern "C" fn step_perception(
+    state: *mut c_void,
+    inputs: *const c_void,
+    output: *mut c_void,
+    err: *mut ErrorBuffer,
+) -> i32 {
+    guarded(err, || {
+        // SAFETY: see the function's contract.
+        let (s, i, out) = unsafe {
+            (
+                &mut *(state as *mut Box<dyn Perception>),
+                &*(inputs as *const PerceptionInputs),
+                &mut *(output as *mut Perceived),
+            )
+        };
+        // SAFETY: the input pointers are valid for the call.
+        s.perceive(unsafe { &*i.observation }, out)
+    })
+}
+
+/// One forecaster tick.
+///
+/// # Safety
+/// As [`step_perception`], with [`ForecasterInputs`] and [`Forecast`].
+pub unsafe extern "C" fn step_forecaster(
+    state: *mut c_void,
+    inputs: *const c_void,
+    output: *mut c_void,
+    err: *mut ErrorBuffer,
+) -> i32 {
+    guarded(err, || {
+        // SAFETY: see the function's contract.
+        let (s, i, out) = unsafe {
+            (
+                &mut *(state as *mut Box<dyn Forecaster>),
+                &*(inputs as *const ForecasterInputs),
+                &mut *(output as *mut Forecast),
+            )
+        };
+        // SAFETY: the input pointers are valid for the call.
+        s.forecast(unsafe { &*i.robot }, unsafe { &*i.tracks }, out)
+    })
+}
+
+/// One social planner tick.
+///
+/// # Safety
+/// As [`step_perception`], with [`SocialInputs`] and [`LocalPlan`].
+pub unsafe extern "C" fn step_social(
+    state: *mut c_void,
+    inputs: *const c_void,
+    output: *mut c_void,
+    err: *mut ErrorBuffer,
+) -> i32 {
+    guarded(err, || {
+        // SAFETY: see the function's contract.
+        let (s, i, out) = unsafe {
+            (
+                &mut *(state as *mut Box<dyn SocialPlanner>),
+                &*(inputs as *const SocialInputs),
+                &mut *(output as *mut LocalPlan),
+            )
+        };
+        // SAFETY: the input pointers are valid for the call.
+        let input = unsafe {
+            SocialInput { robot: &*i.robot, tracks: &*i.tracks, forecast: &*i.forecast, image: &*i.image }
+        };
+        s.plan(&input, out)
+    })
+}
+
+/// One kinematic planner tick.
+///
+/// # Safety
+/// As [`step_perception`], with [`KinematicInputs`] and [`VelocityCmd`].
+pub unsafe extern "C" fn step_kinematic(
+    state: *mut c_void,
+    inputs: *const c_void,
+    output: *mut c_void,
+    err: *mut ErrorBuffer,
+) -> i32 {
+    guarded(err, || {
+        // SAFETY: see the function's contract.
+        let (s, i, out) = unsafe {
+            (
+                &mut *(state as *mut Box<dyn KinematicPlanner>),
+                &*(inputs as *const KinematicInputs),
+                &mut *(output as *mut VelocityCmd),
+            )
+        };
+        // SAFETY: the input pointers are valid for the call.
+        let input = unsafe {
+            KinematicInput {
+                robot: &*i.robot,
+                plan: &*i.plan,
+                tracks: &*i.tracks,
+                forecast: &*i.forecast,
+                image: &*i.image,
+                scan: &*i.scan,
+            }
+        };
+        s.command(&input, out)
+    })
+}
+
+/// Exports a stage implementation from a `cdylib` as a socnav plugin.
+///
+/// ```ignore
+/// socnav_core::export_plugin!(forecaster, "kalman", KalmanForecaster::from_config);
+/// ```
+///
+/// The first argument is the stage kind (`perception`, `forecaster`, `social` or
+/// `kinematic`), the second the plugin's name, the third a function
+/// `fn(&StageConfig) -> Result<T, ConfigError>` where `T` implements that stage's trait.
+/// A library exports exactly one plugin.
+#[macro_export]
+macro_rules! export_plugin {
+    (perception, $name:expr, $ctor:path) => {
+        $crate::__export_plugin!(
+            Perception,
+            Perception,
+            reset_perception,
+            step_perception,
+            destroy_perception,
+            $name,
+            $ctor
+        );
+    };
+    (forecaster, $name:expr, $ctor:path) => {
+        $crate::__export_plugin!(
+            Forecaster,
+            Forecaster,
+            reset_forecaster,
+            step_forecaster,
+            destroy_forecaster,
+            $name,
+            $ctor
+        );
+    };
+    (social, $name:expr, $ctor:path) => {
+        $crate::__export_plugin!(
+            Social,
+            SocialPlanner,
+            reset_social,
+            step_social,
+            destroy_social,
+            $name,
+            $ctor
+        );
+    };
+    (kinematic, $name:expr, $ctor:path) => {
+        $crate::__export_plugin!(
+            Kinematic,
+            KinematicPlanner,
+            reset_kinematic,
+            step_kinematic,
+            destroy_kinematic,
+            $name,
+            $ctor
+        );
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_plugin {
+    ($kind:ident, $trait:ident, $reset:ident, $step:ident, $destroy:ident, $name:expr, $ctor:path) => {
+        /// The socnav plugin declaration of this library.
+        #[no_mangle]
+        pub extern "C" fn socnav_plugin_declaration() -> *const $crate::abi::PluginDeclaration {
+            unsafe extern "C" fn create(
+                args: *const $crate::abi::CreateArgs,
+                err: *mut $crate::abi::ErrorBuffer,
+            ) -> *mut ::std::ffi::c_void {
+                // SAFETY: the host passes valid pointers.
+                unsafe {
+                    $crate::abi::shims::create::<dyn $crate::stage::$trait>(
+                        args,
+                        err,
+                        $crate::stage::StageKind::$kind,
+                        |cfg| {
+                            $ctor(cfg).map(|s| {
+                                ::std::boxed::Box::new(s) as ::std::boxed::Box<dyn $crate::stage::$trait>
+                            })
+                        },
+                    )
+                }
+            }
+            static DECLARATION: $crate::abi::PluginDeclaration = $crate::abi::PluginDeclaration {
+                abi_version: $crate::abi::ABI_VERSION,
+                stage_kind: $crate::abi::kind_code($crate::stage::StageKind::$kind),
+                layout_hash: $crate::abi::LAYOUT_HASH,
+                name: $crate::abi::StrRef::from_static($name),
+                create,
+                reset: $crate::abi::shims::$reset,
+                step: $crate::abi::shims::$step,
+                destroy: $crate::abi::shims::$destroy,
+            };
+            &DECLARATION
+        }
+    };
+}
+
+/// A `create` that always fails; for declarations that must never be instantiated (test
+/// fixtures of mismatched ABIs).
+///
+/// # Safety
+/// `err` must be a valid error buffer.
+pub unsafe extern "C" fn never_create(_args: *const CreateArgs, err: *mut ErrorBuffer) -> *mut c_void {
+    // SAFETY: the host passes a valid error buffer.
+    unsafe { (*err).set("this declaration cannot create stages") };
+    std::ptr::null_mut()
+}

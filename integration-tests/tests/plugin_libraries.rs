@@ -1,0 +1,138 @@
+//! Stages from shared libraries: each way loading can fail has its own message, a panic inside
+//! a library stops the robot, and a third-party plugin runs a whole episode.
+
+mod common;
+
+use std::path::Path;
+
+use common::{config, example_library, temp_dir, third_party_library};
+use socnav_sim::episode::{run_episode, EpisodeOptions};
+
+/// The default pipeline with `[forecaster]` replaced by `table`.
+fn pipeline_with_forecaster(dir: &Path, name: &str, table: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(config("pipelines/default.toml")).unwrap();
+    let start = text.find("[forecaster]").unwrap();
+    let end = text.find("[social]").unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, format!("{}[forecaster]\n{table}\n\n{}", &text[..start], &text[end..])).unwrap();
+    path
+}
+
+fn load_error(path: &Path) -> String {
+    match socnav_cli::load_executor(path) {
+        Ok(_) => panic!("{} should not load", path.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn library_line(lib: &Path) -> String {
+    format!("library = {:?}", lib.display().to_string())
+}
+
+#[test]
+fn missing_library_file() {
+    let dir = temp_dir("lib-missing");
+    let p = pipeline_with_forecaster(&dir, "p.toml", "library = \"nowhere/libnothing.so\"");
+    let err = load_error(&p);
+    assert!(err.contains("`forecaster.library`") && err.contains("does not exist"), "{err}");
+    assert!(
+        err.contains(&dir.join("nowhere/libnothing.so").display().to_string()),
+        "resolved against the file: {err}"
+    );
+}
+
+#[test]
+fn library_that_is_not_a_plugin() {
+    let dir = temp_dir("lib-not-plugin");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &library_line(&example_library("not_a_plugin")));
+    let err = load_error(&p);
+    assert!(err.contains("is not a socnav plugin") && err.contains("socnav_plugin_declaration"), "{err}");
+}
+
+#[test]
+fn abi_version_mismatch_names_both_versions() {
+    let dir = temp_dir("lib-version");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &library_line(&example_library("wrong_abi_version")));
+    let err = load_error(&p);
+    let ours = socnav_core::abi::ABI_VERSION;
+    assert!(err.contains(&format!("plugin ABI version {}", ours + 1)), "{err}");
+    assert!(err.contains(&format!("this socnav speaks version {ours}")), "{err}");
+}
+
+#[test]
+fn layout_hash_mismatch() {
+    let dir = temp_dir("lib-layout");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &library_line(&example_library("wrong_layout")));
+    let err = load_error(&p);
+    assert!(err.contains("message layout hash") && err.contains("rebuild"), "{err}");
+    assert!(err.contains(&format!("{:#018x}", socnav_core::abi::LAYOUT_HASH)), "{err}");
+}
+
+#[test]
+fn wrong_stage_kind_for_the_table() {
+    let dir = temp_dir("lib-kind");
+    let text = std::fs::read_to_string(config("pipelines/default.toml")).unwrap();
+    let start = text.find("[kinematic]").unwrap();
+    let p = dir.join("p.toml");
+    let lib = example_library("forecast_cv_library");
+    std::fs::write(&p, format!("{}[kinematic]\n{}\n", &text[..start], library_line(&lib))).unwrap();
+    let err = load_error(&p);
+    assert!(err.contains("`kinematic.library`"), "{err}");
+    assert!(
+        err.contains(
+            "provides a forecaster plugin (\"constant-velocity\"), but it is configured in [kinematic]"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn create_failure_shows_the_plugins_message_with_the_files_line() {
+    let dir = temp_dir("lib-create");
+    let lib = example_library("panicking_forecaster");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &format!("{}\npanic_on_call = 0", library_line(&lib)));
+    let err = load_error(&p);
+    let line =
+        std::fs::read_to_string(&p).unwrap().lines().position(|l| l.starts_with("panic_on_call")).unwrap()
+            + 1;
+    assert!(err.contains("plugin \"panicking\" could not be created"), "{err}");
+    assert!(err.contains(&format!("p.toml:{line}:1: `forecaster.panic_on_call`: must be ≥ 1")), "{err}");
+    // Unknown keys are caught by the plugin's own serde struct, located in the user's file.
+    let p = pipeline_with_forecaster(&dir, "q.toml", &format!("{}\npanic_on_cal = 3", library_line(&lib)));
+    let err = load_error(&p);
+    assert!(
+        err.contains("unknown field `panic_on_cal`") && err.contains("`forecaster.panic_on_cal`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn panic_inside_a_library_stops_the_robot_and_is_reported() {
+    let dir = temp_dir("lib-panic");
+    let lib = example_library("panicking_forecaster");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &format!("{}\npanic_on_call = 3", library_line(&lib)));
+    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
+    assert_eq!(o.faults.len(), 1, "{:?}", o.faults);
+    assert_eq!(o.faults[0].message, "forecaster stage panicked: fixture plugin panicked on call 3");
+    let faulty = o.recording.frames.iter().find(|f| f.fault.is_some()).unwrap();
+    assert_eq!(faulty.cmd, [0.0, 0.0, 0.0]);
+    // reset() crosses the boundary too: a second episode panics on its third tick again.
+    let again = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
+    assert_eq!(again.faults.len(), 1);
+}
+
+#[test]
+fn third_party_plugin_runs_the_shipped_pipeline() {
+    let lib = third_party_library();
+    assert!(lib.exists(), "{}", lib.display());
+    let o = socnav_cli::run_files(
+        &config("pipelines/third_party_kalman.toml"),
+        &config("scenarios/circle_crossing.toml"),
+        1,
+    )
+    .unwrap();
+    assert!(o.faults.is_empty(), "{:?}", o.faults);
+    assert!(o.metrics.success, "{:?}", o.metrics);
+}

@@ -1,0 +1,45 @@
+//! socnav-plugin-host: stages from shared libraries.
+//!
+//! [`install`] gives a [`Registry`] the ability to build any stage whose table says
+//! `library = "path/libname.so"` instead of `plugin = "name"`. Before calling anything in the
+//! library the host checks, in order: the file exists and loads, it exports
+//! `socnav_plugin_declaration`, its ABI version equals ours, its message-layout hash equals
+//! ours, and it implements the stage kind of the table it is in. Libraries stay loaded for the
+//! life of the process (they are never unloaded, so no code or static can vanish under a live
+//! stage). The adapters in [`adapters`] implement the ordinary stage traits, so the executor
+//! cannot tell a library stage from a compiled-in one.
+#![warn(missing_docs)]
+
+pub mod adapters;
+mod library;
+
+pub use library::{load_declaration, LoadedPlugin};
+
+use socnav_core::{
+    ConfigError, Forecaster, KinematicPlanner, LibraryLoader, Perception, Registry, SocialPlanner,
+    StageConfig, StageKind,
+};
+
+/// The [`LibraryLoader`] backed by `libloading`.
+#[derive(Debug, Default)]
+pub struct DylibLoader;
+
+impl LibraryLoader for DylibLoader {
+    fn perception(&self, cfg: &StageConfig) -> Result<Box<dyn Perception>, ConfigError> {
+        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Perception)?, cfg)?))
+    }
+    fn forecaster(&self, cfg: &StageConfig) -> Result<Box<dyn Forecaster>, ConfigError> {
+        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Forecaster)?, cfg)?))
+    }
+    fn social(&self, cfg: &StageConfig) -> Result<Box<dyn SocialPlanner>, ConfigError> {
+        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Social)?, cfg)?))
+    }
+    fn kinematic(&self, cfg: &StageConfig) -> Result<Box<dyn KinematicPlanner>, ConfigError> {
+        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Kinematic)?, cfg)?))
+    }
+}
+
+/// Lets `registry` build `library = "…"` stages.
+pub fn install(registry: &mut Registry) {
+    registry.set_library_loader(Box::new(DylibLoader));
+}
