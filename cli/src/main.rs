@@ -4,6 +4,8 @@
 //! - `socnav demo [--out DIR] [--seed N]`
 //! - `socnav plugins`
 //! - `socnav bench [--pedestrians 5,20,50] [--ticks N] [--json]`
+//! - `socnav launch PIPELINE --scenario SCENARIO [--seed N] [--record FILE]`
+//! - `socnav node PIPELINE --stage NAME`, `socnav sim-node PIPELINE --scenario SCENARIO`
 
 mod commands;
 
@@ -30,6 +32,12 @@ enum Command {
     Plugins,
     /// Time the default pipeline's control tick and the simulator at several crowd sizes.
     Bench(commands::bench::BenchArgs),
+    /// Run every stage as its own process plus the simulator, over iceoryx2, supervised.
+    Launch(commands::run::RunArgs),
+    /// Run one stage as its own process (connects over iceoryx2).
+    Node(commands::node::NodeArgs),
+    /// Run the simulator as the command side of a multi-process pipeline.
+    SimNode(commands::run::RunArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -45,6 +53,9 @@ fn main() -> std::process::ExitCode {
         Command::Demo(a) => commands::demo::run(a),
         Command::Plugins => commands::plugins::run(),
         Command::Bench(a) => commands::bench::run(a),
+        Command::Launch(a) => commands::launch::run(a),
+        Command::Node(a) => commands::node::run(a),
+        Command::SimNode(a) => commands::sim_node::run(a),
     };
     match result {
         Ok(code) => code,

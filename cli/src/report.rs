@@ -119,13 +119,16 @@ impl RunReport {
         for m in &self.fault_messages {
             s.push_str(&format!("  fault: {m}\n"));
         }
-        s.push_str("stage time (mean / max per tick):");
-        for k in StageKind::ALL {
-            if let Some(t) = self.stage_time_ms.get(k.table_name()) {
-                s.push_str(&format!(" {} {:.3}/{:.3} ms;", k.table_name(), t.mean_ms, t.max_ms));
+        // Stages in other processes are timed there (each `socnav node` prints its own).
+        if self.stage_time_ms.values().any(|t| t.max_ms > 0.0) {
+            s.push_str("stage time (mean / max per tick):");
+            for k in StageKind::ALL {
+                if let Some(t) = self.stage_time_ms.get(k.table_name()) {
+                    s.push_str(&format!(" {} {:.3}/{:.3} ms;", k.table_name(), t.mean_ms, t.max_ms));
+                }
             }
+            s.push('\n');
         }
-        s.push('\n');
         s
     }
 }

@@ -97,6 +97,8 @@ pub enum FaultKind {
     Panic(String),
     /// The stage's output (or the observation) held NaN or infinity in this field.
     NonFinite(&'static str),
+    /// No command arrived from a stage process within the watchdog time, ms.
+    Watchdog(u64),
 }
 
 /// A fault in one stage during one tick.
@@ -115,6 +117,13 @@ impl std::fmt::Display for StageFault {
             FaultKind::Panic(m) => write!(f, "{} stage panicked: {m}", self.stage),
             FaultKind::NonFinite(field) => {
                 write!(f, "{} stage produced a non-finite value in `{field}`", self.stage)
+            }
+            FaultKind::Watchdog(ms) => {
+                write!(
+                    f,
+                    "no velocity command from the {} stage within {ms} ms (watchdog): zero velocity sent",
+                    self.stage
+                )
             }
         }
     }
@@ -186,29 +195,13 @@ impl Executor {
     }
 
     fn run_stages(&mut self, obs: &Observation) -> Result<(), StageFault> {
-        if let Some(field) = obs.robot.first_non_finite() {
-            return Err(StageFault { stage: StageKind::Perception, kind: FaultKind::NonFinite(field) });
-        }
         let Self { pipeline, slots, timings } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
-
-        perceived.tracks.clear();
-        timed(&mut timings[0], StageKind::Perception, || pipeline.perception.perceive(obs, perceived))?;
-        check(StageKind::Perception, &perceived.tracks)?;
-
-        forecast.clear();
-        timed(&mut timings[1], StageKind::Forecaster, || {
-            pipeline.forecaster.forecast(&obs.robot, &perceived.tracks, forecast)
-        })?;
-        check(StageKind::Forecaster, forecast)?;
-
-        plan.clear();
+        run_perception(&mut *pipeline.perception, &mut timings[0], obs, perceived)?;
+        run_forecaster(&mut *pipeline.forecaster, &mut timings[1], &obs.robot, &perceived.tracks, forecast)?;
         let social_in =
             SocialInput { robot: &obs.robot, tracks: &perceived.tracks, forecast, image: &perceived.image };
-        timed(&mut timings[2], StageKind::Social, || pipeline.social.plan(&social_in, plan))?;
-        check(StageKind::Social, plan)?;
-
-        *cmd = VelocityCmd::ZERO;
+        run_social(&mut *pipeline.social, &mut timings[2], &social_in, plan)?;
         let kin_in = KinematicInput {
             robot: &obs.robot,
             plan,
@@ -217,9 +210,91 @@ impl Executor {
             image: &perceived.image,
             scan: &obs.scan,
         };
-        timed(&mut timings[3], StageKind::Kinematic, || pipeline.kinematic.command(&kin_in, cmd))?;
-        check(StageKind::Kinematic, cmd)?;
-        Ok(())
+        run_kinematic(&mut *pipeline.kinematic, &mut timings[3], &kin_in, cmd)
+    }
+}
+
+/// Runs a perception stage as the executor does: refuses a non-finite robot state, clears the
+/// output, times the call, contains panics and checks the output. Multi-process stage nodes
+/// use these runners so that a stage behaves the same in or out of process.
+pub fn run_perception(
+    stage: &mut dyn Perception,
+    timing: &mut StageTiming,
+    obs: &Observation,
+    out: &mut Perceived,
+) -> Result<(), StageFault> {
+    if let Some(field) = obs.robot.first_non_finite() {
+        return Err(StageFault { stage: StageKind::Perception, kind: FaultKind::NonFinite(field) });
+    }
+    out.tracks.clear();
+    timed(timing, StageKind::Perception, || stage.perceive(obs, out))?;
+    check(StageKind::Perception, &out.tracks)
+}
+
+/// Runs a forecaster as the executor does (see [`run_perception`]).
+pub fn run_forecaster(
+    stage: &mut dyn Forecaster,
+    timing: &mut StageTiming,
+    robot: &crate::RobotState,
+    tracks: &crate::Tracks,
+    out: &mut Forecast,
+) -> Result<(), StageFault> {
+    out.clear();
+    timed(timing, StageKind::Forecaster, || stage.forecast(robot, tracks, out))?;
+    check(StageKind::Forecaster, out)
+}
+
+/// Runs a social planner as the executor does (see [`run_perception`]).
+pub fn run_social(
+    stage: &mut dyn SocialPlanner,
+    timing: &mut StageTiming,
+    input: &SocialInput<'_>,
+    out: &mut LocalPlan,
+) -> Result<(), StageFault> {
+    out.clear();
+    timed(timing, StageKind::Social, || stage.plan(input, out))?;
+    check(StageKind::Social, out)
+}
+
+/// Runs a kinematic planner as the executor does (see [`run_perception`]).
+pub fn run_kinematic(
+    stage: &mut dyn KinematicPlanner,
+    timing: &mut StageTiming,
+    input: &KinematicInput<'_>,
+    out: &mut VelocityCmd,
+) -> Result<(), StageFault> {
+    *out = VelocityCmd::ZERO;
+    timed(timing, StageKind::Kinematic, || stage.command(input, out))?;
+    check(StageKind::Kinematic, out)
+}
+
+/// What drives the robot: the in-process [`Executor`], or a client of stages running in other
+/// processes. The episode loop cannot tell them apart.
+pub trait Controller {
+    /// The pipeline's name and rate.
+    fn info(&self) -> &PipelineInfo;
+    /// Starts an episode.
+    fn reset(&mut self);
+    /// One tick: the command for this observation, and the fault if the robot had to stop.
+    fn tick(&mut self, obs: &Observation) -> TickReport;
+    /// Per-stage timing so far, in `StageKind::ALL` order (zeros when not measured here).
+    fn timings(&self) -> [StageTiming; 4] {
+        [StageTiming::default(); 4]
+    }
+}
+
+impl Controller for Executor {
+    fn info(&self) -> &PipelineInfo {
+        &self.pipeline.info
+    }
+    fn reset(&mut self) {
+        Executor::reset(self)
+    }
+    fn tick(&mut self, obs: &Observation) -> TickReport {
+        Executor::tick(self, obs)
+    }
+    fn timings(&self) -> [StageTiming; 4] {
+        self.timings
     }
 }
 

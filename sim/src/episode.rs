@@ -4,7 +4,7 @@
 //! The pipeline ticks every `round(period / dt)` simulation steps (at least every step); a
 //! stage fault stops the robot for that tick and is recorded, the episode goes on.
 
-use socnav_core::executor::StageTiming;
+use socnav_core::executor::{Controller, StageTiming};
 use socnav_core::{Executor, Observation, VelocityCmd};
 
 use crate::metrics::EpisodeMetrics;
@@ -86,6 +86,15 @@ pub fn run_episode(
     executor: &mut Executor,
     options: EpisodeOptions,
 ) -> Result<EpisodeOutcome, SpawnError> {
+    run_episode_with(scenario, executor, options)
+}
+
+/// Runs one episode of `scenario` with any [`Controller`].
+pub fn run_episode_with(
+    scenario: &Scenario,
+    executor: &mut impl Controller,
+    options: EpisodeOptions,
+) -> Result<EpisodeOutcome, SpawnError> {
     let mut world = World::new(scenario, options.seed)?;
     executor.reset();
     let dt = scenario.scenario.dt_s;
@@ -129,5 +138,5 @@ pub fn run_episode(
     }
     let recording = Recording { header, frames };
     let metrics = EpisodeMetrics::compute(&recording);
-    Ok(EpisodeOutcome { recording, metrics, faults, timings: *executor.timings(), ticks })
+    Ok(EpisodeOutcome { recording, metrics, faults, timings: executor.timings(), ticks })
 }

@@ -27,8 +27,9 @@ pub mod robot;
 pub mod scenario;
 pub mod world;
 
-pub use episode::{run_episode, EpisodeOptions, EpisodeOutcome};
+pub use episode::{run_episode, run_episode_with, EpisodeOptions, EpisodeOutcome};
 pub use metrics::EpisodeMetrics;
 pub use recording::{Frame, Recording};
 pub use scenario::Scenario;
+pub use socnav_core::executor::Controller;
 pub use world::World;

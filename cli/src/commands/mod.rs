@@ -2,5 +2,8 @@
 
 pub mod bench;
 pub mod demo;
+pub mod launch;
+pub mod node;
 pub mod plugins;
 pub mod run;
+pub mod sim_node;

@@ -11,4 +11,7 @@ mod pipeline;
 
 pub use document::{Document, Section};
 pub use error::{ConfigError, Location, UnknownPlugin};
-pub use pipeline::{PipelineConfig, PipelineInfo, PipelineSection, StageConfig};
+pub use pipeline::{
+    PipelineConfig, PipelineInfo, PipelineSection, RestartPolicy, StageConfig, TransportMode,
+    TransportSection,
+};

@@ -47,6 +47,56 @@ fn default_rate_hz() -> f64 {
     10.0
 }
 
+/// How a multi-process run synchronises its stages.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TransportMode {
+    /// Simulated time: every tick waits for each stage (bit-identical to an in-process run).
+    #[default]
+    Lockstep,
+    /// Wall-clock time at `rate_hz`: each stage uses the latest sample of its inputs.
+    Realtime,
+}
+
+/// What the launcher does when a stage process dies.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RestartPolicy {
+    /// Report it and leave it dead (the watchdog keeps the robot stopped).
+    #[default]
+    Never,
+    /// Start it again, up to `max_restarts` times.
+    OnFailure,
+}
+
+/// The optional `[transport]` table: multi-process settings (ignored in-process).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TransportSection {
+    /// Lockstep or real time.
+    pub mode: TransportMode,
+    /// Without a velocity command for this long, the command side sends zero velocity, ms.
+    pub watchdog_ms: u64,
+    /// How long the simulator side waits for every stage process to connect, s.
+    pub startup_timeout_s: f64,
+    /// What to do when a stage process dies.
+    pub restart: RestartPolicy,
+    /// Restarts allowed per stage.
+    pub max_restarts: u32,
+}
+
+impl Default for TransportSection {
+    fn default() -> Self {
+        Self {
+            mode: TransportMode::Lockstep,
+            watchdog_ms: 500,
+            startup_timeout_s: 30.0,
+            restart: RestartPolicy::Never,
+            max_restarts: 3,
+        }
+    }
+}
+
 /// What every stage may know about the pipeline it runs in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PipelineInfo {
@@ -68,6 +118,8 @@ impl PipelineInfo {
 #[allow(dead_code)] // the stage tables are read through `Section`s, not these fields
 struct PipelineShape {
     pipeline: toml::Table,
+    #[serde(default)]
+    transport: Option<toml::Table>,
     perception: toml::Table,
     forecaster: toml::Table,
     social: toml::Table,
@@ -235,6 +287,8 @@ impl StageConfig {
 pub struct PipelineConfig {
     /// The `[pipeline]` table.
     pub pipeline: PipelineSection,
+    /// `[transport]` (defaults when absent).
+    pub transport: TransportSection,
     /// `[perception]`.
     pub perception: StageConfig,
     /// `[forecaster]`.
@@ -274,6 +328,22 @@ impl PipelineConfig {
                 format!("must be non-empty ASCII letters, digits, '-' or '_', got {:?}", pipeline.name),
             ));
         }
+        let transport: TransportSection = match root.subsection("transport") {
+            Some(t) => {
+                let parsed: TransportSection = t.parse()?;
+                if parsed.watchdog_ms == 0 {
+                    return Err(t.error("watchdog_ms", "must be > 0"));
+                }
+                if !(parsed.startup_timeout_s > 0.0 && parsed.startup_timeout_s.is_finite()) {
+                    return Err(t.error(
+                        "startup_timeout_s",
+                        format!("must be > 0, got {}", parsed.startup_timeout_s),
+                    ));
+                }
+                parsed
+            }
+            None => TransportSection::default(),
+        };
         let info = PipelineInfo { name: pipeline.name.clone(), rate_hz: pipeline.rate_hz };
         let stage = |kind: StageKind| {
             let section = root.subsection(kind.table_name()).expect("shape checked");
@@ -284,6 +354,7 @@ impl PipelineConfig {
             forecaster: stage(StageKind::Forecaster)?,
             social: stage(StageKind::Social)?,
             kinematic: stage(StageKind::Kinematic)?,
+            transport,
             pipeline,
             document: doc,
         })

@@ -1,0 +1,251 @@
+//! Pipelines as separate processes over iceoryx2: lockstep runs are bit-identical to
+//! in-process runs, a killed stage stops the robot within the watchdog time and is named,
+//! the restart policy brings it back, a launch after `kill -9` works, and two pipelines run
+//! side by side without crosstalk.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn socnav() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
+    c.current_dir(repo());
+    c
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("socnav-mp-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The default pipeline renamed (its services are named after it) with a `[transport]` table.
+fn pipeline(dir: &Path, name: &str, transport: &str) -> PathBuf {
+    let text = std::fs::read_to_string(repo().join("configs/pipelines/default.toml")).unwrap();
+    let text = text.replacen("name = \"default\"", &format!("name = \"{name}\""), 1);
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, format!("{text}\n[transport]\n{transport}\n")).unwrap();
+    path
+}
+
+/// The frontal approach, shortened to `seconds`.
+fn short_scenario(dir: &Path, seconds: f64) -> PathBuf {
+    let text = std::fs::read_to_string(repo().join("configs/scenarios/frontal_approach.toml")).unwrap();
+    let path = dir.join("short.toml");
+    std::fs::write(&path, text.replace("duration_s = 25.0", &format!("duration_s = {seconds:.1}"))).unwrap();
+    path
+}
+
+/// Starts `socnav launch …` and streams its stderr lines.
+fn launch(args: &[&str], extra: &[&Path]) -> (Child, mpsc::Receiver<String>) {
+    let mut cmd = socnav();
+    cmd.arg("launch").args(args);
+    for p in extra {
+        cmd.arg(p);
+    }
+    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    (child, rx)
+}
+
+fn wait_for_line(rx: &mpsc::Receiver<String>, needle: &str, seen: &mut Vec<String>) -> String {
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while Instant::now() < deadline {
+        if let Ok(line) = rx.recv_timeout(Duration::from_millis(100)) {
+            seen.push(line.clone());
+            if line.contains(needle) {
+                return line;
+            }
+        }
+    }
+    panic!("no line containing {needle:?}; saw:\n{}", seen.join("\n"));
+}
+
+fn pid_in(line: &str) -> u32 {
+    line.split("pid ").nth(1).unwrap().split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
+}
+
+fn finish(mut child: Child, rx: mpsc::Receiver<String>, mut seen: Vec<String>) -> Vec<String> {
+    let status = child.wait().unwrap();
+    seen.extend(rx.try_iter());
+    // The stderr reader may still be draining.
+    std::thread::sleep(Duration::from_millis(100));
+    seen.extend(rx.try_iter());
+    assert!(status.success(), "launcher failed: {status}\n{}", seen.join("\n"));
+    seen
+}
+
+fn frames(recording: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(recording)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn lockstep_launch_records_exactly_what_run_records() {
+    let dir = temp_dir("lockstep");
+    let p = pipeline(&dir, "mp_lockstep", "mode = \"lockstep\"");
+    let (a, b) = (dir.join("A.jsonl"), dir.join("B.jsonl"));
+    let scenario = repo().join("configs/scenarios/circle_crossing.toml");
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&scenario, Path::new("--record"), &a, &p]);
+    let seen = finish(child, rx, Vec::new());
+    let out = socnav()
+        .arg("run")
+        .arg(&p)
+        .arg("--scenario")
+        .arg(&scenario)
+        .args(["--seed", "1", "--record"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(
+        std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+        "recordings differ\n{}",
+        seen.join("\n")
+    );
+}
+
+#[test]
+fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
+    let dir = temp_dir("kill");
+    let p = pipeline(&dir, "mp_kill", "mode = \"realtime\"\nwatchdog_ms = 300");
+    let s = short_scenario(&dir, 6.0);
+    let rec = dir.join("k.jsonl");
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, Path::new("--record"), &rec, &p]);
+    let mut seen = Vec::new();
+    let forecaster = pid_in(&wait_for_line(&rx, "started forecaster", &mut seen));
+    wait_for_line(&rx, "node mp_kill/kinematic: ready", &mut seen);
+    std::thread::sleep(Duration::from_millis(2000));
+    let killed_at = Instant::now();
+    assert!(Command::new("kill").args(["-9", &forecaster.to_string()]).status().unwrap().success());
+    let seen = finish(child, rx, seen);
+    let died = format!("launcher: stage `forecaster` (pid {forecaster}) died: signal: 9");
+    assert!(seen.iter().any(|l| l.contains(&died)), "{}", seen.join("\n"));
+    let _ = killed_at;
+    // From the first watchdog fault on, every command is zero and the robot comes to rest.
+    let fr = frames(&rec);
+    let first = fr
+        .iter()
+        .position(|f| f["fault"].as_str().is_some_and(|m| m.contains("watchdog")))
+        .expect("watchdog fired");
+    assert!(first > 5, "the robot ran before the kill");
+    for f in &fr[first..] {
+        assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
+    }
+    let last = fr.last().unwrap();
+    assert!(
+        last["robot"]["vx"].as_f64().unwrap().abs() < 1e-9
+            && last["robot"]["vy"].as_f64().unwrap().abs() < 1e-9
+    );
+    // Commands stopped within the watchdog (300 ms) plus one 100 ms tick of the last good one.
+    let last_good =
+        fr[..first].iter().rposition(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])).unwrap_or(0);
+    let gap = fr[first]["t_s"].as_f64().unwrap() - fr[last_good]["t_s"].as_f64().unwrap();
+    assert!(gap <= 0.3 + 0.1 + 1e-9, "zero velocity only {gap} s after the last command");
+}
+
+#[test]
+fn restart_policy_brings_a_dead_stage_back() {
+    let dir = temp_dir("restart");
+    let p = pipeline(
+        &dir,
+        "mp_restart",
+        "mode = \"realtime\"\nwatchdog_ms = 300\nrestart = \"on-failure\"\nmax_restarts = 2",
+    );
+    let s = short_scenario(&dir, 7.0);
+    let rec = dir.join("r.jsonl");
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, Path::new("--record"), &rec, &p]);
+    let mut seen = Vec::new();
+    let forecaster = pid_in(&wait_for_line(&rx, "started forecaster", &mut seen));
+    wait_for_line(&rx, "node mp_restart/kinematic: ready", &mut seen);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(Command::new("kill").args(["-9", &forecaster.to_string()]).status().unwrap().success());
+    wait_for_line(&rx, "restarted `forecaster`", &mut seen);
+    let _ = finish(child, rx, seen);
+    // The restarted forecaster serves again: the episode ends under live commands (whether
+    // the watchdog fired in between depends on how fast the restart was).
+    let fr = frames(&rec);
+    let tail = &fr[fr.len() - 10..];
+    assert!(tail.iter().all(|f| f["fault"].is_null()), "faults at the end: {:?}", tail.last());
+    assert!(
+        tail.iter().any(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])),
+        "the robot is not driven any more"
+    );
+}
+
+#[test]
+fn a_launch_after_kill_minus_nine_works() {
+    let dir = temp_dir("stale");
+    let p = pipeline(&dir, "mp_stale", "mode = \"realtime\"\nwatchdog_ms = 300");
+    let s = short_scenario(&dir, 20.0);
+    let (mut child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, &p]);
+    let mut seen = Vec::new();
+    let mut pids = Vec::new();
+    for stage in ["perception", "forecaster", "social", "kinematic", "simulator"] {
+        pids.push(pid_in(&wait_for_line(&rx, &format!("started {stage}"), &mut seen)));
+    }
+    wait_for_line(&rx, "node mp_stale/kinematic: ready", &mut seen);
+    std::thread::sleep(Duration::from_millis(500));
+    // Everything dies at once, without any chance to clean up.
+    let _ = child.kill();
+    for pid in pids {
+        let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+    }
+    let _ = child.wait();
+    std::thread::sleep(Duration::from_millis(200));
+    // Same pipeline name, same services: the next launch must clean up and run.
+    let lock = pipeline(&dir, "mp_stale", "mode = \"lockstep\"");
+    let (child, rx) = launch(&["--seed", "2", "--scenario"], &[&s, &lock]);
+    let seen = finish(child, rx, Vec::new());
+    assert!(seen.iter().any(|l| l.contains("removed the shared memory")), "{}", seen.join("\n"));
+}
+
+#[test]
+fn two_pipelines_run_side_by_side_without_crosstalk() {
+    let dir = temp_dir("side");
+    let scenario = repo().join("configs/scenarios/crossing.toml");
+    let mut runs = Vec::new();
+    for (name, seed) in [("mp_left", "3"), ("mp_right", "4")] {
+        let p = pipeline(&dir, name, "mode = \"lockstep\"");
+        let rec = dir.join(format!("{name}.jsonl"));
+        let (child, rx) =
+            launch(&["--seed", seed, "--scenario"], &[&scenario, Path::new("--record"), &rec, &p]);
+        runs.push((p, rec, seed, child, rx));
+    }
+    for (p, rec, seed, child, rx) in runs {
+        let _ = finish(child, rx, Vec::new());
+        let solo = dir.join("solo.jsonl");
+        let out = socnav()
+            .arg("run")
+            .arg(&p)
+            .arg("--scenario")
+            .arg(&scenario)
+            .args(["--seed", seed, "--record"])
+            .arg(&solo)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        assert!(
+            std::fs::read(&rec).unwrap() == std::fs::read(&solo).unwrap(),
+            "{} saw the other pipeline",
+            p.display()
+        );
+    }
+}

@@ -1,0 +1,164 @@
+//! [`RemoteController`]: the command side of a multi-process pipeline — the simulator, or a
+//! real-robot adapter. It publishes each observation and returns the command the kinematic
+//! stage answers with; when none comes within the watchdog time it returns zero velocity and
+//! a watchdog fault, so a dead or stalled stage always stops the robot.
+
+use std::time::{Duration, Instant};
+
+use iceoryx2::node::Node;
+use iceoryx2::prelude::*;
+use socnav_core::config::{PipelineInfo, TransportMode, TransportSection};
+use socnav_core::{FaultKind, Observation, PipelineConfig, StageFault, StageKind, TickReport, VelocityCmd};
+
+use crate::endpoints::{Input, Output, Topic};
+use crate::{ipc_err, TransportError};
+
+/// The command side's connection to the stage processes.
+pub struct RemoteController<S: Service> {
+    _node: Node<S>,
+    info: PipelineInfo,
+    transport: TransportSection,
+    obs: Output<S, Observation>,
+    cmd: Input<S, VelocityCmd>,
+    episode: u64,
+    tick: u64,
+    next_deadline: Option<Instant>,
+    last_cmd_at: Option<Instant>,
+}
+
+impl<S: Service> RemoteController<S> {
+    /// Opens the pipeline's services from the command side.
+    pub fn new(cfg: &PipelineConfig) -> Result<Self, TransportError> {
+        let name = format!("socnav-{}-command-side", cfg.pipeline.name);
+        let node_name: NodeName = name.as_str().try_into().map_err(|e| ipc_err(&name, e))?;
+        let node =
+            NodeBuilder::new().name(&node_name).create::<S>().map_err(|e| ipc_err("creating the node", e))?;
+        let p = cfg.pipeline.name.as_str();
+        Ok(Self {
+            obs: Output::open(&node, p, Topic::Observation)?,
+            cmd: Input::open(&node, p, Topic::Cmd)?,
+            _node: node,
+            info: cfg.info(),
+            transport: cfg.transport.clone(),
+            episode: 0,
+            tick: 0,
+            next_deadline: None,
+            last_cmd_at: None,
+        })
+    }
+
+    /// Waits until the four stages are connected (each subscribes to the observation and the
+    /// kinematic stage publishes commands), up to `startup_timeout_s`.
+    pub fn wait_for_stages(&self) -> Result<(), TransportError> {
+        let deadline = Instant::now() + Duration::from_secs_f64(self.transport.startup_timeout_s);
+        loop {
+            let (subs, pubs) = (self.obs.subscribers(), self.cmd.publishers());
+            if subs >= 4 && pubs >= 1 {
+                return Ok(());
+            }
+            if Instant::now() > deadline {
+                return Err(TransportError::Startup(format!(
+                    "pipeline {}: only {subs} of 4 stages subscribed to the observation and {pubs} command publisher(s) after {} s; start every stage with `socnav node PIPELINE --stage NAME`",
+                    self.info.name, self.transport.startup_timeout_s
+                )));
+            }
+            let _ = self.cmd.listener.timed_wait(|_| {}, Duration::from_millis(20));
+        }
+    }
+
+    fn watchdog(&self) -> TickReport {
+        TickReport {
+            cmd: VelocityCmd::ZERO,
+            fault: Some(StageFault {
+                stage: StageKind::Kinematic,
+                kind: FaultKind::Watchdog(self.transport.watchdog_ms),
+            }),
+        }
+    }
+
+    fn report_of_latest(&self) -> Option<TickReport> {
+        self.cmd.with_latest(|e| TickReport { cmd: e.payload, fault: e.fault.to_fault() })
+    }
+
+    fn tick_lockstep(&mut self) -> Result<TickReport, TransportError> {
+        let want = (self.episode, self.tick);
+        let deadline = Instant::now() + Duration::from_millis(self.transport.watchdog_ms);
+        loop {
+            self.cmd.drain()?;
+            if self.cmd.stamp() == Some(want) {
+                return Ok(self.report_of_latest().expect("stamp implies a sample"));
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                return Ok(self.watchdog());
+            }
+            self.cmd
+                .listener
+                .timed_wait(|_| {}, deadline - now)
+                .map_err(|e| ipc_err("waiting for a command", e))?;
+        }
+    }
+
+    fn tick_realtime(&mut self) -> Result<TickReport, TransportError> {
+        let period = Duration::from_secs_f64(self.info.period_s());
+        let deadline = *self.next_deadline.get_or_insert_with(|| Instant::now() + period);
+        loop {
+            if self.cmd.drain()? && self.cmd.stamp().is_some_and(|(ep, _)| ep == self.episode) {
+                self.last_cmd_at = Some(Instant::now());
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                break;
+            }
+            self.cmd
+                .listener
+                .timed_wait(|_| {}, deadline - now)
+                .map_err(|e| ipc_err("waiting for a command", e))?;
+        }
+        self.next_deadline = Some(deadline + period);
+        let fresh = self
+            .last_cmd_at
+            .is_some_and(|t| t.elapsed() <= Duration::from_millis(self.transport.watchdog_ms));
+        Ok(if fresh { self.report_of_latest().unwrap_or_else(|| self.watchdog()) } else { self.watchdog() })
+    }
+
+    /// Publishes `obs` and returns the command for it (or the watchdog's zero).
+    pub fn try_tick(&mut self, obs: &Observation) -> Result<TickReport, TransportError> {
+        let (episode, tick) = (self.episode, self.tick);
+        self.obs.publish(|e| {
+            e.episode = episode;
+            e.tick = tick;
+            e.payload = *obs;
+        })?;
+        let report = match self.transport.mode {
+            TransportMode::Lockstep => self.tick_lockstep(),
+            TransportMode::Realtime => self.tick_realtime(),
+        };
+        self.tick += 1;
+        report
+    }
+}
+
+impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
+    fn info(&self) -> &PipelineInfo {
+        &self.info
+    }
+
+    fn reset(&mut self) {
+        self.episode += 1;
+        self.tick = 0;
+        self.next_deadline = None;
+        self.last_cmd_at = None;
+        self.cmd.clear();
+    }
+
+    fn tick(&mut self, obs: &Observation) -> TickReport {
+        self.try_tick(obs).unwrap_or_else(|e| TickReport {
+            cmd: VelocityCmd::ZERO,
+            fault: Some(StageFault {
+                stage: StageKind::Kinematic,
+                kind: FaultKind::Error(socnav_core::StageError::Failed(format!("transport: {e}"))),
+            }),
+        })
+    }
+}
