@@ -202,3 +202,97 @@ pub fn abi_to_text(rows: &[AbiRow]) -> String {
     }
     s
 }
+
+/// One transport's hop latency for one payload.
+#[derive(Clone, Debug, Serialize)]
+pub struct HopRow {
+    /// How the message travels.
+    pub transport: String,
+    /// Payload type.
+    pub payload: String,
+    /// Payload size, bytes.
+    pub bytes: usize,
+    /// Median one-hop latency, µs.
+    pub p50_us: f64,
+    /// 99th-percentile one-hop latency, µs.
+    pub p99_us: f64,
+}
+
+fn row(transport: &str, payload: &str, bytes: usize, mut ns: Vec<f64>) -> HopRow {
+    ns.sort_by(f64::total_cmp);
+    HopRow {
+        transport: transport.into(),
+        payload: payload.into(),
+        bytes,
+        p50_us: percentile(&ns, 0.5) / 1e3,
+        p99_us: percentile(&ns, 0.99) / 1e3,
+    }
+}
+
+/// In-process hand-over to another thread: a boxed copy through a channel, ping-pong.
+fn thread_hops<T: Copy + Default + Send + 'static>(rounds: usize) -> Vec<f64> {
+    let (to_echo, echo_rx) = std::sync::mpsc::channel::<Box<T>>();
+    let (to_main, main_rx) = std::sync::mpsc::channel::<Box<T>>();
+    let echo = std::thread::spawn(move || {
+        for m in echo_rx.iter().take(rounds) {
+            let _ = to_main.send(Box::new(*m));
+        }
+    });
+    let msg = Box::<T>::default();
+    let mut out = Vec::with_capacity(rounds);
+    for _ in 0..rounds {
+        let t = Instant::now();
+        let _ = to_echo.send(Box::new(*msg));
+        let _ = main_rx.recv();
+        out.push(t.elapsed().as_nanos() as f64 / 2.0);
+    }
+    let _ = echo.join();
+    out
+}
+
+fn hops_for<T: socnav_transport::WirePayload + Send>(
+    name: &str,
+    rounds: usize,
+) -> Result<Vec<HopRow>, RunError> {
+    use socnav_transport::latency::iceoryx2_hops;
+    use socnav_transport::{Envelope, Ipc, Local};
+    let bytes = std::mem::size_of::<Envelope<T>>();
+    let tag = format!("bench_{}_{}", name.to_lowercase(), std::process::id());
+    let err = |e: socnav_transport::TransportError| RunError::Transport(e.to_string());
+    Ok(vec![
+        row("in-process (thread hand-over)", name, bytes, thread_hops::<Envelope<T>>(rounds)),
+        row(
+            "iceoryx2 local",
+            name,
+            bytes,
+            iceoryx2_hops::<Local, T>(&format!("{tag}_local"), rounds).map_err(err)?,
+        ),
+        row(
+            "iceoryx2 ipc",
+            name,
+            bytes,
+            iceoryx2_hops::<Ipc, T>(&format!("{tag}_ipc"), rounds).map_err(err)?,
+        ),
+    ])
+}
+
+/// Hop latency of `LaserScan` and `Forecast` envelopes: in-process vs iceoryx2 local vs ipc.
+pub fn transport_hops(rounds: usize) -> Result<Vec<HopRow>, RunError> {
+    socnav_transport::init_logging();
+    let mut rows = hops_for::<socnav_core::LaserScan>("LaserScan", rounds)?;
+    rows.extend(hops_for::<socnav_core::Forecast>("Forecast", rounds)?);
+    Ok(rows)
+}
+
+/// The hop rows as a table.
+pub fn hops_to_text(rows: &[HopRow]) -> String {
+    let mut s = String::from("one hop (publish → wake → receive), ping-pong between two threads\n");
+    s.push_str("transport                       payload      bytes   p50 [µs]   p99 [µs]\n");
+    for r in rows {
+        s.push_str(&format!(
+            "{:<30}  {:<10} {:>7}  {:>9.1}  {:>9.1}\n",
+            r.transport, r.payload, r.bytes, r.p50_us, r.p99_us
+        ));
+    }
+    s
+}

@@ -39,6 +39,9 @@ pub enum RunError {
     /// The scenario could not be sampled.
     #[error(transparent)]
     Spawn(#[from] SpawnError),
+    /// The inter-process transport failed.
+    #[error("transport: {0}")]
+    Transport(String),
 }
 
 /// Loads a pipeline file and builds its stages with the built-in plugins.

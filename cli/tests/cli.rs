@@ -132,3 +132,13 @@ fn bench_times_the_abi_against_compiled_in() {
     assert_eq!(v.as_array().unwrap().len(), 4);
     assert!(v[2]["library_ns"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn bench_measures_transport_hops() {
+    let out = socnav().args(["bench", "--transport", "--rounds", "50", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 6, "3 transports × 2 payloads");
+    assert!(rows.iter().all(|r| r["p50_us"].as_f64().unwrap() > 0.0));
+}

@@ -22,6 +22,7 @@
 mod cleanup;
 mod controller;
 mod endpoints;
+pub mod latency;
 mod stage_node;
 mod wire;
 

@@ -13,6 +13,9 @@ pub trait WirePayload: Copy + Default + std::fmt::Debug + 'static {
     const WIRE_NAME: &'static str;
 }
 
+impl WirePayload for socnav_core::LaserScan {
+    const WIRE_NAME: &'static str = "socnav::Envelope<LaserScan>/1";
+}
 impl WirePayload for Observation {
     const WIRE_NAME: &'static str = "socnav::Envelope<Observation>/1";
 }

@@ -21,10 +21,26 @@ pub struct BenchArgs {
     /// `target/release/examples/libforecast_cv_library.so`).
     #[arg(long)]
     pub abi_library: Option<std::path::PathBuf>,
+    /// Instead: hop latency of LaserScan and Forecast messages, in-process vs iceoryx2 local
+    /// vs ipc.
+    #[arg(long)]
+    pub transport: bool,
+    /// Round trips per transport and payload for `--transport`.
+    #[arg(long, default_value_t = 5000)]
+    pub rounds: usize,
 }
 
 /// Runs `socnav bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
+    if a.transport {
+        let rows = socnav_cli::bench::transport_hops(a.rounds)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench::hops_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     if let Some(lib) = &a.abi_library {
         let rows = socnav_cli::bench::abi_overhead(lib, &[0, 5, 20, 50], 200_000)?;
         if a.json {

@@ -8,10 +8,32 @@ use std::process::ExitCode;
 use anyhow::Context;
 use socnav_core::PipelineConfig;
 use socnav_sim::episode::{run_episode_with, EpisodeOptions};
+use socnav_sim::Controller;
 use socnav_sim::Scenario;
 use socnav_transport::{cleanup_dead_nodes, init_logging, Ipc, RemoteController};
 
 use super::run::RunArgs;
+
+/// Times each tick of the wrapped controller (wall clock, the whole round trip).
+struct TimedController<C> {
+    inner: C,
+    ticks_ns: Vec<u64>,
+}
+
+impl<C: Controller> Controller for TimedController<C> {
+    fn info(&self) -> &socnav_core::config::PipelineInfo {
+        self.inner.info()
+    }
+    fn reset(&mut self) {
+        self.inner.reset()
+    }
+    fn tick(&mut self, obs: &socnav_core::Observation) -> socnav_core::TickReport {
+        let t = std::time::Instant::now();
+        let r = self.inner.tick(obs);
+        self.ticks_ns.push(t.elapsed().as_nanos() as u64);
+        r
+    }
+}
 
 /// Runs `socnav sim-node` (same arguments as `socnav run`).
 pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
@@ -19,9 +41,22 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let scenario = Scenario::load(&a.scenario)?;
     cleanup_dead_nodes();
-    let mut controller = RemoteController::<Ipc>::new(&cfg).context("opening the pipeline's services")?;
+    let controller = RemoteController::<Ipc>::new(&cfg).context("opening the pipeline's services")?;
     controller.wait_for_stages()?;
-    let outcome = run_episode_with(&scenario, &mut controller, EpisodeOptions { seed: a.seed })?;
+    let mut timed = TimedController { inner: controller, ticks_ns: Vec::new() };
+    let outcome = run_episode_with(&scenario, &mut timed, EpisodeOptions { seed: a.seed })?;
+    let mut ns = timed.ticks_ns;
+    ns.sort_unstable();
+    if !ns.is_empty() {
+        let mean = ns.iter().sum::<u64>() as f64 / ns.len() as f64;
+        eprintln!(
+            "sim-node: {} ticks; observation → 4 stage processes → command: mean {:.3} ms, p50 {:.3} ms, p99 {:.3} ms",
+            ns.len(),
+            mean / 1e6,
+            ns[ns.len() / 2] as f64 / 1e6,
+            ns[(ns.len() - 1) * 99 / 100] as f64 / 1e6
+        );
+    }
     let pictures: Vec<_> = a.picture.iter().cloned().collect();
     super::run::finish(&outcome, a.record.as_ref(), &pictures, a.json)?;
     Ok(ExitCode::SUCCESS)
