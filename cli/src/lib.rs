@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod perception_eval;
 pub mod report;
 
 use std::path::Path;
@@ -23,6 +24,7 @@ pub fn builtin_registry() -> Registry {
     let mut r = Registry::new();
     socnav_plugin_host::install(&mut r);
     socnav_perception_groundtruth::register(&mut r);
+    socnav_perception_lidar::register(&mut r);
     socnav_forecast_cv::register(&mut r);
     socnav_social_goal::register(&mut r);
     socnav_planner_dwa::register(&mut r);

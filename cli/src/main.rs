@@ -5,6 +5,7 @@
 //! - `socnav plugins`
 //! - `socnav bench [--pedestrians 5,20,50] [--ticks N] [--json]`
 //! - `socnav launch PIPELINE --scenario SCENARIO [--seed N] [--record FILE]`
+//! - `socnav perception-eval SCENARIO [--people 5,20,50] [--noise 0,0.03] [--json]`
 //! - `socnav node PIPELINE --stage NAME`, `socnav sim-node PIPELINE --scenario SCENARIO`
 
 mod commands;
@@ -38,6 +39,8 @@ enum Command {
     Node(commands::node::NodeArgs),
     /// Run the simulator as the command side of a multi-process pipeline.
     SimNode(commands::run::RunArgs),
+    /// Score the lidar perception against simulator truth (precision, recall, MOTA, RMSE).
+    PerceptionEval(commands::perception_eval::PerceptionEvalArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -56,6 +59,7 @@ fn main() -> std::process::ExitCode {
         Command::Launch(a) => commands::launch::run(a),
         Command::Node(a) => commands::node::run(a),
         Command::SimNode(a) => commands::sim_node::run(a),
+        Command::PerceptionEval(a) => commands::perception_eval::run(a),
     };
     match result {
         Ok(code) => code,

@@ -142,3 +142,14 @@ fn bench_measures_transport_hops() {
     assert_eq!(rows.len(), 6, "3 transports × 2 payloads");
     assert!(rows.iter().all(|r| r["p50_us"].as_f64().unwrap() > 0.0));
 }
+
+#[test]
+fn perception_eval_prints_the_report() {
+    let out = socnav()
+        .args(["perception-eval", "configs/scenarios/crossing.toml", "--seeds", "1", "--noise", "0"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("MOTA") && text.contains("precision") && text.contains("crossing"), "{text}");
+}

@@ -199,6 +199,13 @@ fn perception_plugins_conform() {
     let lib = library(&example_library("perception_groundtruth_library"));
     let loaded = run_perception(&mut *r.build_perception(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
     assert!(compiled == loaded, "groundtruth: compiled-in and library outputs differ");
+    let compiled = run_perception(
+        &mut *r.build_perception(&cfg(StageKind::Perception, "plugin = \"lidar\"")).unwrap(),
+        &obs,
+    );
+    let lib = library(&example_library("perception_lidar_library"));
+    let loaded = run_perception(&mut *r.build_perception(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
+    assert!(compiled == loaded, "lidar: compiled-in and library outputs differ");
 }
 
 #[test]

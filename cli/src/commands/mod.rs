@@ -4,6 +4,7 @@ pub mod bench;
 pub mod demo;
 pub mod launch;
 pub mod node;
+pub mod perception_eval;
 pub mod plugins;
 pub mod run;
 pub mod sim_node;

@@ -1,0 +1,57 @@
+//! `socnav perception-eval SCENARIO`: see [`socnav_cli::perception_eval`].
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use socnav_sim::Scenario;
+
+/// Arguments of `socnav perception-eval`.
+#[derive(Args)]
+pub struct PerceptionEvalArgs {
+    /// Scenario TOML file.
+    pub scenario: PathBuf,
+    /// Crowd sizes (for scenarios with a circle generator; others keep their own people).
+    #[arg(long, value_delimiter = ',', default_values_t = [5usize, 20, 50])]
+    pub people: Vec<usize>,
+    /// Lidar range-noise σ values to try, m.
+    #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.03])]
+    pub noise: Vec<f64>,
+    /// Lidar beams (default: the scenario's).
+    #[arg(long)]
+    pub beams: Option<usize>,
+    /// Seeds 1..=N.
+    #[arg(long, default_value_t = 3)]
+    pub seeds: u64,
+    /// A track within this distance of a person matches it, m.
+    #[arg(long, default_value_t = 0.5)]
+    pub match_m: f64,
+    /// Print the rows as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `socnav perception-eval`.
+pub fn run(a: PerceptionEvalArgs) -> anyhow::Result<ExitCode> {
+    let scenario = Scenario::load(&a.scenario)?;
+    let seeds: Vec<u64> = (1..=a.seeds).collect();
+    let people: Vec<Option<usize>> = if scenario.pedestrians.circle.is_some() {
+        a.people.iter().map(|n| Some(*n)).collect()
+    } else {
+        vec![None]
+    };
+    let mut rows = Vec::new();
+    for n in &people {
+        for &noise in &a.noise {
+            rows.push(socnav_cli::perception_eval::evaluate(
+                &scenario, *n, noise, a.beams, &seeds, a.match_m,
+            )?);
+        }
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    } else {
+        print!("{}", socnav_cli::perception_eval::to_text(&scenario.scenario.name, &rows));
+    }
+    Ok(ExitCode::SUCCESS)
+}

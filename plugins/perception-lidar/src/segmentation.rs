@@ -1,0 +1,236 @@
+//! Scan → world points → segments (adaptive breakpoint detector, Borges & Aldon 2004) →
+//! person detections.
+//!
+//! Two consecutive returns `r_{n-1}`, `r_n` (Δφ apart) belong to the same segment when their
+//! distance is below `D_max = r_{n-1}·sin(Δφ)/sin(λ − Δφ) + 3σ_r`. Invalid beams (NaN, ±inf,
+//! below the minimum or beyond the maximum range) end a segment. The first and last segments
+//! are merged when they meet across the scan's seam.
+
+use socnav_core::distance_field::DistanceField;
+use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
+
+use crate::params::LidarParams;
+
+/// One valid return.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Return {
+    /// Beam index.
+    pub beam: usize,
+    /// Range, m.
+    pub range_m: f64,
+    /// World position.
+    pub point: Vec2,
+    /// Near the known static map.
+    pub is_static: bool,
+}
+
+/// A person detection: estimated body centre and the number of returns on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Detection {
+    /// Estimated centre, world frame.
+    pub position: Vec2,
+    /// Returns in the cluster.
+    pub points: usize,
+}
+
+/// Scratch for one scan, sized once.
+pub struct Segmenter {
+    returns: Vec<Return>,
+    /// Segment boundaries into `returns`: `[start, end)`.
+    segments: Vec<(usize, usize)>,
+}
+
+impl Default for Segmenter {
+    fn default() -> Self {
+        Self { returns: Vec::with_capacity(MAX_BEAMS), segments: Vec::with_capacity(MAX_BEAMS) }
+    }
+}
+
+impl Segmenter {
+    /// The valid returns of the last scan.
+    pub fn returns(&self) -> &[Return] {
+        &self.returns
+    }
+
+    /// Segments the scan and writes person detections into `out`.
+    pub fn detect(
+        &mut self,
+        p: &LidarParams,
+        scan: &LaserScan,
+        pose: Pose2,
+        known_map: &DistanceField,
+        out: &mut Vec<Detection>,
+    ) {
+        out.clear();
+        self.returns.clear();
+        self.segments.clear();
+        let max_range =
+            p.max_range_m.min(if scan.range_max_m > 0.0 { scan.range_max_m } else { f64::INFINITY });
+        for (i, &r) in scan.ranges().iter().enumerate() {
+            let r = r as f64;
+            if !r.is_finite() || r <= 0.0 || r < scan.range_min_m || r > max_range {
+                continue;
+            }
+            let angle = pose.theta_rad + scan.beam_angle_rad(i);
+            let point = pose.position + Vec2::from_angle(angle) * r;
+            let is_static = known_map.distance_m(point) <= p.static_margin_m;
+            self.returns.push(Return { beam: i, range_m: r, point, is_static });
+        }
+        if self.returns.is_empty() {
+            return;
+        }
+        let dphi = scan.angle_increment_rad.abs();
+        let lambda = p.breakpoint_lambda_deg.to_radians();
+        let same = |a: &Return, b: &Return, beams: usize| {
+            if beams == 0 || dphi <= 0.0 {
+                return false;
+            }
+            let gap = dphi * beams as f64;
+            if gap >= lambda {
+                return false;
+            }
+            let d_max = a.range_m * gap.sin() / (lambda - gap).sin() + 3.0 * p.range_sigma_m;
+            a.point.distance(b.point) <= d_max
+        };
+        let mut start = 0;
+        for i in 1..self.returns.len() {
+            let (a, b) = (&self.returns[i - 1], &self.returns[i]);
+            if !same(a, b, b.beam - a.beam) || a.is_static != b.is_static {
+                self.segments.push((start, i));
+                start = i;
+            }
+        }
+        self.segments.push((start, self.returns.len()));
+        // Merge across the seam (last beam → first beam).
+        let count = scan.count as usize;
+        if self.segments.len() > 1 {
+            let (first, last) = (self.returns[0], self.returns[self.returns.len() - 1]);
+            let seam_beams = count - last.beam + first.beam;
+            if first.is_static == last.is_static && same(&last, &first, seam_beams) {
+                let (ls, _) = self.segments.pop().expect("more than one");
+                // The merged segment starts in the last one and wraps into the first.
+                let (_, fe) = self.segments[0];
+                self.segments[0] = (ls, fe + self.returns.len());
+            }
+        }
+        let n = self.returns.len();
+        for &(s, e) in &self.segments {
+            let idx = |k: usize| if k >= n { k - n } else { k };
+            let len = e - s; // a seam-merged segment runs past `n` and wraps
+            let first = self.returns[idx(s)];
+            if first.is_static || len < p.min_points {
+                continue;
+            }
+            let last = self.returns[idx(s + len - 1)];
+            let width = first.point.distance(last.point);
+            if width < p.min_width_m || width > p.max_width_m {
+                continue;
+            }
+            let mut centroid = Vec2::ZERO;
+            for k in s..s + len {
+                centroid += self.returns[idx(k)].point;
+            }
+            centroid = centroid / len as f64;
+            // The visible half of a circle has its centroid 2r/π in front of the centre.
+            let away = (centroid - pose.position).normalized_or_zero();
+            let position = centroid + away * (2.0 * p.person_radius_m / std::f64::consts::PI);
+            out.push(Detection { position, points: len });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scan_of(ranges: &[(usize, f32)], beams: usize) -> LaserScan {
+        let mut s = LaserScan::EMPTY;
+        s.set_count(beams).unwrap();
+        s.angle_min_rad = -std::f64::consts::PI;
+        s.angle_increment_rad = std::f64::consts::TAU / beams as f64;
+        s.range_min_m = 0.05;
+        s.range_max_m = 10.0;
+        for r in s.ranges_m.iter_mut().take(beams) {
+            *r = f32::INFINITY;
+        }
+        for &(i, r) in ranges {
+            s.ranges_m[i] = r;
+        }
+        s
+    }
+
+    #[test]
+    fn a_person_sized_cluster_is_detected_at_its_centre() {
+        // A 0.3 m circle centred 3 m ahead (beam 180 of 360 points along +x).
+        let mut pts = Vec::new();
+        for i in 170..=190 {
+            let a = -std::f64::consts::PI + (i as f64) * std::f64::consts::TAU / 360.0;
+            let dir = Vec2::from_angle(a);
+            if let Some(t) = ray_circle(dir, Vec2::new(3.0, 0.0), 0.3) {
+                pts.push((i, t as f32));
+            }
+        }
+        let scan = scan_of(&pts, 360);
+        let mut seg = Segmenter::default();
+        let mut out = Vec::new();
+        seg.detect(
+            &LidarParams::default(),
+            &scan,
+            Pose2::new(0.0, 0.0, 0.0),
+            &DistanceField::default(),
+            &mut out,
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].position.distance(Vec2::new(3.0, 0.0)) < 0.08, "{:?}", out[0]);
+    }
+
+    #[test]
+    fn nan_inf_zero_and_empty_scans_are_harmless() {
+        let scan = scan_of(&[(3, f32::NAN), (4, 0.0), (5, f32::NEG_INFINITY), (6, 1e9)], 360);
+        let mut seg = Segmenter::default();
+        let mut out = Vec::new();
+        seg.detect(
+            &LidarParams::default(),
+            &scan,
+            Pose2::new(0.0, 0.0, 0.0),
+            &DistanceField::default(),
+            &mut out,
+        );
+        assert!(out.is_empty());
+        seg.detect(
+            &LidarParams::default(),
+            &LaserScan::EMPTY,
+            Pose2::new(0.0, 0.0, 0.0),
+            &DistanceField::default(),
+            &mut out,
+        );
+        assert!(out.is_empty());
+    }
+
+    #[test]
+    fn a_wall_is_not_a_person() {
+        // A straight wall at x = 2 across many beams.
+        let mut pts = Vec::new();
+        for i in 150..=210 {
+            let a = -std::f64::consts::PI + (i as f64) * std::f64::consts::TAU / 360.0;
+            pts.push((i, (2.0 / a.cos()).abs() as f32));
+        }
+        let scan = scan_of(&pts, 360);
+        let mut seg = Segmenter::default();
+        let mut out = Vec::new();
+        seg.detect(
+            &LidarParams::default(),
+            &scan,
+            Pose2::new(0.0, 0.0, 0.0),
+            &DistanceField::default(),
+            &mut out,
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    fn ray_circle(d: Vec2, c: Vec2, r: f64) -> Option<f64> {
+        let b = d.dot(c);
+        let disc = b * b - (c.norm_squared() - r * r);
+        (disc >= 0.0 && b > 0.0).then(|| b - disc.sqrt())
+    }
+}

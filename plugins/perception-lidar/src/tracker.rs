@@ -1,0 +1,250 @@
+//! Multi-target tracking of person detections: a constant-velocity Kalman filter per track,
+//! global-nearest-neighbour association inside a gate, and a track lifecycle — born
+//! tentative, confirmed after `confirm_hits` hits, coasting on its prediction while missed,
+//! deleted after `max_missed` consecutive misses.
+//!
+//! Association: every (track, detection) pair whose predicted distance is inside `gate_m` is
+//! a candidate; pairs are taken cheapest first (ties by index), each track and detection at
+//! most once (global nearest neighbour). Unmatched detections start tentative tracks.
+
+use socnav_core::{TrackedAgent, Tracks, Vec2, MAX_AGENTS};
+
+use crate::params::LidarParams;
+use crate::segmentation::Detection;
+
+type Mat4 = [[f64; 4]; 4];
+
+/// One track's filter and bookkeeping.
+#[derive(Clone, Copy, Debug)]
+pub struct Track {
+    /// Identity.
+    pub id: u32,
+    /// State `[x, y, vx, vy]`.
+    pub x: [f64; 4],
+    /// Covariance.
+    pub p: Mat4,
+    /// Hits so far.
+    pub hits: u32,
+    /// Consecutive misses.
+    pub missed: u32,
+    /// Confirmed (reported).
+    pub confirmed: bool,
+}
+
+fn predict(t: &mut Track, dt: f64, q: f64) {
+    let x = t.x;
+    t.x = [x[0] + dt * x[2], x[1] + dt * x[3], x[2], x[3]];
+    // P = F P Fᵀ + Q, F = [I dt·I; 0 I], white-noise acceleration Q.
+    let p = t.p;
+    let mut fp = [[0.0; 4]; 4];
+    for j in 0..4 {
+        fp[0][j] = p[0][j] + dt * p[2][j];
+        fp[1][j] = p[1][j] + dt * p[3][j];
+        fp[2][j] = p[2][j];
+        fp[3][j] = p[3][j];
+    }
+    let mut n = [[0.0; 4]; 4];
+    for (i, row) in fp.iter().enumerate() {
+        n[i][0] = row[0] + dt * row[2];
+        n[i][1] = row[1] + dt * row[3];
+        n[i][2] = row[2];
+        n[i][3] = row[3];
+    }
+    let (dt2, dt3, dt4) = (dt * dt, dt * dt * dt, dt * dt * dt * dt);
+    for a in 0..2 {
+        n[a][a] += q * dt4 / 4.0;
+        n[a][a + 2] += q * dt3 / 2.0;
+        n[a + 2][a] += q * dt3 / 2.0;
+        n[a + 2][a + 2] += q * dt2;
+    }
+    t.p = n;
+}
+
+fn update(t: &mut Track, z: Vec2, r: f64) {
+    let p = t.p;
+    let s = [[p[0][0] + r, p[0][1]], [p[1][0], p[1][1] + r]];
+    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    if det.abs() < 1e-12 {
+        return;
+    }
+    let si = [[s[1][1] / det, -s[0][1] / det], [-s[1][0] / det, s[0][0] / det]];
+    let mut k = [[0.0; 2]; 4];
+    for (i, row) in k.iter_mut().enumerate() {
+        for (j, kij) in row.iter_mut().enumerate() {
+            *kij = p[i][0] * si[0][j] + p[i][1] * si[1][j];
+        }
+    }
+    let innovation = [z.x - t.x[0], z.y - t.x[1]];
+    for (i, row) in k.iter().enumerate() {
+        t.x[i] += row[0] * innovation[0] + row[1] * innovation[1];
+    }
+    let mut n = p;
+    for i in 0..4 {
+        for j in 0..4 {
+            n[i][j] -= k[i][0] * p[0][j] + k[i][1] * p[1][j];
+        }
+    }
+    t.p = n;
+}
+
+/// The tracker.
+pub struct Tracker {
+    tracks: Vec<Track>,
+    next_id: u32,
+    last_time_s: Option<f64>,
+    pairs: Vec<(f64, usize, usize)>,
+    detection_used: Vec<bool>,
+    track_used: Vec<bool>,
+}
+
+impl Default for Tracker {
+    fn default() -> Self {
+        Self {
+            tracks: Vec::with_capacity(2 * MAX_AGENTS),
+            next_id: 1,
+            last_time_s: None,
+            pairs: Vec::with_capacity(4 * MAX_AGENTS * MAX_AGENTS),
+            detection_used: Vec::with_capacity(4 * MAX_AGENTS),
+            track_used: Vec::with_capacity(2 * MAX_AGENTS),
+        }
+    }
+}
+
+impl Tracker {
+    /// Forgets every track.
+    pub fn reset(&mut self) {
+        self.tracks.clear();
+        self.next_id = 1;
+        self.last_time_s = None;
+    }
+
+    /// The live tracks (tentative ones included).
+    pub fn tracks(&self) -> &[Track] {
+        &self.tracks
+    }
+
+    /// Advances every track to `time_s`, associates `detections`, and writes the confirmed
+    /// tracks into `out`.
+    pub fn step(&mut self, p: &LidarParams, time_s: f64, detections: &[Detection], out: &mut Tracks) {
+        let dt = self.last_time_s.map_or(0.0, |t| (time_s - t).max(0.0));
+        self.last_time_s = Some(time_s);
+        let q = p.accel_std_mps2 * p.accel_std_mps2;
+        let r = p.measurement_std_m * p.measurement_std_m;
+        if dt > 0.0 {
+            for t in &mut self.tracks {
+                predict(t, dt, q);
+            }
+        }
+        // Global nearest neighbour inside the gate.
+        self.pairs.clear();
+        for (ti, t) in self.tracks.iter().enumerate() {
+            for (di, d) in detections.iter().enumerate() {
+                let dist = d.position.distance(Vec2::new(t.x[0], t.x[1]));
+                if dist <= p.gate_m {
+                    self.pairs.push((dist, ti, di));
+                }
+            }
+        }
+        self.pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        self.track_used.clear();
+        self.track_used.resize(self.tracks.len(), false);
+        self.detection_used.clear();
+        self.detection_used.resize(detections.len(), false);
+        for &(_, ti, di) in &self.pairs {
+            if self.track_used[ti] || self.detection_used[di] {
+                continue;
+            }
+            self.track_used[ti] = true;
+            self.detection_used[di] = true;
+            let t = &mut self.tracks[ti];
+            update(t, detections[di].position, r);
+            t.hits += 1;
+            t.missed = 0;
+            if t.hits >= p.confirm_hits {
+                t.confirmed = true;
+            }
+        }
+        for (ti, t) in self.tracks.iter_mut().enumerate() {
+            if !self.track_used[ti] {
+                t.missed += 1;
+            }
+        }
+        // Tentative tracks die at their first miss; confirmed ones coast up to max_missed.
+        self.tracks.retain(|t| if t.confirmed { t.missed <= p.max_missed } else { t.missed == 0 });
+        for (di, d) in detections.iter().enumerate() {
+            if self.detection_used[di] || self.tracks.len() >= 2 * MAX_AGENTS {
+                continue;
+            }
+            let v0 = 1.0; // prior velocity variance, (m/s)²
+            self.tracks.push(Track {
+                id: self.next_id,
+                x: [d.position.x, d.position.y, 0.0, 0.0],
+                p: [[r, 0.0, 0.0, 0.0], [0.0, r, 0.0, 0.0], [0.0, 0.0, v0, 0.0], [0.0, 0.0, 0.0, v0]],
+                hits: 1,
+                missed: 0,
+                confirmed: p.confirm_hits <= 1,
+            });
+            self.next_id += 1;
+        }
+        out.clear();
+        out.time_s = time_s;
+        for t in self.tracks.iter().filter(|t| t.confirmed) {
+            let agent = TrackedAgent {
+                id: t.id,
+                _reserved: 0,
+                position: Vec2::new(t.x[0], t.x[1]),
+                velocity: Vec2::new(t.x[2], t.x[3]),
+                radius_m: p.person_radius_m,
+                position_cov_m2: [t.p[0][0], t.p[0][1], t.p[1][0], t.p[1][1]],
+            };
+            if out.push(agent).is_err() {
+                break;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_walker_is_confirmed_and_its_velocity_estimated() {
+        let p = LidarParams::default();
+        let mut tr = Tracker::default();
+        let mut out = Tracks::EMPTY;
+        for k in 0..30 {
+            let t = k as f64 * 0.1;
+            tr.step(&p, t, &[Detection { position: Vec2::new(t * 1.2, 1.0), points: 5 }], &mut out);
+            if k < 2 {
+                assert!(out.is_empty(), "tentative tracks are not reported");
+            }
+        }
+        assert_eq!(out.len(), 1);
+        let a = out.as_slice()[0];
+        assert!((a.velocity.x - 1.2).abs() < 0.1 && a.velocity.y.abs() < 0.1, "{a:?}");
+        assert!(a.position_cov_m2[0] > 0.0 && a.position_cov_m2[0] < 0.05);
+    }
+
+    #[test]
+    fn an_occluded_track_coasts_then_dies_and_ids_are_kept() {
+        let p = LidarParams::default();
+        let mut tr = Tracker::default();
+        let mut out = Tracks::EMPTY;
+        let det = |t: f64| [Detection { position: Vec2::new(t, 0.0), points: 4 }];
+        for k in 0..10 {
+            tr.step(&p, k as f64 * 0.1, &det(k as f64 * 0.1), &mut out);
+        }
+        let id = out.as_slice()[0].id;
+        for k in 10..13 {
+            tr.step(&p, k as f64 * 0.1, &[], &mut out);
+            assert_eq!(out.len(), 1, "coasting through a short occlusion");
+        }
+        tr.step(&p, 1.3, &det(1.3), &mut out);
+        assert_eq!(out.as_slice()[0].id, id, "same identity after the occlusion");
+        for k in 14..30 {
+            tr.step(&p, k as f64 * 0.1, &[], &mut out);
+        }
+        assert!(out.is_empty(), "deleted after max_missed");
+    }
+}
