@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod eval;
 pub mod perception_eval;
 pub mod report;
 

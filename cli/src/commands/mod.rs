@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod demo;
+pub mod eval;
 pub mod launch;
 pub mod node;
 pub mod perception_eval;

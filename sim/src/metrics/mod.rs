@@ -1,5 +1,6 @@
-//! The episode metrics `socnav run` reports, computed from a [`Recording`] alone so any tool
-//! can recompute them.
+//! Episode metrics, computed from a [`Recording`] alone so any tool can recompute them: the
+//! headline [`EpisodeMetrics`] that `socnav run` prints, and the full [`SocialMetrics`] set
+//! used by evaluations.
 //!
 //! - `success`: the robot reached the goal (centre within the goal tolerance) before the time
 //!   limit and never collided.
@@ -10,6 +11,10 @@
 //! - `path_length_m`: Σ‖p_{k+1} − p_k‖ over the robot's frames.
 //! - `min_ped_dist_m`: min over frames and pedestrians of ‖p_robot − p_ped‖ − r_robot − r_ped
 //!   (edge to edge; negative while overlapping); `None` when there was nobody.
+
+mod social;
+
+pub use social::{time_to_collision, SocialMetrics, INTIMATE_M, PERSONAL_M};
 
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;

@@ -1,0 +1,48 @@
+//! `socnav eval PIPELINE --suite SUITE`: see [`socnav_cli::eval`].
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use socnav_cli::eval::{evaluate, summarize, write_outputs, Suite};
+use socnav_core::PipelineConfig;
+
+/// Arguments of `socnav eval`.
+#[derive(Args)]
+pub struct EvalArgs {
+    /// Pipeline TOML file.
+    pub pipeline: PathBuf,
+    /// Suite TOML file (configs/suites/*.toml).
+    #[arg(long)]
+    pub suite: PathBuf,
+    /// Episodes per scenario (overrides the suite).
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// First seed; episode i uses seed + i.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder for episodes.csv, results.json and summary.md.
+    #[arg(long, default_value = "out/eval")]
+    pub out: PathBuf,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `socnav eval`.
+pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
+    let cfg = PipelineConfig::load(&a.pipeline)?;
+    let suite = Suite::load(&a.suite)?;
+    let rows = evaluate(&cfg, &suite, a.episodes, a.seed, !a.json && std::io::stderr().is_terminal())?;
+    let paths = write_outputs(&a.out, &cfg.pipeline.name, &suite.name, &rows)?;
+    if a.json {
+        println!("{}", serde_json::to_string(&summarize(&rows))?);
+    } else {
+        print!("{}", std::fs::read_to_string(&paths[2])?);
+        for p in &paths {
+            println!("wrote {}", p.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

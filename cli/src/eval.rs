@@ -1,0 +1,277 @@
+//! `socnav eval`: a pipeline over a scenario suite, in parallel, with every social metric.
+//!
+//! A suite file names scenarios and episodes per scenario; episode *i* of a scenario uses seed
+//! `seed + i`. Episodes run on all cores (rayon), each worker with its own pipeline instance,
+//! reset per episode; results are ordered by (scenario, seed), so the numbers do not depend on
+//! the thread count. Per metric and scenario the summary gives the mean and a 95 % confidence
+//! interval, `t_{0.975, n−1}·s/√n` (Student's t), over the episodes where the metric is defined
+//! (`time_to_goal_s` only where the goal was reached, for example).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use socnav_core::config::Document;
+use socnav_core::{Executor, PipelineConfig};
+use socnav_sim::episode::{run_episode, EpisodeOptions};
+use socnav_sim::metrics::SocialMetrics;
+use socnav_sim::Scenario;
+
+use crate::{builtin_registry, RunError};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SuiteFile {
+    suite: SuiteMeta,
+    scenario: Vec<SuiteEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SuiteMeta {
+    name: String,
+    #[serde(default = "ten")]
+    episodes: usize,
+}
+
+fn ten() -> usize {
+    10
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SuiteEntry {
+    file: String,
+    #[serde(default)]
+    episodes: Option<usize>,
+}
+
+/// A loaded suite.
+#[derive(Clone, Debug)]
+pub struct Suite {
+    /// Suite name.
+    pub name: String,
+    /// Scenarios with their episode counts.
+    pub scenarios: Vec<(Scenario, usize)>,
+}
+
+impl Suite {
+    /// Reads a suite file; scenario paths are relative to it.
+    pub fn load(path: &Path) -> Result<Self, RunError> {
+        let doc = Document::load(path)?;
+        let root = doc.root();
+        let f: SuiteFile = root.parse()?;
+        let mut scenarios = Vec::new();
+        for (i, e) in f.scenario.iter().enumerate() {
+            let file = root.resolve_path(&e.file);
+            if !file.exists() {
+                return Err(root
+                    .file_error(&format!("scenario.{i}.file"), format!("{} does not exist", file.display()))
+                    .into());
+            }
+            scenarios.push((Scenario::load(&file)?, e.episodes.unwrap_or(f.suite.episodes)));
+        }
+        Ok(Self { name: f.suite.name, scenarios })
+    }
+}
+
+/// One episode's result.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct EpisodeRow {
+    /// Scenario name.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// Stage faults during the episode.
+    pub faults: usize,
+    /// Every metric.
+    pub metrics: SocialMetrics,
+}
+
+/// Mean and 95 % CI half-width of one metric.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Stat {
+    /// Mean.
+    pub mean: f64,
+    /// Half-width of the 95 % confidence interval.
+    pub ci95: f64,
+    /// Episodes where the metric is defined.
+    pub n: usize,
+}
+
+/// Student's t_{0.975, df} for df = 1…30; 1.96 beyond.
+fn t975(df: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+        2.045, 2.042,
+    ];
+    if df == 0 {
+        f64::NAN
+    } else {
+        T.get(df - 1).copied().unwrap_or(1.96)
+    }
+}
+
+/// Mean and CI of the defined (non-NaN) values.
+pub fn stat(values: impl Iterator<Item = f64>) -> Stat {
+    let v: Vec<f64> = values.filter(|x| !x.is_nan()).collect();
+    let n = v.len();
+    if n == 0 {
+        return Stat { mean: f64::NAN, ci95: f64::NAN, n };
+    }
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let ci95 = if n > 1 {
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        t975(n - 1) * (var / n as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    Stat { mean, ci95, n }
+}
+
+/// Per scenario (and `"all"`), per metric.
+pub type Summary = BTreeMap<String, BTreeMap<String, Stat>>;
+
+/// Summarises rows by scenario and overall.
+pub fn summarize(rows: &[EpisodeRow]) -> Summary {
+    let mut groups: BTreeMap<String, Vec<&EpisodeRow>> = BTreeMap::new();
+    for r in rows {
+        groups.entry(r.scenario.clone()).or_default().push(r);
+        groups.entry("all".into()).or_default().push(r);
+    }
+    groups
+        .into_iter()
+        .map(|(name, rs)| {
+            let per = SocialMetrics::NAMES
+                .iter()
+                .enumerate()
+                .map(|(i, m)| ((*m).to_owned(), stat(rs.iter().map(|r| r.metrics.values()[i]))))
+                .collect();
+            (name, per)
+        })
+        .collect()
+}
+
+/// Runs `pipeline` over `suite`: `episodes` overrides the suite's counts, seeds start at
+/// `seed`. `progress` draws a progress bar on stderr.
+pub fn evaluate(
+    pipeline: &PipelineConfig,
+    suite: &Suite,
+    episodes: Option<usize>,
+    seed: u64,
+    progress: bool,
+) -> Result<Vec<EpisodeRow>, RunError> {
+    let registry = builtin_registry();
+    Executor::from_config(pipeline, &registry)?; // report configuration errors before forking work
+    let jobs: Vec<(usize, u64)> = suite
+        .scenarios
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (_, n))| (0..episodes.unwrap_or(*n) as u64).map(move |k| (i, seed + k)))
+        .collect();
+    let bar = if progress {
+        indicatif::ProgressBar::new(jobs.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} episodes, {per_sec}, eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} on {}", pipeline.pipeline.name, suite.name));
+    let rows: Result<Vec<EpisodeRow>, RunError> = jobs
+        .par_iter()
+        .map_init(
+            || Executor::from_config(pipeline, &registry).expect("validated above"),
+            |exec, &(i, s)| {
+                let scenario = &suite.scenarios[i].0;
+                let o = run_episode(scenario, exec, EpisodeOptions { seed: s })?;
+                bar.inc(1);
+                Ok(EpisodeRow {
+                    scenario: scenario.scenario.name.clone(),
+                    seed: s,
+                    faults: o.faults.len(),
+                    metrics: SocialMetrics::compute(&o.recording),
+                })
+            },
+        )
+        .collect();
+    bar.finish_and_clear();
+    rows
+}
+
+fn fmt_stat(s: &Stat) -> String {
+    if s.n == 0 {
+        "—".into()
+    } else if s.ci95.is_nan() {
+        format!("{:.3}", s.mean)
+    } else {
+        format!("{:.3} ± {:.3}", s.mean, s.ci95)
+    }
+}
+
+/// Writes `episodes.csv`, `results.json` and `summary.md` into `dir`; returns their paths.
+pub fn write_outputs(
+    dir: &Path,
+    pipeline: &str,
+    suite: &str,
+    rows: &[EpisodeRow],
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut csv = String::from("scenario,seed,faults");
+    for m in SocialMetrics::NAMES {
+        csv.push(',');
+        csv.push_str(m);
+    }
+    csv.push('\n');
+    for r in rows {
+        csv.push_str(&format!("{},{},{}", r.scenario, r.seed, r.faults));
+        for v in r.metrics.values() {
+            csv.push_str(&format!(",{v}"));
+        }
+        csv.push('\n');
+    }
+    let summary = summarize(rows);
+    let json =
+        serde_json::json!({ "pipeline": pipeline, "suite": suite, "episodes": rows, "summary": summary });
+    let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over episodes; n = episodes where a metric is defined.\n\n| metric |");
+    let groups: Vec<&String> = summary.keys().collect();
+    for g in &groups {
+        md.push_str(&format!(" {g} |"));
+    }
+    md.push_str("\n|---|");
+    md.push_str(&"---|".repeat(groups.len()));
+    md.push('\n');
+    for m in SocialMetrics::NAMES {
+        md.push_str(&format!("| {m} |"));
+        for g in &groups {
+            md.push_str(&format!(" {} |", fmt_stat(&summary[*g][m])));
+        }
+        md.push('\n');
+    }
+    let paths = vec![dir.join("episodes.csv"), dir.join("results.json"), dir.join("summary.md")];
+    std::fs::write(&paths[0], csv)?;
+    std::fs::write(&paths[1], serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?)?;
+    std::fs::write(&paths[2], md)?;
+    Ok(paths)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn confidence_interval_hand_computed() {
+        // 1, 2, 3: mean 2, s = 1, t(2) = 4.303 → 4.303 / √3.
+        let s = stat([1.0, 2.0, f64::NAN, 3.0].into_iter());
+        assert_eq!(s.n, 3);
+        assert!((s.mean - 2.0).abs() < 1e-12);
+        assert!((s.ci95 - 4.303 / 3f64.sqrt()).abs() < 1e-9);
+        assert!(stat(std::iter::empty()).mean.is_nan());
+        assert!(stat([5.0].into_iter()).ci95.is_nan());
+    }
+}
