@@ -3,6 +3,7 @@
 //! examples use the same functions the CLI does.
 #![warn(missing_docs)]
 
+pub mod ablate;
 pub mod bench;
 pub mod eval;
 pub mod perception_eval;
@@ -29,6 +30,7 @@ pub fn builtin_registry() -> Registry {
     socnav_forecast_cv::register(&mut r);
     socnav_social_goal::register(&mut r);
     socnav_planner_dwa::register(&mut r);
+    socnav_planner_crowd::register(&mut r);
     r
 }
 

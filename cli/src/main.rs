@@ -3,6 +3,7 @@
 //! - `socnav run PIPELINE --scenario SCENARIO [--seed N] [--record FILE] [--picture FILE] [--json]`
 //! - `socnav demo [--out DIR] [--seed N]`
 //! - `socnav eval PIPELINE --suite SUITE [--episodes N] [--seed S] [--out DIR] [--json]`
+//! - `socnav ablate EXPERIMENT --out DIR`
 //! - `socnav plugins`
 //! - `socnav bench [--pedestrians 5,20,50] [--ticks N] [--json]`
 //! - `socnav launch PIPELINE --scenario SCENARIO [--seed N] [--record FILE]`
@@ -34,6 +35,8 @@ enum Command {
     Plugins,
     /// Run a pipeline over a scenario suite in parallel; write CSV, JSON and a Markdown summary.
     Eval(commands::eval::EvalArgs),
+    /// Run a matrix of pipeline variants over a suite: table, charts, manifest.
+    Ablate(commands::ablate::AblateArgs),
     /// Time the default pipeline's control tick and the simulator at several crowd sizes.
     Bench(commands::bench::BenchArgs),
     /// Run every stage as its own process plus the simulator, over iceoryx2, supervised.
@@ -59,6 +62,7 @@ fn main() -> std::process::ExitCode {
         Command::Demo(a) => commands::demo::run(a),
         Command::Plugins => commands::plugins::run(),
         Command::Eval(a) => commands::eval::run(a),
+        Command::Ablate(a) => commands::ablate::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Launch(a) => commands::launch::run(a),
         Command::Node(a) => commands::node::run(a),

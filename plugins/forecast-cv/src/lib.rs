@@ -105,8 +105,49 @@ impl Forecaster for ConstantVelocityForecaster {
     }
 }
 
-/// Registers `constant-velocity`.
+/// `static`: everybody stays where they are (zero velocity), σ = `sigma0_m`. The "no
+/// forecasting" ablation: planners then avoid people only where they are now.
+#[derive(Debug)]
+pub struct StaticForecaster {
+    inner: ConstantVelocityForecaster,
+}
+
+impl StaticForecaster {
+    /// Builds the stage from its TOML table (same parameters as `constant-velocity`).
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        Ok(Self { inner: ConstantVelocityForecaster::from_config(cfg)? })
+    }
+}
+
+impl Forecaster for StaticForecaster {
+    fn forecast(
+        &mut self,
+        robot: &RobotState,
+        tracks: &Tracks,
+        out: &mut Forecast,
+    ) -> Result<(), StageError> {
+        let mut still = *tracks;
+        for i in 0..still.len() {
+            still.agents[i].velocity = socnav_core::Vec2::ZERO;
+        }
+        let p = self.inner.params.clone();
+        self.inner.params.sigma_growth_mps = 0.0;
+        self.inner.params.sigma_growth_per_speed = 0.0;
+        let r = self.inner.forecast(robot, &still, out);
+        self.inner.params = p;
+        r
+    }
+}
+
+/// Registers `constant-velocity` and `static`.
 pub fn register(r: &mut Registry) {
+    r.add_forecaster(
+        PluginInfo::new::<ConstantVelocityParams>(
+            "static",
+            "people stay where they are (the no-forecast ablation)",
+        ),
+        |cfg| Ok(Box::new(StaticForecaster::from_config(cfg)?)),
+    );
     r.add_forecaster(
         PluginInfo::new::<ConstantVelocityParams>(
             "constant-velocity",

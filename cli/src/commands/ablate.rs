@@ -1,0 +1,48 @@
+//! `socnav ablate EXPERIMENT --out DIR`: see [`socnav_cli::ablate`].
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use socnav_cli::ablate::{run as run_matrix, write_all, Experiment};
+
+/// Arguments of `socnav ablate`.
+#[derive(Args)]
+pub struct AblateArgs {
+    /// Experiment TOML file (configs/experiments/*.toml).
+    pub experiment: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "out/ablate")]
+    pub out: PathBuf,
+}
+
+/// Runs `socnav ablate`.
+pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
+    let exp = Experiment::load(&a.experiment)?;
+    eprintln!(
+        "{}: {} variants × {} scenarios on suite {}",
+        exp.name,
+        exp.variants.len(),
+        exp.suite.scenarios.len(),
+        exp.suite.name
+    );
+    let results = run_matrix(&exp, std::io::stderr().is_terminal())?;
+    let files = write_all(&a.out, &exp, &results)?;
+    let table = std::fs::read_to_string(&files[0])?;
+    // The headline columns for the terminal; the full table is in table.md.
+    for line in table.lines().take_while(|l| !l.starts_with("## ") || l.contains("All")) {
+        let cells: Vec<&str> = line.split('|').collect();
+        if cells.len() > 6 {
+            println!("{}", cells[..6].join("|") + "|");
+        } else {
+            println!("{line}");
+        }
+    }
+    println!(
+        "wrote {} files to {} (table.md, episodes.csv, results.json, manifest.json, charts/)",
+        files.len(),
+        a.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,199 @@
+//! `orca-robot` and `sfm-robot`: kinematic planners that drive the robot with a pedestrian
+//! model, as CrowdNav (ORCA) and SocNavBench (social force) do for their baselines. They head
+//! straight for the goal at `preferred_speed_mps`, ignore the local plan, and avoid the tracked
+//! people (at their current positions and velocities) and the occupied cells of the local image
+//! with the model's own rules. The model's velocity becomes a command: directly (rotated into
+//! the body frame) for a holonomic base; for a unicycle, turn towards it
+//! (`ω = heading_gain·error`, clamped) and drive at `|u|·max(0, cos error)`.
+#![warn(missing_docs)]
+
+use serde::{Deserialize, Serialize};
+use socnav_core::distance_field::DistanceField;
+use socnav_core::{
+    normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, OccupancyImage, PluginInfo,
+    Registry, StageConfig, StageError, Vec2, VelocityCmd,
+};
+use socnav_sim::pedestrians::orca::{orca_velocity, OrcaParams, OrcaScratch};
+use socnav_sim::pedestrians::{Neighbour, SfmParams};
+
+/// Parameters shared by both baselines.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct CrowdRobotParams {
+    /// Preferred (and largest) speed, m/s.
+    pub preferred_speed_mps: f64,
+    /// Largest turn rate, rad/s.
+    pub max_vel_theta: f64,
+    /// Turn-rate gain on the heading error, 1/s.
+    pub heading_gain: f64,
+    /// Within this distance of the goal the robot stops, m.
+    pub xy_goal_tolerance: f64,
+    /// Occupied image cells within this distance are obstacles to the model, m.
+    pub obstacle_range_m: f64,
+    /// ORCA parameters (`orca-robot`).
+    pub orca: OrcaParams,
+    /// Social-force parameters (`sfm-robot`).
+    pub sfm: SfmParams,
+}
+
+impl Default for CrowdRobotParams {
+    fn default() -> Self {
+        Self {
+            preferred_speed_mps: 1.0,
+            max_vel_theta: 2.0,
+            heading_gain: 2.0,
+            xy_goal_tolerance: 0.2,
+            obstacle_range_m: 2.0,
+            orca: OrcaParams::default(),
+            sfm: SfmParams::default(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Model {
+    Orca,
+    Sfm,
+}
+
+/// The robot driven by a pedestrian model.
+pub struct CrowdModelRobot {
+    model: Model,
+    params: CrowdRobotParams,
+    period_s: f64,
+    field: Box<DistanceField>,
+    neighbours: Vec<Neighbour>,
+    obstacles: Vec<Vec2>,
+    scratch: OrcaScratch,
+}
+
+impl std::fmt::Debug for CrowdModelRobot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CrowdModelRobot").field("model", &self.model).finish_non_exhaustive()
+    }
+}
+
+impl CrowdModelRobot {
+    fn from_config(cfg: &StageConfig, model: Model) -> Result<Self, ConfigError> {
+        let p: CrowdRobotParams = cfg.parse()?;
+        for (key, v) in [
+            ("preferred_speed_mps", p.preferred_speed_mps),
+            ("max_vel_theta", p.max_vel_theta),
+            ("heading_gain", p.heading_gain),
+            ("obstacle_range_m", p.obstacle_range_m),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+            }
+        }
+        Ok(Self {
+            model,
+            params: p,
+            period_s: cfg.pipeline().period_s(),
+            field: Box::default(),
+            neighbours: Vec::with_capacity(socnav_core::MAX_AGENTS),
+            obstacles: Vec::with_capacity(64),
+            scratch: OrcaScratch::default(),
+        })
+    }
+
+    /// Occupied cells near `p` (nearest first, at most 32), as obstacle points.
+    fn collect_obstacles(&mut self, image: &OccupancyImage, p: Vec2) {
+        self.obstacles.clear();
+        if image.resolution_m <= 0.0 || self.field.distance_m(p) > self.params.obstacle_range_m {
+            return;
+        }
+        let reach = (self.params.obstacle_range_m / image.resolution_m).ceil() as i64;
+        let (cx, cy) = image.cell_of(p);
+        let mut cells: Vec<(f64, Vec2)> = Vec::new();
+        for iy in cy - reach..=cy + reach {
+            for ix in cx - reach..=cx + reach {
+                if image.get(ix, iy).is_some_and(|v| v >= 128) {
+                    let c = image.cell_center(ix, iy);
+                    let d = c.distance(p);
+                    if d <= self.params.obstacle_range_m {
+                        cells.push((d, c));
+                    }
+                }
+            }
+        }
+        cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+        self.obstacles.extend(cells.into_iter().take(32).map(|(_, c)| c));
+    }
+}
+
+impl KinematicPlanner for CrowdModelRobot {
+    fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
+        let robot = input.robot;
+        let p = &self.params;
+        let to_goal = robot.goal - robot.pose.position;
+        if to_goal.norm() <= p.xy_goal_tolerance {
+            *out = VelocityCmd::ZERO;
+            return Ok(());
+        }
+        let preferred = to_goal.normalized_or_zero()
+            * p.preferred_speed_mps.min(to_goal.norm() / self.period_s.max(1e-3));
+        self.neighbours.clear();
+        self.neighbours.extend(input.tracks.as_slice().iter().map(|a| Neighbour {
+            position: a.position,
+            velocity: a.velocity,
+            radius_m: a.radius_m,
+        }));
+        self.field.update(input.image, 128);
+        self.collect_obstacles(input.image, robot.pose.position);
+        let p = &self.params;
+        let u = match self.model {
+            Model::Orca => orca_velocity(
+                &p.orca,
+                robot.pose.position,
+                robot.velocity,
+                robot.radius_m,
+                preferred,
+                p.preferred_speed_mps,
+                &self.neighbours,
+                &self.obstacles,
+                self.period_s,
+                &mut self.scratch,
+            ),
+            Model::Sfm => p.sfm.step_velocity(
+                robot.pose.position,
+                robot.velocity,
+                preferred,
+                p.preferred_speed_mps,
+                &self.neighbours,
+                &self.obstacles,
+                self.period_s,
+            ),
+        };
+        let speed = u.norm().min(p.preferred_speed_mps);
+        let heading = if speed > 1e-6 { u.angle() } else { to_goal.angle() };
+        let error = normalize_angle(heading - robot.pose.theta_rad);
+        let omega = (p.heading_gain * error).clamp(-p.max_vel_theta, p.max_vel_theta);
+        *out = match robot.kinematics {
+            Kinematics::Holonomic => {
+                let body = (u.normalized_or_zero() * speed).rotated(-robot.pose.theta_rad);
+                VelocityCmd { vx_mps: body.x, vy_mps: body.y, omega_rad_s: omega }
+            }
+            Kinematics::Unicycle => VelocityCmd::unicycle(speed * error.cos().max(0.0), omega),
+        };
+        Ok(())
+    }
+}
+
+/// Registers `orca-robot` and `sfm-robot`.
+pub fn register(r: &mut Registry) {
+    r.add_kinematic(
+        PluginInfo::new::<CrowdRobotParams>(
+            "orca-robot",
+            "the robot driven by ORCA towards its goal (CrowdNav's baseline)",
+        ),
+        |cfg| Ok(Box::new(CrowdModelRobot::from_config(cfg, Model::Orca)?)),
+    );
+    r.add_kinematic(
+        PluginInfo::new::<CrowdRobotParams>(
+            "sfm-robot",
+            "the robot driven by the social force model (SocNavBench's baseline)",
+        ),
+        |cfg| Ok(Box::new(CrowdModelRobot::from_config(cfg, Model::Sfm)?)),
+    );
+}
