@@ -25,6 +25,7 @@ pub mod picture;
 pub mod recording;
 pub mod robot;
 pub mod scenario;
+pub mod spawn;
 pub mod world;
 
 pub use episode::{run_episode, run_episode_with, EpisodeOptions, EpisodeOutcome};

@@ -171,6 +171,15 @@ pub struct PedestrianSpec {
     /// CrowdNav circle crossing: people on a circle walking to the opposite point.
     #[serde(default)]
     pub circle: Option<CircleSpec>,
+    /// CrowdNav square crossing: people crossing a square from side to side.
+    #[serde(default)]
+    pub square: Option<SquareSpec>,
+    /// A random crowd in a rectangle.
+    #[serde(default)]
+    pub random: Option<RandomCrowdSpec>,
+    /// A group walking abreast.
+    #[serde(default)]
+    pub group: Option<GroupSpec>,
     /// Explicit pedestrians.
     #[serde(default)]
     pub agent: Vec<AgentSpec>,
@@ -200,6 +209,62 @@ pub struct CircleSpec {
     /// discomfort distance).
     #[serde(default = "d_discomfort")]
     pub discomfort_m: f64,
+}
+
+/// CrowdNav's square-crossing generator.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SquareSpec {
+    /// Number of people.
+    pub count: usize,
+    /// Side of the square, m.
+    pub width_m: f64,
+    /// Centre of the square, m.
+    #[serde(default)]
+    pub center: [f64; 2],
+    /// Extra clearance between starts/goals, m.
+    #[serde(default = "d_discomfort")]
+    pub discomfort_m: f64,
+}
+
+/// A crowd with random starts and goals in a rectangle.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomCrowdSpec {
+    /// Fewest people.
+    pub count_min: usize,
+    /// Most people.
+    pub count_max: usize,
+    /// Lower-left corner of the region, m.
+    pub min: [f64; 2],
+    /// Upper-right corner of the region, m.
+    pub max: [f64; 2],
+    /// Extra clearance between starts/goals, m.
+    #[serde(default = "d_discomfort")]
+    pub discomfort_m: f64,
+}
+
+/// A group walking abreast.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroupSpec {
+    /// Fewest members.
+    pub count_min: usize,
+    /// Most members.
+    pub count_max: usize,
+    /// Where the group's centre starts, m.
+    pub start: [f64; 2],
+    /// Where it goes, m.
+    pub goal: [f64; 2],
+    /// Distance between neighbours, m.
+    #[serde(default = "d_spacing")]
+    pub spacing_m: f64,
+    /// Half-width of the uniform jitter of start and goal (shared by the members), m.
+    #[serde(default)]
+    pub jitter_m: f64,
+    /// The group's speed (default: the crowd's preferred speed, with its jitter), m/s.
+    #[serde(default)]
+    pub speed_mps: Option<f64>,
 }
 
 /// One explicit pedestrian.
@@ -365,6 +430,23 @@ impl Scenario {
             positive("pedestrians.circle.radius_m", c.radius_m)?;
             non_negative("pedestrians.circle.jitter_m", c.jitter_m)?;
         }
+        if let Some(c) = &p.square {
+            positive("pedestrians.square.width_m", c.width_m)?;
+        }
+        if let Some(c) = &p.random {
+            if c.count_min > c.count_max {
+                return Err(root.error("pedestrians.random.count_min", "must be ≤ count_max"));
+            }
+            if !(c.min[0] < c.max[0] && c.min[1] < c.max[1]) {
+                return Err(root.error("pedestrians.random.max", "must lie above and right of `min`"));
+            }
+        }
+        if let Some(g) = &p.group {
+            if g.count_min == 0 || g.count_min > g.count_max {
+                return Err(root.error("pedestrians.group.count_min", "must be in 1..=count_max"));
+            }
+            positive("pedestrians.group.spacing_m", g.spacing_m)?;
+        }
         for (i, a) in p.agent.iter().enumerate() {
             if let Some(v) = a.speed_mps {
                 positive(&format!("pedestrians.agent.{i}.speed_mps"), v)?;
@@ -406,9 +488,14 @@ impl Scenario {
         Ok(())
     }
 
-    /// Number of pedestrians an episode of this scenario has.
+    /// Most pedestrians an episode of this scenario can have.
     pub fn pedestrian_count(&self) -> usize {
-        self.pedestrians.agent.len() + self.pedestrians.circle.as_ref().map_or(0, |c| c.count)
+        let p = &self.pedestrians;
+        p.agent.len()
+            + p.circle.as_ref().map_or(0, |c| c.count)
+            + p.square.as_ref().map_or(0, |c| c.count)
+            + p.random.as_ref().map_or(0, |c| c.count_max)
+            + p.group.as_ref().map_or(0, |g| g.count_max)
     }
 
     /// Number of simulation steps before the time limit.
@@ -458,6 +545,9 @@ fn d_circle_jitter() -> f64 {
 }
 fn d_discomfort() -> f64 {
     0.2
+}
+fn d_spacing() -> f64 {
+    0.8
 }
 fn d_image_res() -> f64 {
     0.1

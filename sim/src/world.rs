@@ -8,7 +8,8 @@ use socnav_core::{Observation, Pose2, TrackedAgent, Vec2, VelocityCmd};
 use crate::map::{MapRaster, StaticMap};
 use crate::pedestrians::{Crowd, Neighbour, Pedestrian};
 use crate::robot::{BaseLimits, RobotBody};
-use crate::scenario::{CircleSpec, Scenario};
+use crate::scenario::Scenario;
+use crate::spawn::Placer;
 
 /// Why an episode could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -51,7 +52,7 @@ pub struct World {
     sensor_rng: ChaCha8Rng,
 }
 
-fn jitter(rng: &mut ChaCha8Rng, p: [f64; 2], half_width_m: f64) -> Vec2 {
+pub(crate) fn jitter(rng: &mut ChaCha8Rng, p: [f64; 2], half_width_m: f64) -> Vec2 {
     if half_width_m <= 0.0 {
         return Vec2::from(p);
     }
@@ -100,8 +101,18 @@ impl World {
             let v = speed(&mut rng, a.speed_mps);
             peds.push(new_pedestrian(peds.len(), route, p.radius_m, v, a.start_delay_s));
         }
+        let mut placer = Placer { scenario, seed, robot_start: start, robot_goal: goal };
         if let Some(c) = &p.circle {
-            place_circle(scenario, c, seed, &mut rng, start, goal, &mut peds, &mut speed)?;
+            placer.circle(c, &mut rng, &mut peds, &mut speed)?;
+        }
+        if let Some(c) = &p.square {
+            placer.square(c, &mut rng, &mut peds, &mut speed)?;
+        }
+        if let Some(c) = &p.random {
+            placer.random(c, &mut rng, &mut peds, &mut speed)?;
+        }
+        if let Some(g) = &p.group {
+            placer.group(g, &mut rng, &mut peds, &mut speed);
         }
 
         let map = StaticMap::new(&scenario.obstacles);
@@ -173,7 +184,13 @@ impl World {
     }
 }
 
-fn new_pedestrian(index: usize, route: Vec<Vec2>, radius_m: f64, speed: f64, appear_s: f64) -> Pedestrian {
+pub(crate) fn new_pedestrian(
+    index: usize,
+    route: Vec<Vec2>,
+    radius_m: f64,
+    speed: f64,
+    appear_s: f64,
+) -> Pedestrian {
     Pedestrian {
         id: index as u32,
         position: route[0],
@@ -186,61 +203,4 @@ fn new_pedestrian(index: usize, route: Vec<Vec2>, radius_m: f64, speed: f64, app
         active: appear_s <= 0.0,
         arrived: false,
     }
-}
-
-/// CrowdNav's `generate_circle_crossing_human`: a random angle on the circle plus uniform
-/// noise, the goal opposite; rejected while the start or goal is within
-/// `radius + other radius + discomfort` of the robot's or another human's start or goal.
-#[allow(clippy::too_many_arguments)]
-fn place_circle(
-    scenario: &Scenario,
-    c: &CircleSpec,
-    seed: u64,
-    rng: &mut ChaCha8Rng,
-    robot_start: Vec2,
-    robot_goal: Vec2,
-    peds: &mut Vec<Pedestrian>,
-    speed: &mut impl FnMut(&mut ChaCha8Rng, Option<f64>) -> f64,
-) -> Result<(), SpawnError> {
-    const TRIES: usize = 10_000;
-    let center = Vec2::from(c.center);
-    let radius = scenario.pedestrians.radius_m;
-    for _ in 0..c.count {
-        let mut placed = None;
-        for _ in 0..TRIES {
-            let angle = rng.random::<f64>() * std::f64::consts::TAU;
-            let noise = Vec2::new(
-                (rng.random::<f64>() - 0.5) * 2.0 * c.jitter_m,
-                (rng.random::<f64>() - 0.5) * 2.0 * c.jitter_m,
-            );
-            let start = center + Vec2::from_angle(angle) * c.radius_m + noise;
-            let goal = center - (start - center);
-            let robot_clear = radius + scenario.robot.radius_m + c.discomfort_m;
-            let human_clear = 2.0 * radius + c.discomfort_m;
-            let clear_of = |p: Vec2| {
-                p.distance(robot_start) >= robot_clear
-                    && p.distance(robot_goal) >= robot_clear
-                    && peds.iter().all(|o| {
-                        p.distance(o.route[0]) >= human_clear
-                            && p.distance(*o.route.last().expect("route has a goal")) >= human_clear
-                    })
-            };
-            if clear_of(start) && clear_of(goal) {
-                placed = Some((start, goal));
-                break;
-            }
-        }
-        let Some((start, goal)) = placed else {
-            return Err(SpawnError::Placement {
-                scenario: scenario.scenario.name.clone(),
-                index: peds.len(),
-                tries: TRIES,
-                seed,
-            });
-        };
-        let v = speed(rng, None);
-        let index = peds.len();
-        peds.push(new_pedestrian(index, vec![start, goal], radius, v, 0.0));
-    }
-    Ok(())
 }
