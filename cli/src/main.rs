@@ -4,6 +4,7 @@
 //! - `socnav demo [--out DIR] [--seed N]`
 //! - `socnav eval PIPELINE --suite SUITE [--episodes N] [--seed S] [--out DIR] [--json]`
 //! - `socnav ablate EXPERIMENT --out DIR`
+//! - `socnav render RECORDING --out FILE` (.svg, .png, or an animated .gif)
 //! - `socnav plugins`
 //! - `socnav bench [--pedestrians 5,20,50] [--ticks N] [--json]`
 //! - `socnav launch PIPELINE --scenario SCENARIO [--seed N] [--record FILE]`
@@ -37,6 +38,8 @@ enum Command {
     Eval(commands::eval::EvalArgs),
     /// Run a matrix of pipeline variants over a suite: table, charts, manifest.
     Ablate(commands::ablate::AblateArgs),
+    /// Draw a recorded episode: a picture (.svg/.png) or an animated replay (.gif).
+    Render(commands::render::RenderArgs),
     /// Time the default pipeline's control tick and the simulator at several crowd sizes.
     Bench(commands::bench::BenchArgs),
     /// Run every stage as its own process plus the simulator, over iceoryx2, supervised.
@@ -63,6 +66,7 @@ fn main() -> std::process::ExitCode {
         Command::Plugins => commands::plugins::run(),
         Command::Eval(a) => commands::eval::run(a),
         Command::Ablate(a) => commands::ablate::run(a),
+        Command::Render(a) => commands::render::run(a),
         Command::Bench(a) => commands::bench::run(a),
         Command::Launch(a) => commands::launch::run(a),
         Command::Node(a) => commands::node::run(a),

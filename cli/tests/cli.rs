@@ -153,3 +153,60 @@ fn perception_eval_prints_the_report() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("MOTA") && text.contains("precision") && text.contains("crossing"), "{text}");
 }
+
+#[test]
+fn render_draws_a_picture_and_an_animated_replay() {
+    let dir = std::env::temp_dir().join(format!("socnav-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("ep.jsonl");
+    let out = socnav()
+        .args([
+            "run",
+            "configs/pipelines/default.toml",
+            "--scenario",
+            "configs/scenarios/crossing.toml",
+            "--seed",
+            "1",
+            "--record",
+        ])
+        .arg(&rec)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let gif = dir.join("ep.gif");
+    let out = socnav().arg("render").arg(&rec).arg("--out").arg(&gif).args(["--fps", "5"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let bytes = std::fs::read(&gif).unwrap();
+    assert!(bytes.starts_with(b"GIF89a"));
+    // One graphic-control extension per frame: an ~11 s episode at 5 fps has many frames.
+    let frames = bytes.windows(3).filter(|w| w == &[0x21, 0xF9, 0x04]).count();
+    assert!(frames > 20, "{frames} frames");
+    let svg = dir.join("ep.svg");
+    let out = socnav().arg("render").arg(&rec).arg("--out").arg(&svg).output().unwrap();
+    assert!(out.status.success());
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("crossing"));
+}
+
+#[test]
+fn eval_writes_csv_json_and_summary() {
+    let dir = std::env::temp_dir().join(format!("socnav-eval-{}", std::process::id()));
+    let out = socnav()
+        .args([
+            "eval",
+            "configs/pipelines/default.toml",
+            "--suite",
+            "configs/suites/default.toml",
+            "--episodes",
+            "1",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("| success |") && text.contains("circle_crossing"), "{text}");
+    for f in ["episodes.csv", "results.json", "summary.md"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+}

@@ -7,8 +7,8 @@
 //! - [`lidar`]: a 360° planar lidar by ray casting.
 //! - [`world`]: the simulation state and its step; builds each tick's [`Observation`].
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
-//! - [`recording`], [`metrics`], [`picture`]: episode files, the standard metrics, a top-down
-//!   picture.
+//! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
+//!   top-down picture and an animated replay.
 //!
 //! Same scenario + same seed + same pipeline = the same episode, bit for bit.
 //!
@@ -23,6 +23,7 @@ pub mod metrics;
 pub mod pedestrians;
 pub mod picture;
 pub mod recording;
+pub mod replay;
 pub mod robot;
 pub mod scenario;
 pub mod spawn;

@@ -18,6 +18,12 @@ pub struct PictureError {
     message: String,
 }
 
+impl PictureError {
+    pub(crate) fn new(path: &Path, message: String) -> Self {
+        Self { path: path.display().to_string(), message }
+    }
+}
+
 /// Writes the picture; the format follows the extension (`.svg` or `.png`).
 pub fn write_picture(rec: &Recording, path: &Path, title: &str) -> Result<(), PictureError> {
     let err = |message: String| PictureError { path: path.display().to_string(), message };
@@ -40,7 +46,8 @@ pub fn write_picture(rec: &Recording, path: &Path, title: &str) -> Result<(), Pi
     }
 }
 
-fn bounds(rec: &Recording) -> (f64, f64, f64, f64) {
+/// Square world bounds `(x0, x1, y0, y1)` holding everything of an episode, with a margin.
+pub fn bounds(rec: &Recording) -> (f64, f64, f64, f64) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     let mut take = |x: f64, y: f64| {
         x0 = x0.min(x);

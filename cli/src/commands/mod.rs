@@ -8,5 +8,6 @@ pub mod launch;
 pub mod node;
 pub mod perception_eval;
 pub mod plugins;
+pub mod render;
 pub mod run;
 pub mod sim_node;

@@ -1,0 +1,46 @@
+//! `socnav render RECORDING --out FILE`: a picture (`.svg`, `.png`) or an animated replay
+//! (`.gif`) of a recorded episode.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+use socnav_sim::picture::write_picture;
+use socnav_sim::replay::write_gif;
+use socnav_sim::{EpisodeMetrics, Recording};
+
+/// Arguments of `socnav render`.
+#[derive(Args)]
+pub struct RenderArgs {
+    /// A recording written by `--record` (JSON Lines).
+    pub recording: PathBuf,
+    /// Output: `.svg` or `.png` for a picture, `.gif` for an animated replay.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Frames per second of simulated time, for `.gif`.
+    #[arg(long, default_value_t = 10.0)]
+    pub fps: f64,
+}
+
+/// Runs `socnav render`.
+pub fn run(a: RenderArgs) -> anyhow::Result<ExitCode> {
+    let rec = Recording::read_jsonl(&a.recording)?;
+    let ext = a.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if ext.as_deref() == Some("gif") {
+        let frames = write_gif(&rec, &a.out, a.fps)?;
+        println!("wrote {} ({frames} frames)", a.out.display());
+    } else {
+        let m = EpisodeMetrics::compute(&rec);
+        let h = &rec.header;
+        let title = format!(
+            "{} · {} · seed {} · {}",
+            h.pipeline,
+            h.scenario,
+            h.seed,
+            if m.success { "success" } else { "failure" }
+        );
+        write_picture(&rec, &a.out, &title)?;
+        println!("wrote {}", a.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
