@@ -249,3 +249,31 @@ fn two_pipelines_run_side_by_side_without_crosstalk() {
         );
     }
 }
+
+#[test]
+fn a_stalled_stage_stops_the_robot_and_it_resumes_when_the_stage_does() {
+    let dir = temp_dir("stall");
+    let p = pipeline(&dir, "mp_stall", "mode = \"realtime\"\nwatchdog_ms = 300");
+    let s = short_scenario(&dir, 7.0);
+    let rec = dir.join("s.jsonl");
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, Path::new("--record"), &rec, &p]);
+    let mut seen = Vec::new();
+    let social = pid_in(&wait_for_line(&rx, "started social", &mut seen));
+    wait_for_line(&rx, "node mp_stall/kinematic: ready", &mut seen);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(Command::new("kill").args(["-STOP", &social.to_string()]).status().unwrap().success());
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(Command::new("kill").args(["-CONT", &social.to_string()]).status().unwrap().success());
+    let _ = finish(child, rx, seen);
+    let fr = frames(&rec);
+    let first = fr
+        .iter()
+        .position(|f| f["fault"].as_str().is_some_and(|m| m.contains("watchdog")))
+        .expect("watchdog fired");
+    let stalled_end =
+        fr[first..].iter().position(|f| f["fault"].is_null()).map(|i| i + first).expect("commands resumed");
+    for f in &fr[first..stalled_end] {
+        assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
+    }
+    assert!(fr[stalled_end..].iter().any(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])));
+}

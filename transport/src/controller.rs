@@ -92,10 +92,8 @@ impl<S: Service> RemoteController<S> {
             if now >= deadline {
                 return Ok(self.watchdog());
             }
-            self.cmd
-                .listener
-                .timed_wait(|_| {}, deadline - now)
-                .map_err(|e| ipc_err("waiting for a command", e))?;
+            // An interrupted wait (a signal) is a spurious wake-up: the loop re-checks.
+            let _ = self.cmd.listener.timed_wait(|_| {}, deadline - now);
         }
     }
 
@@ -110,10 +108,8 @@ impl<S: Service> RemoteController<S> {
             if now >= deadline {
                 break;
             }
-            self.cmd
-                .listener
-                .timed_wait(|_| {}, deadline - now)
-                .map_err(|e| ipc_err("waiting for a command", e))?;
+            // An interrupted wait (a signal) is a spurious wake-up: the loop re-checks.
+            let _ = self.cmd.listener.timed_wait(|_| {}, deadline - now);
         }
         self.next_deadline = Some(deadline + period);
         let fresh = self

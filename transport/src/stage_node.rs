@@ -179,8 +179,9 @@ impl StageNode<Ipc> {
                     Duration::from_millis(200),
                 )
                 .map_err(|e| ipc_err("waiting", e))?;
-            if matches!(result, WaitSetRunResult::TerminationRequest | WaitSetRunResult::Interrupt) || stop()
-            {
+            // `Interrupt` is any interrupted wait (SIGCONT after a stall, for one): keep serving;
+            // SIGINT/SIGTERM come back as `TerminationRequest` on the next call.
+            if matches!(result, WaitSetRunResult::TerminationRequest) || stop() {
                 return Ok(StageNodeExit::Terminated);
             }
             inputs.drain()?;
