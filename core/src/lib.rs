@@ -1,6 +1,7 @@
 //! socnav core: everything a pipeline and a plugin author share.
 //!
 //! - [`geometry`]: SI-unit 2-D geometry on nalgebra (right-handed world frame, radians).
+//! - [`kalman`]: a constant-velocity Kalman filter for tracking and forecasting.
 //! - [`messages`]: the plain-data, fixed-capacity messages that flow between stages. They are
 //!   `#[repr(C)]` and `Copy` so the same bytes can cross a thread, a process or a C ABI.
 //! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
@@ -16,6 +17,7 @@ pub mod config;
 pub mod distance_field;
 pub mod executor;
 pub mod geometry;
+pub mod kalman;
 pub mod messages;
 pub mod registry;
 pub mod stage;

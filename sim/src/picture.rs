@@ -24,6 +24,13 @@ impl PictureError {
     }
 }
 
+/// The standard title of an episode's picture: pipeline, scenario, seed, outcome.
+pub fn title(rec: &Recording) -> String {
+    let h = &rec.header;
+    let ok = crate::metrics::EpisodeMetrics::compute(rec).success;
+    format!("{} · {} · seed {} · {}", h.pipeline, h.scenario, h.seed, if ok { "success" } else { "failure" })
+}
+
 /// Writes the picture; the format follows the extension (`.svg` or `.png`).
 pub fn write_picture(rec: &Recording, path: &Path, title: &str) -> Result<(), PictureError> {
     let err = |message: String| PictureError { path: path.display().to_string(), message };

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 use socnav_sim::picture::write_picture;
 use socnav_sim::replay::write_gif;
-use socnav_sim::{EpisodeMetrics, Recording};
+use socnav_sim::Recording;
 
 /// Arguments of `socnav render`.
 #[derive(Args)]
@@ -30,15 +30,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<ExitCode> {
         let frames = write_gif(&rec, &a.out, a.fps)?;
         println!("wrote {} ({frames} frames)", a.out.display());
     } else {
-        let m = EpisodeMetrics::compute(&rec);
-        let h = &rec.header;
-        let title = format!(
-            "{} · {} · seed {} · {}",
-            h.pipeline,
-            h.scenario,
-            h.seed,
-            if m.success { "success" } else { "failure" }
-        );
+        let title = socnav_sim::picture::title(&rec);
         write_picture(&rec, &a.out, &title)?;
         println!("wrote {}", a.out.display());
     }

@@ -46,14 +46,7 @@ pub fn finish(
     }
     let report = RunReport::new(outcome);
     for path in pictures {
-        let h = &outcome.recording.header;
-        let title = format!(
-            "{} · {} · seed {} · {}",
-            h.pipeline,
-            h.scenario,
-            h.seed,
-            if report.success { "success" } else { "failure" }
-        );
+        let title = socnav_sim::picture::title(&outcome.recording);
         write_picture(&outcome.recording, path, &title)?;
     }
     if json {

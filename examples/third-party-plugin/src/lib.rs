@@ -5,9 +5,10 @@
 //! State per track: `[x, y, vx, vy]`; measurement: the track's position with
 //! `measurement_std_m`; process noise: acceleration with spectral density
 //! `accel_std_mps2²`. The forecast's σ at each point is √(largest eigenvalue) of the predicted
-//! position covariance.
+//! position covariance. The filter itself is socnav-core's [`CvKalman`], which plugins share.
 
 use serde::{Deserialize, Serialize};
+use socnav_core::kalman::CvKalman;
 use socnav_core::{
     ConfigError, Forecast, ForecastPoint, Forecaster, RobotState, StageConfig, StageError, Tracks, Vec2,
     MAX_AGENTS, MAX_FORECAST_POINTS,
@@ -33,80 +34,12 @@ impl Default for KalmanParams {
     }
 }
 
-type Mat4 = [[f64; 4]; 4];
-
 #[derive(Clone, Copy, Debug)]
 struct Filter {
     id: u32,
     seen: bool,
     time_s: f64,
-    x: [f64; 4],
-    p: Mat4,
-}
-
-fn predict(x: &[f64; 4], p: &Mat4, dt: f64, q: f64) -> ([f64; 4], Mat4) {
-    // x' = F x with F = [I dt·I; 0 I]; P' = F P Fᵀ + Q (white-noise acceleration).
-    let xn = [x[0] + dt * x[2], x[1] + dt * x[3], x[2], x[3]];
-    let mut f = [[0.0; 4]; 4];
-    for (i, row) in f.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    f[0][2] = dt;
-    f[1][3] = dt;
-    let mut fp = [[0.0; 4]; 4];
-    for i in 0..4 {
-        for j in 0..4 {
-            fp[i][j] = (0..4).map(|k| f[i][k] * p[k][j]).sum();
-        }
-    }
-    let mut pn = [[0.0; 4]; 4];
-    for i in 0..4 {
-        for j in 0..4 {
-            pn[i][j] = (0..4).map(|k| fp[i][k] * f[j][k]).sum();
-        }
-    }
-    let (dt2, dt3, dt4) = (dt * dt, dt * dt * dt, dt * dt * dt * dt);
-    for a in 0..2 {
-        pn[a][a] += q * dt4 / 4.0;
-        pn[a][a + 2] += q * dt3 / 2.0;
-        pn[a + 2][a] += q * dt3 / 2.0;
-        pn[a + 2][a + 2] += q * dt2;
-    }
-    (xn, pn)
-}
-
-fn update(x: &mut [f64; 4], p: &mut Mat4, z: Vec2, r: f64) {
-    // H = [I 0]; S = P[0..2,0..2] + R; K = P Hᵀ S⁻¹.
-    let s = [[p[0][0] + r, p[0][1]], [p[1][0], p[1][1] + r]];
-    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-    if det.abs() < 1e-12 {
-        return;
-    }
-    let si = [[s[1][1] / det, -s[0][1] / det], [-s[1][0] / det, s[0][0] / det]];
-    let mut k = [[0.0; 2]; 4];
-    for (i, row) in k.iter_mut().enumerate() {
-        for (j, kij) in row.iter_mut().enumerate() {
-            *kij = p[i][0] * si[0][j] + p[i][1] * si[1][j];
-        }
-    }
-    let innovation = [z.x - x[0], z.y - x[1]];
-    for i in 0..4 {
-        x[i] += k[i][0] * innovation[0] + k[i][1] * innovation[1];
-    }
-    let mut pn = *p;
-    for i in 0..4 {
-        for j in 0..4 {
-            pn[i][j] -= k[i][0] * p[0][j] + k[i][1] * p[1][j];
-        }
-    }
-    *p = pn;
-}
-
-fn position_sigma(p: &Mat4) -> f64 {
-    let (a, b, c) = (p[0][0], p[0][1], p[1][1]);
-    let mean = 0.5 * (a + c);
-    let spread = (0.25 * (a - c) * (a - c) + b * b).sqrt();
-    (mean + spread).max(0.0).sqrt()
+    kf: CvKalman,
 }
 
 /// The Kalman-filter forecaster.
@@ -138,7 +71,8 @@ impl KalmanForecaster {
                 format!("gives {points} points; must be in 1..={MAX_FORECAST_POINTS}"),
             ));
         }
-        let empty = Filter { id: 0, seen: false, time_s: 0.0, x: [0.0; 4], p: [[0.0; 4]; 4] };
+        let empty =
+            Filter { id: 0, seen: false, time_s: 0.0, kf: CvKalman::new(Vec2::ZERO, Vec2::ZERO, 0.0, 0.0) };
         Ok(Self { params: p, points, filters: [empty; MAX_AGENTS], count: 0 })
     }
 
@@ -180,8 +114,7 @@ impl Forecaster for KalmanForecaster {
                         id: a.id,
                         seen: false,
                         time_s: tracks.time_s,
-                        x: [a.position.x, a.position.y, a.velocity.x, a.velocity.y],
-                        p: [[r, 0.0, 0.0, 0.0], [0.0, r, 0.0, 0.0], [0.0, 0.0, v0, 0.0], [0.0, 0.0, 0.0, v0]],
+                        kf: CvKalman::new(a.position, a.velocity, r, v0),
                     };
                     self.count += 1;
                     self.count - 1
@@ -190,11 +123,9 @@ impl Forecaster for KalmanForecaster {
             let f = &mut self.filters[i];
             let dt = (tracks.time_s - f.time_s).max(0.0);
             if dt > 0.0 {
-                let (x, p) = predict(&f.x, &f.p, dt, q);
-                f.x = x;
-                f.p = p;
+                f.kf.predict(dt, q);
             }
-            update(&mut f.x, &mut f.p, a.position, r);
+            f.kf.update(a.position, r);
             f.time_s = tracks.time_s;
             f.seen = true;
         }
@@ -213,11 +144,11 @@ impl Forecaster for KalmanForecaster {
         for a in tracks.as_slice() {
             let Some(i) = self.filter_for(a.id) else { continue };
             let f = self.filters[i];
-            let agent = out.push_agent(a.id, Vec2::new(f.x[0], f.x[1]), a.radius_m)?;
-            let (mut x, mut p) = (f.x, f.p);
+            let agent = out.push_agent(a.id, f.kf.position(), a.radius_m)?;
+            let mut kf = f.kf;
             for _ in 0..self.points {
-                (x, p) = predict(&x, &p, self.params.dt_s, q);
-                agent.push(ForecastPoint { position: Vec2::new(x[0], x[1]), sigma_m: position_sigma(&p) })?;
+                kf.predict(self.params.dt_s, q);
+                agent.push(ForecastPoint { position: kf.position(), sigma_m: kf.position_sigma() })?;
             }
         }
         Ok(())

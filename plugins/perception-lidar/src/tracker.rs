@@ -7,84 +7,25 @@
 //! a candidate; pairs are taken cheapest first (ties by index), each track and detection at
 //! most once (global nearest neighbour). Unmatched detections start tentative tracks.
 
-use socnav_core::{TrackedAgent, Tracks, Vec2, MAX_AGENTS};
+use socnav_core::kalman::CvKalman;
+use socnav_core::{TrackedAgent, Tracks, MAX_AGENTS};
 
 use crate::params::LidarParams;
 use crate::segmentation::Detection;
-
-type Mat4 = [[f64; 4]; 4];
 
 /// One track's filter and bookkeeping.
 #[derive(Clone, Copy, Debug)]
 pub struct Track {
     /// Identity.
     pub id: u32,
-    /// State `[x, y, vx, vy]`.
-    pub x: [f64; 4],
-    /// Covariance.
-    pub p: Mat4,
+    /// The filter.
+    pub filter: CvKalman,
     /// Hits so far.
     pub hits: u32,
     /// Consecutive misses.
     pub missed: u32,
     /// Confirmed (reported).
     pub confirmed: bool,
-}
-
-fn predict(t: &mut Track, dt: f64, q: f64) {
-    let x = t.x;
-    t.x = [x[0] + dt * x[2], x[1] + dt * x[3], x[2], x[3]];
-    // P = F P Fᵀ + Q, F = [I dt·I; 0 I], white-noise acceleration Q.
-    let p = t.p;
-    let mut fp = [[0.0; 4]; 4];
-    for j in 0..4 {
-        fp[0][j] = p[0][j] + dt * p[2][j];
-        fp[1][j] = p[1][j] + dt * p[3][j];
-        fp[2][j] = p[2][j];
-        fp[3][j] = p[3][j];
-    }
-    let mut n = [[0.0; 4]; 4];
-    for (i, row) in fp.iter().enumerate() {
-        n[i][0] = row[0] + dt * row[2];
-        n[i][1] = row[1] + dt * row[3];
-        n[i][2] = row[2];
-        n[i][3] = row[3];
-    }
-    let (dt2, dt3, dt4) = (dt * dt, dt * dt * dt, dt * dt * dt * dt);
-    for a in 0..2 {
-        n[a][a] += q * dt4 / 4.0;
-        n[a][a + 2] += q * dt3 / 2.0;
-        n[a + 2][a] += q * dt3 / 2.0;
-        n[a + 2][a + 2] += q * dt2;
-    }
-    t.p = n;
-}
-
-fn update(t: &mut Track, z: Vec2, r: f64) {
-    let p = t.p;
-    let s = [[p[0][0] + r, p[0][1]], [p[1][0], p[1][1] + r]];
-    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-    if det.abs() < 1e-12 {
-        return;
-    }
-    let si = [[s[1][1] / det, -s[0][1] / det], [-s[1][0] / det, s[0][0] / det]];
-    let mut k = [[0.0; 2]; 4];
-    for (i, row) in k.iter_mut().enumerate() {
-        for (j, kij) in row.iter_mut().enumerate() {
-            *kij = p[i][0] * si[0][j] + p[i][1] * si[1][j];
-        }
-    }
-    let innovation = [z.x - t.x[0], z.y - t.x[1]];
-    for (i, row) in k.iter().enumerate() {
-        t.x[i] += row[0] * innovation[0] + row[1] * innovation[1];
-    }
-    let mut n = p;
-    for i in 0..4 {
-        for j in 0..4 {
-            n[i][j] -= k[i][0] * p[0][j] + k[i][1] * p[1][j];
-        }
-    }
-    t.p = n;
 }
 
 /// The tracker.
@@ -132,14 +73,14 @@ impl Tracker {
         let r = p.measurement_std_m * p.measurement_std_m;
         if dt > 0.0 {
             for t in &mut self.tracks {
-                predict(t, dt, q);
+                t.filter.predict(dt, q);
             }
         }
         // Global nearest neighbour inside the gate.
         self.pairs.clear();
         for (ti, t) in self.tracks.iter().enumerate() {
             for (di, d) in detections.iter().enumerate() {
-                let dist = d.position.distance(Vec2::new(t.x[0], t.x[1]));
+                let dist = d.position.distance(t.filter.position());
                 if dist <= p.gate_m {
                     self.pairs.push((dist, ti, di));
                 }
@@ -157,7 +98,7 @@ impl Tracker {
             self.track_used[ti] = true;
             self.detection_used[di] = true;
             let t = &mut self.tracks[ti];
-            update(t, detections[di].position, r);
+            t.filter.update(detections[di].position, r);
             t.hits += 1;
             t.missed = 0;
             if t.hits >= p.confirm_hits {
@@ -178,8 +119,7 @@ impl Tracker {
             let v0 = 1.0; // prior velocity variance, (m/s)²
             self.tracks.push(Track {
                 id: self.next_id,
-                x: [d.position.x, d.position.y, 0.0, 0.0],
-                p: [[r, 0.0, 0.0, 0.0], [0.0, r, 0.0, 0.0], [0.0, 0.0, v0, 0.0], [0.0, 0.0, 0.0, v0]],
+                filter: CvKalman::new(d.position, socnav_core::Vec2::ZERO, r, v0),
                 hits: 1,
                 missed: 0,
                 confirmed: p.confirm_hits <= 1,
@@ -192,10 +132,10 @@ impl Tracker {
             let agent = TrackedAgent {
                 id: t.id,
                 _reserved: 0,
-                position: Vec2::new(t.x[0], t.x[1]),
-                velocity: Vec2::new(t.x[2], t.x[3]),
+                position: t.filter.position(),
+                velocity: t.filter.velocity(),
                 radius_m: p.person_radius_m,
-                position_cov_m2: [t.p[0][0], t.p[0][1], t.p[1][0], t.p[1][1]],
+                position_cov_m2: t.filter.position_cov(),
             };
             if out.push(agent).is_err() {
                 break;
@@ -207,6 +147,7 @@ impl Tracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use socnav_core::Vec2;
 
     #[test]
     fn a_walker_is_confirmed_and_its_velocity_estimated() {
