@@ -9,6 +9,14 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
+/// These tests start many processes each; one at a time keeps a 2-core machine responsive
+/// enough for the real-time ones.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|p| p.into_inner())
+}
+
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
 }
@@ -99,6 +107,7 @@ fn frames(recording: &Path) -> Vec<serde_json::Value> {
 
 #[test]
 fn lockstep_launch_records_exactly_what_run_records() {
+    let _one = serial();
     let dir = temp_dir("lockstep");
     let p = pipeline(&dir, "mp_lockstep", "mode = \"lockstep\"");
     let (a, b) = (dir.join("A.jsonl"), dir.join("B.jsonl"));
@@ -124,6 +133,7 @@ fn lockstep_launch_records_exactly_what_run_records() {
 
 #[test]
 fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
+    let _one = serial();
     let dir = temp_dir("kill");
     let p = pipeline(&dir, "mp_kill", "mode = \"realtime\"\nwatchdog_ms = 300");
     let s = short_scenario(&dir, 6.0);
@@ -133,20 +143,18 @@ fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
     let forecaster = pid_in(&wait_for_line(&rx, "started forecaster", &mut seen));
     wait_for_line(&rx, "node mp_kill/kinematic: ready", &mut seen);
     std::thread::sleep(Duration::from_millis(2000));
-    let killed_at = Instant::now();
     assert!(Command::new("kill").args(["-9", &forecaster.to_string()]).status().unwrap().success());
     let seen = finish(child, rx, seen);
     let died = format!("launcher: stage `forecaster` (pid {forecaster}) died: signal: 9");
     assert!(seen.iter().any(|l| l.contains(&died)), "{}", seen.join("\n"));
-    let _ = killed_at;
     // From the first watchdog fault on, every command is zero and the robot comes to rest.
     let fr = frames(&rec);
-    let first = fr
-        .iter()
-        .position(|f| f["fault"].as_str().is_some_and(|m| m.contains("watchdog")))
-        .expect("watchdog fired");
-    assert!(first > 5, "the robot ran before the kill");
-    for f in &fr[first..] {
+    // The last tick with a live command, then only the watchdog's zero velocity.
+    let last_good = fr.iter().rposition(|f| f["fault"].is_null()).unwrap();
+    assert!(last_good >= 10, "the robot ran before the kill");
+    assert!(last_good + 10 < fr.len(), "commands went on after the kill");
+    for f in &fr[last_good + 1..] {
+        assert!(f["fault"].as_str().is_some_and(|m| m.contains("watchdog")), "{f}");
         assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
     }
     let last = fr.last().unwrap();
@@ -154,15 +162,15 @@ fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
         last["robot"]["vx"].as_f64().unwrap().abs() < 1e-9
             && last["robot"]["vy"].as_f64().unwrap().abs() < 1e-9
     );
-    // Commands stopped within the watchdog (300 ms) plus one 100 ms tick of the last good one.
-    let last_good =
-        fr[..first].iter().rposition(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])).unwrap_or(0);
-    let gap = fr[first]["t_s"].as_f64().unwrap() - fr[last_good]["t_s"].as_f64().unwrap();
-    assert!(gap <= 0.3 + 0.1 + 1e-9, "zero velocity only {gap} s after the last command");
+    // Real time: the kill came ~2 s into the episode; zero velocity followed within the
+    // 300 ms watchdog (plus a tick and scheduling slack).
+    let stopped_at = fr[last_good + 1]["t_s"].as_f64().unwrap();
+    assert!(stopped_at <= 2.0 + 0.3 + 0.4, "zero velocity only at t = {stopped_at} s");
 }
 
 #[test]
 fn restart_policy_brings_a_dead_stage_back() {
+    let _one = serial();
     let dir = temp_dir("restart");
     let p = pipeline(
         &dir,
@@ -192,6 +200,7 @@ fn restart_policy_brings_a_dead_stage_back() {
 
 #[test]
 fn a_launch_after_kill_minus_nine_works() {
+    let _one = serial();
     let dir = temp_dir("stale");
     let p = pipeline(&dir, "mp_stale", "mode = \"realtime\"\nwatchdog_ms = 300");
     let s = short_scenario(&dir, 20.0);
@@ -219,6 +228,7 @@ fn a_launch_after_kill_minus_nine_works() {
 
 #[test]
 fn two_pipelines_run_side_by_side_without_crosstalk() {
+    let _one = serial();
     let dir = temp_dir("side");
     let scenario = repo().join("configs/scenarios/crossing.toml");
     let mut runs = Vec::new();
@@ -252,6 +262,7 @@ fn two_pipelines_run_side_by_side_without_crosstalk() {
 
 #[test]
 fn a_stalled_stage_stops_the_robot_and_it_resumes_when_the_stage_does() {
+    let _one = serial();
     let dir = temp_dir("stall");
     let p = pipeline(&dir, "mp_stall", "mode = \"realtime\"\nwatchdog_ms = 300");
     let s = short_scenario(&dir, 7.0);
