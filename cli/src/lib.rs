@@ -31,6 +31,7 @@ pub fn builtin_registry() -> Registry {
     socnav_social_goal::register(&mut r);
     socnav_planner_dwa::register(&mut r);
     socnav_planner_crowd::register(&mut r);
+    socnav_planner_teb::register(&mut r);
     r
 }
 

@@ -1,0 +1,38 @@
+//! `teb` kinematic planner: the Timed Elastic Band (Rösmann et al. 2012, 2017), the ROS planner
+//! of choice where people move.
+//!
+//! The band — poses and the time intervals between them, from the robot to the end of the
+//! local plan — is optimised as weighted least squares (see [`optimizer`]): follow the plan,
+//! keep `min_obstacle_dist` from static obstacles and `dynamic_obstacle_dist` from every
+//! forecast pedestrian *at the band's own time*, respect speed and acceleration limits and the
+//! non-holonomic kinematics, and be fast. Levenberg–Marquardt solves it on faer's sparse
+//! Cholesky; the band is resized between outer iterations by `dt_ref` / `dt_hysteresis`.
+//! Several candidates are optimised each cycle — the straight band, bands bent left and right
+//! of the nearest person or obstacle (two homotopy classes), and last cycle's band (warm
+//! start) — and the cheapest wins. The command comes from its first segment. Parameter names
+//! and defaults follow `teb_local_planner`.
+#![warn(missing_docs)]
+
+pub mod band;
+pub mod optimizer;
+pub mod params;
+mod planner;
+
+pub use params::TebParams;
+pub use planner::TebPlanner;
+
+use socnav_core::{PluginInfo, Registry};
+
+/// Registers `teb`.
+pub fn register(r: &mut Registry) {
+    r.add_kinematic(
+        PluginInfo::new::<TebParams>(
+            "teb",
+            "Timed Elastic Band (teb_local_planner) with forecast pedestrians, LM on faer",
+        ),
+        |cfg| Ok(Box::new(TebPlanner::from_config(cfg)?)),
+    );
+}
+
+#[cfg(test)]
+mod tests;

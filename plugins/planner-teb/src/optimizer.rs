@@ -1,0 +1,293 @@
+//! The TEB optimisation: weighted least-squares soft constraints over the band, solved by
+//! Levenberg–Marquardt on the normal equations with faer's sparse Cholesky (the Jacobian is
+//! banded: every term touches at most three consecutive poses and their intervals, except
+//! the time of a pose, which the pedestrian terms read).
+//!
+//! Terms (residuals, each multiplied by √weight): via-points of the local plan; static
+//! clearance `max(0, min_obstacle_dist − (d − r))` from the image's distance field; pedestrian
+//! clearance at the band's time `t_i`, `max(0, dynamic_obstacle_dist − (‖p_i − q_j(t_i)‖ − r − r_j))`;
+//! speed and turn-rate limits; acceleration limits (from the robot's current velocity at the
+//! start); non-holonomic kinematics `|(cos θ_k + cos θ_{k+1})·Δy − (sin θ_k + sin θ_{k+1})·Δx|`;
+//! forward driving; and time optimality `ΔT_k`. Derivatives are central differences of each
+//! term over the few variables it touches.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+use socnav_core::distance_field::DistanceField;
+use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
+
+use crate::band::Band;
+use crate::params::TebParams;
+
+/// Everything the terms are evaluated against.
+pub struct Scene<'a> {
+    /// Parameters.
+    pub p: &'a TebParams,
+    /// Static clearance.
+    pub field: &'a DistanceField,
+    /// Pedestrians.
+    pub forecast: &'a Forecast,
+    /// Indices of the pedestrians worth considering.
+    pub relevant: &'a [usize],
+    /// Robot radius, m.
+    pub radius_m: f64,
+    /// The robot's current forward speed and turn rate.
+    pub start_velocity: (f64, f64),
+    /// Via-points, one per interior pose (same fraction along the plan).
+    pub via: &'a [Vec2],
+}
+
+/// Variable index of coordinate `c` (0 x, 1 y, 2 θ) of pose `i`, if that pose is free. The
+/// first pose is the robot; the last is free but drawn to the local goal (a soft goal), so
+/// that a band can end beside a person standing on the plan.
+fn pose_var(_n: usize, i: usize, c: usize) -> Option<usize> {
+    (i > 0).then(|| 3 * (i - 1) + c)
+}
+
+fn dt_var(n: usize, k: usize) -> usize {
+    3 * (n - 1) + k
+}
+
+fn get(b: &Band, var: usize) -> f64 {
+    let n = b.poses.len();
+    if var < 3 * (n - 1) {
+        let (i, c) = (var / 3 + 1, var % 3);
+        let p = b.poses[i];
+        [p.position.x, p.position.y, p.theta_rad][c]
+    } else {
+        b.dts[var - 3 * (n - 1)]
+    }
+}
+
+fn set(b: &mut Band, var: usize, v: f64) {
+    let n = b.poses.len();
+    if var < 3 * (n - 1) {
+        let (i, c) = (var / 3 + 1, var % 3);
+        let p = &mut b.poses[i];
+        match c {
+            0 => p.position.x = v,
+            1 => p.position.y = v,
+            _ => p.theta_rad = v,
+        }
+    } else {
+        b.dts[var - 3 * (n - 1)] = v;
+    }
+}
+
+fn segment_velocity(a: Pose2, b: Pose2, dt: f64) -> (f64, f64) {
+    let d = b.position - a.position;
+    let dir = if d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 };
+    (dir * d.norm() / dt.max(1e-3), normalize_angle(b.theta_rad - a.theta_rad) / dt.max(1e-3))
+}
+
+/// One group of residuals and the variables it reads.
+#[derive(Clone, Debug)]
+enum Term {
+    Via(usize),
+    Obstacle(usize),
+    Pedestrian(usize, usize),
+    Velocity(usize),
+    Acceleration(usize),
+    StartAcceleration,
+    Kinematics(usize),
+    Time(usize),
+}
+
+impl Scene<'_> {
+    fn terms(&self, n: usize, out: &mut Vec<(Term, Vec<usize>)>) {
+        out.clear();
+        let pv = |i: usize| (0..3).filter_map(move |c| pose_var(n, i, c));
+        let times = |i: usize| (0..i).map(move |k| dt_var(n, k));
+        for i in 1..n {
+            out.push((Term::Via(i), pv(i).collect()));
+            if self.field.has_obstacles() {
+                out.push((Term::Obstacle(i), pv(i).take(2).collect()));
+            }
+            for &j in self.relevant {
+                out.push((Term::Pedestrian(i, j), pv(i).take(2).chain(times(i)).collect()));
+            }
+        }
+        for k in 0..n - 1 {
+            let vars: Vec<usize> = pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]).collect();
+            out.push((Term::Velocity(k), vars.clone()));
+            out.push((Term::Kinematics(k), vars));
+            out.push((Term::Time(k), vec![dt_var(n, k)]));
+        }
+        for k in 0..n.saturating_sub(2) {
+            let vars =
+                pv(k).chain(pv(k + 1)).chain(pv(k + 2)).chain([dt_var(n, k), dt_var(n, k + 1)]).collect();
+            out.push((Term::Acceleration(k), vars));
+        }
+        out.push((Term::StartAcceleration, pv(1).chain([dt_var(n, 0)]).collect()));
+    }
+
+    fn eval(&self, t: &Term, b: &Band, r: &mut [f64; 2]) -> usize {
+        let p = self.p;
+        let hinge = |x: f64| x.max(0.0);
+        match *t {
+            Term::Via(i) => {
+                // The soft goal pulls ten times harder than the via-points.
+                let w = (p.weight_viapoint * if i + 1 == b.poses.len() { 10.0 } else { 1.0 }).sqrt();
+                let d = b.poses[i].position - self.via[i.min(self.via.len() - 1)];
+                *r = [w * d.x, w * d.y];
+                2
+            }
+            Term::Obstacle(i) => {
+                let d = self.field.distance_m(b.poses[i].position) - self.radius_m;
+                r[0] = p.weight_obstacle.sqrt() * hinge(p.min_obstacle_dist - d);
+                1
+            }
+            Term::Pedestrian(i, j) => {
+                let a = &self.forecast.agents[j];
+                let q = a.at(b.time_of(i), self.forecast.dt_s).position;
+                let gap = b.poses[i].position.distance(q) - self.radius_m - a.radius_m;
+                r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);
+                1
+            }
+            Term::Velocity(k) => {
+                let (v, w) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k]);
+                r[0] =
+                    p.weight_max_vel_x.sqrt() * (hinge(v - p.max_vel_x) + hinge(-v - p.max_vel_x_backwards));
+                r[1] = p.weight_max_vel_theta.sqrt() * hinge(w.abs() - p.max_vel_theta);
+                2
+            }
+            Term::Acceleration(k) => {
+                let (v0, w0) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k]);
+                let (v1, w1) = segment_velocity(b.poses[k + 1], b.poses[k + 2], b.dts[k + 1]);
+                let dt = 0.5 * (b.dts[k] + b.dts[k + 1]).max(1e-3);
+                r[0] = p.weight_acc_lim_x.sqrt() * hinge(((v1 - v0) / dt).abs() - p.acc_lim_x);
+                r[1] = p.weight_acc_lim_theta.sqrt() * hinge(((w1 - w0) / dt).abs() - p.acc_lim_theta);
+                2
+            }
+            Term::StartAcceleration => {
+                let (v, w) = segment_velocity(b.poses[0], b.poses[1], b.dts[0]);
+                let dt = b.dts[0].max(1e-3);
+                r[0] =
+                    p.weight_acc_lim_x.sqrt() * hinge(((v - self.start_velocity.0) / dt).abs() - p.acc_lim_x);
+                r[1] = p.weight_acc_lim_theta.sqrt()
+                    * hinge(((w - self.start_velocity.1) / dt).abs() - p.acc_lim_theta);
+                2
+            }
+            Term::Kinematics(k) => {
+                let (a, c) = (b.poses[k], b.poses[k + 1]);
+                let d = c.position - a.position;
+                let nh = (a.theta_rad.cos() + c.theta_rad.cos()) * d.y
+                    - (a.theta_rad.sin() + c.theta_rad.sin()) * d.x;
+                r[0] = p.weight_kinematics_nh.sqrt() * nh.abs();
+                r[1] = p.weight_kinematics_forward_drive.sqrt() * hinge(-d.dot(a.heading())) * 10.0;
+                2
+            }
+            Term::Time(k) => {
+                r[0] = p.weight_optimaltime.sqrt() * b.dts[k];
+                1
+            }
+        }
+    }
+
+    /// Σ r² over every term.
+    pub fn cost(&self, b: &Band) -> f64 {
+        let mut terms = Vec::new();
+        self.terms(b.poses.len(), &mut terms);
+        let mut r = [0.0; 2];
+        terms
+            .iter()
+            .map(|(t, _)| {
+                let m = self.eval(t, b, &mut r);
+                r[..m].iter().map(|x| x * x).sum::<f64>()
+            })
+            .sum()
+    }
+
+    /// Runs `iterations` Levenberg–Marquardt steps on `band`; returns the final cost.
+    pub fn optimize(&self, band: &mut Band, iterations: usize) -> f64 {
+        let n = band.poses.len();
+        if n < 3 {
+            return self.cost(band);
+        }
+        let nv = 3 * (n - 1) + (n - 1);
+        let mut terms = Vec::new();
+        self.terms(n, &mut terms);
+        let mut lambda = 1e-2;
+        let mut cost = self.cost(band);
+        for _ in 0..iterations {
+            // Normal equations JᵀJ δ = −Jᵀr, assembled sparsely (lower triangle).
+            let mut hess: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+            let mut grad = vec![0.0; nv];
+            let mut r0 = [0.0; 2];
+            let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
+            for (t, vars) in &terms {
+                let m = self.eval(t, band, &mut r0);
+                let mut jac: Vec<(usize, [f64; 2])> = Vec::with_capacity(vars.len());
+                for &v in vars {
+                    let x = get(band, v);
+                    let h = 1e-5 * x.abs().max(1.0);
+                    set(band, v, x + h);
+                    self.eval(t, band, &mut rp);
+                    set(band, v, x - h);
+                    self.eval(t, band, &mut rm);
+                    set(band, v, x);
+                    let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+                    if d[0] != 0.0 || d[1] != 0.0 {
+                        jac.push((v, d));
+                    }
+                }
+                for (a, (va, da)) in jac.iter().enumerate() {
+                    for row in 0..m {
+                        grad[*va] += da[row] * r0[row];
+                    }
+                    for (vb, db) in &jac[..=a] {
+                        let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
+                        let key = if va >= vb { (*va, *vb) } else { (*vb, *va) };
+                        *hess.entry(key).or_insert(0.0) += s;
+                    }
+                }
+            }
+            let mut accepted = false;
+            for _ in 0..4 {
+                let mut triplets: Vec<Triplet<usize, usize, f64>> =
+                    hess.iter().map(|(&(i, j), &v)| Triplet::new(i, j, v)).collect();
+                for d in 0..nv {
+                    let diag = hess.get(&(d, d)).copied().unwrap_or(0.0);
+                    triplets.push(Triplet::new(d, d, lambda * (diag + 1e-6) + 1e-9));
+                }
+                let Ok(h) = SparseColMat::<usize, f64>::try_new_from_triplets(nv, nv, &triplets) else {
+                    break;
+                };
+                let Ok(llt) = h.sp_cholesky(Side::Lower) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let mut step = Mat::<f64>::from_fn(nv, 1, |i, _| -grad[i]);
+                llt.solve_in_place(step.as_mut());
+                let mut trial = band.clone();
+                for v in 0..nv {
+                    let s = step[(v, 0)];
+                    if s.is_finite() {
+                        let x = get(&trial, v);
+                        set(&mut trial, v, x + s);
+                    }
+                }
+                for dt in &mut trial.dts {
+                    *dt = dt.clamp(0.02, 5.0);
+                }
+                for pose in &mut trial.poses {
+                    pose.theta_rad = normalize_angle(pose.theta_rad);
+                }
+                let c = self.cost(&trial);
+                if c.is_finite() && c < cost {
+                    *band = trial;
+                    cost = c;
+                    lambda = (lambda / 3.0).max(1e-7);
+                    accepted = true;
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !accepted {
+                break;
+            }
+        }
+        cost
+    }
+}

@@ -1,0 +1,150 @@
+//! TEB parameters; names and defaults follow ROS `teb_local_planner`.
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{ConfigError, StageConfig};
+
+/// Parameters of [`TebPlanner`](crate::TebPlanner).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TebParams {
+    /// Reference time between consecutive poses, s.
+    pub dt_ref: f64,
+    /// Band resizing hysteresis around `dt_ref`, s.
+    pub dt_hysteresis: f64,
+    /// Largest forward speed, m/s.
+    pub max_vel_x: f64,
+    /// Largest reverse speed, m/s.
+    pub max_vel_x_backwards: f64,
+    /// Largest turn rate, rad/s.
+    pub max_vel_theta: f64,
+    /// Forward acceleration limit, m/s².
+    pub acc_lim_x: f64,
+    /// Angular acceleration limit, rad/s².
+    pub acc_lim_theta: f64,
+    /// Clearance kept from static obstacles (beyond the robot's radius), m.
+    pub min_obstacle_dist: f64,
+    /// Clearance kept from pedestrians (beyond both radii), m.
+    pub dynamic_obstacle_dist: f64,
+    /// Weight of the non-holonomic kinematics.
+    pub weight_kinematics_nh: f64,
+    /// Weight of driving forwards.
+    pub weight_kinematics_forward_drive: f64,
+    /// Weight of the speed limit.
+    pub weight_max_vel_x: f64,
+    /// Weight of the turn-rate limit.
+    pub weight_max_vel_theta: f64,
+    /// Weight of the acceleration limit.
+    pub weight_acc_lim_x: f64,
+    /// Weight of the angular acceleration limit.
+    pub weight_acc_lim_theta: f64,
+    /// Weight of time optimality.
+    pub weight_optimaltime: f64,
+    /// Weight of static obstacle clearance.
+    pub weight_obstacle: f64,
+    /// Weight of pedestrian clearance (at the band's time).
+    pub weight_dynamic_obstacle: f64,
+    /// Weight of following the local plan (via-points).
+    pub weight_viapoint: f64,
+    /// Solver iterations per outer iteration.
+    pub no_inner_iterations: usize,
+    /// Outer iterations (band resizing between them).
+    pub no_outer_iterations: usize,
+    /// Smallest and largest number of poses.
+    pub min_samples: usize,
+    /// Largest number of poses.
+    pub max_samples: usize,
+    /// Plan the band to at most this far along the local plan, m.
+    pub max_global_plan_lookahead_dist: f64,
+    /// Also optimise bands passing left and right of the nearest person or obstacle.
+    pub enable_homotopy_class_planning: bool,
+    /// Last cycle's band competes with its cost multiplied by this (< 1 favours keeping the
+    /// homotopy class).
+    pub selection_cost_hysteresis: f64,
+    /// Within this distance of the goal the robot stops, m.
+    pub xy_goal_tolerance: f64,
+}
+
+impl Default for TebParams {
+    fn default() -> Self {
+        Self {
+            dt_ref: 0.3,
+            dt_hysteresis: 0.1,
+            max_vel_x: 0.4,
+            max_vel_x_backwards: 0.2,
+            max_vel_theta: 0.3,
+            acc_lim_x: 0.5,
+            acc_lim_theta: 0.5,
+            min_obstacle_dist: 0.5,
+            dynamic_obstacle_dist: 0.6,
+            weight_kinematics_nh: 1000.0,
+            weight_kinematics_forward_drive: 1.0,
+            weight_max_vel_x: 2.0,
+            weight_max_vel_theta: 1.0,
+            weight_acc_lim_x: 1.0,
+            weight_acc_lim_theta: 1.0,
+            weight_optimaltime: 1.0,
+            weight_obstacle: 50.0,
+            weight_dynamic_obstacle: 50.0,
+            weight_viapoint: 1.0,
+            no_inner_iterations: 5,
+            no_outer_iterations: 4,
+            min_samples: 3,
+            max_samples: 40,
+            max_global_plan_lookahead_dist: 3.0,
+            enable_homotopy_class_planning: true,
+            selection_cost_hysteresis: 0.7,
+            xy_goal_tolerance: 0.2,
+        }
+    }
+}
+
+impl TebParams {
+    /// Parses and validates the stage table.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let p: TebParams = cfg.parse()?;
+        for (key, v) in [
+            ("dt_ref", p.dt_ref),
+            ("max_vel_x", p.max_vel_x),
+            ("max_vel_theta", p.max_vel_theta),
+            ("acc_lim_x", p.acc_lim_x),
+            ("acc_lim_theta", p.acc_lim_theta),
+            ("max_global_plan_lookahead_dist", p.max_global_plan_lookahead_dist),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+            }
+        }
+        for (key, v) in [
+            ("dt_hysteresis", p.dt_hysteresis),
+            ("max_vel_x_backwards", p.max_vel_x_backwards),
+            ("min_obstacle_dist", p.min_obstacle_dist),
+            ("dynamic_obstacle_dist", p.dynamic_obstacle_dist),
+            ("weight_kinematics_nh", p.weight_kinematics_nh),
+            ("weight_kinematics_forward_drive", p.weight_kinematics_forward_drive),
+            ("weight_max_vel_x", p.weight_max_vel_x),
+            ("weight_max_vel_theta", p.weight_max_vel_theta),
+            ("weight_acc_lim_x", p.weight_acc_lim_x),
+            ("weight_acc_lim_theta", p.weight_acc_lim_theta),
+            ("weight_optimaltime", p.weight_optimaltime),
+            ("weight_obstacle", p.weight_obstacle),
+            ("weight_dynamic_obstacle", p.weight_dynamic_obstacle),
+            ("weight_viapoint", p.weight_viapoint),
+            ("xy_goal_tolerance", p.xy_goal_tolerance),
+            ("selection_cost_hysteresis", p.selection_cost_hysteresis),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        if p.dt_hysteresis >= p.dt_ref {
+            return Err(cfg.invalid("dt_hysteresis", "must be smaller than dt_ref"));
+        }
+        if p.min_samples < 3 || p.max_samples < p.min_samples || p.max_samples > 200 {
+            return Err(cfg.invalid("max_samples", "need 3 ≤ min_samples ≤ max_samples ≤ 200"));
+        }
+        if p.no_inner_iterations == 0 || p.no_outer_iterations == 0 {
+            return Err(cfg.invalid("no_inner_iterations", "iterations must be ≥ 1"));
+        }
+        Ok(p)
+    }
+}

@@ -1,0 +1,180 @@
+//! TEB on canonical cases, degenerate inputs, and random obstacle sets.
+
+use proptest::prelude::*;
+use socnav_core::config::PipelineInfo;
+use socnav_core::distance_field::DistanceField;
+use socnav_core::{
+    Forecast, ForecastPoint, KinematicInput, KinematicPlanner, LaserScan, LocalPlan, OccupancyImage,
+    PlanPoint, Pose2, RobotState, StageConfig, StageKind, Tracks, Vec2, VelocityCmd,
+};
+
+use crate::band::Band;
+use crate::optimizer::Scene;
+use crate::{TebParams, TebPlanner};
+
+fn planner() -> TebPlanner {
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    let body = "plugin = \"teb\"\nmax_vel_x = 1.0\nmax_vel_theta = 2.0\nacc_lim_x = 1.5\nacc_lim_theta = 4.0";
+    TebPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap()).unwrap()
+}
+
+fn plan_to(from: Vec2, to: Vec2) -> LocalPlan {
+    let mut plan = LocalPlan::EMPTY;
+    for k in 1..=12 {
+        plan.push(PlanPoint {
+            t_s: 0.25 * k as f64,
+            position: from.lerp(to, k as f64 / 12.0),
+            heading_rad: 0.0,
+            sigma_m: 0.5,
+        })
+        .unwrap();
+    }
+    plan
+}
+
+fn robot(x: f64, y: f64, goal: Vec2, v: f64) -> RobotState {
+    RobotState {
+        pose: Pose2::new(x, y, 0.0),
+        velocity: Vec2::new(v, 0.0),
+        goal,
+        radius_m: 0.3,
+        ..Default::default()
+    }
+}
+
+fn command(
+    t: &mut TebPlanner,
+    r: &RobotState,
+    plan: &LocalPlan,
+    forecast: &Forecast,
+    image: &OccupancyImage,
+) -> VelocityCmd {
+    let (tracks, scan) = (Tracks::EMPTY, LaserScan::EMPTY);
+    let mut out = VelocityCmd::ZERO;
+    t.command(&KinematicInput { robot: r, plan, tracks: &tracks, forecast, image, scan: &scan }, &mut out)
+        .unwrap();
+    out
+}
+
+fn wall_image() -> OccupancyImage {
+    let mut img = OccupancyImage::EMPTY;
+    img.reshape(60, 60, 0.1, Vec2::new(-1.0, -3.0)).unwrap();
+    // A 0.4 m block on the straight line at x ∈ [1.4, 1.8], y ∈ [-0.2, 0.2].
+    for iy in 28..32 {
+        for ix in 24..28 {
+            img.cells[iy * 60 + ix] = 255;
+        }
+    }
+    img
+}
+
+#[test]
+fn straight_line_drives_forward() {
+    let mut t = planner();
+    let r = robot(0.0, 0.0, Vec2::new(5.0, 0.0), 0.5);
+    let cmd = command(
+        &mut t,
+        &r,
+        &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)),
+        &Forecast::EMPTY,
+        &OccupancyImage::EMPTY,
+    );
+    assert!(cmd.vx_mps > 0.4 && cmd.omega_rad_s.abs() < 0.05, "{cmd:?}");
+}
+
+#[test]
+fn band_goes_around_a_static_obstacle() {
+    let mut t = planner();
+    let img = wall_image();
+    let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.0);
+    let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &Forecast::EMPTY, &img);
+    let band = t.band().expect("a band");
+    let mut field = DistanceField::default();
+    field.update(&img, 128);
+    let worst = band.poses.iter().map(|p| field.distance_m(p.position)).fold(f64::INFINITY, f64::min);
+    assert!(worst > 0.3, "the band passes {worst} m from the block");
+}
+
+#[test]
+fn band_keeps_clear_of_a_crossing_pedestrian_at_the_bands_time() {
+    let mut t = planner();
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    // Crossing from (1.5, -2) upwards at 1 m/s: at the line y = 0 after 2 s.
+    let a = forecast.push_agent(1, Vec2::new(1.5, -2.0), 0.3).unwrap();
+    for k in 1..=12 {
+        a.push(ForecastPoint { position: Vec2::new(1.5, -2.0 + 0.4 * k as f64), sigma_m: 0.0 }).unwrap();
+    }
+    let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.8);
+    let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+    let band = t.band().expect("a band");
+    let a = &forecast.as_slice()[0];
+    let worst = (0..band.poses.len())
+        .map(|i| band.poses[i].position.distance(a.at(band.time_of(i), 0.4).position) - 0.6)
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst > 0.0, "the band meets the pedestrian: {worst}");
+}
+
+#[test]
+fn optimisation_lowers_the_cost() {
+    let p = TebParams::default();
+    let field = DistanceField::default();
+    let path = [Vec2::ZERO, Vec2::new(1.0, 1.0), Vec2::new(2.0, 0.0)];
+    let mut band = Band::along(&path, 0.0, 0.0, 0.25, 0.4, 3, 40);
+    let via: Vec<Vec2> = band.poses.iter().map(|p| p.position).collect();
+    let scene = Scene {
+        p: &p,
+        field: &field,
+        forecast: &Forecast::EMPTY,
+        relevant: &[],
+        radius_m: 0.3,
+        start_velocity: (0.0, 0.0),
+        via: &via,
+    };
+    let before = scene.cost(&band);
+    let after = scene.optimize(&mut band, 10);
+    assert!(after < before, "{after} ≥ {before}");
+}
+
+#[test]
+fn degenerate_inputs_give_finite_commands() {
+    let mut t = planner();
+    // At the goal.
+    let at = robot(3.0, 0.0, Vec2::new(3.0, 0.0), 0.0);
+    assert_eq!(
+        command(&mut t, &at, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY),
+        VelocityCmd::ZERO
+    );
+    // Empty plan: straight to the goal.
+    let r = robot(0.0, 0.0, Vec2::new(2.0, 0.0), 0.0);
+    let c = command(&mut t, &r, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY);
+    assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
+    // A pedestrian standing on the goal.
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    let a = forecast.push_agent(1, Vec2::new(2.0, 0.0), 0.3).unwrap();
+    for _ in 0..12 {
+        a.push(ForecastPoint { position: Vec2::new(2.0, 0.0), sigma_m: 0.1 }).unwrap();
+    }
+    let c = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(2.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+    assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #[test]
+    fn random_obstacles_never_break_the_limits(cells in proptest::collection::vec((0usize..60, 0usize..60), 0..40), v in 0.0f64..1.0) {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(60, 60, 0.1, Vec2::new(-1.0, -3.0)).unwrap();
+        for (x, y) in cells {
+            img.cells[y * 60 + x] = 255;
+        }
+        let mut t = planner();
+        let r = robot(0.0, 0.0, Vec2::new(4.0, 0.5), v);
+        let c = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.4)), &Forecast::EMPTY, &img);
+        prop_assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
+        prop_assert!(c.vx_mps <= 1.0 + 1e-9 && c.vx_mps >= -1e-9);
+        prop_assert!(c.omega_rad_s.abs() <= 2.0 + 1e-9);
+        prop_assert!((c.vx_mps - v).abs() <= 1.5 * 0.1 + 1e-9, "acceleration window");
+    }
+}
