@@ -265,8 +265,10 @@ fn kinematic_plugins_conform() {
         run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, &lib)).unwrap(), &obs, &per, &fc);
     assert_eq!(compiled, loaded, "dwa: compiled-in and library outputs differ");
     let teb = "plugin = \"teb\"\nmax_vel_x = 1.0";
-    let compiled = run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, teb)).unwrap(), &obs, &per, &fc);
+    let compiled =
+        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, teb)).unwrap(), &obs, &per, &fc);
     let lib = format!("{}\nmax_vel_x = 1.0", library(&example_library("planner_teb_library")));
-    let loaded = run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, &lib)).unwrap(), &obs, &per, &fc);
+    let loaded =
+        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, &lib)).unwrap(), &obs, &per, &fc);
     assert_eq!(compiled, loaded, "teb: compiled-in and library outputs differ");
 }
