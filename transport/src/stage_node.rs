@@ -59,13 +59,23 @@ impl<S: Service> Inputs<S> {
         Ok(())
     }
 
-    /// Stamps of every needed input, in pipeline order.
-    fn stamps(&self) -> Vec<Option<(u64, u64)>> {
-        let mut v = vec![self.obs.stamp()];
-        v.extend(self.perceived.as_ref().map(|i| i.stamp()));
-        v.extend(self.forecast.as_ref().map(|i| i.stamp()));
-        v.extend(self.plan.as_ref().map(|i| i.stamp()));
-        v
+    /// `(episode, tick)` of every needed input, in pipeline order, into `out`; how many, or
+    /// `None` while some input has not arrived yet. No allocation: this runs every wake-up.
+    fn stamps(&self, out: &mut [(u64, u64); 4]) -> Option<usize> {
+        let mut n = 0;
+        for stamp in [
+            Some(self.obs.stamp()),
+            self.perceived.as_ref().map(|i| i.stamp()),
+            self.forecast.as_ref().map(|i| i.stamp()),
+            self.plan.as_ref().map(|i| i.stamp()),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            out[n] = stamp?;
+            n += 1;
+        }
+        Some(n)
     }
 
     /// The first upstream fault, in pipeline order.
@@ -201,11 +211,9 @@ fn ready<S: Service>(
     inputs: &Inputs<S>,
     last: Option<(u64, u64)>,
 ) -> Option<(u64, u64)> {
-    let stamps = inputs.stamps();
-    if stamps.iter().any(Option::is_none) {
-        return None;
-    }
-    let stamps: Vec<(u64, u64)> = stamps.into_iter().flatten().collect();
+    let mut buffer = [(0, 0); 4];
+    let n = inputs.stamps(&mut buffer)?;
+    let stamps = &buffer[..n];
     let target = match mode {
         // Every input at the same tick.
         TransportMode::Lockstep => {

@@ -64,6 +64,7 @@ pub struct CrowdModelRobot {
     field: Box<DistanceField>,
     neighbours: Vec<Neighbour>,
     obstacles: Vec<Vec2>,
+    cells: Vec<(f64, Vec2)>,
     scratch: OrcaScratch,
 }
 
@@ -93,6 +94,7 @@ impl CrowdModelRobot {
             field: Box::default(),
             neighbours: Vec::with_capacity(socnav_core::MAX_AGENTS),
             obstacles: Vec::with_capacity(64),
+            cells: Vec::new(),
             scratch: OrcaScratch::default(),
         })
     }
@@ -105,7 +107,8 @@ impl CrowdModelRobot {
         }
         let reach = (self.params.obstacle_range_m / image.resolution_m).ceil() as i64;
         let (cx, cy) = image.cell_of(p);
-        let mut cells: Vec<(f64, Vec2)> = Vec::new();
+        let cells = &mut self.cells;
+        cells.clear();
         for iy in cy - reach..=cy + reach {
             for ix in cx - reach..=cx + reach {
                 if image.get(ix, iy).is_some_and(|v| v >= 128) {
@@ -118,7 +121,7 @@ impl CrowdModelRobot {
             }
         }
         cells.sort_by(|a, b| a.0.total_cmp(&b.0));
-        self.obstacles.extend(cells.into_iter().take(32).map(|(_, c)| c));
+        self.obstacles.extend(cells.iter().take(32).map(|(_, c)| *c));
     }
 }
 
