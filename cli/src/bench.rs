@@ -33,7 +33,8 @@ pub struct BenchRow {
     pub sim_steps_per_s: f64,
 }
 
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+/// The `q`-quantile of sorted samples (nearest rank), NaN when empty.
+pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }

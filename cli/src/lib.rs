@@ -48,6 +48,9 @@ pub enum RunError {
     /// The inter-process transport failed.
     #[error("transport: {0}")]
     Transport(String),
+    /// A stage failed outside the executor (for example in an evaluation harness).
+    #[error(transparent)]
+    Stage(#[from] socnav_core::StageError),
 }
 
 /// Loads a pipeline file and builds its stages with the built-in plugins.

@@ -113,7 +113,7 @@ pub fn evaluate(
                 world.observe(&mut obs);
                 cmd = exec.tick(&obs).cmd;
                 let t = Instant::now();
-                lidar.perceive(&obs, &mut out).map_err(|e| RunError::Transport(e.to_string()))?;
+                lidar.perceive(&obs, &mut out)?;
                 times_us.push(t.elapsed().as_secs_f64() * 1e6);
                 // People within the lidar's range are expected (occluded ones included).
                 let robot = obs.robot.pose.position;
@@ -167,7 +167,7 @@ pub fn evaluate(
     let ratio = |a: usize, b: usize| if b == 0 { f64::NAN } else { a as f64 / b as f64 };
     let mean = times_us.iter().sum::<f64>() / times_us.len().max(1) as f64;
     times_us.sort_by(f64::total_cmp);
-    let p99 = times_us.get((times_us.len().saturating_sub(1)) * 99 / 100).copied().unwrap_or(f64::NAN);
+    let p99 = crate::bench::percentile(&times_us, 0.99);
     Ok(PerceptionScores {
         people: n_people,
         noise_std_m,

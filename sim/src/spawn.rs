@@ -73,7 +73,7 @@ impl Placer<'_> {
     /// CrowdNav's `generate_circle_crossing_human`: a random angle on the circle plus uniform
     /// noise; the goal is the opposite point.
     pub fn circle(
-        &mut self,
+        &self,
         c: &CircleSpec,
         rng: &mut ChaCha8Rng,
         peds: &mut Vec<Pedestrian>,
@@ -97,7 +97,7 @@ impl Placer<'_> {
     /// CrowdNav's `generate_square_crossing_human`: start on a random side of the square
     /// (x = ±U(0, w/2)), goal anywhere on the other side, y uniform across the width.
     pub fn square(
-        &mut self,
+        &self,
         c: &SquareSpec,
         rng: &mut ChaCha8Rng,
         peds: &mut Vec<Pedestrian>,
@@ -126,7 +126,7 @@ impl Placer<'_> {
     /// A crowd of `count_min..=count_max` people with uniform random starts and goals in a
     /// rectangle.
     pub fn random(
-        &mut self,
+        &self,
         c: &RandomCrowdSpec,
         rng: &mut ChaCha8Rng,
         peds: &mut Vec<Pedestrian>,
@@ -145,7 +145,7 @@ impl Placer<'_> {
     /// A group of `count_min..=count_max` people walking abreast, `spacing_m` apart, from
     /// `start` to `goal` at one shared speed (start and goal jittered together).
     pub fn group(
-        &mut self,
+        &self,
         g: &GroupSpec,
         rng: &mut ChaCha8Rng,
         peds: &mut Vec<Pedestrian>,

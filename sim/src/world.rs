@@ -101,7 +101,7 @@ impl World {
             let v = speed(&mut rng, a.speed_mps);
             peds.push(new_pedestrian(peds.len(), route, p.radius_m, v, a.start_delay_s));
         }
-        let mut placer = Placer { scenario, seed, robot_start: start, robot_goal: goal };
+        let placer = Placer { scenario, seed, robot_start: start, robot_goal: goal };
         if let Some(c) = &p.circle {
             placer.circle(c, &mut rng, &mut peds, &mut speed)?;
         }

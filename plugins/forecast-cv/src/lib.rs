@@ -79,6 +79,33 @@ impl ConstantVelocityForecaster {
     }
 }
 
+impl ConstantVelocityForecaster {
+    /// Writes the forecast; with `moving == false` every agent stays put and σ stays at
+    /// `sigma0_m` (the `static` forecaster).
+    fn extrapolate(&self, tracks: &Tracks, moving: bool, out: &mut Forecast) -> Result<(), StageError> {
+        let p = &self.params;
+        out.clear();
+        out.time_s = tracks.time_s;
+        out.dt_s = p.dt_s;
+        for a in tracks.as_slice() {
+            let (velocity, growth) = if moving {
+                (a.velocity, p.sigma_growth_mps + p.sigma_growth_per_speed * a.velocity.norm())
+            } else {
+                (socnav_core::Vec2::ZERO, 0.0)
+            };
+            let f = out.push_agent(a.id, a.position, a.radius_m)?;
+            for k in 1..=self.points {
+                let t = k as f64 * p.dt_s;
+                f.push(ForecastPoint {
+                    position: a.position + velocity * t,
+                    sigma_m: p.sigma0_m + growth * t,
+                })?;
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Forecaster for ConstantVelocityForecaster {
     fn forecast(
         &mut self,
@@ -86,22 +113,7 @@ impl Forecaster for ConstantVelocityForecaster {
         tracks: &Tracks,
         out: &mut Forecast,
     ) -> Result<(), StageError> {
-        let p = &self.params;
-        out.clear();
-        out.time_s = tracks.time_s;
-        out.dt_s = p.dt_s;
-        for a in tracks.as_slice() {
-            let growth = p.sigma_growth_mps + p.sigma_growth_per_speed * a.velocity.norm();
-            let f = out.push_agent(a.id, a.position, a.radius_m)?;
-            for k in 1..=self.points {
-                let t = k as f64 * p.dt_s;
-                f.push(ForecastPoint {
-                    position: a.position + a.velocity * t,
-                    sigma_m: p.sigma0_m + growth * t,
-                })?;
-            }
-        }
-        Ok(())
+        self.extrapolate(tracks, true, out)
     }
 }
 
@@ -122,20 +134,11 @@ impl StaticForecaster {
 impl Forecaster for StaticForecaster {
     fn forecast(
         &mut self,
-        robot: &RobotState,
+        _robot: &RobotState,
         tracks: &Tracks,
         out: &mut Forecast,
     ) -> Result<(), StageError> {
-        let mut still = *tracks;
-        for i in 0..still.len() {
-            still.agents[i].velocity = socnav_core::Vec2::ZERO;
-        }
-        let p = self.inner.params.clone();
-        self.inner.params.sigma_growth_mps = 0.0;
-        self.inner.params.sigma_growth_per_speed = 0.0;
-        let r = self.inner.forecast(robot, &still, out);
-        self.inner.params = p;
-        r
+        self.inner.extrapolate(tracks, false, out)
     }
 }
 
