@@ -6,6 +6,7 @@
 pub mod ablate;
 pub mod bench;
 pub mod eval;
+pub mod forecast_eval;
 pub mod perception_eval;
 pub mod report;
 
@@ -28,6 +29,7 @@ pub fn builtin_registry() -> Registry {
     socnav_perception_groundtruth::register(&mut r);
     socnav_perception_lidar::register(&mut r);
     socnav_forecast_cv::register(&mut r);
+    socnav_forecast_lstm::register(&mut r);
     socnav_social_goal::register(&mut r);
     socnav_planner_dwa::register(&mut r);
     socnav_planner_crowd::register(&mut r);

@@ -50,6 +50,8 @@ enum Command {
     SimNode(commands::run::RunArgs),
     /// Score the lidar perception against simulator truth (precision, recall, MOTA, RMSE).
     PerceptionEval(commands::perception_eval::PerceptionEvalArgs),
+    /// Score constant velocity and an ONNX forecaster (ADE/FDE) on ETH/UCY, per scene.
+    ForecastEval(commands::forecast_eval::ForecastEvalArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -72,6 +74,7 @@ fn main() -> std::process::ExitCode {
         Command::Node(a) => commands::node::run(a),
         Command::SimNode(a) => commands::sim_node::run(a),
         Command::PerceptionEval(a) => commands::perception_eval::run(a),
+        Command::ForecastEval(a) => commands::forecast_eval::run(a),
     };
     match result {
         Ok(code) => code,

@@ -6,8 +6,15 @@
 //!   --workspace --all-targets -D warnings` (and both on the standalone third-party plugin
 //!   example), then every test of the workspace (which builds and loads plugin libraries).
 //!
+//! - `cargo xtask venv`: the Python venv `.venv` (training requirements, and the ONNX Runtime
+//!   library the learned plugins load); `test` does this first.
+//! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
+//!   forecasters into `models/lstm/`.
+//!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
 //! idempotently.
+
+mod venv;
 
 use std::process::{Command, ExitCode};
 
@@ -18,8 +25,16 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("demo") => demo(&args[1..]),
         Some("test") => test(&args[1..]),
+        Some("venv") => venv::ensure(),
+        Some("train-lstm") => train_lstm(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask <demo|test>\n  demo  run the default pipeline on the circle crossing, print metrics, write a picture\n  test  fmt check, clippy -D warnings, all tests");
+            eprintln!(
+                "usage: cargo xtask <demo|test|venv|train-lstm>\n  \
+                 demo        run the default pipeline on the circle crossing, print metrics, write a picture\n  \
+                 test        Python venv, fmt check, clippy -D warnings, Python and Rust tests\n  \
+                 venv        create .venv with training/requirements.txt (ONNX Runtime for the learned plugins)\n  \
+                 train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/"
+            );
             return ExitCode::from(2);
         }
     };
@@ -76,7 +91,38 @@ fn demo(extra: &[String]) -> Result<()> {
     )
 }
 
+/// The ETH/UCY root: `--data DIR`, else `../shared/data/eth_ucy`.
+fn data_dir(extra: &[String]) -> Result<String> {
+    let data = match extra.iter().position(|a| a == "--data") {
+        Some(i) => extra.get(i + 1).cloned().context("--data needs a folder")?,
+        None => "../shared/data/eth_ucy".to_owned(),
+    };
+    if !std::path::Path::new(&data).is_dir() {
+        bail!(
+            "ETH/UCY data not found at {data}; pass --data DIR (see models/lstm/README.md for how to get it)"
+        );
+    }
+    Ok(data)
+}
+
+fn train_lstm(extra: &[String]) -> Result<()> {
+    venv::ensure()?;
+    let data = std::fs::canonicalize(data_dir(extra)?)?;
+    for scene in ["eth", "hotel", "univ", "zara1", "zara2"] {
+        step(
+            &format!("training the LSTM forecaster with {scene} held out"),
+            Command::new(std::fs::canonicalize(venv::python())?)
+                .current_dir("training")
+                .args(["-m", "socnav_training.train_lstm", "--scene", scene, "--out", "../models/lstm"])
+                .arg("--data")
+                .arg(&data),
+        )?;
+    }
+    Ok(())
+}
+
 fn test(extra: &[String]) -> Result<()> {
+    venv::ensure()?;
     ensure_component("fmt", "rustfmt")?;
     ensure_component("clippy", "clippy")?;
     step("cargo fmt --check", cargo().args(["fmt", "--all", "--", "--check"]))?;
@@ -95,6 +141,12 @@ fn test(extra: &[String]) -> Result<()> {
     step(
         "building examples/third-party-plugin (the plugin library the tests load)",
         cargo().args(["build", "--release", "--manifest-path", THIRD_PARTY]),
+    )?;
+    step(
+        "Python tests (training/tests: ETH/UCY windows, a short training run, ONNX export and parity)",
+        Command::new(std::fs::canonicalize(venv::python())?)
+            .current_dir("training")
+            .args(["-m", "unittest", "discover", "-s", "tests", "-t", "."]),
     )?;
     step("cargo test --workspace", cargo().args(["test", "--workspace"]).args(extra))?;
     eprintln!("==> all checks passed");

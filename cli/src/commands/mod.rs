@@ -4,6 +4,7 @@ pub mod ablate;
 pub mod bench;
 pub mod demo;
 pub mod eval;
+pub mod forecast_eval;
 pub mod launch;
 pub mod node;
 pub mod perception_eval;

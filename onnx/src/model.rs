@@ -1,0 +1,168 @@
+//! [`OnnxModel`]: a loaded, contract-checked model run on `f32` buffers.
+
+use std::path::{Path, PathBuf};
+
+use ort::session::builder::GraphOptimizationLevel;
+use ort::session::Session;
+use ort::value::{TensorElementType, TensorRef, ValueType};
+
+use crate::contract::{describe, describe_model, Contract};
+use crate::{runtime, OnnxError};
+
+/// A model whose inputs and outputs follow a [`Contract`].
+#[derive(Debug)]
+pub struct OnnxModel {
+    session: Session,
+    path: PathBuf,
+    contract: Contract,
+    input_shapes: Vec<Vec<i64>>,
+    output_shapes: Vec<Vec<i64>>,
+}
+
+impl OnnxModel {
+    /// Loads `path` (single-threaded inference: socnav's models are small and a tick must not
+    /// wait on a thread pool) and checks it against `contract`.
+    pub fn load(path: &Path, contract: Contract) -> Result<Self, OnnxError> {
+        if !path.is_file() {
+            return Err(OnnxError::ModelMissing(path.to_owned()));
+        }
+        let environment = runtime()?;
+        let failed = |e: &dyn std::fmt::Display| OnnxError::ModelLoad {
+            path: path.to_owned(),
+            message: e.to_string(),
+        };
+        let session = Session::builder(environment)
+            .map_err(|e| failed(&e))?
+            .with_optimization_level(GraphOptimizationLevel::Level3)
+            .map_err(|e| failed(&e))?
+            .with_intra_threads(1)
+            .map_err(|e| failed(&e))?
+            .with_inter_threads(1)
+            .map_err(|e| failed(&e))?
+            .commit_from_file(path)
+            .map_err(|e| failed(&e))?;
+        let mut model = Self {
+            session,
+            path: path.to_owned(),
+            contract,
+            input_shapes: Vec::new(),
+            output_shapes: Vec::new(),
+        };
+        model.check()?;
+        Ok(model)
+    }
+
+    fn check(&mut self) -> Result<(), OnnxError> {
+        let error = |message: String| OnnxError::Contract {
+            path: self.path.clone(),
+            contract: self.contract.name.to_owned(),
+            message,
+        };
+        let inputs: Vec<(String, ValueType)> =
+            self.session.inputs().iter().map(|o| (o.name().to_owned(), o.dtype().clone())).collect();
+        let outputs: Vec<(String, ValueType)> =
+            self.session.outputs().iter().map(|o| (o.name().to_owned(), o.dtype().clone())).collect();
+        let names = |v: &[(String, ValueType)]| {
+            v.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+        };
+        if let Some((extra, _)) =
+            inputs.iter().find(|(n, _)| !self.contract.inputs.iter().any(|p| p.name == n))
+        {
+            return Err(error(format!("unexpected input `{extra}` (the model takes {})", names(&inputs))));
+        }
+        let shapes = |ports: &[crate::Port], found: &[(String, ValueType)], kind: &str| {
+            ports
+                .iter()
+                .map(|port| {
+                    let Some((_, dtype)) = found.iter().find(|(n, _)| n == port.name) else {
+                        return Err(error(format!(
+                            "no {kind} named `{}` (the model has {})",
+                            port.name,
+                            names(found)
+                        )));
+                    };
+                    let (Some(ty), Some(shape)) = (dtype.tensor_type(), dtype.tensor_shape()) else {
+                        return Err(error(format!("{kind} `{}` is not a tensor", port.name)));
+                    };
+                    let dims: Vec<i64> = shape.iter().copied().collect();
+                    if ty != TensorElementType::Float32 {
+                        return Err(error(format!("{kind} `{}` is {ty:?}, expected float32", port.name)));
+                    }
+                    let fits = dims.len() == port.dims.len()
+                        && port.dims.iter().zip(&dims).all(|(d, &m)| d.accepts(m));
+                    if !fits {
+                        return Err(error(format!(
+                            "{kind} `{}` has shape {}, expected {}",
+                            port.name,
+                            describe_model(&dims),
+                            describe(port.dims)
+                        )));
+                    }
+                    Ok(dims)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let input_shapes = shapes(self.contract.inputs, &inputs, "input")?;
+        let output_shapes = shapes(self.contract.outputs, &outputs, "output")?;
+        self.input_shapes = input_shapes;
+        self.output_shapes = output_shapes;
+        Ok(())
+    }
+
+    /// The model file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The model's shape of contract input `index` (`-1` where dynamic).
+    pub fn input_shape(&self, index: usize) -> &[i64] {
+        &self.input_shapes[index]
+    }
+
+    /// The model's shape of contract output `index` (`-1` where dynamic).
+    pub fn output_shape(&self, index: usize) -> &[i64] {
+        &self.output_shapes[index]
+    }
+
+    /// A metadata entry the exporter wrote (`socnav.dt_s`, …).
+    pub fn metadata(&self, key: &str) -> Option<String> {
+        self.session.metadata().ok()?.custom(key)
+    }
+
+    /// Runs the model: `inputs[i]` is contract input `i` as (shape, row-major data); output
+    /// `j` of the contract is written into `outputs[j]` (resized), and its shape returned.
+    pub fn run(
+        &mut self,
+        inputs: &[(&[usize], &[f32])],
+        outputs: &mut [&mut Vec<f32>],
+    ) -> Result<Vec<Vec<usize>>, OnnxError> {
+        let path = self.path.clone();
+        let failed = |message: String| OnnxError::Run { path: path.clone(), message };
+        if inputs.len() != self.contract.inputs.len() || outputs.len() != self.contract.outputs.len() {
+            return Err(failed(format!(
+                "{} inputs and {} outputs given, the contract has {} and {}",
+                inputs.len(),
+                outputs.len(),
+                self.contract.inputs.len(),
+                self.contract.outputs.len()
+            )));
+        }
+        let mut values = Vec::with_capacity(inputs.len());
+        for (port, (shape, data)) in self.contract.inputs.iter().zip(inputs) {
+            let tensor =
+                TensorRef::from_array_view((shape.to_vec(), *data)).map_err(|e| failed(e.to_string()))?;
+            values
+                .push((std::borrow::Cow::Borrowed(port.name), ort::session::SessionInputValue::from(tensor)));
+        }
+        let result = self.session.run(values).map_err(|e| failed(e.to_string()))?;
+        let mut shapes = Vec::with_capacity(outputs.len());
+        for (port, out) in self.contract.outputs.iter().zip(outputs.iter_mut()) {
+            let value = result.get(port.name).ok_or_else(|| failed(format!("no output `{}`", port.name)))?;
+            let (shape, data) = value.try_extract_tensor::<f32>().map_err(|e| failed(e.to_string()))?;
+            out.clear();
+            out.extend_from_slice(data);
+            shapes.push(shape.iter().map(|&d| d as usize).collect());
+        }
+        Ok(shapes)
+    }
+}

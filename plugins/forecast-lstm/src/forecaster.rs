@@ -1,0 +1,256 @@
+//! [`LstmForecaster`]: histories in, one batched ONNX call, `Forecast` out.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{
+    ConfigError, Forecast, ForecastPoint, Forecaster, RobotState, StageConfig, StageError, Tracks, Vec2,
+    MAX_AGENTS, MAX_FORECAST_POINTS,
+};
+use socnav_onnx::{Contract, Dim, OnnxModel, Port};
+
+use crate::history::TrackHistory;
+
+/// The model contract: `obs_xy [agents, obs_len, 2]` in, `pred_xy [agents, pred_len, 2]` and
+/// `pred_sigma [agents, pred_len]` out, world frame, metres.
+pub const FORECAST_CONTRACT: Contract = Contract {
+    name: "socnav-forecast/1",
+    inputs: &[Port { name: "obs_xy", dims: &[Dim::Dynamic("agents"), Dim::Model("obs_len"), Dim::Fixed(2)] }],
+    outputs: &[
+        Port { name: "pred_xy", dims: &[Dim::Dynamic("agents"), Dim::Model("pred_len"), Dim::Fixed(2)] },
+        Port { name: "pred_sigma", dims: &[Dim::Dynamic("agents"), Dim::Model("pred_len")] },
+    ],
+};
+
+/// Parameters of [`LstmForecaster`].
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct LstmParams {
+    /// The ONNX model, relative to the pipeline file.
+    pub model: String,
+    /// How far ahead to predict, s.
+    pub horizon_s: f64,
+    /// Time between predicted points, s.
+    pub dt_s: f64,
+    /// A track unseen for longer than this starts a new history, s.
+    pub forget_after_s: f64,
+    /// Constant-velocity fallback: σ of the first instant, m.
+    pub sigma0_m: f64,
+    /// Constant-velocity fallback: growth of σ per second, m/s.
+    pub sigma_growth_mps: f64,
+    /// Constant-velocity fallback: extra growth per second and per m/s of speed.
+    pub sigma_growth_per_speed: f64,
+}
+
+impl Default for LstmParams {
+    fn default() -> Self {
+        Self {
+            model: String::new(),
+            horizon_s: 4.8,
+            dt_s: 0.4,
+            forget_after_s: 1.0,
+            sigma0_m: 0.05,
+            sigma_growth_mps: 0.05,
+            sigma_growth_per_speed: 0.2,
+        }
+    }
+}
+
+/// The `lstm` forecaster.
+#[derive(Debug)]
+pub struct LstmForecaster {
+    params: LstmParams,
+    model: OnnxModel,
+    points: usize,
+    obs_len: usize,
+    pred_len: usize,
+    step_s: f64,
+    histories: HashMap<u32, TrackHistory>,
+    history_capacity: usize,
+    window: Vec<Vec2>,
+    input: Vec<f32>,
+    batch_ids: Vec<usize>,
+    pred_xy: Vec<f32>,
+    pred_sigma: Vec<f32>,
+}
+
+impl LstmForecaster {
+    /// Builds the stage from its TOML table: loads and checks the model.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let p: LstmParams = cfg.parse()?;
+        if p.model.is_empty() {
+            return Err(cfg.invalid(
+                "model",
+                "missing: the ONNX model file, e.g. model = \"../../models/lstm/zara1.onnx\"",
+            ));
+        }
+        if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
+            return Err(cfg.invalid("dt_s", format!("must be > 0, got {}", p.dt_s)));
+        }
+        if !(p.horizon_s >= p.dt_s && p.horizon_s.is_finite()) {
+            return Err(cfg.invalid("horizon_s", format!("must be ≥ dt_s ({}), got {}", p.dt_s, p.horizon_s)));
+        }
+        let points = (p.horizon_s / p.dt_s).round() as usize;
+        if points > MAX_FORECAST_POINTS {
+            return Err(cfg.invalid(
+                "horizon_s",
+                format!(
+                    "horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"
+                ),
+            ));
+        }
+        for (key, v) in [
+            ("forget_after_s", p.forget_after_s),
+            ("sigma0_m", p.sigma0_m),
+            ("sigma_growth_mps", p.sigma_growth_mps),
+            ("sigma_growth_per_speed", p.sigma_growth_per_speed),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        let path: PathBuf = cfg.params().resolve_path(&p.model);
+        let model = OnnxModel::load(&path, FORECAST_CONTRACT)
+            .map_err(|e| cfg.params().file_error("model", e.to_string()))?;
+        let obs_len = model.input_shape(0)[1] as usize;
+        let pred_len = model.output_shape(0)[1] as usize;
+        if obs_len < 2 || model.output_shape(1)[1] as usize != pred_len {
+            return Err(cfg.params().file_error(
+                "model",
+                format!("{}: needs obs_len ≥ 2 and pred_xy/pred_sigma of the same length", path.display()),
+            ));
+        }
+        let step_s = match model.metadata("socnav.dt_s") {
+            None => 0.4,
+            Some(text) => {
+                text.trim().parse::<f64>().ok().filter(|s| *s > 0.0 && s.is_finite()).ok_or_else(|| {
+                    cfg.params().file_error(
+                        "model",
+                        format!("{}: metadata socnav.dt_s = `{text}` is not a step > 0", path.display()),
+                    )
+                })?
+            }
+        };
+        let period_s = cfg.pipeline().period_s();
+        let history_capacity = ((obs_len - 1) as f64 * step_s / period_s).ceil() as usize + 3;
+        Ok(Self {
+            params: p,
+            model,
+            points,
+            obs_len,
+            pred_len,
+            step_s,
+            histories: HashMap::with_capacity(2 * MAX_AGENTS),
+            history_capacity,
+            window: vec![Vec2::ZERO; obs_len],
+            input: Vec::with_capacity(MAX_AGENTS * obs_len * 2),
+            batch_ids: Vec::with_capacity(MAX_AGENTS),
+            pred_xy: Vec::with_capacity(MAX_AGENTS * pred_len * 2),
+            pred_sigma: Vec::with_capacity(MAX_AGENTS * pred_len),
+        })
+    }
+
+    /// Observed steps the model reads.
+    pub fn obs_len(&self) -> usize {
+        self.obs_len
+    }
+
+    /// The model's time step, s.
+    pub fn step_s(&self) -> f64 {
+        self.step_s
+    }
+
+    fn update_histories(&mut self, tracks: &Tracks) {
+        let now = tracks.time_s;
+        let span_s = (self.obs_len - 1) as f64 * self.step_s;
+        let forget = self.params.forget_after_s;
+        self.histories.retain(|_, h| now - h.last_seen_s <= forget);
+        for a in tracks.as_slice() {
+            let capacity = self.history_capacity;
+            let h = self.histories.entry(a.id).or_insert_with(|| TrackHistory::with_capacity(capacity));
+            h.push(now, a.position, span_s);
+        }
+    }
+
+    /// Model position and σ at `t_s` after now for batch row `row`, from the current position
+    /// `start` (t = 0) through the model's points, extended linearly after the last one.
+    fn model_at(&self, row: usize, start: Vec2, t_s: f64) -> ForecastPoint {
+        let n = self.pred_len;
+        let point = |j: usize| -> (Vec2, f64) {
+            // j = 0 is now; j ≥ 1 is model point j − 1.
+            if j == 0 {
+                return (start, self.params.sigma0_m);
+            }
+            let i = row * n + (j - 1);
+            (Vec2::new(self.pred_xy[2 * i] as f64, self.pred_xy[2 * i + 1] as f64), self.pred_sigma[i] as f64)
+        };
+        let k = t_s / self.step_s;
+        let (j0, frac) =
+            if k >= n as f64 { (n - 1, k - (n - 1) as f64) } else { (k.floor() as usize, k.fract()) };
+        let (p0, s0) = point(j0);
+        let (p1, s1) = point(j0 + 1);
+        ForecastPoint { position: p0 + (p1 - p0) * frac, sigma_m: (s0 + (s1 - s0) * frac).max(0.0) }
+    }
+}
+
+impl Forecaster for LstmForecaster {
+    fn reset(&mut self) {
+        self.histories.clear();
+    }
+
+    fn forecast(
+        &mut self,
+        _robot: &RobotState,
+        tracks: &Tracks,
+        out: &mut Forecast,
+    ) -> Result<(), StageError> {
+        self.update_histories(tracks);
+        self.input.clear();
+        self.batch_ids.clear();
+        for (index, a) in tracks.as_slice().iter().enumerate() {
+            let h = &self.histories[&a.id];
+            if h.covers(self.obs_len, self.step_s) {
+                h.resample(self.step_s, &mut self.window);
+                self.input.extend(self.window.iter().flat_map(|p| [p.x as f32, p.y as f32]));
+                self.batch_ids.push(index);
+            }
+        }
+        if !self.batch_ids.is_empty() {
+            let shape = [self.batch_ids.len(), self.obs_len, 2];
+            self.model
+                .run(&[(&shape, &self.input)], &mut [&mut self.pred_xy, &mut self.pred_sigma])
+                .map_err(|e| StageError::Failed(e.to_string()))?;
+            if let Some(bad) = self.pred_xy.iter().chain(&self.pred_sigma).find(|v| !v.is_finite()) {
+                return Err(StageError::Failed(format!(
+                    "model {} returned {bad}",
+                    self.model.path().display()
+                )));
+            }
+        }
+        let p = &self.params;
+        out.clear();
+        out.time_s = tracks.time_s;
+        out.dt_s = p.dt_s;
+        let mut row = 0;
+        for (index, a) in tracks.as_slice().iter().enumerate() {
+            let learned = self.batch_ids.get(row) == Some(&index);
+            let growth = p.sigma_growth_mps + p.sigma_growth_per_speed * a.velocity.norm();
+            let mut points = [ForecastPoint::default(); MAX_FORECAST_POINTS];
+            for (k, slot) in points.iter_mut().enumerate().take(self.points) {
+                let t = (k + 1) as f64 * p.dt_s;
+                *slot = if learned {
+                    self.model_at(row, a.position, t)
+                } else {
+                    ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + growth * t }
+                };
+            }
+            let f = out.push_agent(a.id, a.position, a.radius_m)?;
+            for point in &points[..self.points] {
+                f.push(*point)?;
+            }
+            row += usize::from(learned);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,170 @@
+"""Train the LSTM forecaster on one leave-one-scene-out fold of ETH/UCY and export it.
+
+    python -m socnav_training.train_lstm --data ../shared/data/eth_ucy --scene eth --out models/lstm
+
+writes ``<out>/<scene>.onnx``, ``<out>/<scene>.parity.json`` (fixed inputs and PyTorch's outputs)
+and ``<out>/<scene>.json`` (settings and measured ADE/FDE). Training stops after ``--epochs`` or
+``--max-minutes``, whichever comes first; the epoch with the best validation ADE is exported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+
+import numpy as np
+import torch
+
+from . import eth_ucy
+from .export import export_onnx, parity_inputs, write_parity
+from .lstm_model import LstmForecaster, gaussian_nll
+
+
+def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[float, float]) -> torch.Tensor:
+    """Random rotation, mirroring and scaling (walking speed) of whole windows."""
+    n = traj.shape[0]
+    low, high = scale_range
+    traj = traj * (low + (high - low) * torch.rand(n, generator=generator))[:, None, None]
+    theta = torch.rand(n, generator=generator) * (2 * math.pi)
+    c, s = torch.cos(theta)[:, None], torch.sin(theta)[:, None]
+    mirror = torch.where(torch.rand(n, generator=generator) < 0.5, -1.0, 1.0)[:, None]
+    x, y = traj[..., 0], traj[..., 1] * mirror
+    return torch.stack((c * x - s * y, s * x + c * y), dim=-1)
+
+
+def evaluate(model: LstmForecaster, windows: eth_ucy.Windows, batch: int = 4096) -> tuple[float, float]:
+    model.eval()
+    preds = []
+    with torch.no_grad():
+        obs = torch.from_numpy(windows.obs.astype(np.float32))
+        for i in range(0, len(obs), batch):
+            preds.append(model(obs[i : i + batch])[0].numpy())
+    return eth_ucy.ade_fde(np.concatenate(preds).astype(np.float64), windows.pred)
+
+
+def train(args: argparse.Namespace) -> dict:
+    torch.manual_seed(args.seed)
+    np.random.seed(args.seed)
+    torch.set_num_threads(args.threads)
+    generator = torch.Generator().manual_seed(args.seed)
+    train_w = eth_ucy.load_split(args.data, args.scene, "train")
+    val_w = eth_ucy.load_split(args.data, args.scene, "val")
+    test_w = eth_ucy.load_split(args.data, args.scene, "test")
+    model = LstmForecaster(hidden=args.hidden, embed=args.embed)
+    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    steps_per_epoch = math.ceil(len(train_w) / args.batch)
+    total_steps = max(1, args.epochs * steps_per_epoch)
+    scheduler = torch.optim.lr_scheduler.OneCycleLR(optimizer, max_lr=args.lr, total_steps=total_steps)
+    traj = torch.from_numpy(train_w.traj.astype(np.float32))
+    best = (float("inf"), float("inf"))
+    best_state = {k: v.clone() for k, v in model.state_dict().items()}
+    best_epoch, epochs_run, step = 0, 0, 0
+    started = time.monotonic()
+    history = []
+    for epoch in range(1, args.epochs + 1):
+        model.train()
+        order = torch.randperm(len(traj), generator=generator)
+        total = 0.0
+        for i in range(0, len(order), args.batch):
+            if args.max_steps and step >= args.max_steps:
+                break
+            batch = augment(traj[order[i : i + args.batch]], generator, (args.scale_min, args.scale_max))
+            obs, truth = batch[:, : eth_ucy.OBS_LEN], batch[:, eth_ucy.OBS_LEN :]
+            pred, sigma = model(obs)
+            ade = torch.linalg.vector_norm(pred - truth, dim=-1).mean()
+            # The mean learns from the displacement error (the metric); σ from the NLL of the
+            # detached mean, so a confident σ cannot pull the mean towards the average path.
+            loss = args.ade_weight * ade + gaussian_nll(pred.detach(), sigma, truth)
+            optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+            optimizer.step()
+            if step + 1 < total_steps:
+                scheduler.step()
+            step += 1
+            total += float(loss.detach()) * len(batch)
+        epochs_run = epoch
+        val = evaluate(model, val_w)
+        history.append({"epoch": epoch, "train_loss": total / len(traj), "val_ade_m": val[0], "val_fde_m": val[1]})
+        print(f"[{args.scene}] epoch {epoch:3d}  loss {total / len(traj):.4f}  val ADE {val[0]:.3f} FDE {val[1]:.3f}", flush=True)
+        if val[0] < best[0]:
+            best, best_epoch = val, epoch
+            best_state = {k: v.clone() for k, v in model.state_dict().items()}
+        if (args.max_steps and step >= args.max_steps) or time.monotonic() - started > args.max_minutes * 60:
+            break
+    model.load_state_dict(best_state)
+    test = evaluate(model, test_w)
+    cv_test = eth_ucy.ade_fde(eth_ucy.constant_velocity(test_w.obs), test_w.pred)
+    os.makedirs(args.out, exist_ok=True)
+    onnx_path = os.path.join(args.out, f"{args.scene}.onnx")
+    export_onnx(
+        model,
+        onnx_path,
+        eth_ucy.OBS_LEN,
+        eth_ucy.DT_S,
+        {"socnav.model": "lstm-encoder-decoder", "socnav.test_scene": args.scene},
+    )
+    write_parity(model, parity_inputs(test_w.obs), os.path.join(args.out, f"{args.scene}.parity.json"))
+    report = {
+        "scene": args.scene,
+        "model": "lstm-encoder-decoder",
+        "hidden": args.hidden,
+        "embed": args.embed,
+        "seed": args.seed,
+        "epochs_run": epochs_run,
+        "best_epoch": best_epoch,
+        "batch": args.batch,
+        "lr": args.lr,
+        "ade_weight": args.ade_weight,
+        "scale_range": [args.scale_min, args.scale_max],
+        "train_windows": len(train_w),
+        "val_windows": len(val_w),
+        "test_windows": len(test_w),
+        "train_minutes": round((time.monotonic() - started) / 60, 2),
+        "val_ade_m": best[0],
+        "val_fde_m": best[1],
+        "test_ade_m": test[0],
+        "test_fde_m": test[1],
+        "cv_test_ade_m": cv_test[0],
+        "cv_test_fde_m": cv_test[1],
+        "history": history,
+    }
+    with open(os.path.join(args.out, f"{args.scene}.json"), "w", encoding="utf-8") as f:
+        json.dump(report, f, indent=1)
+    print(
+        f"[{args.scene}] best epoch {best_epoch}: test ADE/FDE {test[0]:.3f}/{test[1]:.3f} "
+        f"(constant velocity {cv_test[0]:.3f}/{cv_test[1]:.3f}) -> {onnx_path}",
+        flush=True,
+    )
+    return report
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True, help="ETH/UCY root with <scene>/{train,val,test}/*.txt")
+    p.add_argument("--scene", required=True, choices=eth_ucy.SCENES, help="held-out test scene")
+    p.add_argument("--out", default="models/lstm", help="output folder")
+    p.add_argument("--epochs", type=int, default=10)
+    p.add_argument("--max-minutes", type=float, default=12.0)
+    p.add_argument("--max-steps", type=int, default=0, help="stop after this many optimiser steps (0: no limit)")
+    p.add_argument("--batch", type=int, default=256)
+    p.add_argument("--lr", type=float, default=1e-3)
+    p.add_argument("--hidden", type=int, default=64)
+    p.add_argument("--embed", type=int, default=32)
+    p.add_argument("--ade-weight", type=float, default=1.0, help="weight of the ADE term (the mean's loss) beside the NLL (σ's loss)")
+    p.add_argument("--scale-min", type=float, default=0.7, help="smallest random scale of a window")
+    p.add_argument("--scale-max", type=float, default=1.5, help="largest random scale of a window")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, default=2)
+    return p
+
+
+def main() -> None:
+    train(parser().parse_args())
+
+
+if __name__ == "__main__":
+    main()

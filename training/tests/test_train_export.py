@@ -1,0 +1,86 @@
+"""A short training run on a synthetic fold, its ONNX export and ONNX Runtime ↔ PyTorch parity."""
+
+import json
+import os
+import tempfile
+import unittest
+
+import numpy as np
+import onnxruntime
+import torch
+
+from socnav_training import eth_ucy, train_lstm
+from socnav_training.lstm_model import LstmForecaster
+
+
+def write_walks(path: str, seed: int, walkers: int = 6, frames: int = 60) -> None:
+    """Walkers on gently curving lines, 0.4 s apart, in the 4-column format."""
+    with open(path, "w", encoding="utf-8") as f:
+        for frame in range(frames):
+            for ped in range(walkers):
+                speed, curve = 0.3 + 0.05 * ped, 0.02 * (ped - walkers / 2)
+                heading = curve * frame + 0.1 * seed
+                x = speed * frame * np.cos(heading) + ped
+                y = speed * frame * np.sin(heading) - ped
+                f.write(f"{frame * 10}\t{ped}\t{x:.4f}\t{y:.4f}\n")
+
+
+class TrainExportTest(unittest.TestCase):
+    def test_few_steps_then_export_and_parity(self):
+        with tempfile.TemporaryDirectory() as root:
+            for scene in eth_ucy.SCENES:
+                for split in ("train", "val", "test"):
+                    os.makedirs(os.path.join(root, scene, split))
+                    write_walks(os.path.join(root, scene, split, "walks.txt"), seed=len(split))
+            out = os.path.join(root, "models")
+            args = train_lstm.parser().parse_args(
+                ["--data", root, "--scene", "hotel", "--out", out, "--epochs", "2", "--max-steps", "5", "--threads", "1"]
+            )
+            report = train_lstm.train(args)
+            self.assertEqual(report["scene"], "hotel")
+            self.assertTrue(np.isfinite(report["test_ade_m"]))
+
+            onnx_path = os.path.join(out, "hotel.onnx")
+            self.assertLess(os.path.getsize(onnx_path), 2_000_000)
+            session = onnxruntime.InferenceSession(onnx_path)
+            self.assertEqual([i.name for i in session.get_inputs()], ["obs_xy"])
+            self.assertEqual([o.name for o in session.get_outputs()], ["pred_xy", "pred_sigma"])
+            meta = session.get_modelmeta().custom_metadata_map
+            self.assertEqual(meta["socnav.contract"], "socnav-forecast/1")
+            self.assertEqual(float(meta["socnav.dt_s"]), 0.4)
+
+            with open(os.path.join(out, "hotel.parity.json"), encoding="utf-8") as f:
+                parity = json.load(f)
+            obs = np.asarray(parity["obs_xy"]["data"], dtype=np.float32).reshape(parity["obs_xy"]["shape"])
+            pred, sigma = session.run(None, {"obs_xy": obs})
+            np.testing.assert_allclose(pred.ravel(), parity["pred_xy"]["data"], atol=1e-5)
+            np.testing.assert_allclose(sigma.ravel(), parity["pred_sigma"]["data"], atol=1e-5)
+            # Any batch size: one agent alone gives the same as in the batch.
+            single, _ = session.run(None, {"obs_xy": obs[2:3]})
+            np.testing.assert_allclose(single, pred[2:3], atol=1e-6)
+
+
+class ModelTest(unittest.TestCase):
+    def test_untrained_model_is_constant_velocity(self):
+        model = LstmForecaster()
+        obs = torch.tensor([[[0.4 * k, 0.1 * k] for k in range(8)], [[1.0, 2.0]] * 8], dtype=torch.float32)
+        pred, sigma = model(obs)
+        cv = eth_ucy.constant_velocity(obs.numpy().astype(np.float64))
+        np.testing.assert_allclose(pred.detach().numpy(), cv, atol=1e-5)
+        self.assertTrue(bool((sigma > 0).all()))
+
+    def test_rotation_equivariant(self):
+        torch.manual_seed(0)
+        model = LstmForecaster()
+        for p in model.head.parameters():
+            torch.nn.init.normal_(p, std=0.1)
+        obs = torch.cumsum(torch.rand(4, 8, 2) * 0.4, dim=1)
+        c, s = np.cos(0.7), np.sin(0.7)
+        rot = torch.tensor([[c, -s], [s, c]], dtype=torch.float32)
+        pred, _ = model(obs)
+        pred_rot, _ = model(obs @ rot.T)
+        np.testing.assert_allclose((pred @ rot.T).detach().numpy(), pred_rot.detach().numpy(), atol=1e-4)
+
+
+if __name__ == "__main__":
+    unittest.main()
