@@ -4,7 +4,8 @@
 //!
 //! The model is either one `.onnx` file used for every scene, or a folder holding
 //! `<scene>.onnx` per fold (the default `models/lstm`): each scene is then scored by the model
-//! that never saw it. The model is run through the `socnav-forecast/1` contract, in batches.
+//! that never saw it. The model is run through the `socnav-forecast/1` contract, one window's
+//! pedestrians per call (as the plugin calls it with one tick's tracks).
 
 use std::path::{Path, PathBuf};
 
@@ -156,7 +157,8 @@ pub fn evaluate(
     Ok(ForecastReport { scenes: rows, mean })
 }
 
-/// ADE/FDE of the model at `path` on `windows`, in batches of 1024.
+/// ADE/FDE of the model at `path` on `windows`, one call per window: the contract's rows are
+/// the agents of one scene, which a social model lets interact.
 pub fn score_model(path: &Path, windows: &WindowSet) -> Result<Errors, ForecastEvalError> {
     let mut model = OnnxModel::load(path, FORECAST_CONTRACT)?;
     let (obs, pred) = (model.input_shape(0)[1], model.output_shape(0)[1]);
@@ -165,7 +167,7 @@ pub fn score_model(path: &Path, windows: &WindowSet) -> Result<Errors, ForecastE
     }
     let mut errors = DisplacementErrors::default();
     let (mut input, mut pred_xy, mut pred_sigma) = (Vec::new(), Vec::new(), Vec::new());
-    for chunk in windows.tracks.chunks(1024) {
+    for chunk in windows.scenes() {
         input.clear();
         input.extend(chunk.iter().flat_map(|w| w[..OBS_LEN].iter().flat_map(|p| [p[0] as f32, p[1] as f32])));
         model.run(&[(&[chunk.len(), OBS_LEN, 2], &input)], &mut [&mut pred_xy, &mut pred_sigma])?;

@@ -5,6 +5,7 @@
 
 pub mod ablate;
 pub mod bench;
+pub mod bench_forecast;
 pub mod eval;
 pub mod forecast_eval;
 pub mod perception_eval;

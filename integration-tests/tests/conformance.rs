@@ -208,13 +208,26 @@ fn perception_plugins_conform() {
     assert!(compiled == loaded, "lidar: compiled-in and library outputs differ");
 }
 
+/// `model = "…"` for the `lstm` forecaster (the only one with a required parameter).
+fn lstm_model_line() -> String {
+    format!("model = {:?}", common::repo().join("models/lstm/zara1.onnx").display().to_string())
+}
+
+/// The smallest table that builds forecaster `name`.
+fn forecaster_table(name: &str) -> String {
+    match name {
+        "lstm" => format!("plugin = \"lstm\"\n{}", lstm_model_line()),
+        other => format!("plugin = {other:?}"),
+    }
+}
+
 #[test]
 fn forecaster_plugins_conform() {
     let obs = observations(6);
     let per = perceived(&obs);
     let r = registry();
     for name in r.names(StageKind::Forecaster) {
-        let mut f = r.build_forecaster(&cfg(StageKind::Forecaster, &format!("plugin = {name:?}"))).unwrap();
+        let mut f = r.build_forecaster(&cfg(StageKind::Forecaster, &forecaster_table(&name))).unwrap();
         let first = run_forecaster(&mut *f, &obs, &per);
         assert_eq!(first, run_forecaster(&mut *f, &obs, &per), "{name}: reset + same inputs must repeat");
     }
@@ -227,6 +240,19 @@ fn forecaster_plugins_conform() {
     let loaded =
         run_forecaster(&mut *r.build_forecaster(&cfg(StageKind::Forecaster, &lib)).unwrap(), &obs, &per);
     assert_eq!(compiled, loaded, "constant-velocity: compiled-in and library outputs differ");
+    // lstm needs 2.8 s of history before the model takes over from constant velocity.
+    let (long_obs, long_per) = {
+        let o = observations(40);
+        let p = perceived(&o);
+        (o, p)
+    };
+    let build = |table: &str| r.build_forecaster(&cfg(StageKind::Forecaster, table)).unwrap();
+    let compiled = run_forecaster(&mut *build(&forecaster_table("lstm")), &long_obs, &long_per);
+    let lib = format!("{}\n{}", library(&example_library("forecast_lstm_library")), lstm_model_line());
+    let loaded = run_forecaster(&mut *build(&lib), &long_obs, &long_per);
+    assert_eq!(compiled, loaded, "lstm: compiled-in and library outputs differ");
+    let cv = run_forecaster(&mut *build("plugin = \"constant-velocity\""), &long_obs, &long_per);
+    assert_ne!(compiled.last(), cv.last(), "lstm: the model never took over from constant velocity");
     // The third-party plugin, only available as a library.
     let kalman = library(&third_party_library());
     let mut k = r.build_forecaster(&cfg(StageKind::Forecaster, &kalman)).unwrap();

@@ -93,7 +93,8 @@ def load_dir(directory: str, obs_len: int = OBS_LEN, pred_len: int = PRED_LEN) -
     traj = np.concatenate([p.traj for p in parts], axis=0)
     starts = [0]
     for p in parts:
-        starts.extend(starts[-1] + s for s in p.seq_start[1:])
+        base = starts[-1]
+        starts.extend(base + int(s) for s in p.seq_start[1:])
     return Windows(traj=traj, seq_start=np.asarray(starts, dtype=np.int64))
 
 

@@ -24,25 +24,58 @@ from .lstm_model import LstmForecaster, gaussian_nll
 
 
 def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[float, float]) -> torch.Tensor:
-    """Random rotation, mirroring and scaling (walking speed) of whole windows."""
-    n = traj.shape[0]
+    """Random rotation, mirroring and scaling (walking speed) of whole scenes ``[B, N, T, 2]``."""
+    b = traj.shape[0]
     low, high = scale_range
-    traj = traj * (low + (high - low) * torch.rand(n, generator=generator))[:, None, None]
-    theta = torch.rand(n, generator=generator) * (2 * math.pi)
-    c, s = torch.cos(theta)[:, None], torch.sin(theta)[:, None]
-    mirror = torch.where(torch.rand(n, generator=generator) < 0.5, -1.0, 1.0)[:, None]
-    x, y = traj[..., 0], traj[..., 1] * mirror
+    scale = (low + (high - low) * torch.rand(b, generator=generator))[:, None, None]
+    theta = torch.rand(b, generator=generator) * (2 * math.pi)
+    c, s = torch.cos(theta)[:, None, None], torch.sin(theta)[:, None, None]
+    mirror = torch.where(torch.rand(b, generator=generator) < 0.5, -1.0, 1.0)[:, None, None]
+    x, y = traj[..., 0] * scale, traj[..., 1] * scale * mirror
     return torch.stack((c * x - s * y, s * x + c * y), dim=-1)
 
 
-def evaluate(model: LstmForecaster, windows: eth_ucy.Windows, batch: int = 4096) -> tuple[float, float]:
+def scene_batches(windows: eth_ucy.Windows, max_agents: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """Scenes grouped by size into padded batches of at most ``max_agents`` slots:
+    ``traj [B, N, T, 2]`` and ``mask [B, N]``."""
+    starts = windows.seq_start
+    sizes = starts[1:] - starts[:-1]
+    order = np.argsort(sizes, kind="stable")
+    batches, current = [], []
+    for scene in order:
+        width = max([sizes[i] for i in current] + [sizes[scene]])
+        if current and width * (len(current) + 1) > max_agents:
+            batches.append(current)
+            current = []
+        current.append(scene)
+    if current:
+        batches.append(current)
+    out = []
+    for group in batches:
+        width = max(sizes[i] for i in group)
+        traj = np.zeros((len(group), width, windows.traj.shape[1], 2), dtype=np.float32)
+        mask = np.zeros((len(group), width), dtype=np.float32)
+        for row, scene in enumerate(group):
+            n = sizes[scene]
+            traj[row, :n] = windows.traj[starts[scene] : starts[scene] + n]
+            # Padding repeats the scene's first agent far away, so no NaN reaches the pooling.
+            traj[row, n:] = traj[row, :1] + 1e3
+            mask[row, :n] = 1.0
+        out.append((torch.from_numpy(traj), torch.from_numpy(mask)))
+    return out
+
+
+def evaluate(model: LstmForecaster, batches: list[tuple[torch.Tensor, torch.Tensor]]) -> tuple[float, float]:
     model.eval()
-    preds = []
+    ade_sum, fde_sum, count = 0.0, 0.0, 0.0
     with torch.no_grad():
-        obs = torch.from_numpy(windows.obs.astype(np.float32))
-        for i in range(0, len(obs), batch):
-            preds.append(model(obs[i : i + batch])[0].numpy())
-    return eth_ucy.ade_fde(np.concatenate(preds).astype(np.float64), windows.pred)
+        for traj, mask in batches:
+            pred, _ = model.forward_scenes(traj[:, :, : eth_ucy.OBS_LEN], mask)
+            err = torch.linalg.vector_norm(pred - traj[:, :, eth_ucy.OBS_LEN :], dim=-1)
+            ade_sum += float((err.mean(-1) * mask).sum())
+            fde_sum += float((err[..., -1] * mask).sum())
+            count += float(mask.sum())
+    return ade_sum / count, fde_sum / count
 
 
 def train(args: argparse.Namespace) -> dict:
@@ -53,12 +86,12 @@ def train(args: argparse.Namespace) -> dict:
     train_w = eth_ucy.load_split(args.data, args.scene, "train")
     val_w = eth_ucy.load_split(args.data, args.scene, "val")
     test_w = eth_ucy.load_split(args.data, args.scene, "test")
-    model = LstmForecaster(hidden=args.hidden, embed=args.embed)
+    model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
-    steps_per_epoch = math.ceil(len(train_w) / args.batch)
-    total_steps = max(1, args.epochs * steps_per_epoch)
+    train_batches = scene_batches(train_w, args.batch)
+    val_batches = scene_batches(val_w, 4096)
+    total_steps = max(1, args.epochs * len(train_batches))
     scheduler = torch.optim.lr_scheduler.OneCycleLR(optimizer, max_lr=args.lr, total_steps=total_steps)
-    traj = torch.from_numpy(train_w.traj.astype(np.float32))
     best = (float("inf"), float("inf"))
     best_state = {k: v.clone() for k, v in model.state_dict().items()}
     best_epoch, epochs_run, step = 0, 0, 0
@@ -66,14 +99,17 @@ def train(args: argparse.Namespace) -> dict:
     history = []
     for epoch in range(1, args.epochs + 1):
         model.train()
-        order = torch.randperm(len(traj), generator=generator)
-        total = 0.0
-        for i in range(0, len(order), args.batch):
+        order = torch.randperm(len(train_batches), generator=generator)
+        total, seen = 0.0, 0.0
+        for index in order.tolist():
             if args.max_steps and step >= args.max_steps:
                 break
-            batch = augment(traj[order[i : i + args.batch]], generator, (args.scale_min, args.scale_max))
-            obs, truth = batch[:, : eth_ucy.OBS_LEN], batch[:, eth_ucy.OBS_LEN :]
-            pred, sigma = model(obs)
+            traj, mask = train_batches[index]
+            traj = augment(traj, generator, (args.scale_min, args.scale_max))
+            obs, truth = traj[:, :, : eth_ucy.OBS_LEN], traj[:, :, eth_ucy.OBS_LEN :]
+            pred, sigma = model.forward_scenes(obs, mask)
+            valid = mask.bool()
+            pred, sigma, truth = pred[valid], sigma[valid], truth[valid]
             ade = torch.linalg.vector_norm(pred - truth, dim=-1).mean()
             # The mean learns from the displacement error (the metric); σ from the NLL of the
             # detached mean, so a confident σ cannot pull the mean towards the average path.
@@ -85,32 +121,35 @@ def train(args: argparse.Namespace) -> dict:
             if step + 1 < total_steps:
                 scheduler.step()
             step += 1
-            total += float(loss.detach()) * len(batch)
+            total += float(loss.detach()) * len(pred)
+            seen += len(pred)
         epochs_run = epoch
-        val = evaluate(model, val_w)
-        history.append({"epoch": epoch, "train_loss": total / len(traj), "val_ade_m": val[0], "val_fde_m": val[1]})
-        print(f"[{args.scene}] epoch {epoch:3d}  loss {total / len(traj):.4f}  val ADE {val[0]:.3f} FDE {val[1]:.3f}", flush=True)
+        val = evaluate(model, val_batches)
+        history.append({"epoch": epoch, "train_loss": total / max(seen, 1), "val_ade_m": val[0], "val_fde_m": val[1]})
+        print(f"[{args.scene}] epoch {epoch:3d}  loss {total / max(seen, 1):.4f}  val ADE {val[0]:.3f} FDE {val[1]:.3f}", flush=True)
         if val[0] < best[0]:
             best, best_epoch = val, epoch
             best_state = {k: v.clone() for k, v in model.state_dict().items()}
         if (args.max_steps and step >= args.max_steps) or time.monotonic() - started > args.max_minutes * 60:
             break
     model.load_state_dict(best_state)
-    test = evaluate(model, test_w)
+    test = evaluate(model, scene_batches(test_w, 4096))
     cv_test = eth_ucy.ade_fde(eth_ucy.constant_velocity(test_w.obs), test_w.pred)
     os.makedirs(args.out, exist_ok=True)
+    model_name = "social-lstm-encoder-decoder" if args.social else "lstm-encoder-decoder"
     onnx_path = os.path.join(args.out, f"{args.scene}.onnx")
     export_onnx(
         model,
         onnx_path,
         eth_ucy.OBS_LEN,
         eth_ucy.DT_S,
-        {"socnav.model": "lstm-encoder-decoder", "socnav.test_scene": args.scene},
+        {"socnav.model": model_name, "socnav.test_scene": args.scene, "socnav.rows": "one scene"},
     )
     write_parity(model, parity_inputs(test_w.obs), os.path.join(args.out, f"{args.scene}.parity.json"))
     report = {
         "scene": args.scene,
-        "model": "lstm-encoder-decoder",
+        "model": model_name,
+        "social": args.social,
         "hidden": args.hidden,
         "embed": args.embed,
         "seed": args.seed,
@@ -150,7 +189,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--max-minutes", type=float, default=12.0)
     p.add_argument("--max-steps", type=int, default=0, help="stop after this many optimiser steps (0: no limit)")
-    p.add_argument("--batch", type=int, default=256)
+    p.add_argument("--batch", type=int, default=256, help="agent slots per batch (scenes are padded)")
+    p.add_argument("--social", action=argparse.BooleanOptionalAction, default=False, help="pool neighbours (no gain measured)")
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)

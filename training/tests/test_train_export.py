@@ -55,12 +55,28 @@ class TrainExportTest(unittest.TestCase):
             pred, sigma = session.run(None, {"obs_xy": obs})
             np.testing.assert_allclose(pred.ravel(), parity["pred_xy"]["data"], atol=1e-5)
             np.testing.assert_allclose(sigma.ravel(), parity["pred_sigma"]["data"], atol=1e-5)
-            # Any batch size: one agent alone gives the same as in the batch.
+            # The rows are one scene: reordering the agents reorders the outputs, nothing else.
+            flipped, _ = session.run(None, {"obs_xy": obs[::-1].copy()})
+            np.testing.assert_allclose(flipped[::-1], pred, atol=1e-5)
+            # Any scene size, a single agent included.
             single, _ = session.run(None, {"obs_xy": obs[2:3]})
-            np.testing.assert_allclose(single, pred[2:3], atol=1e-6)
+            self.assertEqual(single.shape, (1, 12, 2))
 
 
 class ModelTest(unittest.TestCase):
+    def test_social_variant_is_permutation_equivariant(self):
+        torch.manual_seed(1)
+        model = LstmForecaster(social=True)
+        for p in list(model.head.parameters()) + list(model.pool_to_state.parameters()):
+            torch.nn.init.normal_(p, std=0.1)
+        obs = torch.cumsum(torch.rand(5, 8, 2) * 0.4, dim=1)
+        pred, _ = model(obs)
+        flipped, _ = model(obs.flip(0))
+        np.testing.assert_allclose(flipped.flip(0).detach().numpy(), pred.detach().numpy(), atol=1e-5)
+        # Neighbours matter: the first agent alone is predicted differently.
+        alone, _ = model(obs[:1])
+        self.assertGreater(float((alone - pred[:1]).abs().max()), 1e-4)
+
     def test_untrained_model_is_constant_velocity(self):
         model = LstmForecaster()
         obs = torch.tensor([[[0.4 * k, 0.1 * k] for k in range(8)], [[1.0, 2.0]] * 8], dtype=torch.float32)

@@ -28,6 +28,10 @@ pub struct BenchArgs {
     /// Round trips per transport and payload for `--transport`.
     #[arg(long, default_value_t = 5000)]
     pub rounds: usize,
+    /// Instead: per-tick cost of constant-velocity vs the lstm forecaster with this model
+    /// (for example models/lstm/zara1.onnx) at 5, 20 and 50 tracks.
+    #[arg(long)]
+    pub forecaster_model: Option<std::path::PathBuf>,
 }
 
 /// Runs `socnav bench`.
@@ -38,6 +42,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
             print!("{}", socnav_cli::bench::hops_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(model) = &a.forecaster_model {
+        let rows = socnav_cli::bench_forecast::run(model, &[5, 20, 50], a.ticks)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench_forecast::to_text(model, &rows));
         }
         return Ok(ExitCode::SUCCESS);
     }
