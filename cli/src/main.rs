@@ -52,6 +52,8 @@ enum Command {
     PerceptionEval(commands::perception_eval::PerceptionEvalArgs),
     /// Score constant velocity and an ONNX forecaster (ADE/FDE) on ETH/UCY, per scene.
     ForecastEval(commands::forecast_eval::ForecastEvalArgs),
+    /// Write demonstrations for the CNP trainer: the synthetic bars task or ETH/UCY walkers.
+    Demos(commands::demos::DemosArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -75,6 +77,7 @@ fn main() -> std::process::ExitCode {
         Command::SimNode(a) => commands::sim_node::run(a),
         Command::PerceptionEval(a) => commands::perception_eval::run(a),
         Command::ForecastEval(a) => commands::forecast_eval::run(a),
+        Command::Demos(a) => commands::demos::run(a),
     };
     match result {
         Ok(code) => code,

@@ -108,6 +108,16 @@ impl Recording {
         self.frames.len()
     }
 
+    /// The `(ped, [x, y])` rows of each frame, frames in id order.
+    pub fn frames(&self) -> &[Vec<(u64, [f64; 2])>] {
+        &self.frames
+    }
+
+    /// Every `*.txt` recording of `dir`, in file-name order.
+    pub fn read_dir(dir: &Path) -> Result<Vec<Self>, EthUcyError> {
+        txt_files(dir)?.iter().map(|f| Self::read(f)).collect()
+    }
+
     /// Appends this recording's Social-GAN windows to `out`.
     pub fn windows_into(&self, out: &mut WindowSet) {
         if out.starts.is_empty() {
@@ -140,19 +150,8 @@ impl Recording {
 impl WindowSet {
     /// Windows of every `*.txt` file of `dir`, in file-name order.
     pub fn read_dir(dir: &Path) -> Result<Self, EthUcyError> {
-        let io = |source| EthUcyError::Io { path: dir.to_owned(), source };
-        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map_err(io)?
-            .map(|e| e.map(|e| e.path()))
-            .collect::<Result<_, _>>()
-            .map_err(io)?;
-        files.retain(|p| p.extension().is_some_and(|e| e == "txt"));
-        files.sort();
-        if files.is_empty() {
-            return Err(EthUcyError::Empty(dir.to_owned()));
-        }
         let mut set = WindowSet::default();
-        for f in &files {
+        for f in &txt_files(dir)? {
             Recording::read(f)?.windows_into(&mut set);
         }
         Ok(set)
@@ -185,6 +184,22 @@ impl WindowSet {
     pub fn scenes(&self) -> impl Iterator<Item = &[Window]> {
         self.starts.windows(2).map(|r| &self.tracks[r[0]..r[1]])
     }
+}
+
+/// The `*.txt` files of `dir`, sorted; an error when there is none.
+fn txt_files(dir: &Path) -> Result<Vec<PathBuf>, EthUcyError> {
+    let io = |source| EthUcyError::Io { path: dir.to_owned(), source };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<Result<_, _>>()
+        .map_err(io)?;
+    files.retain(|p| p.extension().is_some_and(|e| e == "txt"));
+    files.sort();
+    if files.is_empty() {
+        return Err(EthUcyError::Empty(dir.to_owned()));
+    }
+    Ok(files)
 }
 
 fn round4(v: f64) -> f64 {

@@ -275,6 +275,16 @@ fn social_plugins_conform() {
     let lib = library(&example_library("social_goal_library"));
     let loaded = run_social(&mut *r.build_social(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
     assert_eq!(compiled, loaded, "goal: compiled-in and library outputs differ");
+    let model = format!(
+        "model = {:?}",
+        common::repo().join("models/cnp/eth_ucy_forecast.onnx").display().to_string()
+    );
+    let mut cnp = r.build_social(&cfg(StageKind::Social, &format!("plugin = \"cnn-cnp\"\n{model}"))).unwrap();
+    let compiled = run_social(&mut *cnp, &obs, &per, &fc);
+    assert_eq!(compiled, run_social(&mut *cnp, &obs, &per, &fc), "cnn-cnp: reset + same inputs must repeat");
+    let lib = format!("{}\n{model}", library(&example_library("social_cnp_library")));
+    let loaded = run_social(&mut *r.build_social(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
+    assert_eq!(compiled, loaded, "cnn-cnp: compiled-in and library outputs differ");
 }
 
 #[test]

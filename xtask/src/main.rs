@@ -10,6 +10,9 @@
 //!   library the learned plugins load); `test` does this first.
 //! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
 //!   forecasters into `models/lstm/`.
+//! - `cargo xtask train-cnp`: writes the demonstrations (`socnav demos configs/demos/*.toml`)
+//!   and trains the three CNN-CNPs (bars task, ETH/UCY with and without forecasts) into
+//!   `models/cnp/`.
 //!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
 //! idempotently.
@@ -27,13 +30,15 @@ fn main() -> ExitCode {
         Some("test") => test(&args[1..]),
         Some("venv") => venv::ensure(),
         Some("train-lstm") => train_lstm(&args[1..]),
+        Some("train-cnp") => train_cnp(),
         _ => {
             eprintln!(
                 "usage: cargo xtask <demo|test|venv|train-lstm>\n  \
                  demo        run the default pipeline on the circle crossing, print metrics, write a picture\n  \
                  test        Python venv, fmt check, clippy -D warnings, Python and Rust tests\n  \
                  venv        create .venv with training/requirements.txt (ONNX Runtime for the learned plugins)\n  \
-                 train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/"
+                 train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/\n  \
+                 train-cnp   write demonstrations and train the CNN-CNPs into models/cnp/"
             );
             return ExitCode::from(2);
         }
@@ -111,11 +116,53 @@ fn train_lstm(extra: &[String]) -> Result<()> {
     for scene in ["eth", "hotel", "univ", "zara1", "zara2"] {
         step(
             &format!("training the LSTM forecaster with {scene} held out"),
-            Command::new(std::fs::canonicalize(venv::python())?)
+            Command::new(venv::python_absolute()?)
                 .current_dir("training")
                 .args(["-m", "socnav_training.train_lstm", "--scene", scene, "--out", "../models/lstm"])
                 .arg("--data")
                 .arg(&data),
+        )?;
+    }
+    Ok(())
+}
+
+/// `(demo spec, model name, extra trainer arguments)` of the shipped CNPs.
+const CNP_MODELS: [(&str, &str, &[&str]); 3] = [
+    ("synthetic_bars", "bars", &["--epochs", "300", "--lr", "5e-4", "--max-minutes", "12"]),
+    ("eth_ucy", "eth_ucy_forecast", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
+    ("eth_ucy_plain", "eth_ucy_plain", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
+];
+
+fn train_cnp() -> Result<()> {
+    venv::ensure()?;
+    step(
+        "building socnav (release)",
+        cargo().args(["build", "--release", "--package", "socnav-cli", "--bin", "socnav"]),
+    )?;
+    let exe = std::path::Path::new("target")
+        .join("release")
+        .join(format!("socnav{}", std::env::consts::EXE_SUFFIX));
+    for (spec, name, args) in CNP_MODELS {
+        let demos = format!("out/demos/{spec}");
+        step(
+            &format!("socnav demos configs/demos/{spec}.toml --out {demos}"),
+            Command::new(&exe).args(["demos", &format!("configs/demos/{spec}.toml"), "--out", &demos]),
+        )?;
+        step(
+            &format!("training the CNN-CNP {name} on {demos}"),
+            Command::new(venv::python_absolute()?)
+                .current_dir("training")
+                .args([
+                    "-m",
+                    "socnav_training.train_cnp",
+                    "--demos",
+                    &format!("../{demos}"),
+                    "--out",
+                    "../models/cnp",
+                    "--name",
+                    name,
+                ])
+                .args(args),
         )?;
     }
     Ok(())
@@ -144,7 +191,7 @@ fn test(extra: &[String]) -> Result<()> {
     )?;
     step(
         "Python tests (training/tests: ETH/UCY windows, a short training run, ONNX export and parity)",
-        Command::new(std::fs::canonicalize(venv::python())?)
+        Command::new(venv::python_absolute()?)
             .current_dir("training")
             .args(["-m", "unittest", "discover", "-s", "tests", "-t", "."]),
     )?;

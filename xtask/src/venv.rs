@@ -16,13 +16,19 @@ const VENV: &str = ".venv";
 const REQUIREMENTS: &str = "training/requirements.txt";
 const STAMP: &str = ".venv/socnav-requirements.txt";
 
-/// The venv's Python interpreter.
+/// The venv's Python interpreter, relative to the repository root.
 pub fn python() -> PathBuf {
     if cfg!(windows) {
         Path::new(VENV).join("Scripts").join("python.exe")
     } else {
         Path::new(VENV).join("bin").join("python")
     }
+}
+
+/// The venv's Python as an absolute path — not canonicalised: resolving the symlink would
+/// leave the venv for the base interpreter.
+pub fn python_absolute() -> Result<PathBuf> {
+    Ok(std::env::current_dir().context("current directory")?.join(python()))
 }
 
 /// Creates `.venv` and installs the pinned requirements, unless that is already done.

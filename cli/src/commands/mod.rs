@@ -3,6 +3,7 @@
 pub mod ablate;
 pub mod bench;
 pub mod demo;
+pub mod demos;
 pub mod eval;
 pub mod forecast_eval;
 pub mod launch;

@@ -1,0 +1,169 @@
+//! Writes a spec's demonstrations into a folder: arrays, `manifest.json`, `samples.svg`.
+
+use std::path::Path;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde_json::json;
+use socnav_datasets::Recording;
+use socnav_social_cnp::image::{ImageGeometry, CHANNELS};
+
+use crate::picture::{self, Panel};
+use crate::spec::{BarsSpec, DemoSpec, EthUcySpec};
+use crate::store::{write_manifest, SplitWriter};
+use crate::{social, synthetic};
+
+/// Why demonstrations could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DemoError {
+    /// Writing failed.
+    #[error("writing {path}: {source}")]
+    Io {
+        /// Where.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The dataset could not be read.
+    #[error(transparent)]
+    Data(#[from] socnav_datasets::EthUcyError),
+    /// The picture could not be drawn.
+    #[error("drawing {path}: {message}")]
+    Picture {
+        /// Where.
+        path: String,
+        /// Why.
+        message: String,
+    },
+}
+
+/// Counts per split, for the caller to print.
+pub type Counts = Vec<(String, usize)>;
+
+/// Writes the demonstrations of `spec` into `out` (created if needed).
+pub fn generate(spec: &DemoSpec, out: &Path) -> Result<Counts, DemoError> {
+    let io = |path: &Path| {
+        let path = path.display().to_string();
+        move |source| DemoError::Io { path: path.clone(), source }
+    };
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    match spec {
+        DemoSpec::SyntheticBars(s) => bars(s, out),
+        DemoSpec::EthUcy(s) => eth_ucy(s, out),
+    }
+}
+
+fn bars(spec: &BarsSpec, out: &Path) -> Result<Counts, DemoError> {
+    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let side = synthetic::GRID;
+    let mut image = vec![0.0; side * side];
+    let mut counts = Vec::new();
+    let mut rejected = 0;
+    let mut shown = Vec::new();
+    for (split, n) in [("train", spec.train), ("val", spec.validation)] {
+        let mut w = SplitWriter::create(out, split, side * side, spec.points, false).map_err(io)?;
+        for _ in 0..n {
+            let (demo, r) = synthetic::sample_demo(&mut rng, spec.points);
+            rejected += r;
+            demo.bars.image(&mut image);
+            let goal = demo.path[demo.path.len() - 1];
+            w.push(&image, &demo.path, goal, None).map_err(io)?;
+            if split == "val" && shown.len() < 6 {
+                shown.push((image.clone(), demo.path));
+            }
+        }
+        counts.push((split.to_owned(), w.finish().map_err(io)?));
+    }
+    let manifest = json!({
+        "format": "socnav-demos/1",
+        "kind": "synthetic-bars",
+        "coordinate_scale": side as f64,
+        "units": "grid cells (x, y), cell centres at integers",
+        "image": { "channels": 1, "side": side, "layout": "[channel][y][x]", "extent": [-0.5, side as f64 - 0.5, -0.5, side as f64 - 0.5] },
+        "points": spec.points,
+        "time": "t = k / (points - 1)",
+        "conditioning": "endpoints",
+        "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
+        "rejected_samples": rejected,
+        "spec": { "seed": spec.seed, "train": spec.train, "validation": spec.validation, "points": spec.points, "pad_cells": synthetic::PAD_CELLS },
+    });
+    write_manifest(out, &manifest).map_err(io)?;
+    let extent = (-0.5, side as f64 - 0.5, -0.5, side as f64 - 0.5);
+    let panels: Vec<Panel<'_>> = shown
+        .iter()
+        .map(|(img, path)| Panel { image: img, channels: 1, side, extent, path, other: None })
+        .collect();
+    for name in ["samples.svg", "samples.png"] {
+        let file = out.join(name);
+        picture::write(&file, "synthetic bars: demonstrations (validation)", &panels, 3)
+            .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
+    }
+    Ok(counts)
+}
+
+fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
+    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let geometry = ImageGeometry::default();
+    let image_len = CHANNELS * geometry.side * geometry.side;
+    let mut counts = Vec::new();
+    let mut shown: Vec<social::SocialDemo> = Vec::new();
+    for split in ["train", "val", "test"] {
+        let recordings = Recording::read_dir(&spec.data_dir.join(&spec.fold).join(split))?;
+        let mut w = SplitWriter::create(out, split, image_len, social::POINTS, true).map_err(io)?;
+        let all = recordings
+            .iter()
+            .flat_map(|r| social::demos(r, &geometry, spec.forecasts, spec.stride, spec.min_goal_m));
+        for demo in all {
+            w.push(&demo.image, &demo.path, demo.goal, Some((&demo.cv_path, demo.previous))).map_err(io)?;
+            // A few test walkers that pass near others, for the picture.
+            if split == "test"
+                && shown.len() < 6
+                && demo.image[geometry.side * geometry.side..].iter().sum::<f32>() > 20.0
+            {
+                shown.push(demo);
+            }
+        }
+        counts.push((split.to_owned(), w.finish().map_err(io)?));
+    }
+    let half = 0.5 * geometry.side as f64 * geometry.resolution_m;
+    let extent = (-geometry.behind_m, 2.0 * half - geometry.behind_m, -half, half);
+    let manifest = json!({
+        "format": "socnav-demos/1",
+        "kind": "eth-ucy",
+        "coordinate_scale": 8.0,
+        "units": "metres in the walker's frame (origin at the walker now, +x along its heading)",
+        "image": { "channels": CHANNELS, "side": geometry.side, "resolution_m": geometry.resolution_m, "behind_m": geometry.behind_m,
+                   "layout": "[channel][iy][ix]; channels: static obstacles, people now, forecasts (fading)", "extent": [extent.0, extent.1, extent.2, extent.3] },
+        "points": social::POINTS,
+        "horizon_s": social::HORIZON_S,
+        "time": "t = k / (points - 1), k·0.4 s after now",
+        "conditioning": "previous+start",
+        "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
+        "spec": { "fold": spec.fold, "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts, "data": spec.data_dir.display().to_string() },
+    });
+    write_manifest(out, &manifest).map_err(io)?;
+    let panels: Vec<Panel<'_>> = shown
+        .iter()
+        .map(|d| Panel {
+            image: &d.image,
+            channels: CHANNELS,
+            side: geometry.side,
+            extent,
+            path: &d.path,
+            other: Some(&d.cv_path),
+        })
+        .collect();
+    for name in ["samples.svg", "samples.png"] {
+        let file = out.join(name);
+        picture::write(
+            &file,
+            "ETH/UCY walkers as robots: path (black), constant velocity (blue)",
+            &panels,
+            3,
+        )
+        .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
+    }
+    Ok(counts)
+}

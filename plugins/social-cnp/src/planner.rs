@@ -1,0 +1,343 @@
+//! [`CnpPlanner`]: image + local goal → one ONNX call → `LocalPlan`.
+
+use serde::{Deserialize, Serialize};
+use socnav_core::{
+    ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Vec2,
+    MAX_PLAN_POINTS,
+};
+use socnav_onnx::{Contract, Dim, OnnxModel, Port};
+use socnav_social_goal::grid_route::GridRouter;
+
+use crate::image::{fade, render, EgoFrame, ImageGeometry, Mark, CHANNELS};
+
+/// The model contract (see `models/cnp/README.md`).
+pub const CNP_CONTRACT: Contract = Contract {
+    name: "socnav-cnp/1",
+    inputs: &[
+        Port {
+            name: "image",
+            dims: &[Dim::Dynamic("batch"), Dim::Model("channels"), Dim::Model("side"), Dim::Model("side")],
+        },
+        Port { name: "context", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("points"), Dim::Fixed(3)] },
+        Port { name: "context_mask", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("points")] },
+        Port { name: "goal", dims: &[Dim::Dynamic("batch"), Dim::Fixed(2)] },
+        Port { name: "query_t", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("queries")] },
+    ],
+    outputs: &[
+        Port { name: "mean", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("queries"), Dim::Fixed(2)] },
+        Port { name: "sigma", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("queries"), Dim::Fixed(2)] },
+    ],
+};
+
+/// What the model is conditioned on besides the image and the goal (metadata
+/// `socnav.conditioning`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Conditioning {
+    /// The start (t = 0) and the end (t = 1): the bars task.
+    Endpoints,
+    /// The robot's velocity, as the point it would have come from at t = −1, and the start.
+    PreviousAndStart,
+}
+
+/// Parameters of [`CnpPlanner`].
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct CnpParams {
+    /// The ONNX model, relative to the pipeline file.
+    pub model: String,
+    /// Points of the local plan, spread over the model's horizon.
+    pub plan_points: usize,
+    /// The goal given to the CNP: the point this far along the route to the robot's goal (the
+    /// goal itself when nearer), m. Walkers in the training data were a median 8 m from theirs.
+    pub lookahead_m: f64,
+    /// σ of a plan point = `sigma_scale` × the CNP's larger axis σ, m/m.
+    pub sigma_scale: f64,
+    /// Upper bound on a plan point's σ, m.
+    pub sigma_max_m: f64,
+    /// Clearance from static obstacles when routing to the local goal, beyond the robot radius, m.
+    pub obstacle_margin_m: f64,
+    /// Draw the forecasts into the image (default: as the model was trained, from its metadata).
+    pub use_forecasts: Option<bool>,
+    /// Within this distance of the goal the plan follows the route to it (the walkers of the
+    /// training data were all at least 2 m from their goals), m.
+    pub direct_within_m: f64,
+    /// Speed along the route when it is followed instead of the CNP, m/s.
+    pub direct_speed_mps: f64,
+    /// A CNP plan that ends less than this much nearer its goal than the robot is now, or that
+    /// passes closer to a static obstacle than the routing clearance, is replaced by the route
+    /// for that tick (the model is outside what it learned: walkers without walls), m.
+    pub min_progress_m: f64,
+}
+
+impl Default for CnpParams {
+    fn default() -> Self {
+        Self {
+            model: String::new(),
+            plan_points: 12,
+            lookahead_m: 8.0,
+            sigma_scale: 1.0,
+            sigma_max_m: 1.0,
+            obstacle_margin_m: 0.2,
+            use_forecasts: None,
+            direct_within_m: 2.0,
+            direct_speed_mps: 0.8,
+            min_progress_m: 0.5,
+        }
+    }
+}
+
+/// The `cnn-cnp` social planner.
+#[derive(Debug)]
+pub struct CnpPlanner {
+    params: CnpParams,
+    model: OnnxModel,
+    geometry: ImageGeometry,
+    horizon_s: f64,
+    forecasts: bool,
+    conditioning: Conditioning,
+    router: Box<GridRouter>,
+    route: Vec<Vec2>,
+    image: Vec<f32>,
+    query_t: Vec<f32>,
+    mean: Vec<f32>,
+    sigma: Vec<f32>,
+}
+
+fn metadata_f64(model: &OnnxModel, key: &str) -> Option<f64> {
+    model.metadata(key)?.trim().parse().ok().filter(|v: &f64| v.is_finite() && *v > 0.0)
+}
+
+impl CnpPlanner {
+    /// Builds the stage from its TOML table: loads the model and checks it.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let p: CnpParams = cfg.parse()?;
+        if p.model.is_empty() {
+            return Err(cfg.invalid(
+                "model",
+                "missing: the ONNX model, e.g. model = \"../../models/cnp/eth_ucy_forecast.onnx\"",
+            ));
+        }
+        if !(1..=MAX_PLAN_POINTS).contains(&p.plan_points) {
+            return Err(
+                cfg.invalid("plan_points", format!("must be 1…{MAX_PLAN_POINTS}, got {}", p.plan_points))
+            );
+        }
+        for (key, v) in [
+            ("lookahead_m", p.lookahead_m),
+            ("sigma_scale", p.sigma_scale),
+            ("sigma_max_m", p.sigma_max_m),
+            ("obstacle_margin_m", p.obstacle_margin_m),
+            ("direct_within_m", p.direct_within_m),
+            ("direct_speed_mps", p.direct_speed_mps),
+            ("min_progress_m", p.min_progress_m),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        let path = cfg.params().resolve_path(&p.model);
+        let model = OnnxModel::load(&path, CNP_CONTRACT)
+            .map_err(|e| cfg.params().file_error("model", e.to_string()))?;
+        let bad =
+            |message: String| cfg.params().file_error("model", format!("{}: {message}", path.display()));
+        let shape = model.input_shape(0);
+        if shape[1] != CHANNELS as i64 {
+            return Err(bad(format!("takes {}-channel images; this planner draws {CHANNELS}", shape[1])));
+        }
+        if model.metadata("socnav.kind").as_deref() != Some("eth-ucy") {
+            return Err(bad("not a social model (metadata socnav.kind must be eth-ucy; the bars model is for the synthetic task)".into()));
+        }
+        let (Some(resolution_m), Some(behind_m), Some(horizon_s)) = (
+            metadata_f64(&model, "socnav.image_resolution_m"),
+            metadata_f64(&model, "socnav.image_behind_m"),
+            metadata_f64(&model, "socnav.horizon_s"),
+        ) else {
+            return Err(bad(
+                "metadata socnav.image_resolution_m, socnav.image_behind_m and socnav.horizon_s are required"
+                    .into(),
+            ));
+        };
+        let geometry = ImageGeometry { side: shape[2] as usize, resolution_m, behind_m };
+        let trained_with = model.metadata("socnav.forecasts").is_none_or(|v| v == "true");
+        let conditioning = match model.metadata("socnav.conditioning").as_deref() {
+            None | Some("endpoints") => Conditioning::Endpoints,
+            Some("previous+start") => Conditioning::PreviousAndStart,
+            Some(other) => return Err(bad(format!("unknown metadata socnav.conditioning = `{other}`"))),
+        };
+        Ok(Self {
+            conditioning,
+            forecasts: p.use_forecasts.unwrap_or(trained_with),
+            image: vec![0.0; CHANNELS * geometry.side * geometry.side],
+            query_t: (1..=p.plan_points).map(|k| k as f32 / p.plan_points as f32).collect(),
+            mean: Vec::with_capacity(2 * p.plan_points),
+            sigma: Vec::with_capacity(2 * p.plan_points),
+            router: Box::default(),
+            route: Vec::with_capacity(64),
+            params: p,
+            model,
+            geometry,
+            horizon_s,
+        })
+    }
+
+    /// The model's horizon (t = 1), s.
+    pub fn horizon_s(&self) -> f64 {
+        self.horizon_s
+    }
+
+    /// The CNP's goal: `lookahead_m` along the route from the robot to its goal.
+    fn local_goal(&mut self, input: &SocialInput<'_>) -> Vec2 {
+        let robot = input.robot;
+        let from = robot.pose.position;
+        let clearance = robot.radius_m + self.params.obstacle_margin_m;
+        self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
+        if self.route.is_empty() {
+            self.route.push(robot.goal);
+        }
+        let mut left = self.params.lookahead_m;
+        let mut at = from;
+        for &next in &self.route {
+            let d = at.distance(next);
+            if d >= left {
+                return at.lerp(next, left / d.max(1e-12));
+            }
+            left -= d;
+            at = next;
+        }
+        at
+    }
+}
+
+/// Whether a static obstacle of `image` lies within `clearance_m` of `p`.
+fn blocked(image: &socnav_core::OccupancyImage, p: Vec2, clearance_m: f64) -> bool {
+    if image.width == 0 || image.resolution_m <= 0.0 {
+        return false;
+    }
+    let (cx, cy) = image.cell_of(p);
+    let r = (clearance_m / image.resolution_m).ceil() as i64;
+    (-r..=r).any(|dy| {
+        (-r..=r).any(|dx| {
+            image.get(cx + dx, cy + dy).is_some_and(|v| v > 0)
+                && image.cell_center(cx + dx, cy + dy).distance(p) <= clearance_m + 0.5 * image.resolution_m
+        })
+    })
+}
+
+impl CnpPlanner {
+    /// The route (from [`Self::local_goal`]) walked at `direct_speed_mps`.
+    fn follow_route(&self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        let robot = input.robot;
+        out.clear();
+        out.time_s = robot.time_s;
+        let (mut seg, mut seg_start, mut walked) = (0, robot.pose.position, 0.0);
+        for &t in &self.query_t {
+            let t_s = t as f64 * self.horizon_s;
+            let s = self.params.direct_speed_mps * t_s;
+            while seg < self.route.len() && walked + seg_start.distance(self.route[seg]) < s {
+                walked += seg_start.distance(self.route[seg]);
+                seg_start = self.route[seg];
+                seg += 1;
+            }
+            let (position, heading_rad) = match self.route.get(seg) {
+                Some(&end) => {
+                    let len = seg_start.distance(end);
+                    let frac = if len > 1e-12 { ((s - walked) / len).clamp(0.0, 1.0) } else { 1.0 };
+                    (
+                        seg_start.lerp(end, frac),
+                        if len > 1e-9 { (end - seg_start).angle() } else { robot.pose.theta_rad },
+                    )
+                }
+                None => (seg_start, robot.pose.theta_rad),
+            };
+            out.push(PlanPoint { t_s, position, heading_rad, sigma_m: 0.1 })?;
+        }
+        Ok(())
+    }
+}
+
+impl SocialPlanner for CnpPlanner {
+    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        let robot = input.robot;
+        let frame = EgoFrame::new(robot.pose.position, robot.pose.theta_rad);
+        let goal_world = self.local_goal(input);
+        if robot.pose.position.distance(robot.goal) < self.params.direct_within_m {
+            return self.follow_route(input, out);
+        }
+        let goal = frame.to_ego(goal_world);
+        let people = input.tracks.as_slice().iter().map(|a| Mark {
+            position: a.position,
+            radius_m: a.radius_m,
+            intensity: 1.0,
+        });
+        let step_s = self.horizon_s / 12.0;
+        let horizon_s = self.horizon_s;
+        let predicted = input.forecast.as_slice().iter().filter(|_| self.forecasts).flat_map(|f| {
+            (1..=12).map(move |k| {
+                let t = k as f64 * step_s;
+                Mark {
+                    position: f.at(t, input.forecast.dt_s).position,
+                    radius_m: f.radius_m,
+                    intensity: fade(t, horizon_s),
+                }
+            })
+        });
+        render(&self.geometry, &frame, Some(input.image), people, predicted, &mut self.image);
+        let side = self.geometry.side;
+        let context = match self.conditioning {
+            // The robot now (t = 0) and the goal at t = 1.
+            Conditioning::Endpoints => [0.0f32, 0.0, 0.0, 1.0, goal.x as f32, goal.y as f32],
+            // Where the robot would have been a horizon ago at its current velocity (t = −1), and now.
+            Conditioning::PreviousAndStart => {
+                let v = frame.to_ego(robot.pose.position + robot.velocity) * self.horizon_s;
+                [-1.0, -v.x as f32, -v.y as f32, 0.0, 0.0, 0.0]
+            }
+        };
+        let k = 2;
+        let goal_xy = [goal.x as f32, goal.y as f32];
+        let q = self.query_t.len();
+        self.model
+            .run(
+                &[
+                    (&[1, CHANNELS, side, side], &self.image),
+                    (&[1, k, 3], &context[..3 * k]),
+                    (&[1, k], &[1.0, 1.0][..k]),
+                    (&[1, 2], &goal_xy),
+                    (&[1, q], &self.query_t),
+                ],
+                &mut [&mut self.mean, &mut self.sigma],
+            )
+            .map_err(|e| StageError::Failed(e.to_string()))?;
+        if let Some(bad) = self.mean.iter().chain(&self.sigma).find(|v| !v.is_finite()) {
+            return Err(StageError::Failed(format!("model {} returned {bad}", self.model.path().display())));
+        }
+        let end = Vec2::new(self.mean[2 * (q - 1)] as f64, self.mean[2 * (q - 1) + 1] as f64);
+        let clearance = robot.radius_m + self.params.obstacle_margin_m;
+        let hits_wall = (0..q).any(|k| {
+            let p = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
+            blocked(input.image, p, clearance)
+        });
+        // The walkers it learned from had no walls and always made progress: outside that,
+        // follow the route for this tick.
+        if hits_wall || end.distance(goal) > goal.norm() - self.params.min_progress_m {
+            return self.follow_route(input, out);
+        }
+        out.clear();
+        out.time_s = robot.time_s;
+        let mut previous = robot.pose.position;
+        for k in 0..q {
+            let position = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
+            let sigma = (self.sigma[2 * k].max(self.sigma[2 * k + 1]) as f64 * self.params.sigma_scale)
+                .min(self.params.sigma_max_m);
+            let d = position - previous;
+            let heading_rad = if d.norm() > 1e-6 { d.angle() } else { robot.pose.theta_rad };
+            out.push(PlanPoint {
+                t_s: self.query_t[k] as f64 * self.horizon_s,
+                position,
+                heading_rad,
+                sigma_m: sigma,
+            })?;
+            previous = position;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,71 @@
+"""Reader for demonstration folders written by ``socnav demos SPEC --out DIR`` (``socnav-demos/1``).
+
+``DIR/manifest.json`` names the kind, image shape and coordinate scale; ``DIR/<split>/images.u8``
+is ``[N, channels, side, side]`` (pixel · 255), ``paths.f32`` ``[N, points, 2]``, ``goals.f32``
+``[N, 2]`` and, for
+``eth-ucy``, ``cv_paths.f32`` the constant-velocity path in the same frame.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Split:
+    images: np.ndarray  # [N, C, S, S] float32 in [0, 1]
+    paths: np.ndarray  # [N, P, 2] float32
+    goals: np.ndarray  # [N, 2] float32
+    cv_paths: np.ndarray | None
+    previous: np.ndarray | None = None  # [N, 2]: where the walker was one step before
+
+    def __len__(self) -> int:
+        return self.paths.shape[0]
+
+
+@dataclass
+class Demos:
+    manifest: dict
+    splits: dict[str, Split]
+
+    @property
+    def kind(self) -> str:
+        return self.manifest["kind"]
+
+    @property
+    def conditioning(self) -> str:
+        """``endpoints`` (start at t = 0 and end at t = 1 known) or ``previous+start`` (the position
+        one step before at t = −1/(points − 1), the start, and the goal)."""
+        return self.manifest.get("conditioning", "endpoints")
+
+    @property
+    def coordinate_scale(self) -> float:
+        return float(self.manifest["coordinate_scale"])
+
+
+def load(directory: str) -> Demos:
+    path = os.path.join(directory, "manifest.json")
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"{path} not found: write demonstrations with `socnav demos SPEC --out {directory}`")
+    with open(path, encoding="utf-8") as f:
+        manifest = json.load(f)
+    if manifest.get("format") != "socnav-demos/1":
+        raise ValueError(f"{path}: format {manifest.get('format')!r}, expected 'socnav-demos/1'")
+    c, s, p = manifest["image"]["channels"], manifest["image"]["side"], manifest["points"]
+    splits = {}
+    for name, info in manifest["splits"].items():
+        n = info["count"]
+        folder = os.path.join(directory, name)
+        images = np.fromfile(os.path.join(folder, "images.u8"), dtype=np.uint8).reshape(n, c, s, s)
+        paths = np.fromfile(os.path.join(folder, "paths.f32"), dtype="<f4").reshape(n, p, 2)
+        goals = np.fromfile(os.path.join(folder, "goals.f32"), dtype="<f4").reshape(n, 2)
+        cv_file = os.path.join(folder, "cv_paths.f32")
+        cv = np.fromfile(cv_file, dtype="<f4").reshape(n, p, 2) if os.path.isfile(cv_file) else None
+        prev_file = os.path.join(folder, "previous.f32")
+        prev = np.fromfile(prev_file, dtype="<f4").reshape(n, 2) if os.path.isfile(prev_file) else None
+        splits[name] = Split(images=images.astype(np.float32) / 255.0, paths=paths, goals=goals, cv_paths=cv, previous=prev)
+    return Demos(manifest=manifest, splits=splits)
