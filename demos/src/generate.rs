@@ -116,7 +116,8 @@ fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
             .iter()
             .flat_map(|r| social::demos(r, &geometry, spec.forecasts, spec.stride, spec.min_goal_m));
         for demo in all {
-            w.push(&demo.image, &demo.path, demo.goal, Some((&demo.cv_path, demo.previous))).map_err(io)?;
+            w.push(&demo.image, &demo.path, demo.goal, Some((&demo.cv_path, demo.previous, &demo.people)))
+                .map_err(io)?;
             // A few test walkers that pass near others, for the picture.
             if split == "test"
                 && shown.len() < 6
@@ -140,6 +141,7 @@ fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
         "horizon_s": social::HORIZON_S,
         "time": "t = k / (points - 1), k·0.4 s after now",
         "conditioning": "previous+start",
+        "nearest_people": social::NEAREST_PEOPLE,
         "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
         "spec": { "fold": spec.fold, "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts, "data": spec.data_dir.display().to_string() },
     });

@@ -24,6 +24,8 @@ pub const POINTS: usize = PRED_LEN + 1;
 pub const HORIZON_S: f64 = PRED_LEN as f64 * STEP_S;
 /// Radius drawn for ETH/UCY people (not in the data), m.
 pub const PERSON_RADIUS_M: f64 = 0.3;
+/// People in the vector variant's input (the nearest first).
+pub const NEAREST_PEOPLE: usize = 8;
 
 /// One walker's demonstration.
 #[derive(Clone, Debug)]
@@ -38,6 +40,9 @@ pub struct SocialDemo {
     pub previous: [f64; 2],
     /// Constant velocity's path in the same frame, m.
     pub cv_path: Vec<[f64; 2]>,
+    /// The vector variant's input: the `NEAREST_PEOPLE` nearest others, `(x, y, vx, vy, 1)` in
+    /// the walker's frame (m, m/s), zeros where there are fewer.
+    pub people: Vec<f32>,
 }
 
 /// Per pedestrian: `(frame index, position)` in frame order.
@@ -138,7 +143,14 @@ pub fn demos(
             };
             let mut image = vec![0.0; CHANNELS * geometry.side * geometry.side];
             render(geometry, &frame, None, people, predicted, &mut image);
-            out.push(SocialDemo { image, path, goal: to(goal_world), previous: to(prev), cv_path });
+            let mut nearest: Vec<&(Vec2, Vec2)> = others.iter().collect();
+            nearest.sort_by(|a, b| a.0.distance(now).total_cmp(&b.0.distance(now)));
+            let mut people = vec![0.0f32; 5 * NEAREST_PEOPLE];
+            for (slot, (p, v)) in people.chunks_exact_mut(5).zip(nearest) {
+                let (q, w) = (frame.to_ego(*p), frame.to_ego(now + *v / STEP_S));
+                slot.copy_from_slice(&[q.x as f32, q.y as f32, w.x as f32, w.y as f32, 1.0]);
+            }
+            out.push(SocialDemo { image, path, goal: to(goal_world), previous: to(prev), cv_path, people });
         }
     }
     out
@@ -167,6 +179,9 @@ mod tests {
         assert!((d.path[12][0] - 6.0).abs() < 1e-9 && d.path[12][1].abs() < 1e-9);
         assert!((d.goal[0] - (14.5 - 3.5)).abs() < 1e-9);
         assert!((d.previous[0] + 0.5).abs() < 1e-9 && d.previous[1].abs() < 1e-9);
+        // The one other person, 1 m ahead, 2 m left, standing; then zeros.
+        assert_eq!(&d.people[..5], &[1.0, 2.0, 0.0, 0.0, 1.0]);
+        assert!(d.people[5..].iter().all(|v| *v == 0.0));
         assert_eq!(d.path, d.cv_path);
         let n = 32;
         let now_plane = &d.image[n * n..2 * n * n];

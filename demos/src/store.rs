@@ -6,6 +6,7 @@
 //! DIR/<split>/paths.f32        [N, points, 2]             the demonstrated path
 //! DIR/<split>/goals.f32        [N, 2]                     the goal it walked to
 //! DIR/<split>/previous.f32     [N, 2]                     where it was 0.4 s before (eth-ucy only)
+//! DIR/<split>/people.f32       [N, 8, 5]                  the nearest others, (x, y, vx, vy, 1) (eth-ucy only)
 //! DIR/<split>/cv_paths.f32     [N, points, 2]             constant velocity's path (eth-ucy only)
 //! ```
 //! Arrays are raw little-endian, row-major (`numpy.fromfile(...).reshape(...)`).
@@ -13,6 +14,10 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+
+/// What a walker demonstration adds: constant velocity's path, the previous position, and the
+/// nearest-people vector.
+pub type WalkerExtras<'a> = (&'a [[f64; 2]], [f64; 2], &'a [f32]);
 
 /// Writes one split's arrays.
 #[derive(Debug)]
@@ -23,6 +28,7 @@ pub struct SplitWriter {
     goals: BufWriter<File>,
     cv_paths: Option<BufWriter<File>>,
     previous: Option<BufWriter<File>>,
+    people: Option<BufWriter<File>>,
     image_len: usize,
     points: usize,
     count: usize,
@@ -46,6 +52,7 @@ impl SplitWriter {
             goals: open("goals.f32")?,
             cv_paths: if with_cv { Some(open("cv_paths.f32")?) } else { None },
             previous: if with_cv { Some(open("previous.f32")?) } else { None },
+            people: if with_cv { Some(open("people.f32")?) } else { None },
             dir,
             image_len,
             points,
@@ -60,7 +67,7 @@ impl SplitWriter {
         image: &[f32],
         path: &[[f64; 2]],
         goal: [f64; 2],
-        walker: Option<(&[[f64; 2]], [f64; 2])>,
+        walker: Option<WalkerExtras<'_>>,
     ) -> std::io::Result<()> {
         assert_eq!(image.len(), self.image_len);
         assert_eq!(path.len(), self.points);
@@ -68,11 +75,14 @@ impl SplitWriter {
         self.images.write_all(&bytes)?;
         write_points(&mut self.paths, path)?;
         write_points(&mut self.goals, &[goal])?;
-        if let (Some(cv_w), Some(prev_w), Some((cv, previous))) =
-            (self.cv_paths.as_mut(), self.previous.as_mut(), walker)
+        if let (Some(cv_w), Some(prev_w), Some(people_w), Some((cv, previous, people))) =
+            (self.cv_paths.as_mut(), self.previous.as_mut(), self.people.as_mut(), walker)
         {
             write_points(cv_w, cv)?;
             write_points(prev_w, &[previous])?;
+            for v in people {
+                people_w.write_all(&v.to_le_bytes())?;
+            }
         }
         self.count += 1;
         Ok(())
@@ -83,7 +93,8 @@ impl SplitWriter {
         self.images.flush()?;
         self.paths.flush()?;
         self.goals.flush()?;
-        for w in [self.cv_paths.as_mut(), self.previous.as_mut()].into_iter().flatten() {
+        for w in [self.cv_paths.as_mut(), self.previous.as_mut(), self.people.as_mut()].into_iter().flatten()
+        {
             w.flush()?;
         }
         let _ = &self.dir;

@@ -25,8 +25,10 @@ pub struct Port {
 pub struct Contract {
     /// The contract's name and version, for messages (`socnav-forecast/1`).
     pub name: &'static str,
-    /// Inputs the model must take (and no others).
+    /// Inputs the model must take.
     pub inputs: &'static [Port],
+    /// Inputs the model may take (checked when present); it takes no others.
+    pub optional_inputs: &'static [Port],
     /// Outputs the model must produce (it may produce more).
     pub outputs: &'static [Port],
 }

@@ -16,6 +16,7 @@ pub struct OnnxModel {
     path: PathBuf,
     contract: Contract,
     input_shapes: Vec<Vec<i64>>,
+    optional_shapes: Vec<Option<Vec<i64>>>,
     output_shapes: Vec<Vec<i64>>,
 }
 
@@ -46,6 +47,7 @@ impl OnnxModel {
             path: path.to_owned(),
             contract,
             input_shapes: Vec::new(),
+            optional_shapes: Vec::new(),
             output_shapes: Vec::new(),
         };
         model.check()?;
@@ -65,9 +67,10 @@ impl OnnxModel {
         let names = |v: &[(String, ValueType)]| {
             v.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
         };
-        if let Some((extra, _)) =
-            inputs.iter().find(|(n, _)| !self.contract.inputs.iter().any(|p| p.name == n))
-        {
+        let known = |n: &String| {
+            self.contract.inputs.iter().chain(self.contract.optional_inputs).any(|p| p.name == n)
+        };
+        if let Some((extra, _)) = inputs.iter().find(|(n, _)| !known(n)) {
             return Err(error(format!("unexpected input `{extra}` (the model takes {})", names(&inputs))));
         }
         let shapes = |ports: &[crate::Port], found: &[(String, ValueType)], kind: &str| {
@@ -103,8 +106,17 @@ impl OnnxModel {
                 .collect::<Result<Vec<_>, _>>()
         };
         let input_shapes = shapes(self.contract.inputs, &inputs, "input")?;
+        let mut optional_shapes = Vec::new();
+        for port in self.contract.optional_inputs {
+            optional_shapes.push(if inputs.iter().any(|(n, _)| n == port.name) {
+                Some(shapes(std::slice::from_ref(port), &inputs, "input")?.remove(0))
+            } else {
+                None
+            });
+        }
         let output_shapes = shapes(self.contract.outputs, &outputs, "output")?;
         self.input_shapes = input_shapes;
+        self.optional_shapes = optional_shapes;
         self.output_shapes = output_shapes;
         Ok(())
     }
@@ -119,6 +131,11 @@ impl OnnxModel {
         &self.input_shapes[index]
     }
 
+    /// The model's shape of optional input `index`, when the model takes it.
+    pub fn optional_input_shape(&self, index: usize) -> Option<&[i64]> {
+        self.optional_shapes[index].as_deref()
+    }
+
     /// The model's shape of contract output `index` (`-1` where dynamic).
     pub fn output_shape(&self, index: usize) -> &[i64] {
         &self.output_shapes[index]
@@ -129,8 +146,9 @@ impl OnnxModel {
         self.session.metadata().ok()?.custom(key)
     }
 
-    /// Runs the model: `inputs[i]` is contract input `i` as (shape, row-major data); output
-    /// `j` of the contract is written into `outputs[j]` (resized), and its shape returned.
+    /// Runs the model: `inputs[i]` is contract input `i` as (shape, row-major data), followed
+    /// by one entry per optional input (ignored where the model does not take it); output `j`
+    /// of the contract is written into `outputs[j]` (resized), and its shape returned.
     pub fn run(
         &mut self,
         inputs: &[(&[usize], &[f32])],
@@ -138,17 +156,27 @@ impl OnnxModel {
     ) -> Result<Vec<Vec<usize>>, OnnxError> {
         let path = self.path.clone();
         let failed = |message: String| OnnxError::Run { path: path.clone(), message };
-        if inputs.len() != self.contract.inputs.len() || outputs.len() != self.contract.outputs.len() {
+        let wanted = self.contract.inputs.len() + self.contract.optional_inputs.len();
+        if inputs.len() != wanted || outputs.len() != self.contract.outputs.len() {
             return Err(failed(format!(
                 "{} inputs and {} outputs given, the contract has {} and {}",
                 inputs.len(),
                 outputs.len(),
-                self.contract.inputs.len(),
+                wanted,
                 self.contract.outputs.len()
             )));
         }
         let mut values = Vec::with_capacity(inputs.len());
-        for (port, (shape, data)) in self.contract.inputs.iter().zip(inputs) {
+        let present = self.contract.inputs.iter().zip(inputs).chain(
+            self.contract
+                .optional_inputs
+                .iter()
+                .zip(&inputs[self.contract.inputs.len()..])
+                .zip(&self.optional_shapes)
+                .filter(|(_, shape)| shape.is_some())
+                .map(|(pair, _)| pair),
+        );
+        for (port, (shape, data)) in present {
             let tensor =
                 TensorRef::from_array_view((shape.to_vec(), *data)).map_err(|e| failed(e.to_string()))?;
             values

@@ -2,7 +2,9 @@
 
 I/O contract ``socnav-cnp/1`` (see ``models/cnp/README.md``), all float32:
 
-- ``image``        ``[B, C, S, S]``  the planner's image (``socnav_social_cnp::image``), in [0, 1]
+- ``image``        ``[B, C, S, S]``  the planner's image (``socnav_social_cnp::image``), in [0, 1];
+  or, in the vector variant, ``people`` ``[B, K, 5]``: the K nearest people ``(x, y, vx, vy, 1)``
+  in the robot's frame (m, m/s), zeros where there are fewer
 - ``context``      ``[B, K, 3]``     context points ``(t, x, y)``: t ∈ [0, 1], x/y in the demos'
   units (metres in the robot's frame for eth-ucy, grid cells for the bars task)
 - ``context_mask`` ``[B, K]``        1 for real context points, 0 for padding
@@ -10,7 +12,8 @@ I/O contract ``socnav-cnp/1`` (see ``models/cnp/README.md``), all float32:
 - ``query_t``      ``[B, Q]``        instants to predict, ∈ [0, 1]
 - outputs ``mean`` ``[B, Q, 2]`` and ``sigma`` ``[B, Q, 2]`` (per-axis standard deviation), same units
 
-The CNN (stride-2 convolutions, flattened, a linear layer) maps the image to γ; the encoder embeds each context tuple ``(t, x, y, goal, γ)``; the
+The CNN (stride-2 convolutions, flattened, a linear layer) maps the image to γ (the vector
+variant: an MLP over the flattened people); the encoder embeds each context tuple ``(t, x, y, goal, γ)``; the
 embeddings are averaged with the mask; the query network maps (average, t) to μ and
 σ = softplus(·) + ε. Coordinates are divided by the demos' ``coordinate_scale`` inside.
 """
@@ -38,25 +41,34 @@ def mlp(sizes: list[int]) -> nn.Sequential:
 
 
 class CnnCnp(nn.Module):
-    def __init__(self, channels: int, side: int, coordinate_scale: float, size: str = "cpu"):
+    def __init__(self, channels: int, side: int, coordinate_scale: float, size: str = "cpu", people: int = 0):
+        """``people > 0`` makes the vector variant (the ``people`` input instead of ``image``)."""
         super().__init__()
         cfg = SIZES[size]
-        convs, c_in = [], channels
-        for c_out in cfg["conv"]:
-            convs += [nn.Conv2d(c_in, c_out, 3, stride=2, padding=1), nn.ReLU()]
-            c_in = c_out
-        self.cnn = nn.Sequential(*convs)
-        # Flattened, not pooled: where an obstacle or a person is matters.
-        with torch.no_grad():
-            features = self.cnn(torch.zeros(1, channels, side, side)).numel()
-        self.gamma = nn.Linear(features, cfg["gamma"])
+        self.people = people
+        if people:
+            self.surroundings = mlp([5 * people, cfg["width"], cfg["width"], cfg["gamma"]])
+        else:
+            convs, c_in = [], channels
+            for c_out in cfg["conv"]:
+                convs += [nn.Conv2d(c_in, c_out, 3, stride=2, padding=1), nn.ReLU()]
+                c_in = c_out
+            # Flattened, not pooled: where an obstacle or a person is matters.
+            with torch.no_grad():
+                features = nn.Sequential(*convs)(torch.zeros(1, channels, side, side)).numel()
+            self.surroundings = nn.Sequential(*convs, nn.Flatten(1), nn.Linear(features, cfg["gamma"]))
         w = cfg["width"]
         self.encoder = mlp([3 + 2 + cfg["gamma"], w, w, w])
         self.query = mlp([w + 1, w, w, 4])
         self.register_buffer("scale", torch.tensor(float(coordinate_scale)))
 
-    def forward(self, image, context, context_mask, goal, query_t):
-        gamma = self.gamma(torch.flatten(self.cnn(image), 1))  # [B, G]
+    def forward(self, context, context_mask, goal, query_t, surroundings):
+        """``surroundings`` is the image, or the people in the vector variant."""
+        if self.people:
+            people = surroundings * torch.tensor([1.0 / 8.0, 1.0 / 8.0, 1.0, 1.0, 1.0])
+            gamma = self.surroundings(torch.flatten(people, 1))
+        else:
+            gamma = self.surroundings(surroundings)  # [B, G]
         k = context.shape[1]
         ctx = torch.cat(
             (

@@ -22,6 +22,7 @@ class Split:
     goals: np.ndarray  # [N, 2] float32
     cv_paths: np.ndarray | None
     previous: np.ndarray | None = None  # [N, 2]: where the walker was one step before
+    people: np.ndarray | None = None  # [N, K, 5]: the nearest others (x, y, vx, vy, 1)
 
     def __len__(self) -> int:
         return self.paths.shape[0]
@@ -67,5 +68,10 @@ def load(directory: str) -> Demos:
         cv = np.fromfile(cv_file, dtype="<f4").reshape(n, p, 2) if os.path.isfile(cv_file) else None
         prev_file = os.path.join(folder, "previous.f32")
         prev = np.fromfile(prev_file, dtype="<f4").reshape(n, 2) if os.path.isfile(prev_file) else None
-        splits[name] = Split(images=images.astype(np.float32) / 255.0, paths=paths, goals=goals, cv_paths=cv, previous=prev)
+        people_file = os.path.join(folder, "people.f32")
+        k = manifest.get("nearest_people", 0)
+        people = np.fromfile(people_file, dtype="<f4").reshape(n, k, 5) if k and os.path.isfile(people_file) else None
+        splits[name] = Split(
+            images=images.astype(np.float32) / 255.0, paths=paths, goals=goals, cv_paths=cv, previous=prev, people=people
+        )
     return Demos(manifest=manifest, splits=splits)

@@ -2,6 +2,7 @@
 
     python -m socnav_training.train_cnp --demos ../out/demos/bars --out ../models/cnp --name bars
     python -m socnav_training.train_cnp --demos ../out/demos/eth_ucy --out ../models/cnp --name eth_ucy_forecast
+    python -m socnav_training.train_cnp --demos ../out/demos/eth_ucy_plain --out ../models/cnp --name eth_ucy_people --surroundings people
 
 writes ``<out>/<name>.onnx``, ``<name>.parity.json`` (fixed inputs, PyTorch's outputs) and
 ``<name>.json`` (settings and the report): for the bars task the held-out MSE (coordinates / 30)
@@ -46,7 +47,11 @@ def fixed_context(split: demo_io.Split, idx: np.ndarray, endpoints: bool) -> np.
     return np.stack((other, start), axis=1).astype(np.float32)
 
 
-def batch(split: demo_io.Split, idx: np.ndarray, rng: np.random.Generator, extra: int, queries: int, endpoints: bool):
+def surroundings(split: demo_io.Split, idx: np.ndarray, people: bool) -> torch.Tensor:
+    return torch.from_numpy(split.people[idx] if people else split.images[idx])
+
+
+def batch(split: demo_io.Split, idx: np.ndarray, rng: np.random.Generator, extra: int, queries: int, endpoints: bool, people: bool):
     """Training tensors: the planner's context, and up to ``extra`` random points of the path more."""
     n, p = len(idx), split.paths.shape[1]
     paths = split.paths[idx]
@@ -61,35 +66,36 @@ def batch(split: demo_io.Split, idx: np.ndarray, rng: np.random.Generator, extra
     mask[:, fixed.shape[1] :] = (np.arange(extra)[None, :] < used[:, None]).astype(np.float32)
     q_i = rng.integers(0, p, size=(n, queries)) if queries < p else np.tile(np.arange(p), (n, 1))
     return (
-        torch.from_numpy(split.images[idx]),
         torch.from_numpy(context),
         torch.from_numpy(mask),
         torch.from_numpy(split.goals[idx]),
         torch.from_numpy(t[q_i]),
+        surroundings(split, idx, people),
         torch.from_numpy(paths[rows, q_i]),
     )
 
 
-def eval_inputs(split: demo_io.Split, idx: np.ndarray, endpoints: bool):
+def eval_inputs(split: demo_io.Split, idx: np.ndarray, endpoints: bool, people: bool = False):
     """Inputs as a planner gives them, querying every point."""
     p = split.paths.shape[1]
     t = np.linspace(0.0, 1.0, p, dtype=np.float32)
     context = fixed_context(split, idx, endpoints)
     return (
-        torch.from_numpy(split.images[idx]),
         torch.from_numpy(context),
         torch.ones(len(idx), context.shape[1]),
         torch.from_numpy(split.goals[idx].copy()),
         torch.from_numpy(np.tile(t, (len(idx), 1))),
+        surroundings(split, idx, people),
     )
 
 
 def predict(model: CnnCnp, split: demo_io.Split, endpoints: bool, chunk: int = 512) -> tuple[np.ndarray, np.ndarray]:
+    people = bool(model.people)
     model.eval()
     means, sigmas = [], []
     with torch.no_grad():
         for i in range(0, len(split), chunk):
-            m, s = model(*eval_inputs(split, np.arange(i, min(i + chunk, len(split))), endpoints))
+            m, s = model(*eval_inputs(split, np.arange(i, min(i + chunk, len(split))), endpoints, people))
             means.append(m.numpy())
             sigmas.append(s.numpy())
     return np.concatenate(means), np.concatenate(sigmas)
@@ -171,15 +177,17 @@ def bars_picture(path: str, split: demo_io.Split, mean: np.ndarray, sigma: np.nd
 def export(model: CnnCnp, path: str, manifest: dict, extra: dict[str, str]) -> None:
     model.eval()
     c, s = manifest["image"]["channels"], manifest["image"]["side"]
-    example = (torch.zeros(2, c, s, s), torch.zeros(2, 2, 3), torch.ones(2, 2), torch.zeros(2, 2), torch.zeros(2, 5))
+    surround = torch.zeros(2, model.people, 5) if model.people else torch.zeros(2, c, s, s)
+    name = "people" if model.people else "image"
+    example = (torch.zeros(2, 2, 3), torch.ones(2, 2), torch.zeros(2, 2), torch.zeros(2, 5), surround)
     torch.onnx.export(
         model,
         example,
         path,
-        input_names=["image", "context", "context_mask", "goal", "query_t"],
+        input_names=["context", "context_mask", "goal", "query_t", name],
         output_names=["mean", "sigma"],
         dynamic_axes={
-            "image": {0: "batch"},
+            name: {0: "batch"},
             "context": {0: "batch", 1: "points"},
             "context_mask": {0: "batch", 1: "points"},
             "goal": {0: "batch"},
@@ -213,10 +221,10 @@ def export(model: CnnCnp, path: str, manifest: dict, extra: dict[str, str]) -> N
 
 def write_parity(model: CnnCnp, split: demo_io.Split, path: str, split_endpoints: bool, count: int = 6) -> None:
     model.eval()
-    inputs = eval_inputs(split, np.arange(min(count, len(split))), split_endpoints)
+    inputs = eval_inputs(split, np.arange(min(count, len(split))), split_endpoints, bool(model.people))
     with torch.no_grad():
         mean, sigma = model(*inputs)
-    names = ["image", "context", "context_mask", "goal", "query_t"]
+    names = ["context", "context_mask", "goal", "query_t", "people" if model.people else "image"]
     doc = {n: {"shape": list(v.shape), "data": v.numpy().ravel().tolist()} for n, v in zip(names, inputs)}
     doc["mean"] = {"shape": list(mean.shape), "data": mean.numpy().ravel().tolist()}
     doc["sigma"] = {"shape": list(sigma.shape), "data": sigma.numpy().ravel().tolist()}
@@ -232,7 +240,10 @@ def train(args: argparse.Namespace) -> dict:
     train_split, val_split = data.splits["train"], data.splits["val"]
     test_split = data.splits.get("test", val_split)
     endpoints = data.conditioning == "endpoints"
-    model = CnnCnp(data.manifest["image"]["channels"], data.manifest["image"]["side"], data.coordinate_scale, args.size)
+    people = data.manifest.get("nearest_people", 0) if args.surroundings == "people" else 0
+    if args.surroundings == "people" and not people:
+        raise ValueError(f"{args.demos}: no people vectors in these demonstrations (eth-ucy demos have them)")
+    model = CnnCnp(data.manifest["image"]["channels"], data.manifest["image"]["side"], data.coordinate_scale, args.size, people)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
     steps_per_epoch = math.ceil(len(train_split) / args.batch)
     started, step, history = time.monotonic(), 0, []
@@ -246,7 +257,7 @@ def train(args: argparse.Namespace) -> dict:
             if args.max_steps and step >= args.max_steps:
                 break
             idx = order[i * args.batch : (i + 1) * args.batch]
-            *inputs, truth = batch(train_split, idx, rng, args.extra_context, args.queries, endpoints)
+            *inputs, truth = batch(train_split, idx, rng, args.extra_context, args.queries, endpoints, bool(people))
             mean, sigma = model(*inputs)
             loss = gaussian_nll(mean, sigma, truth)
             optimizer.zero_grad()
@@ -257,7 +268,7 @@ def train(args: argparse.Namespace) -> dict:
             step += 1
         model.eval()
         with torch.no_grad():
-            m, s = model(*eval_inputs(val_split, val_idx, endpoints))
+            m, s = model(*eval_inputs(val_split, val_idx, endpoints, bool(people)))
             truth = torch.from_numpy(val_split.paths[val_idx])
             val_nll = float(gaussian_nll(m, s, truth))
             val_mse = float((((m - truth) / data.coordinate_scale) ** 2).mean())
@@ -277,13 +288,14 @@ def train(args: argparse.Namespace) -> dict:
     else:
         report = social_report(test_split, mean)
     onnx_path = os.path.join(args.out, f"{args.name}.onnx")
-    export(model, onnx_path, data.manifest, {"socnav.name": args.name, "socnav.size": args.size})
+    export(model, onnx_path, data.manifest, {"socnav.name": args.name, "socnav.size": args.size, "socnav.surroundings": args.surroundings})
     write_parity(model, test_split, os.path.join(args.out, f"{args.name}.parity.json"), endpoints)
     result = {
         "name": args.name,
         "kind": data.kind,
         "demos": data.manifest.get("spec"),
         "size": args.size,
+        "surroundings": args.surroundings,
         "architecture": SIZES[args.size],
         "seed": args.seed,
         "epochs_run": len(history),
@@ -308,6 +320,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="models/cnp")
     p.add_argument("--name", required=True, help="model file stem")
     p.add_argument("--size", choices=sorted(SIZES), default="cpu", help="cpu (default) or the paper's sizes")
+    p.add_argument("--surroundings", choices=["image", "people"], default="image", help="the CNN on the image, or an MLP on the nearest people (vector variant)")
     p.add_argument("--epochs", type=int, default=20)
     p.add_argument("--max-minutes", type=float, default=12.0)
     p.add_argument("--max-steps", type=int, default=0)

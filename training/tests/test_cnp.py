@@ -26,6 +26,7 @@ def write_demos(root: str, n: int = 64, points: int = 13) -> None:
         "horizon_s": 4.8,
         "splits": {s: {"count": n} for s in ("train", "val", "test")},
         "conditioning": "previous+start",
+        "nearest_people": 4,
         "spec": {"forecasts": True},
     }
     with open(os.path.join(root, "manifest.json"), "w", encoding="utf-8") as f:
@@ -41,10 +42,16 @@ def write_demos(root: str, n: int = 64, points: int = 13) -> None:
         paths.tofile(os.path.join(root, split, "cv_paths.f32"))
         (goal[:, 0] * 2.0).astype("<f4").tofile(os.path.join(root, split, "goals.f32"))
         (-paths[:, 1]).astype("<f4").tofile(os.path.join(root, split, "previous.f32"))
+        rng.normal(size=(n, 4, 5)).astype("<f4").tofile(os.path.join(root, split, "people.f32"))
 
 
 class CnpTest(unittest.TestCase):
     def test_short_training_export_and_parity(self):
+        for surroundings in ("image", "people"):
+            with self.subTest(surroundings=surroundings):
+                self.train_and_check(surroundings)
+
+    def train_and_check(self, surroundings):
         with tempfile.TemporaryDirectory() as root:
             data = os.path.join(root, "demos")
             os.makedirs(data)
@@ -52,13 +59,13 @@ class CnpTest(unittest.TestCase):
             self.assertEqual(len(demos.load(data).splits["train"]), 64)
             out = os.path.join(root, "models")
             args = train_cnp.parser().parse_args(
-                ["--demos", data, "--out", out, "--name", "tiny", "--epochs", "2", "--batch", "16", "--threads", "1"]
+                ["--demos", data, "--out", out, "--name", "tiny", "--epochs", "2", "--batch", "16", "--threads", "1", "--surroundings", surroundings]
             )
             report = train_cnp.train(args)
             self.assertTrue(np.isfinite(report["test_ade_m"]))
             session = onnxruntime.InferenceSession(os.path.join(out, "tiny.onnx"))
             names = [i.name for i in session.get_inputs()]
-            self.assertEqual(names, ["image", "context", "context_mask", "goal", "query_t"])
+            self.assertEqual(names, ["context", "context_mask", "goal", "query_t", surroundings])
             meta = session.get_modelmeta().custom_metadata_map
             self.assertEqual(meta["socnav.contract"], "socnav-cnp/1")
             self.assertEqual(meta["socnav.forecasts"], "true")
@@ -77,9 +84,9 @@ class CnpTest(unittest.TestCase):
         context = torch.tensor([[[0.0, 0.0, 0.0], [1.0, 4.0, 1.0]]])
         goal = torch.tensor([[4.0, 1.0]])
         q = torch.linspace(0, 1, 5)[None]
-        a, _ = model(image, context, torch.ones(1, 2), goal, q)
+        a, _ = model(context, torch.ones(1, 2), goal, q, image)
         padded = torch.cat((context, torch.tensor([[[0.5, 99.0, -99.0]]])), dim=1)
-        b, _ = model(image, padded, torch.tensor([[1.0, 1.0, 0.0]]), goal, q)
+        b, _ = model(padded, torch.tensor([[1.0, 1.0, 0.0]]), goal, q, image)
         np.testing.assert_allclose(a.detach().numpy(), b.detach().numpy(), atol=1e-6)
 
 

@@ -11,7 +11,8 @@
 //! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
 //!   forecasters into `models/lstm/`.
 //! - `cargo xtask train-cnp`: writes the demonstrations (`socnav demos configs/demos/*.toml`)
-//!   and trains the three CNN-CNPs (bars task, ETH/UCY with and without forecasts) into
+//!   and trains the four CNN-CNPs (bars task; ETH/UCY with and without forecasts, and on the
+//!   nearest people as a vector) into
 //!   `models/cnp/`.
 //!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
@@ -127,10 +128,15 @@ fn train_lstm(extra: &[String]) -> Result<()> {
 }
 
 /// `(demo spec, model name, extra trainer arguments)` of the shipped CNPs.
-const CNP_MODELS: [(&str, &str, &[&str]); 3] = [
+const CNP_MODELS: [(&str, &str, &[&str]); 4] = [
     ("synthetic_bars", "bars", &["--epochs", "300", "--lr", "5e-4", "--max-minutes", "12"]),
     ("eth_ucy", "eth_ucy_forecast", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
     ("eth_ucy_plain", "eth_ucy_plain", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
+    (
+        "eth_ucy_plain",
+        "eth_ucy_people",
+        &["--surroundings", "people", "--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"],
+    ),
 ];
 
 fn train_cnp() -> Result<()> {

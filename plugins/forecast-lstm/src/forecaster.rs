@@ -17,6 +17,7 @@ use crate::history::TrackHistory;
 pub const FORECAST_CONTRACT: Contract = Contract {
     name: "socnav-forecast/1",
     inputs: &[Port { name: "obs_xy", dims: &[Dim::Dynamic("agents"), Dim::Model("obs_len"), Dim::Fixed(2)] }],
+    optional_inputs: &[],
     outputs: &[
         Port { name: "pred_xy", dims: &[Dim::Dynamic("agents"), Dim::Model("pred_len"), Dim::Fixed(2)] },
         Port { name: "pred_sigma", dims: &[Dim::Dynamic("agents"), Dim::Model("pred_len")] },

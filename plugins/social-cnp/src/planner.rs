@@ -14,14 +14,19 @@ use crate::image::{fade, render, EgoFrame, ImageGeometry, Mark, CHANNELS};
 pub const CNP_CONTRACT: Contract = Contract {
     name: "socnav-cnp/1",
     inputs: &[
-        Port {
-            name: "image",
-            dims: &[Dim::Dynamic("batch"), Dim::Model("channels"), Dim::Model("side"), Dim::Model("side")],
-        },
         Port { name: "context", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("points"), Dim::Fixed(3)] },
         Port { name: "context_mask", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("points")] },
         Port { name: "goal", dims: &[Dim::Dynamic("batch"), Dim::Fixed(2)] },
         Port { name: "query_t", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("queries")] },
+    ],
+    // The surroundings, as the image (CNN) or as the nearest people (vector variant): a model
+    // takes one of the two.
+    optional_inputs: &[
+        Port {
+            name: "image",
+            dims: &[Dim::Dynamic("batch"), Dim::Model("channels"), Dim::Model("side"), Dim::Model("side")],
+        },
+        Port { name: "people", dims: &[Dim::Dynamic("batch"), Dim::Model("people"), Dim::Fixed(5)] },
     ],
     outputs: &[
         Port { name: "mean", dims: &[Dim::Dynamic("batch"), Dim::Dynamic("queries"), Dim::Fixed(2)] },
@@ -95,6 +100,9 @@ pub struct CnpPlanner {
     horizon_s: f64,
     forecasts: bool,
     conditioning: Conditioning,
+    /// People of the vector variant (0: the model takes the image).
+    nearest_people: usize,
+    people: Vec<f32>,
     router: Box<GridRouter>,
     route: Vec<Vec2>,
     image: Vec<f32>,
@@ -140,10 +148,14 @@ impl CnpPlanner {
             .map_err(|e| cfg.params().file_error("model", e.to_string()))?;
         let bad =
             |message: String| cfg.params().file_error("model", format!("{}: {message}", path.display()));
-        let shape = model.input_shape(0);
-        if shape[1] != CHANNELS as i64 {
-            return Err(bad(format!("takes {}-channel images; this planner draws {CHANNELS}", shape[1])));
-        }
+        let nearest_people = match (model.optional_input_shape(0), model.optional_input_shape(1)) {
+            (Some(shape), None) if shape[1] != CHANNELS as i64 => {
+                return Err(bad(format!("takes {}-channel images; this planner draws {CHANNELS}", shape[1])));
+            }
+            (Some(_), None) => 0,
+            (None, Some(shape)) => shape[1] as usize,
+            _ => return Err(bad("needs exactly one of the inputs `image` and `people`".into())),
+        };
         if model.metadata("socnav.kind").as_deref() != Some("eth-ucy") {
             return Err(bad("not a social model (metadata socnav.kind must be eth-ucy; the bars model is for the synthetic task)".into()));
         }
@@ -157,7 +169,8 @@ impl CnpPlanner {
                     .into(),
             ));
         };
-        let geometry = ImageGeometry { side: shape[2] as usize, resolution_m, behind_m };
+        let side = model.optional_input_shape(0).map_or(0, |shape| shape[2] as usize);
+        let geometry = ImageGeometry { side, resolution_m, behind_m };
         let trained_with = model.metadata("socnav.forecasts").is_none_or(|v| v == "true");
         let conditioning = match model.metadata("socnav.conditioning").as_deref() {
             None | Some("endpoints") => Conditioning::Endpoints,
@@ -165,6 +178,8 @@ impl CnpPlanner {
             Some(other) => return Err(bad(format!("unknown metadata socnav.conditioning = `{other}`"))),
         };
         Ok(Self {
+            people: vec![0.0; 5 * nearest_people],
+            nearest_people,
             conditioning,
             forecasts: p.use_forecasts.unwrap_or(trained_with),
             image: vec![0.0; CHANNELS * geometry.side * geometry.side],
@@ -205,6 +220,25 @@ impl CnpPlanner {
             at = next;
         }
         at
+    }
+}
+
+/// The vector variant's input: the `out.len() / 5` nearest tracks, `(x, y, vx, vy, 1)` in the
+/// robot's frame (m, m/s), nearest first; missing ones are zeros.
+fn nearest_people(frame: &EgoFrame, tracks: &socnav_core::Tracks, out: &mut [f32]) {
+    out.fill(0.0);
+    let mut order: [(f64, usize); socnav_core::MAX_AGENTS] = [(f64::INFINITY, 0); socnav_core::MAX_AGENTS];
+    let agents = tracks.as_slice();
+    for (i, a) in agents.iter().enumerate() {
+        order[i] = (a.position.distance(frame.origin), i);
+    }
+    let order = &mut order[..agents.len()];
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (slot, &(_, i)) in out.chunks_exact_mut(5).zip(order.iter()) {
+        let a = &agents[i];
+        let p = frame.to_ego(a.position);
+        let v = frame.to_ego(frame.origin + a.velocity);
+        slot.copy_from_slice(&[p.x as f32, p.y as f32, v.x as f32, v.y as f32, 1.0]);
     }
 }
 
@@ -281,8 +315,13 @@ impl SocialPlanner for CnpPlanner {
                 }
             })
         });
-        render(&self.geometry, &frame, Some(input.image), people, predicted, &mut self.image);
+        if self.nearest_people == 0 {
+            render(&self.geometry, &frame, Some(input.image), people, predicted, &mut self.image);
+        } else {
+            nearest_people(&frame, input.tracks, &mut self.people);
+        }
         let side = self.geometry.side;
+        let kp = self.nearest_people;
         let context = match self.conditioning {
             // The robot now (t = 0) and the goal at t = 1.
             Conditioning::Endpoints => [0.0f32, 0.0, 0.0, 1.0, goal.x as f32, goal.y as f32],
@@ -298,11 +337,12 @@ impl SocialPlanner for CnpPlanner {
         self.model
             .run(
                 &[
-                    (&[1, CHANNELS, side, side], &self.image),
                     (&[1, k, 3], &context[..3 * k]),
                     (&[1, k], &[1.0, 1.0][..k]),
                     (&[1, 2], &goal_xy),
                     (&[1, q], &self.query_t),
+                    (&[1, CHANNELS, side, side], &self.image),
+                    (&[1, kp, 5], &self.people),
                 ],
                 &mut [&mut self.mean, &mut self.sigma],
             )

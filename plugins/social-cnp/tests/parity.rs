@@ -18,13 +18,18 @@ fn tensor(doc: &serde_json::Value, key: &str) -> (Vec<usize>, Vec<f32>) {
 
 #[test]
 fn ort_matches_pytorch_on_every_shipped_cnp() {
-    for name in ["bars", "eth_ucy_forecast", "eth_ucy_plain"] {
+    for name in ["bars", "eth_ucy_forecast", "eth_ucy_plain", "eth_ucy_people"] {
         let doc: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(models_dir().join(format!("{name}.parity.json"))).unwrap(),
         )
         .unwrap();
+        // The contract's inputs, then its optional ones (`image` or `people`; an absent one is
+        // passed empty and ignored).
         let inputs: Vec<(Vec<usize>, Vec<f32>)> =
-            ["image", "context", "context_mask", "goal", "query_t"].iter().map(|k| tensor(&doc, k)).collect();
+            ["context", "context_mask", "goal", "query_t", "image", "people"]
+                .iter()
+                .map(|k| if doc.get(*k).is_some() { tensor(&doc, k) } else { (vec![0], Vec::new()) })
+                .collect();
         let mut model = OnnxModel::load(&models_dir().join(format!("{name}.onnx")), CNP_CONTRACT).unwrap();
         let (mut mean, mut sigma) = (Vec::new(), Vec::new());
         let feed: Vec<(&[usize], &[f32])> =

@@ -82,6 +82,24 @@ fn plans_towards_the_goal_and_around_an_oncoming_person() {
     );
 }
 
+#[test]
+fn the_nearest_people_variant_plans_too() {
+    let mut planner = build(&here("../../models/cnp/eth_ucy_people.onnx")).unwrap();
+    let mut tracks = Tracks::EMPTY;
+    let person = TrackedAgent {
+        id: 1,
+        position: Vec2::new(3.0, 0.2),
+        velocity: Vec2::new(-1.2, 0.0),
+        radius_m: 0.3,
+        ..Default::default()
+    };
+    tracks.push(person).unwrap();
+    let plan = plan(&mut planner, &tracks, &Forecast::EMPTY);
+    assert_eq!(plan.count, 12);
+    let last = plan.as_slice()[11];
+    assert!(last.position.x > 2.0 && last.position.is_finite(), "{last:?}");
+}
+
 fn error_of(model: &Path) -> String {
     build(model).err().map(|e| e.to_string()).unwrap_or_else(|| panic!("{} accepted", model.display()))
 }
