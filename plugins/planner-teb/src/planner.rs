@@ -179,7 +179,11 @@ impl KinematicPlanner for TebPlanner {
             *out = VelocityCmd::ZERO;
             return Err(StageError::Failed("teb produced a non-finite command".into()));
         }
-        self.previous = Some(band);
+        // A band whose first segment has collapsed onto the robot while it stands still is a
+        // local minimum that warm starting would keep forever: start the next cycle afresh.
+        let first_step = band.poses[0].position.distance(band.poses[1].position);
+        let stuck = v0.abs() < 0.05 && first_step < 0.02 && length > 0.5;
+        self.previous = if stuck { None } else { Some(band) };
         Ok(())
     }
 }
