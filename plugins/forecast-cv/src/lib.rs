@@ -50,7 +50,12 @@ pub struct ConstantVelocityForecaster {
 impl ConstantVelocityForecaster {
     /// Builds the stage from its TOML table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
-        let p: ConstantVelocityParams = cfg.parse()?;
+        Self::new(cfg.parse()?, cfg)
+    }
+
+    /// Builds the stage from parameters read elsewhere (a forecaster that falls back on
+    /// constant velocity); errors name the keys of `cfg`.
+    pub fn new(p: ConstantVelocityParams, cfg: &StageConfig) -> Result<Self, ConfigError> {
         if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
             return Err(cfg.invalid("dt_s", format!("must be > 0, got {}", p.dt_s)));
         }
@@ -77,12 +82,22 @@ impl ConstantVelocityForecaster {
         }
         Ok(Self { params: p, points })
     }
+
+    /// Points per agent forecast.
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ConstantVelocityParams {
+        &self.params
+    }
 }
 
 impl ConstantVelocityForecaster {
     /// Writes the forecast; with `moving == false` every agent stays put and σ stays at
     /// `sigma0_m` (the `static` forecaster).
-    fn extrapolate(&self, tracks: &Tracks, moving: bool, out: &mut Forecast) -> Result<(), StageError> {
+    pub fn extrapolate(&self, tracks: &Tracks, moving: bool, out: &mut Forecast) -> Result<(), StageError> {
         let p = &self.params;
         out.clear();
         out.time_s = tracks.time_s;

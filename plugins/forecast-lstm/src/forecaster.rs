@@ -6,8 +6,9 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 use socnav_core::{
     ConfigError, Forecast, ForecastPoint, Forecaster, RobotState, StageConfig, StageError, Tracks, Vec2,
-    MAX_AGENTS, MAX_FORECAST_POINTS,
+    MAX_AGENTS,
 };
+use socnav_forecast_cv::{ConstantVelocityForecaster, ConstantVelocityParams};
 use socnav_onnx::{Contract, Dim, OnnxModel, Port};
 
 use crate::history::TrackHistory;
@@ -46,14 +47,28 @@ pub struct LstmParams {
 
 impl Default for LstmParams {
     fn default() -> Self {
+        let cv = ConstantVelocityParams::default();
         Self {
             model: String::new(),
-            horizon_s: 4.8,
-            dt_s: 0.4,
+            horizon_s: cv.horizon_s,
+            dt_s: cv.dt_s,
             forget_after_s: 1.0,
-            sigma0_m: 0.05,
-            sigma_growth_mps: 0.05,
-            sigma_growth_per_speed: 0.2,
+            sigma0_m: cv.sigma0_m,
+            sigma_growth_mps: cv.sigma_growth_mps,
+            sigma_growth_per_speed: cv.sigma_growth_per_speed,
+        }
+    }
+}
+
+impl LstmParams {
+    /// The constant-velocity part (output horizon and step, the fallback's σ).
+    fn constant_velocity(&self) -> ConstantVelocityParams {
+        ConstantVelocityParams {
+            horizon_s: self.horizon_s,
+            dt_s: self.dt_s,
+            sigma0_m: self.sigma0_m,
+            sigma_growth_mps: self.sigma_growth_mps,
+            sigma_growth_per_speed: self.sigma_growth_per_speed,
         }
     }
 }
@@ -61,9 +76,9 @@ impl Default for LstmParams {
 /// The `lstm` forecaster.
 #[derive(Debug)]
 pub struct LstmForecaster {
-    params: LstmParams,
+    forget_after_s: f64,
+    constant_velocity: ConstantVelocityForecaster,
     model: OnnxModel,
-    points: usize,
     obs_len: usize,
     pred_len: usize,
     step_s: f64,
@@ -86,30 +101,10 @@ impl LstmForecaster {
                 "missing: the ONNX model file, e.g. model = \"../../models/lstm/zara1.onnx\"",
             ));
         }
-        if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
-            return Err(cfg.invalid("dt_s", format!("must be > 0, got {}", p.dt_s)));
-        }
-        if !(p.horizon_s >= p.dt_s && p.horizon_s.is_finite()) {
-            return Err(cfg.invalid("horizon_s", format!("must be ≥ dt_s ({}), got {}", p.dt_s, p.horizon_s)));
-        }
-        let points = (p.horizon_s / p.dt_s).round() as usize;
-        if points > MAX_FORECAST_POINTS {
-            return Err(cfg.invalid(
-                "horizon_s",
-                format!(
-                    "horizon_s / dt_s = {points} points exceeds the {MAX_FORECAST_POINTS} a Forecast holds"
-                ),
-            ));
-        }
-        for (key, v) in [
-            ("forget_after_s", p.forget_after_s),
-            ("sigma0_m", p.sigma0_m),
-            ("sigma_growth_mps", p.sigma_growth_mps),
-            ("sigma_growth_per_speed", p.sigma_growth_per_speed),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
-            }
+        // Output step, horizon and the fallback's σ are validated as constant velocity's.
+        let constant_velocity = ConstantVelocityForecaster::new(p.constant_velocity(), cfg)?;
+        if !(p.forget_after_s >= 0.0 && p.forget_after_s.is_finite()) {
+            return Err(cfg.invalid("forget_after_s", format!("must be ≥ 0, got {}", p.forget_after_s)));
         }
         let path: PathBuf = cfg.params().resolve_path(&p.model);
         let model = OnnxModel::load(&path, FORECAST_CONTRACT)
@@ -136,9 +131,9 @@ impl LstmForecaster {
         let period_s = cfg.pipeline().period_s();
         let history_capacity = ((obs_len - 1) as f64 * step_s / period_s).ceil() as usize + 3;
         Ok(Self {
-            params: p,
+            forget_after_s: p.forget_after_s,
+            constant_velocity,
             model,
-            points,
             obs_len,
             pred_len,
             step_s,
@@ -152,20 +147,10 @@ impl LstmForecaster {
         })
     }
 
-    /// Observed steps the model reads.
-    pub fn obs_len(&self) -> usize {
-        self.obs_len
-    }
-
-    /// The model's time step, s.
-    pub fn step_s(&self) -> f64 {
-        self.step_s
-    }
-
     fn update_histories(&mut self, tracks: &Tracks) {
         let now = tracks.time_s;
         let span_s = (self.obs_len - 1) as f64 * self.step_s;
-        let forget = self.params.forget_after_s;
+        let forget = self.forget_after_s;
         self.histories.retain(|_, h| now - h.last_seen_s <= forget);
         for a in tracks.as_slice() {
             let capacity = self.history_capacity;
@@ -181,7 +166,7 @@ impl LstmForecaster {
         let point = |j: usize| -> (Vec2, f64) {
             // j = 0 is now; j ≥ 1 is model point j − 1.
             if j == 0 {
-                return (start, self.params.sigma0_m);
+                return (start, self.constant_velocity.params().sigma0_m);
             }
             let i = row * n + (j - 1);
             (Vec2::new(self.pred_xy[2 * i] as f64, self.pred_xy[2 * i + 1] as f64), self.pred_sigma[i] as f64)
@@ -229,28 +214,15 @@ impl Forecaster for LstmForecaster {
                 )));
             }
         }
-        let p = &self.params;
-        out.clear();
-        out.time_s = tracks.time_s;
-        out.dt_s = p.dt_s;
-        let mut row = 0;
-        for (index, a) in tracks.as_slice().iter().enumerate() {
-            let learned = self.batch_ids.get(row) == Some(&index);
-            let growth = p.sigma_growth_mps + p.sigma_growth_per_speed * a.velocity.norm();
-            let mut points = [ForecastPoint::default(); MAX_FORECAST_POINTS];
-            for (k, slot) in points.iter_mut().enumerate().take(self.points) {
-                let t = (k + 1) as f64 * p.dt_s;
-                *slot = if learned {
-                    self.model_at(row, a.position, t)
-                } else {
-                    ForecastPoint { position: a.position + a.velocity * t, sigma_m: p.sigma0_m + growth * t }
-                };
+        // Constant velocity for every track, then the model's points for those it ran on.
+        self.constant_velocity.extrapolate(tracks, true, out)?;
+        let dt_s = self.constant_velocity.params().dt_s;
+        for (row, &index) in self.batch_ids.iter().enumerate() {
+            let agent = &mut out.agents[index];
+            let start = agent.start;
+            for (k, point) in agent.points[..agent.count as usize].iter_mut().enumerate() {
+                *point = self.model_at(row, start, (k + 1) as f64 * dt_s);
             }
-            let f = out.push_agent(a.id, a.position, a.radius_m)?;
-            for point in &points[..self.points] {
-                f.push(*point)?;
-            }
-            row += usize::from(learned);
         }
         Ok(())
     }
