@@ -13,7 +13,7 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What a walker demonstration adds: constant velocity's path, the previous position, and the
 /// nearest-people vector.
@@ -22,7 +22,6 @@ pub type WalkerExtras<'a> = (&'a [[f64; 2]], [f64; 2], &'a [f32]);
 /// Writes one split's arrays.
 #[derive(Debug)]
 pub struct SplitWriter {
-    dir: PathBuf,
     images: BufWriter<File>,
     paths: BufWriter<File>,
     goals: BufWriter<File>,
@@ -53,7 +52,6 @@ impl SplitWriter {
             cv_paths: if with_cv { Some(open("cv_paths.f32")?) } else { None },
             previous: if with_cv { Some(open("previous.f32")?) } else { None },
             people: if with_cv { Some(open("people.f32")?) } else { None },
-            dir,
             image_len,
             points,
             count: 0,
@@ -97,7 +95,6 @@ impl SplitWriter {
         {
             w.flush()?;
         }
-        let _ = &self.dir;
         Ok(self.count)
     }
 }

@@ -38,12 +38,6 @@ impl TrackHistory {
         }
     }
 
-    /// Forgets everything.
-    pub fn clear(&mut self) {
-        self.samples.clear();
-        self.last_seen_s = f64::NEG_INFINITY;
-    }
-
     /// Seconds of history held.
     pub fn span_s(&self) -> f64 {
         match (self.samples.front(), self.samples.back()) {

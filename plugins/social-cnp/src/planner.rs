@@ -7,6 +7,7 @@ use socnav_core::{
 };
 use socnav_onnx::{Contract, Dim, OnnxModel, Port};
 use socnav_social_goal::grid_route::GridRouter;
+use socnav_social_goal::walk_route;
 
 use crate::image::{fade, render, EgoFrame, ImageGeometry, Mark, CHANNELS};
 
@@ -242,50 +243,11 @@ fn nearest_people(frame: &EgoFrame, tracks: &socnav_core::Tracks, out: &mut [f32
     }
 }
 
-/// Whether a static obstacle of `image` lies within `clearance_m` of `p`.
-fn blocked(image: &socnav_core::OccupancyImage, p: Vec2, clearance_m: f64) -> bool {
-    if image.width == 0 || image.resolution_m <= 0.0 {
-        return false;
-    }
-    let (cx, cy) = image.cell_of(p);
-    let r = (clearance_m / image.resolution_m).ceil() as i64;
-    (-r..=r).any(|dy| {
-        (-r..=r).any(|dx| {
-            image.get(cx + dx, cy + dy).is_some_and(|v| v > 0)
-                && image.cell_center(cx + dx, cy + dy).distance(p) <= clearance_m + 0.5 * image.resolution_m
-        })
-    })
-}
-
 impl CnpPlanner {
     /// The route (from [`Self::local_goal`]) walked at `direct_speed_mps`.
-    fn follow_route(&self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
-        let robot = input.robot;
-        out.clear();
-        out.time_s = robot.time_s;
-        let (mut seg, mut seg_start, mut walked) = (0, robot.pose.position, 0.0);
-        for &t in &self.query_t {
-            let t_s = t as f64 * self.horizon_s;
-            let s = self.params.direct_speed_mps * t_s;
-            while seg < self.route.len() && walked + seg_start.distance(self.route[seg]) < s {
-                walked += seg_start.distance(self.route[seg]);
-                seg_start = self.route[seg];
-                seg += 1;
-            }
-            let (position, heading_rad) = match self.route.get(seg) {
-                Some(&end) => {
-                    let len = seg_start.distance(end);
-                    let frac = if len > 1e-12 { ((s - walked) / len).clamp(0.0, 1.0) } else { 1.0 };
-                    (
-                        seg_start.lerp(end, frac),
-                        if len > 1e-9 { (end - seg_start).angle() } else { robot.pose.theta_rad },
-                    )
-                }
-                None => (seg_start, robot.pose.theta_rad),
-            };
-            out.push(PlanPoint { t_s, position, heading_rad, sigma_m: 0.1 })?;
-        }
-        Ok(())
+    fn follow_route(&self, robot: &socnav_core::RobotState, out: &mut LocalPlan) -> Result<(), StageError> {
+        let times = self.query_t.iter().map(|t| *t as f64 * self.horizon_s);
+        Ok(walk_route(robot, &self.route, self.params.direct_speed_mps, times, 0.1, out)?)
     }
 }
 
@@ -295,7 +257,7 @@ impl SocialPlanner for CnpPlanner {
         let frame = EgoFrame::new(robot.pose.position, robot.pose.theta_rad);
         let goal_world = self.local_goal(input);
         if robot.pose.position.distance(robot.goal) < self.params.direct_within_m {
-            return self.follow_route(input, out);
+            return self.follow_route(robot, out);
         }
         let goal = frame.to_ego(goal_world);
         let people = input.tracks.as_slice().iter().map(|a| Mark {
@@ -331,14 +293,13 @@ impl SocialPlanner for CnpPlanner {
                 [-1.0, -v.x as f32, -v.y as f32, 0.0, 0.0, 0.0]
             }
         };
-        let k = 2;
         let goal_xy = [goal.x as f32, goal.y as f32];
         let q = self.query_t.len();
         self.model
             .run(
                 &[
-                    (&[1, k, 3], &context[..3 * k]),
-                    (&[1, k], &[1.0, 1.0][..k]),
+                    (&[1, 2, 3], &context),
+                    (&[1, 2], &[1.0, 1.0]),
                     (&[1, 2], &goal_xy),
                     (&[1, q], &self.query_t),
                     (&[1, CHANNELS, side, side], &self.image),
@@ -354,12 +315,12 @@ impl SocialPlanner for CnpPlanner {
         let clearance = robot.radius_m + self.params.obstacle_margin_m;
         let hits_wall = (0..q).any(|k| {
             let p = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
-            blocked(input.image, p, clearance)
+            self.router.clearance_m(p) < clearance
         });
         // The walkers it learned from had no walls and always made progress: outside that,
         // follow the route for this tick.
         if hits_wall || end.distance(goal) > goal.norm() - self.params.min_progress_m {
-            return self.follow_route(input, out);
+            return self.follow_route(robot, out);
         }
         out.clear();
         out.time_s = robot.time_s;

@@ -40,6 +40,20 @@ fn plan(planner: &mut CnpPlanner, tracks: &Tracks, forecast: &Forecast) -> Local
     out
 }
 
+/// A person 3 m ahead walking at the robot, slightly to its left.
+fn oncoming_person() -> (TrackedAgent, Tracks) {
+    let mut tracks = Tracks::EMPTY;
+    let person = TrackedAgent {
+        id: 1,
+        position: Vec2::new(3.0, 0.2),
+        velocity: Vec2::new(-1.2, 0.0),
+        radius_m: 0.3,
+        ..Default::default()
+    };
+    tracks.push(person).unwrap();
+    (person, tracks)
+}
+
 #[test]
 fn plans_towards_the_goal_and_around_an_oncoming_person() {
     let mut planner = build(&here("../../models/cnp/eth_ucy_forecast.onnx")).unwrap();
@@ -50,16 +64,7 @@ fn plans_towards_the_goal_and_around_an_oncoming_person() {
     assert!(last.position.x > 3.0 && last.position.x < 7.0 && last.position.y.abs() < 0.5, "{last:?}");
     assert!((last.t_s - 4.8).abs() < 1e-6);
     assert!(empty.as_slice().iter().all(|p| p.sigma_m > 0.0 && p.sigma_m <= 1.0));
-    // A person 3 m ahead walking at the robot, slightly to its left.
-    let mut tracks = Tracks::EMPTY;
-    let person = TrackedAgent {
-        id: 1,
-        position: Vec2::new(3.0, 0.2),
-        velocity: Vec2::new(-1.2, 0.0),
-        radius_m: 0.3,
-        ..Default::default()
-    };
-    tracks.push(person).unwrap();
+    let (person, tracks) = oncoming_person();
     let mut forecast = Forecast::EMPTY;
     forecast.dt_s = 0.4;
     let f: &mut AgentForecast = forecast.push_agent(1, person.position, 0.3).unwrap();
@@ -85,15 +90,7 @@ fn plans_towards_the_goal_and_around_an_oncoming_person() {
 #[test]
 fn the_nearest_people_variant_plans_too() {
     let mut planner = build(&here("../../models/cnp/eth_ucy_people.onnx")).unwrap();
-    let mut tracks = Tracks::EMPTY;
-    let person = TrackedAgent {
-        id: 1,
-        position: Vec2::new(3.0, 0.2),
-        velocity: Vec2::new(-1.2, 0.0),
-        radius_m: 0.3,
-        ..Default::default()
-    };
-    tracks.push(person).unwrap();
+    let (_, tracks) = oncoming_person();
     let plan = plan(&mut planner, &tracks, &Forecast::EMPTY);
     assert_eq!(plan.count, 12);
     let last = plan.as_slice()[11];

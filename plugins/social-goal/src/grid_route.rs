@@ -65,6 +65,16 @@ impl Default for GridRouter {
 }
 
 impl GridRouter {
+    /// Distance from `p` to the nearest obstacle of the image the last [`route`](Self::route)
+    /// was planned on, m (infinite when it held none).
+    pub fn clearance_m(&self, p: Vec2) -> f64 {
+        if self.field.has_obstacles() {
+            self.field.distance_m(p)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// Writes the route's waypoints after `start` into `out` (the last is the goal, or the
     /// reachable point nearest to it). `clearance_m` is the least distance to obstacles.
     pub fn route(
