@@ -26,13 +26,28 @@ def export_onnx(model: torch.nn.Module, path: str, obs_len: int, dt_s: float, ex
         opset_version=17,
         dynamo=False,
     )
+    write_metadata(path, {"socnav.contract": CONTRACT, "socnav.dt_s": repr(dt_s), **extra})
+
+
+def write_metadata(path: str, meta: dict[str, str]) -> None:
+    """Adds ``meta`` to the exported model's metadata, checks the model and saves it."""
     m = onnx.load(path)
-    meta = {"socnav.contract": CONTRACT, "socnav.dt_s": repr(dt_s), **extra}
     for key, value in meta.items():
         prop = m.metadata_props.add()
         prop.key, prop.value = key, value
     onnx.checker.check_model(m)
     onnx.save(m, path)
+
+
+def add_training_args(p, epochs: int, batch: int, batch_help: str | None = None) -> None:
+    """The arguments every trainer takes: epochs, time and step limits, batch, lr, seed, threads."""
+    p.add_argument("--epochs", type=int, default=epochs)
+    p.add_argument("--max-minutes", type=float, default=12.0)
+    p.add_argument("--max-steps", type=int, default=0, help="stop after this many optimiser steps (0: no limit)")
+    p.add_argument("--batch", type=int, default=batch, help=batch_help)
+    p.add_argument("--lr", type=float, default=1e-3)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, default=2)
 
 
 def parity_inputs(obs_pool: np.ndarray, count: int = 24, seed: int = 7) -> np.ndarray:

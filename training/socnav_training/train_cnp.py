@@ -23,11 +23,11 @@ import os
 import time
 
 import numpy as np
-import onnx
 import torch
 
 from . import demos as demo_io
 from .cnp_model import SIZES, CnnCnp, gaussian_nll
+from .export import add_training_args, write_metadata
 
 CONTRACT = "socnav-cnp/1"
 
@@ -198,7 +198,6 @@ def export(model: CnnCnp, path: str, manifest: dict, extra: dict[str, str]) -> N
         opset_version=17,
         dynamo=False,
     )
-    m = onnx.load(path)
     image = manifest["image"]
     meta = {
         "socnav.contract": CONTRACT,
@@ -212,11 +211,7 @@ def export(model: CnnCnp, path: str, manifest: dict, extra: dict[str, str]) -> N
         **({"socnav.forecasts": str(manifest["spec"]["forecasts"]).lower()} if "forecasts" in manifest.get("spec", {}) else {}),
         **extra,
     }
-    for key, value in meta.items():
-        prop = m.metadata_props.add()
-        prop.key, prop.value = key, value
-    onnx.checker.check_model(m)
-    onnx.save(m, path)
+    write_metadata(path, meta)
 
 
 def write_parity(model: CnnCnp, split: demo_io.Split, path: str, split_endpoints: bool, count: int = 6) -> None:
@@ -321,15 +316,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--name", required=True, help="model file stem")
     p.add_argument("--size", choices=sorted(SIZES), default="cpu", help="cpu (default) or the paper's sizes")
     p.add_argument("--surroundings", choices=["image", "people"], default="image", help="the CNN on the image, or an MLP on the nearest people (vector variant)")
-    p.add_argument("--epochs", type=int, default=20)
-    p.add_argument("--max-minutes", type=float, default=12.0)
-    p.add_argument("--max-steps", type=int, default=0)
-    p.add_argument("--batch", type=int, default=128)
-    p.add_argument("--lr", type=float, default=1e-3)
+    add_training_args(p, epochs=20, batch=128)
     p.add_argument("--extra-context", type=int, default=3, help="random context points beside the endpoints")
     p.add_argument("--queries", type=int, default=24, help="query points per demonstration")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--threads", type=int, default=2)
     return p
 
 

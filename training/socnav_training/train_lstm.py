@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 from . import eth_ucy
-from .export import export_onnx, parity_inputs, write_parity
+from .export import add_training_args, export_onnx, parity_inputs, write_parity
 from .lstm_model import LstmForecaster, gaussian_nll
 
 
@@ -186,19 +186,13 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--data", required=True, help="ETH/UCY root with <scene>/{train,val,test}/*.txt")
     p.add_argument("--scene", required=True, choices=eth_ucy.SCENES, help="held-out test scene")
     p.add_argument("--out", default="models/lstm", help="output folder")
-    p.add_argument("--epochs", type=int, default=10)
-    p.add_argument("--max-minutes", type=float, default=12.0)
-    p.add_argument("--max-steps", type=int, default=0, help="stop after this many optimiser steps (0: no limit)")
-    p.add_argument("--batch", type=int, default=256, help="agent slots per batch (scenes are padded)")
+    add_training_args(p, epochs=10, batch=256, batch_help="agent slots per batch (scenes are padded)")
     p.add_argument("--social", action=argparse.BooleanOptionalAction, default=False, help="pool neighbours (no gain measured)")
-    p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)
     p.add_argument("--ade-weight", type=float, default=1.0, help="weight of the ADE term (the mean's loss) beside the NLL (σ's loss)")
     p.add_argument("--scale-min", type=float, default=0.7, help="smallest random scale of a window")
     p.add_argument("--scale-max", type=float, default=1.5, help="largest random scale of a window")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--threads", type=int, default=2)
     return p
 
 
