@@ -83,14 +83,17 @@ fn ensure_component(tool: &str, component: &str) -> Result<()> {
     .with_context(|| format!("cargo {tool} is needed; install it with `rustup component add {component}`"))
 }
 
-fn demo(extra: &[String]) -> Result<()> {
+/// Builds `socnav` in release mode; returns the executable's path.
+fn release_socnav() -> Result<std::path::PathBuf> {
     step(
         "building socnav (release)",
         cargo().args(["build", "--release", "--package", "socnav-cli", "--bin", "socnav"]),
     )?;
-    let exe = std::path::Path::new("target")
-        .join("release")
-        .join(format!("socnav{}", std::env::consts::EXE_SUFFIX));
+    Ok(std::path::Path::new("target").join("release").join(format!("socnav{}", std::env::consts::EXE_SUFFIX)))
+}
+
+fn demo(extra: &[String]) -> Result<()> {
+    let exe = release_socnav()?;
     step(
         "socnav demo: default pipeline (groundtruth → constant-velocity → goal → dwa) on the circle crossing",
         Command::new(exe).arg("demo").args(["--out", "out/demo"]).args(extra),
@@ -141,19 +144,18 @@ const CNP_MODELS: [(&str, &str, &[&str]); 4] = [
 
 fn train_cnp() -> Result<()> {
     venv::ensure()?;
-    step(
-        "building socnav (release)",
-        cargo().args(["build", "--release", "--package", "socnav-cli", "--bin", "socnav"]),
-    )?;
-    let exe = std::path::Path::new("target")
-        .join("release")
-        .join(format!("socnav{}", std::env::consts::EXE_SUFFIX));
+    let exe = release_socnav()?;
+    let mut written: Vec<&str> = Vec::new();
     for (spec, name, args) in CNP_MODELS {
         let demos = format!("out/demos/{spec}");
-        step(
-            &format!("socnav demos configs/demos/{spec}.toml --out {demos}"),
-            Command::new(&exe).args(["demos", &format!("configs/demos/{spec}.toml"), "--out", &demos]),
-        )?;
+        // Two models train on the same demonstrations: write them once.
+        if !written.contains(&spec) {
+            written.push(spec);
+            step(
+                &format!("socnav demos configs/demos/{spec}.toml --out {demos}"),
+                Command::new(&exe).args(["demos", &format!("configs/demos/{spec}.toml"), "--out", &demos]),
+            )?;
+        }
         step(
             &format!("training the CNN-CNP {name} on {demos}"),
             Command::new(venv::python_absolute()?)
