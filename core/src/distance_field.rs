@@ -103,6 +103,21 @@ impl DistanceField {
         self.cell_distance_m(ix, iy)
     }
 
+    /// [`distance_m`](Self::distance_m) interpolated bilinearly between cell centres: continuous
+    /// in `p`, so an optimiser differentiating it gets a gradient, not zero inside every cell.
+    pub fn interpolated_distance_m(&self, p: Vec2) -> f64 {
+        if !self.any_occupied || self.resolution_m <= 0.0 {
+            return f64::INFINITY;
+        }
+        let gx = (p.x - self.origin.x) / self.resolution_m - 0.5;
+        let gy = (p.y - self.origin.y) / self.resolution_m - 0.5;
+        let (x0, y0) = (gx.floor(), gy.floor());
+        let (fx, fy) = (gx - x0, gy - y0);
+        let (ix, iy) = (x0 as i64, y0 as i64);
+        let d = |dx: i64, dy: i64| self.cell_distance_m(ix + dx, iy + dy);
+        (1.0 - fy) * ((1.0 - fx) * d(0, 0) + fx * d(1, 0)) + fy * ((1.0 - fx) * d(0, 1) + fx * d(1, 1))
+    }
+
     /// True when the image the field was built from held an obstacle.
     pub fn has_obstacles(&self) -> bool {
         self.any_occupied
@@ -170,6 +185,20 @@ mod tests {
         }
         let c = img.cell_center(13, 10);
         assert!((df.distance_m(c) - (0.2 - 0.05)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn interpolation_meets_the_cells_at_their_centres_and_grows_between() {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(20, 20, 0.1, Vec2::ZERO).unwrap();
+        img.cells[10 * 20 + 5] = 255;
+        let mut df = DistanceField::default();
+        df.update(&img, 128);
+        let c = img.cell_center(9, 10);
+        assert!((df.interpolated_distance_m(c) - df.distance_m(c)).abs() < 1e-12);
+        let steps: Vec<f64> =
+            (0..20).map(|k| df.interpolated_distance_m(c + Vec2::new(0.01 * k as f64, 0.0))).collect();
+        assert!(steps.windows(2).all(|w| w[1] > w[0]), "strictly growing away: {steps:?}");
     }
 
     #[test]

@@ -67,6 +67,9 @@ impl Band {
             let w = (-((s - at) / width).powi(2)).exp();
             b.poses[k].position += dir.perp() * (offset * w);
         }
+        for k in 1..n - 1 {
+            b.poses[k].theta_rad = (b.poses[k + 1].position - b.poses[k - 1].position).angle();
+        }
         b
     }
 

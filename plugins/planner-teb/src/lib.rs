@@ -7,13 +7,17 @@
 //! forecast pedestrian *at the band's own time*, respect speed and acceleration limits and the
 //! non-holonomic kinematics, and be fast. Levenberg–Marquardt solves it on faer's sparse
 //! Cholesky; the band is resized between outer iterations by `dt_ref` / `dt_hysteresis`.
-//! Several candidates are optimised each cycle — the straight band, bands bent left and right
-//! of the nearest person or obstacle (two homotopy classes), and last cycle's band (warm
-//! start) — and the cheapest wins. The command comes from its first segment. Parameter names
-//! and defaults follow `teb_local_planner`.
+//! Several candidates are optimised each cycle (see `candidates`): the straight band, the same
+//! band timed to yield, bands bent left and right of the nearest person or obstacle, and last
+//! cycle's band (warm start, favoured by `selection_cost_hysteresis`). The cheapest whose first
+//! `feasibility_check_lookahead_s` is free of collisions wins; when none is, short escape bands
+//! get the robot out of the way. The command comes from the winner's first segment. Parameter
+//! names and defaults follow `teb_local_planner`.
 #![warn(missing_docs)]
 
 pub mod band;
+mod candidates;
+mod feasibility;
 pub mod optimizer;
 pub mod params;
 mod planner;

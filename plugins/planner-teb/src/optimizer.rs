@@ -1,15 +1,19 @@
 //! The TEB optimisation: weighted least-squares soft constraints over the band, solved by
 //! Levenberg–Marquardt on the normal equations with faer's sparse Cholesky (the Jacobian is
 //! banded: every term touches at most three consecutive poses and their intervals, except
-//! the time of a pose, which the pedestrian terms read).
+//! the time of a segment, which the pedestrian terms read).
 //!
 //! Terms (residuals, each multiplied by √weight): via-points of the local plan; static
-//! clearance `max(0, min_obstacle_dist − (d − r))` from the image's distance field; pedestrian
-//! clearance at the band's time `t_i`, `max(0, dynamic_obstacle_dist − (‖p_i − q_j(t_i)‖ − r − r_j))`;
-//! speed and turn-rate limits; acceleration limits (from the robot's current velocity at the
-//! start); non-holonomic kinematics `|(cos θ_k + cos θ_{k+1})·Δy − (sin θ_k + sin θ_{k+1})·Δx|`;
-//! forward driving; and time optimality `ΔT_k`. Derivatives are central differences of each
-//! term over the few variables it touches.
+//! clearance `max(0, min_obstacle_dist − (d − r))` at each pose and each segment's midpoint,
+//! `d` the distance field interpolated bilinearly (so it has a gradient); pedestrian
+//! clearance `max(0, dynamic_obstacle_dist − (closest − r − r_j))`, `closest` the smallest
+//! distance between the robot and person `j` while both move along segment `k` over its time
+//! `[t_k, t_k + ΔT_k]` (continuous, so a long interval cannot step over someone); speed and
+//! turn-rate limits; acceleration limits (from the robot's current velocity at the start);
+//! non-holonomic kinematics `(cos θ_k + cos θ_{k+1})·Δy − (sin θ_k + sin θ_{k+1})·Δx`; forward
+//! driving; and time optimality `ΔT_k`. The first pose (the robot) and the last (the local
+//! goal) are fixed. Derivatives are central differences of each term over the few variables
+//! it touches.
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
@@ -39,30 +43,35 @@ pub struct Scene<'a> {
 }
 
 /// Variable index of coordinate `c` (0 x, 1 y, 2 θ) of pose `i`, if that pose is free. The
-/// first pose is the robot; the last is free but drawn to the local goal (a soft goal), so
-/// that a band can end beside a person standing on the plan.
-fn pose_var(_n: usize, i: usize, c: usize) -> Option<usize> {
-    (i > 0).then(|| 3 * (i - 1) + c)
+/// first pose is the robot and the last the local goal, both fixed as in teb: a free end
+/// would let the band shrink short of the goal, where no one it would meet can be seen.
+fn pose_var(n: usize, i: usize, c: usize) -> Option<usize> {
+    (i > 0 && i + 1 < n).then(|| 3 * (i - 1) + c)
+}
+
+/// Number of pose variables of an `n`-pose band.
+fn pose_vars(n: usize) -> usize {
+    3 * (n - 2)
 }
 
 fn dt_var(n: usize, k: usize) -> usize {
-    3 * (n - 1) + k
+    pose_vars(n) + k
 }
 
 fn get(b: &Band, var: usize) -> f64 {
     let n = b.poses.len();
-    if var < 3 * (n - 1) {
+    if var < pose_vars(n) {
         let (i, c) = (var / 3 + 1, var % 3);
         let p = b.poses[i];
         [p.position.x, p.position.y, p.theta_rad][c]
     } else {
-        b.dts[var - 3 * (n - 1)]
+        b.dts[var - pose_vars(n)]
     }
 }
 
 fn set(b: &mut Band, var: usize, v: f64) {
     let n = b.poses.len();
-    if var < 3 * (n - 1) {
+    if var < pose_vars(n) {
         let (i, c) = (var / 3 + 1, var % 3);
         let p = &mut b.poses[i];
         match c {
@@ -71,8 +80,19 @@ fn set(b: &mut Band, var: usize, v: f64) {
             _ => p.theta_rad = v,
         }
     } else {
-        b.dts[var - 3 * (n - 1)] = v;
+        b.dts[var - pose_vars(n)] = v;
     }
+}
+
+/// The smallest distance between a robot moving from `a0` to `a1` and a person moving from
+/// `q0` to `q1` over the same interval (both at constant velocity): the band is checked
+/// continuously, so a long interval cannot step over a person between two poses.
+fn closest_approach_m(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
+    let r0 = a0 - q0;
+    let dr = (a1 - a0) - (q1 - q0);
+    let dd = dr.dot(dr);
+    let s = if dd > 1e-12 { (-r0.dot(dr) / dd).clamp(0.0, 1.0) } else { 0.0 };
+    (r0 + dr * s).norm()
 }
 
 fn segment_velocity(a: Pose2, b: Pose2, dt: f64) -> (f64, f64) {
@@ -86,6 +106,7 @@ fn segment_velocity(a: Pose2, b: Pose2, dt: f64) -> (f64, f64) {
 enum Term {
     Via(usize),
     Obstacle(usize),
+    ObstacleBetween(usize),
     Pedestrian(usize, usize),
     Velocity(usize),
     Acceleration(usize),
@@ -99,13 +120,21 @@ impl Scene<'_> {
         out.clear();
         let pv = |i: usize| (0..3).filter_map(move |c| pose_var(n, i, c));
         let times = |i: usize| (0..i).map(move |k| dt_var(n, k));
-        for i in 1..n {
+        for i in 1..n - 1 {
             out.push((Term::Via(i), pv(i).collect()));
             if self.field.has_obstacles() {
                 out.push((Term::Obstacle(i), pv(i).take(2).collect()));
             }
+        }
+        if self.field.has_obstacles() {
+            for k in 0..n - 1 {
+                out.push((Term::ObstacleBetween(k), pv(k).take(2).chain(pv(k + 1).take(2)).collect()));
+            }
+        }
+        for k in 0..n - 1 {
             for &j in self.relevant {
-                out.push((Term::Pedestrian(i, j), pv(i).take(2).chain(times(i)).collect()));
+                let vars = pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)).collect();
+                out.push((Term::Pedestrian(k, j), vars));
             }
         }
         for k in 0..n - 1 {
@@ -127,21 +156,29 @@ impl Scene<'_> {
         let hinge = |x: f64| x.max(0.0);
         match *t {
             Term::Via(i) => {
-                // The soft goal pulls ten times harder than the via-points.
-                let w = (p.weight_viapoint * if i + 1 == b.poses.len() { 10.0 } else { 1.0 }).sqrt();
+                let w = p.weight_viapoint.sqrt();
                 let d = b.poses[i].position - self.via[i.min(self.via.len() - 1)];
                 *r = [w * d.x, w * d.y];
                 2
             }
             Term::Obstacle(i) => {
-                let d = self.field.distance_m(b.poses[i].position) - self.radius_m;
+                let d = self.field.interpolated_distance_m(b.poses[i].position) - self.radius_m;
                 r[0] = p.weight_obstacle.sqrt() * hinge(p.min_obstacle_dist - d);
                 1
             }
-            Term::Pedestrian(i, j) => {
+            Term::ObstacleBetween(k) => {
+                let mid = b.poses[k].position.lerp(b.poses[k + 1].position, 0.5);
+                let d = self.field.interpolated_distance_m(mid) - self.radius_m;
+                r[0] = p.weight_obstacle.sqrt() * hinge(p.min_obstacle_dist - d);
+                1
+            }
+            Term::Pedestrian(k, j) => {
                 let a = &self.forecast.agents[j];
-                let q = a.at(b.time_of(i), self.forecast.dt_s).position;
-                let gap = b.poses[i].position.distance(q) - self.radius_m - a.radius_m;
+                let t0 = b.time_of(k);
+                let q0 = a.at(t0, self.forecast.dt_s).position;
+                let q1 = a.at(t0 + b.dts[k], self.forecast.dt_s).position;
+                let closest = closest_approach_m(b.poses[k].position, b.poses[k + 1].position, q0, q1);
+                let gap = closest - self.radius_m - a.radius_m;
                 r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);
                 1
             }
@@ -174,7 +211,7 @@ impl Scene<'_> {
                 let d = c.position - a.position;
                 let nh = (a.theta_rad.cos() + c.theta_rad.cos()) * d.y
                     - (a.theta_rad.sin() + c.theta_rad.sin()) * d.x;
-                r[0] = p.weight_kinematics_nh.sqrt() * nh.abs();
+                r[0] = p.weight_kinematics_nh.sqrt() * nh;
                 r[1] = p.weight_kinematics_forward_drive.sqrt() * hinge(-d.dot(a.heading())) * 10.0;
                 2
             }
@@ -205,7 +242,7 @@ impl Scene<'_> {
         if n < 3 {
             return self.cost(band);
         }
-        let nv = 3 * (n - 1) + (n - 1);
+        let nv = pose_vars(n) + (n - 1);
         let mut terms = Vec::new();
         self.terms(n, &mut terms);
         let mut lambda = 1e-2;
@@ -244,7 +281,7 @@ impl Scene<'_> {
                 }
             }
             let mut accepted = false;
-            for _ in 0..4 {
+            for _ in 0..12 {
                 let mut triplets: Vec<Triplet<usize, usize, f64>> =
                     hess.iter().map(|(&(i, j), &v)| Triplet::new(i, j, v)).collect();
                 for d in 0..nv {

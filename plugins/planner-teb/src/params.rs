@@ -62,6 +62,9 @@ pub struct TebParams {
     pub selection_cost_hysteresis: f64,
     /// Within this distance of the goal the robot stops, m.
     pub xy_goal_tolerance: f64,
+    /// The chosen band's first this-many seconds must be free of collisions with obstacles and
+    /// forecast people (teb's `feasibility_check_no_poses`, in time), s.
+    pub feasibility_check_lookahead_s: f64,
 }
 
 impl Default for TebParams {
@@ -94,6 +97,7 @@ impl Default for TebParams {
             enable_homotopy_class_planning: true,
             selection_cost_hysteresis: 0.7,
             xy_goal_tolerance: 0.2,
+            feasibility_check_lookahead_s: 1.5,
         }
     }
 }
@@ -131,6 +135,7 @@ impl TebParams {
             ("weight_viapoint", p.weight_viapoint),
             ("xy_goal_tolerance", p.xy_goal_tolerance),
             ("selection_cost_hysteresis", p.selection_cost_hysteresis),
+            ("feasibility_check_lookahead_s", p.feasibility_check_lookahead_s),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));

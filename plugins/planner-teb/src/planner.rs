@@ -1,5 +1,5 @@
-//! [`TebPlanner`]: band candidates (homotopy classes), warm start, and the command from the
-//! first band segment.
+//! [`TebPlanner`]: optimises the candidate bands, keeps the cheapest one that is free of
+//! collisions (with hysteresis for last cycle's class), and commands its first segment.
 
 use socnav_core::distance_field::DistanceField;
 use socnav_core::{
@@ -8,6 +8,8 @@ use socnav_core::{
 };
 
 use crate::band::{plan_path, point_at, Band};
+use crate::candidates::{escape_bands, plan_candidates, warm_start};
+use crate::feasibility::first_collision_s;
 use crate::optimizer::Scene;
 use crate::params::TebParams;
 
@@ -21,7 +23,6 @@ pub struct TebPlanner {
     via: Vec<Vec2>,
     relevant: Vec<usize>,
     last_cost: f64,
-    previous_was_kept: bool,
 }
 
 impl std::fmt::Debug for TebPlanner {
@@ -42,7 +43,6 @@ impl TebPlanner {
             via: Vec::new(),
             relevant: Vec::new(),
             last_cost: f64::NAN,
-            previous_was_kept: false,
         })
     }
 
@@ -66,16 +66,15 @@ impl KinematicPlanner for TebPlanner {
         let robot = input.robot;
         let p = self.params.clone();
         let start = robot.pose.position;
+        *out = VelocityCmd::ZERO;
         if robot.distance_to_goal_m() <= p.xy_goal_tolerance || !robot.pose.is_finite() {
-            *out = VelocityCmd::ZERO;
             self.previous = None;
             return Ok(());
         }
         self.field.update(input.image, 128);
         plan_path(start, input.plan, robot.goal, p.max_global_plan_lookahead_dist, &mut self.path);
-        let length: f64 = self.path.windows(2).map(|w| w[0].distance(w[1])).sum();
-        if length < 1e-3 {
-            *out = VelocityCmd::ZERO;
+        let length_m = polyline_length_m(&self.path);
+        if length_m < 1e-3 {
             return Ok(());
         }
         let goal_heading = {
@@ -92,83 +91,145 @@ impl KinematicPlanner for TebPlanner {
             p.min_samples,
             p.max_samples,
         );
+        self.find_relevant_people(input, length_m, fresh.duration());
 
-        // People who can come near the band within its duration.
-        let horizon = fresh.duration() * 2.0 + 1.0;
+        let mut candidates = plan_candidates(
+            &fresh,
+            &p,
+            input.forecast,
+            &self.field,
+            robot.radius_m,
+            !self.relevant.is_empty(),
+        );
+        let local_goal = *fresh.poses.last().expect("a band has a goal");
+        let warm = self.previous.take().and_then(|b| warm_start(b, robot.pose, local_goal));
+        let warm_index = warm.as_ref().map(|_| candidates.len());
+        candidates.extend(warm);
+
+        let path = std::mem::take(&mut self.path);
+        let mut optimised: Vec<(f64, Band)> = Vec::with_capacity(candidates.len());
+        for (i, mut band) in candidates.into_iter().enumerate() {
+            let mut cost = self.optimise(&mut band, &path, input);
+            // Staying in last cycle's class wins unless another is clearly cheaper (teb's
+            // selection_cost_hysteresis): switching sides every cycle is worse than either side.
+            if Some(i) == warm_index {
+                cost *= p.selection_cost_hysteresis;
+            }
+            if cost.is_finite() {
+                optimised.push((cost, band));
+            }
+        }
+        self.path = path;
+        optimised.sort_by(|a, b| a.0.total_cmp(&b.0));
+
+        // The cheapest band whose beginning is free of collisions (teb's feasibility check): a
+        // soft-constraint optimum may still cut through a wall or a person.
+        let check_s = p.feasibility_check_lookahead_s;
+        let collides = |band: &Band, field: &DistanceField| {
+            first_collision_s(band, check_s, robot.radius_m, field, input.forecast)
+        };
+        let mut escaping = false;
+        let mut chosen = optimised.iter().position(|(_, b)| collides(b, &self.field).is_none());
+        if chosen.is_none() {
+            // Nothing along the plan is free: get out of the way. An escape band that stays
+            // free if one does; else whichever band meets someone latest, unless standing
+            // still meets them later still.
+            escaping = true;
+            let first_escape = optimised.len();
+            for mut band in escape_bands(robot.pose, &p) {
+                let own_line = [band.poses[0].position, band.poses[band.poses.len() - 1].position];
+                let cost = self.optimise(&mut band, &own_line, input);
+                if cost.is_finite() {
+                    optimised.push((cost, band));
+                }
+            }
+            let times: Vec<f64> =
+                optimised.iter().map(|(_, b)| collides(b, &self.field).unwrap_or(f64::INFINITY)).collect();
+            let free_escape = (first_escape..optimised.len())
+                .filter(|&i| times[i].is_infinite())
+                .min_by(|&a, &b| optimised[a].0.total_cmp(&optimised[b].0));
+            let standing = Band { poses: vec![robot.pose; 2], dts: vec![check_s] };
+            let standing_s = collides(&standing, &self.field).unwrap_or(f64::INFINITY);
+            let latest = (0..optimised.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
+            chosen = free_escape.or(latest.filter(|&i| times[i] > standing_s));
+        }
+        let Some((cost, band)) = chosen.map(|i| optimised.swap_remove(i)) else {
+            // Standing still is the least bad: brake as hard as allowed, plan afresh next cycle.
+            let v0 = robot.forward_speed_mps();
+            let dv = p.acc_lim_x * self.period_s.max(0.05);
+            *out = VelocityCmd::unicycle(v0.signum() * (v0.abs() - dv).max(0.0), 0.0);
+            self.previous = None;
+            self.last_cost = f64::INFINITY;
+            return Ok(());
+        };
+        self.last_cost = cost;
+        self.command_from_first_segment(&band, robot, out)?;
+
+        // An escape band is not a plan to the goal, and a band whose first segment collapsed
+        // onto a robot at rest is a local minimum warm starting would keep: start afresh.
+        let first_step_m = band.poses[0].position.distance(band.poses[1].position);
+        let stuck = robot.forward_speed_mps().abs() < 0.05 && first_step_m < 0.02 && length_m > 0.5;
+        self.previous = (!escaping && !stuck).then_some(band);
+        Ok(())
+    }
+}
+
+impl TebPlanner {
+    /// The people who can come near the band within (twice) its duration.
+    fn find_relevant_people(&mut self, input: &KinematicInput<'_>, length_m: f64, duration_s: f64) {
+        let start = input.robot.pose.position;
+        let reach_m = length_m + self.params.max_vel_x * (2.0 * duration_s + 1.0) + 1.5;
         self.relevant.clear();
         for (j, a) in input.forecast.as_slice().iter().enumerate() {
             let near = std::iter::once(a.start)
                 .chain(a.points().iter().map(|q| q.position))
-                .any(|q| q.distance(start) <= length + p.max_vel_x * horizon + 1.5);
+                .any(|q| q.distance(start) <= reach_m);
             if near {
                 self.relevant.push(j);
             }
         }
+    }
 
-        // Candidates: the straight band, bands bent left and right around the nearest threat,
-        // and last tick's band re-anchored at the robot (warm start).
-        let mut candidates = vec![fresh.clone()];
-        if p.enable_homotopy_class_planning {
-            if let Some((at, clearance)) = nearest_threat(&fresh, input, &self.field) {
-                let offset = clearance + p.dynamic_obstacle_dist + 2.0 * robot.radius_m;
-                candidates.push(fresh.bent(at, offset, 1.0));
-                candidates.push(fresh.bent(at, -offset, 1.0));
-            }
+    /// teb's outer loop on `band`: resize, spread the via-points along `via_path`, run
+    /// Levenberg–Marquardt. Returns the final cost.
+    fn optimise(&mut self, band: &mut Band, via_path: &[Vec2], input: &KinematicInput<'_>) -> f64 {
+        let p = &self.params;
+        let robot = input.robot;
+        let length_m = polyline_length_m(via_path);
+        let mut cost = f64::INFINITY;
+        for _ in 0..p.no_outer_iterations {
+            band.resize(p.dt_ref, p.dt_hysteresis, p.min_samples, p.max_samples);
+            let n = band.poses.len();
+            self.via.clear();
+            self.via.extend((0..n).map(|i| point_at(via_path, length_m * i as f64 / (n - 1) as f64)));
+            let scene = Scene {
+                p,
+                field: &self.field,
+                forecast: input.forecast,
+                relevant: &self.relevant,
+                radius_m: robot.radius_m,
+                start_velocity: (robot.forward_speed_mps(), robot.omega_rad_s),
+                via: &self.via,
+            };
+            cost = scene.optimize(band, p.no_inner_iterations);
         }
-        self.previous_was_kept = false;
-        if let Some(mut prev) = self.previous.take() {
-            if prev.poses.len() >= 3 && prev.poses[0].position.distance(start) < 1.0 {
-                self.previous_was_kept = true;
-                prev.poses[0] = robot.pose;
-                let last = prev.poses.len() - 1;
-                prev.poses[last] = *fresh.poses.last().expect("band has a goal");
-                candidates.push(prev);
-            }
-        }
+        cost
+    }
 
-        let v0 = robot.forward_speed_mps();
-        let warm_index = if self.previous_was_kept { candidates.len() - 1 } else { usize::MAX };
-        let mut best: Option<(f64, Band)> = None;
-        for (ci, mut band) in candidates.into_iter().enumerate() {
-            let mut cost = f64::INFINITY;
-            for _ in 0..p.no_outer_iterations {
-                band.resize(p.dt_ref, p.dt_hysteresis, p.min_samples, p.max_samples);
-                self.via.clear();
-                let n = band.poses.len();
-                for i in 0..n {
-                    self.via.push(point_at(&self.path, length * i as f64 / (n - 1) as f64));
-                }
-                let scene = Scene {
-                    p: &p,
-                    field: &self.field,
-                    forecast: input.forecast,
-                    relevant: &self.relevant,
-                    radius_m: robot.radius_m,
-                    start_velocity: (v0, robot.omega_rad_s),
-                    via: &self.via,
-                };
-                cost = scene.optimize(&mut band, p.no_inner_iterations);
-            }
-            // Staying in last cycle's class wins unless another is clearly cheaper (TEB's
-            // selection_cost_hysteresis): switching sides every cycle is worse than either side.
-            if ci == warm_index {
-                cost *= p.selection_cost_hysteresis;
-            }
-            if cost.is_finite() && best.as_ref().is_none_or(|(c, _)| cost < *c) {
-                best = Some((cost, band));
-            }
-        }
-        let Some((cost, band)) = best else {
-            *out = VelocityCmd::ZERO;
-            return Ok(());
-        };
-        self.last_cost = cost;
-
-        // The command from the first segment, within the limits and the reachable window.
+    /// The command from the band's first segment, within the limits and the window the
+    /// acceleration limit reaches in one period.
+    fn command_from_first_segment(
+        &self,
+        band: &Band,
+        robot: &socnav_core::RobotState,
+        out: &mut VelocityCmd,
+    ) -> Result<(), StageError> {
+        let p = &self.params;
         let (a, b) = (band.poses[0], band.poses[1]);
         let dt = band.dts[0].max(1e-3);
         let d = (b.position - a.position).rotated(-a.theta_rad);
         let w = (normalize_angle(b.theta_rad - a.theta_rad) / dt).clamp(-p.max_vel_theta, p.max_vel_theta);
+        let v0 = robot.forward_speed_mps();
         let dv = p.acc_lim_x * self.period_s.max(0.05);
         let v = (d.x / dt).clamp(-p.max_vel_x_backwards, p.max_vel_x).clamp(v0 - dv, v0 + dv);
         *out = match robot.kinematics {
@@ -179,32 +240,10 @@ impl KinematicPlanner for TebPlanner {
             *out = VelocityCmd::ZERO;
             return Err(StageError::Failed("teb produced a non-finite command".into()));
         }
-        // A band whose first segment has collapsed onto the robot while it stands still is a
-        // local minimum that warm starting would keep forever: start the next cycle afresh.
-        let first_step = band.poses[0].position.distance(band.poses[1].position);
-        let stuck = v0.abs() < 0.05 && first_step < 0.02 && length > 0.5;
-        self.previous = if stuck { None } else { Some(band) };
         Ok(())
     }
 }
 
-/// Arc length along `band` of the closest person (at the band's time) or obstacle, and its
-/// clearance there.
-fn nearest_threat(band: &Band, input: &KinematicInput<'_>, field: &DistanceField) -> Option<(f64, f64)> {
-    let mut best: Option<(f64, f64)> = None;
-    let mut s = 0.0;
-    for (i, pose) in band.poses.iter().enumerate() {
-        if i > 0 {
-            s += pose.position.distance(band.poses[i - 1].position);
-        }
-        let t = band.time_of(i);
-        let mut d = field.distance_m(pose.position);
-        for a in input.forecast.as_slice() {
-            d = d.min(pose.position.distance(a.at(t, input.forecast.dt_s).position) - a.radius_m);
-        }
-        if d.is_finite() && best.is_none_or(|(_, bd)| d < bd) {
-            best = Some((s, d));
-        }
-    }
-    best.filter(|(_, d)| *d < 1.5)
+fn polyline_length_m(path: &[Vec2]) -> f64 {
+    path.windows(2).map(|w| w[0].distance(w[1])).sum()
 }

@@ -173,7 +173,8 @@ proptest! {
         let r = robot(0.0, 0.0, Vec2::new(4.0, 0.5), v);
         let c = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.4)), &Forecast::EMPTY, &img);
         prop_assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
-        prop_assert!(c.vx_mps <= 1.0 + 1e-9 && c.vx_mps >= -1e-9);
+        // max_vel_x 1.0 and teb's default max_vel_x_backwards 0.2 (an escape may reverse).
+        prop_assert!(c.vx_mps <= 1.0 + 1e-9 && c.vx_mps >= -0.2 - 1e-9);
         prop_assert!(c.omega_rad_s.abs() <= 2.0 + 1e-9);
         prop_assert!((c.vx_mps - v).abs() <= 1.5 * 0.1 + 1e-9, "acceleration window");
     }

@@ -1,0 +1,64 @@
+//! teb's feasibility check, continuous in time: when a band's beginning first puts the robot's
+//! disc on an obstacle or on a forecast person at the band's own time.
+
+use socnav_core::distance_field::DistanceField;
+use socnav_core::Forecast;
+
+use crate::band::Band;
+
+/// When, within the first `lookahead_s` of `band` (sampled every 5 cm and every 50 ms), the
+/// robot's disc first touches an obstacle or a forecast person; `None` when it never does.
+pub fn first_collision_s(
+    band: &Band,
+    lookahead_s: f64,
+    radius_m: f64,
+    field: &DistanceField,
+    forecast: &Forecast,
+) -> Option<f64> {
+    let mut t0_s = 0.0;
+    for (k, &dt_s) in band.dts.iter().enumerate() {
+        if t0_s >= lookahead_s {
+            break;
+        }
+        let (a, b) = (band.poses[k].position, band.poses[k + 1].position);
+        let samples = ((a.distance(b) / 0.05).max(dt_s / 0.05).ceil() as usize).clamp(1, 1000);
+        for i in 1..=samples {
+            let f = i as f64 / samples as f64;
+            let (p, t_s) = (a.lerp(b, f), t0_s + f * dt_s);
+            if t_s > lookahead_s + 1e-9 {
+                return None;
+            }
+            let hits_person = forecast
+                .as_slice()
+                .iter()
+                .any(|q| p.distance(q.at(t_s, forecast.dt_s).position) < radius_m + q.radius_m);
+            if field.distance_m(p) < radius_m || hits_person {
+                return Some(t_s);
+            }
+        }
+        t0_s += dt_s;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use socnav_core::{ForecastPoint, Pose2, Vec2};
+
+    #[test]
+    fn a_person_walking_into_a_standing_robot_is_found_at_the_time_of_contact() {
+        let mut forecast = Forecast::EMPTY;
+        forecast.dt_s = 0.4;
+        // From 3 m away at 1 m/s: touches the 0.6 m of radii after 2.4 s.
+        let a = forecast.push_agent(1, Vec2::new(3.0, 0.0), 0.3).unwrap();
+        for k in 1..=12 {
+            a.push(ForecastPoint { position: Vec2::new(3.0 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
+        }
+        let standing = Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] };
+        let field = DistanceField::default();
+        let t = first_collision_s(&standing, 4.0, 0.3, &field, &forecast).expect("a collision");
+        assert!((t - 2.4).abs() <= 0.05 + 1e-9, "{t}");
+        assert_eq!(first_collision_s(&standing, 2.0, 0.3, &field, &forecast), None);
+    }
+}
