@@ -6,6 +6,7 @@
 pub mod ablate;
 pub mod bench;
 pub mod bench_forecast;
+pub mod bench_planners;
 pub mod eval;
 pub mod forecast_eval;
 pub mod perception_eval;

@@ -67,6 +67,16 @@ impl Vec2 {
         }
     }
 
+    /// The vector shortened to length `max` if it is longer.
+    pub fn clamp_norm(self, max: f64) -> Vec2 {
+        let n = self.norm();
+        if n > max && n > 0.0 {
+            self * (max / n)
+        } else {
+            self
+        }
+    }
+
     /// Rotated by `angle_rad` counter-clockwise.
     pub fn rotated(self, angle_rad: f64) -> Vec2 {
         let (s, c) = angle_rad.sin_cos();

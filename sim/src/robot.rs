@@ -80,9 +80,7 @@ impl RobotBody {
         // Limit the change of the velocity vector; both the current and the target velocity lie
         // in the (convex) speed disc, so every step between them does too.
         let current = self.body_velocity;
-        let delta = Vec2::new(target_vx, target_vy) - current;
-        let max_dv = l.max_accel_mps2 * dt_s;
-        let delta = if delta.norm() > max_dv { delta * (max_dv / delta.norm()) } else { delta };
+        let delta = (Vec2::new(target_vx, target_vy) - current).clamp_norm(l.max_accel_mps2 * dt_s);
         let Vec2 { x: vx, y: vy } = current + delta;
         let w = approach(self.omega_rad_s, target_w, l.max_alpha_rad_s2 * dt_s);
         self.body_velocity = Vec2::new(vx, vy);

@@ -32,6 +32,13 @@ pub struct BenchArgs {
     /// (for example models/lstm/zara1.onnx) at 5, 20 and 50 tracks.
     #[arg(long)]
     pub forecaster_model: Option<std::path::PathBuf>,
+    /// Instead: solve time per cycle of the dwa and teb kinematic planners on the same inputs,
+    /// with 5 and 20 people as obstacles (teb's parameters from `--teb-pipeline`).
+    #[arg(long)]
+    pub planners: bool,
+    /// Pipeline whose kinematic table configures teb for `--planners`.
+    #[arg(long, default_value = "configs/pipelines/teb.toml")]
+    pub teb_pipeline: std::path::PathBuf,
 }
 
 /// Runs `socnav bench`.
@@ -42,6 +49,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
             print!("{}", socnav_cli::bench::hops_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if a.planners {
+        let rows = socnav_cli::bench_planners::run(&[5, 20], a.ticks, &a.teb_pipeline)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench_planners::to_text(&rows));
         }
         return Ok(ExitCode::SUCCESS);
     }

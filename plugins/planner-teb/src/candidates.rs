@@ -57,12 +57,15 @@ pub fn warm_start(previous: Band, robot: Pose2, local_goal: Pose2) -> Option<Ban
     Some(band)
 }
 
-/// Straight bands of [`ESCAPE_LENGTH_M`] from the robot in [`ESCAPE_DIRECTIONS`] directions,
-/// each ending facing away from the robot.
-pub fn escape_bands(robot: Pose2, p: &TebParams) -> Vec<Band> {
-    (0..ESCAPE_DIRECTIONS)
-        .map(|k| {
-            let heading = robot.theta_rad + 2.0 * PI * k as f64 / ESCAPE_DIRECTIONS as f64;
+/// Straight bands of [`ESCAPE_LENGTH_M`] from the robot, each ending facing away from it: first
+/// along `previous_rad` (the direction escaped in last cycle, if any), then in
+/// [`ESCAPE_DIRECTIONS`] directions fixed in the world.
+pub fn escape_bands(robot: Pose2, previous_rad: Option<f64>, p: &TebParams) -> Vec<Band> {
+    let fixed = (0..ESCAPE_DIRECTIONS).map(|k| 2.0 * PI * k as f64 / ESCAPE_DIRECTIONS as f64);
+    previous_rad
+        .into_iter()
+        .chain(fixed)
+        .map(|heading| {
             let end = robot.position + Vec2::from_angle(heading) * ESCAPE_LENGTH_M;
             let speed = 0.5 * p.max_vel_x;
             Band::along(

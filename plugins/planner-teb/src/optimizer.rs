@@ -40,6 +40,9 @@ pub struct Scene<'a> {
     pub start_velocity: (f64, f64),
     /// Via-points, one per interior pose (same fraction along the plan).
     pub via: &'a [Vec2],
+    /// A holonomic base: no non-holonomic or forward-driving terms, speed limits on the
+    /// speed in any direction.
+    pub holonomic: bool,
 }
 
 /// Variable index of coordinate `c` (0 x, 1 y, 2 θ) of pose `i`, if that pose is free. The
@@ -95,9 +98,9 @@ fn closest_approach_m(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
     (r0 + dr * s).norm()
 }
 
-fn segment_velocity(a: Pose2, b: Pose2, dt: f64) -> (f64, f64) {
+fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) {
     let d = b.position - a.position;
-    let dir = if d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 };
+    let dir = if holonomic || d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 };
     (dir * d.norm() / dt.max(1e-3), normalize_angle(b.theta_rad - a.theta_rad) / dt.max(1e-3))
 }
 
@@ -140,7 +143,9 @@ impl Scene<'_> {
         for k in 0..n - 1 {
             let vars: Vec<usize> = pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]).collect();
             out.push((Term::Velocity(k), vars.clone()));
-            out.push((Term::Kinematics(k), vars));
+            if !self.holonomic {
+                out.push((Term::Kinematics(k), vars));
+            }
             out.push((Term::Time(k), vec![dt_var(n, k)]));
         }
         for k in 0..n.saturating_sub(2) {
@@ -183,22 +188,22 @@ impl Scene<'_> {
                 1
             }
             Term::Velocity(k) => {
-                let (v, w) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k]);
+                let (v, w) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k], self.holonomic);
                 r[0] =
                     p.weight_max_vel_x.sqrt() * (hinge(v - p.max_vel_x) + hinge(-v - p.max_vel_x_backwards));
                 r[1] = p.weight_max_vel_theta.sqrt() * hinge(w.abs() - p.max_vel_theta);
                 2
             }
             Term::Acceleration(k) => {
-                let (v0, w0) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k]);
-                let (v1, w1) = segment_velocity(b.poses[k + 1], b.poses[k + 2], b.dts[k + 1]);
+                let (v0, w0) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k], self.holonomic);
+                let (v1, w1) = segment_velocity(b.poses[k + 1], b.poses[k + 2], b.dts[k + 1], self.holonomic);
                 let dt = 0.5 * (b.dts[k] + b.dts[k + 1]).max(1e-3);
                 r[0] = p.weight_acc_lim_x.sqrt() * hinge(((v1 - v0) / dt).abs() - p.acc_lim_x);
                 r[1] = p.weight_acc_lim_theta.sqrt() * hinge(((w1 - w0) / dt).abs() - p.acc_lim_theta);
                 2
             }
             Term::StartAcceleration => {
-                let (v, w) = segment_velocity(b.poses[0], b.poses[1], b.dts[0]);
+                let (v, w) = segment_velocity(b.poses[0], b.poses[1], b.dts[0], self.holonomic);
                 let dt = b.dts[0].max(1e-3);
                 r[0] =
                     p.weight_acc_lim_x.sqrt() * hinge(((v - self.start_velocity.0) / dt).abs() - p.acc_lim_x);

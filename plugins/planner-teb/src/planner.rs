@@ -23,6 +23,7 @@ pub struct TebPlanner {
     via: Vec<Vec2>,
     relevant: Vec<usize>,
     last_cost: f64,
+    escape_heading_rad: Option<f64>,
 }
 
 impl std::fmt::Debug for TebPlanner {
@@ -43,6 +44,7 @@ impl TebPlanner {
             via: Vec::new(),
             relevant: Vec::new(),
             last_cost: f64::NAN,
+            escape_heading_rad: None,
         })
     }
 
@@ -60,6 +62,7 @@ impl TebPlanner {
 impl KinematicPlanner for TebPlanner {
     fn reset(&mut self) {
         self.previous = None;
+        self.escape_heading_rad = None;
     }
 
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
@@ -136,7 +139,8 @@ impl KinematicPlanner for TebPlanner {
             // still meets them later still.
             escaping = true;
             let first_escape = optimised.len();
-            for mut band in escape_bands(robot.pose, &p) {
+            let previous_escape = self.escape_heading_rad;
+            for mut band in escape_bands(robot.pose, previous_escape, &p) {
                 let own_line = [band.poses[0].position, band.poses[band.poses.len() - 1].position];
                 let cost = self.optimise(&mut band, &own_line, input);
                 if cost.is_finite() {
@@ -145,9 +149,13 @@ impl KinematicPlanner for TebPlanner {
             }
             let times: Vec<f64> =
                 optimised.iter().map(|(_, b)| collides(b, &self.field).unwrap_or(f64::INFINITY)).collect();
-            let free_escape = (first_escape..optimised.len())
-                .filter(|&i| times[i].is_infinite())
-                .min_by(|&a, &b| optimised[a].0.total_cmp(&optimised[b].0));
+            // Keep escaping the same way while that stays free: turning back and forth between
+            // two ways out is slower than either.
+            let free = (first_escape..optimised.len()).filter(|&i| times[i].is_infinite());
+            let free_escape = match free.clone().next() {
+                Some(i) if previous_escape.is_some() && i == first_escape => Some(i),
+                _ => free.min_by(|&a, &b| optimised[a].0.total_cmp(&optimised[b].0)),
+            };
             let standing = Band { poses: vec![robot.pose; 2], dts: vec![check_s] };
             let standing_s = collides(&standing, &self.field).unwrap_or(f64::INFINITY);
             let latest = (0..optimised.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
@@ -163,6 +171,10 @@ impl KinematicPlanner for TebPlanner {
             return Ok(());
         };
         self.last_cost = cost;
+        self.escape_heading_rad = escaping.then(|| {
+            let n = band.poses.len();
+            (band.poses[n - 1].position - band.poses[0].position).angle()
+        });
         self.command_from_first_segment(&band, robot, out)?;
 
         // An escape band is not a plan to the goal, and a band whose first segment collapsed
@@ -210,6 +222,7 @@ impl TebPlanner {
                 radius_m: robot.radius_m,
                 start_velocity: (robot.forward_speed_mps(), robot.omega_rad_s),
                 via: &self.via,
+                holonomic: robot.kinematics == Kinematics::Holonomic,
             };
             cost = scene.optimize(band, p.no_inner_iterations);
         }
@@ -229,12 +242,21 @@ impl TebPlanner {
         let dt = band.dts[0].max(1e-3);
         let d = (b.position - a.position).rotated(-a.theta_rad);
         let w = (normalize_angle(b.theta_rad - a.theta_rad) / dt).clamp(-p.max_vel_theta, p.max_vel_theta);
-        let v0 = robot.forward_speed_mps();
         let dv = p.acc_lim_x * self.period_s.max(0.05);
-        let v = (d.x / dt).clamp(-p.max_vel_x_backwards, p.max_vel_x).clamp(v0 - dv, v0 + dv);
         *out = match robot.kinematics {
-            Kinematics::Holonomic => VelocityCmd { vx_mps: v, vy_mps: d.y / dt, omega_rad_s: w },
-            Kinematics::Unicycle => VelocityCmd::unicycle(v, w),
+            Kinematics::Holonomic => {
+                // The band's velocity in the body frame, within the speed limit and within
+                // reach of the current velocity.
+                let current = robot.velocity.rotated(-robot.pose.theta_rad);
+                let wanted = (d * (1.0 / dt)).clamp_norm(p.max_vel_x);
+                let v = current + (wanted - current).clamp_norm(dv);
+                VelocityCmd { vx_mps: v.x, vy_mps: v.y, omega_rad_s: w }
+            }
+            Kinematics::Unicycle => {
+                let v0 = robot.forward_speed_mps();
+                let v = (d.x / dt).clamp(-p.max_vel_x_backwards, p.max_vel_x).clamp(v0 - dv, v0 + dv);
+                VelocityCmd::unicycle(v, w)
+            }
         };
         if !(out.vx_mps.is_finite() && out.vy_mps.is_finite() && out.omega_rad_s.is_finite()) {
             *out = VelocityCmd::ZERO;

@@ -107,12 +107,66 @@ fn band_keeps_clear_of_a_crossing_pedestrian_at_the_bands_time() {
     }
     let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.8);
     let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+    let worst = worst_gap_m(&t, &forecast);
+    assert!(worst > 0.0, "the band meets the pedestrian: {worst}");
+}
+
+/// The smallest gap between the chosen band and forecast agent 0, each at the band's time.
+fn worst_gap_m(t: &TebPlanner, forecast: &Forecast) -> f64 {
     let band = t.band().expect("a band");
     let a = &forecast.as_slice()[0];
-    let worst = (0..band.poses.len())
-        .map(|i| band.poses[i].position.distance(a.at(band.time_of(i), 0.4).position) - 0.6)
-        .fold(f64::INFINITY, f64::min);
-    assert!(worst > 0.0, "the band meets the pedestrian: {worst}");
+    (0..band.poses.len())
+        .map(|i| band.poses[i].position.distance(a.at(band.time_of(i), forecast.dt_s).position) - 0.6)
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn band_passes_an_oncoming_pedestrian_to_one_side() {
+    let mut t = planner();
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    // Walking head-on down the robot's line at 1 m/s, from 4 m ahead.
+    let a = forecast.push_agent(1, Vec2::new(4.0, 0.0), 0.3).unwrap();
+    for k in 1..=12 {
+        a.push(ForecastPoint { position: Vec2::new(4.0 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
+    }
+    let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.8);
+    let plan = plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0));
+    let cmd = command(&mut t, &r, &plan, &forecast, &OccupancyImage::EMPTY);
+    assert!(worst_gap_m(&t, &forecast) > 0.0, "the band meets the pedestrian");
+    let side_m = t.band().unwrap().poses.iter().map(|p| p.position.y.abs()).fold(0.0, f64::max);
+    assert!(side_m > 0.5, "the band stays on the line: {side_m} m");
+    assert!(cmd.omega_rad_s.abs() > 0.05, "the robot does not start turning: {cmd:?}");
+}
+
+#[test]
+fn a_holonomic_base_is_commanded_sideways_without_turning_first() {
+    let mut t = planner();
+    let r = RobotState {
+        kinematics: socnav_core::Kinematics::Holonomic,
+        ..robot(0.0, 0.0, Vec2::new(0.0, 3.0), 0.0)
+    };
+    let plan = plan_to(Vec2::ZERO, Vec2::new(0.0, 3.0));
+    let cmd = command(&mut t, &r, &plan, &Forecast::EMPTY, &OccupancyImage::EMPTY);
+    assert!(cmd.vy_mps > 0.1 && cmd.vx_mps.abs() < 0.05, "{cmd:?}");
+    assert!(Vec2::new(cmd.vx_mps, cmd.vy_mps).norm() <= 1.5 * 0.1 + 1e-9, "acceleration window: {cmd:?}");
+}
+
+#[test]
+fn a_person_about_to_walk_into_a_stopped_robot_is_escaped() {
+    let mut t = planner();
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    // Someone 1.2 m ahead walking straight at the robot, which stands on its plan's line.
+    let a = forecast.push_agent(1, Vec2::new(1.5, 0.0), 0.3).unwrap();
+    for k in 1..=12 {
+        a.push(ForecastPoint { position: Vec2::new(1.5 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
+    }
+    let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.0);
+    let cmd =
+        command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+    // Not standing still: backing off or turning out of the way.
+    assert!(cmd.vx_mps < 0.0 || cmd.omega_rad_s.abs() > 0.5, "{cmd:?}");
 }
 
 #[test]
@@ -130,6 +184,7 @@ fn optimisation_lowers_the_cost() {
         radius_m: 0.3,
         start_velocity: (0.0, 0.0),
         via: &via,
+        holonomic: false,
     };
     let before = scene.cost(&band);
     let after = scene.optimize(&mut band, 10);
@@ -177,5 +232,30 @@ proptest! {
         prop_assert!(c.vx_mps <= 1.0 + 1e-9 && c.vx_mps >= -0.2 - 1e-9);
         prop_assert!(c.omega_rad_s.abs() <= 2.0 + 1e-9);
         prop_assert!((c.vx_mps - v).abs() <= 1.5 * 0.1 + 1e-9, "acceleration window");
+    }
+
+    #[test]
+    fn random_crowds_never_break_the_limits(
+        people in proptest::collection::vec((-1.0f64..5.0, -3.0f64..3.0, -1.5f64..1.5, -1.5f64..1.5), 0..12),
+        v in 0.0f64..1.0,
+    ) {
+        let mut forecast = Forecast::EMPTY;
+        forecast.dt_s = 0.4;
+        for (id, (x, y, vx, vy)) in people.into_iter().enumerate() {
+            let a = forecast.push_agent(id as u32, Vec2::new(x, y), 0.3).unwrap();
+            for k in 1..=12 {
+                let t = 0.4 * k as f64;
+                a.push(ForecastPoint { position: Vec2::new(x + vx * t, y + vy * t), sigma_m: 0.1 * t }).unwrap();
+            }
+        }
+        let mut t = planner();
+        let r = robot(0.0, 0.0, Vec2::new(4.0, 0.0), v);
+        for _ in 0..3 {
+            let c = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &wall_image());
+            prop_assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
+            prop_assert!(c.vx_mps <= 1.0 + 1e-9 && c.vx_mps >= -0.2 - 1e-9);
+            prop_assert!(c.omega_rad_s.abs() <= 2.0 + 1e-9);
+            prop_assert!((c.vx_mps - v).abs() <= 1.5 * 0.1 + 1e-9, "acceleration window");
+        }
     }
 }
