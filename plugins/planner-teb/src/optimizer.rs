@@ -118,6 +118,13 @@ enum Term {
     Time(usize),
 }
 
+impl Term {
+    /// Residuals of the form `max(0, ·)`: zero while the constraint holds.
+    fn is_hinge(&self) -> bool {
+        !matches!(self, Term::Via(_) | Term::Kinematics(_) | Term::Time(_))
+    }
+}
+
 impl Scene<'_> {
     fn terms(&self, n: usize, out: &mut Vec<(Term, Vec<usize>)>) {
         out.clear();
@@ -231,6 +238,11 @@ impl Scene<'_> {
     pub fn cost(&self, b: &Band) -> f64 {
         let mut terms = Vec::new();
         self.terms(b.poses.len(), &mut terms);
+        self.cost_of(&terms, b)
+    }
+
+    /// Σ r² over `terms` (built for `b`'s size).
+    fn cost_of(&self, terms: &[(Term, Vec<usize>)], b: &Band) -> f64 {
         let mut r = [0.0; 2];
         terms
             .iter()
@@ -251,17 +263,37 @@ impl Scene<'_> {
         let mut terms = Vec::new();
         self.terms(n, &mut terms);
         let mut lambda = 1e-2;
-        let mut cost = self.cost(band);
+        let mut cost = self.cost_of(&terms, band);
+        let mut hess: Vec<f64> = Vec::new();
         for _ in 0..iterations {
-            // Normal equations JᵀJ δ = −Jᵀr, assembled sparsely (lower triangle).
-            let mut hess: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+            // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (at most
+            // 160 × 160), handed to the sparse Cholesky as its non-zeros.
+            hess.clear();
+            hess.resize(nv * nv, 0.0);
             let mut grad = vec![0.0; nv];
             let mut r0 = [0.0; 2];
             let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
             for (t, vars) in &terms {
                 let m = self.eval(t, band, &mut r0);
+                // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
+                if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
+                    continue;
+                }
                 let mut jac: Vec<(usize, [f64; 2])> = Vec::with_capacity(vars.len());
+                // A pedestrian term on segment k reads the intervals before k only through
+                // their sum (the segment's start time): one derivative serves them all.
+                let shared_before = match *t {
+                    Term::Pedestrian(k, _) => Some(dt_var(n, k)),
+                    _ => None,
+                };
+                let mut shared: Option<[f64; 2]> = None;
                 for &v in vars {
+                    if let (Some(end), Some(d)) = (shared_before, shared) {
+                        if v >= dt_var(n, 0) && v < end {
+                            jac.push((v, d));
+                            continue;
+                        }
+                    }
                     let x = get(band, v);
                     let h = 1e-5 * x.abs().max(1.0);
                     set(band, v, x + h);
@@ -270,6 +302,9 @@ impl Scene<'_> {
                     self.eval(t, band, &mut rm);
                     set(band, v, x);
                     let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+                    if shared_before.is_some_and(|end| v >= dt_var(n, 0) && v < end) {
+                        shared = Some(d);
+                    }
                     if d[0] != 0.0 || d[1] != 0.0 {
                         jac.push((v, d));
                     }
@@ -280,18 +315,23 @@ impl Scene<'_> {
                     }
                     for (vb, db) in &jac[..=a] {
                         let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
-                        let key = if va >= vb { (*va, *vb) } else { (*vb, *va) };
-                        *hess.entry(key).or_insert(0.0) += s;
+                        let (i, j) = if va >= vb { (*va, *vb) } else { (*vb, *va) };
+                        hess[i * nv + j] += s;
                     }
                 }
             }
             let mut accepted = false;
             for _ in 0..12 {
-                let mut triplets: Vec<Triplet<usize, usize, f64>> =
-                    hess.iter().map(|(&(i, j), &v)| Triplet::new(i, j, v)).collect();
-                for d in 0..nv {
-                    let diag = hess.get(&(d, d)).copied().unwrap_or(0.0);
-                    triplets.push(Triplet::new(d, d, lambda * (diag + 1e-6) + 1e-9));
+                let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::new();
+                for i in 0..nv {
+                    for j in 0..i {
+                        let v = hess[i * nv + j];
+                        if v != 0.0 {
+                            triplets.push(Triplet::new(i, j, v));
+                        }
+                    }
+                    let diag = hess[i * nv + i];
+                    triplets.push(Triplet::new(i, i, diag + lambda * (diag + 1e-6) + 1e-9));
                 }
                 let Ok(h) = SparseColMat::<usize, f64>::try_new_from_triplets(nv, nv, &triplets) else {
                     break;
@@ -316,7 +356,7 @@ impl Scene<'_> {
                 for pose in &mut trial.poses {
                     pose.theta_rad = normalize_angle(pose.theta_rad);
                 }
-                let c = self.cost(&trial);
+                let c = self.cost_of(&terms, &trial);
                 if c.is_finite() && c < cost {
                     *band = trial;
                     cost = c;
