@@ -1,20 +1,31 @@
 //! teb's feasibility check, continuous in time: when a band's beginning first puts the robot's
-//! disc on an obstacle or on a forecast person at the band's own time.
+//! disc on an obstacle or on a forecast person at the band's own time — the person's disc
+//! widened by `sigma_scale` forecast σ, so that a robot does not wait where a person who is
+//! forecast to pass beside it may well walk.
 
 use socnav_core::distance_field::DistanceField;
 use socnav_core::Forecast;
 
 use crate::band::Band;
 
+/// What [`first_collision_s`] checks against.
+pub struct Feasibility<'a> {
+    /// How much of the band is checked, s.
+    pub lookahead_s: f64,
+    /// The robot's radius, m.
+    pub radius_m: f64,
+    /// Static clearance.
+    pub field: &'a DistanceField,
+    /// People.
+    pub forecast: &'a Forecast,
+    /// A person's disc grows by this many σ of their forecast.
+    pub sigma_scale: f64,
+}
+
 /// When, within the first `lookahead_s` of `band` (sampled every 5 cm and every 50 ms), the
 /// robot's disc first touches an obstacle or a forecast person; `None` when it never does.
-pub fn first_collision_s(
-    band: &Band,
-    lookahead_s: f64,
-    radius_m: f64,
-    field: &DistanceField,
-    forecast: &Forecast,
-) -> Option<f64> {
+pub fn first_collision_s(band: &Band, check: &Feasibility<'_>) -> Option<f64> {
+    let Feasibility { lookahead_s, radius_m, field, forecast, sigma_scale } = *check;
     let mut t0_s = 0.0;
     for (k, &dt_s) in band.dts.iter().enumerate() {
         if t0_s >= lookahead_s {
@@ -28,10 +39,10 @@ pub fn first_collision_s(
             if t_s > lookahead_s + 1e-9 {
                 return None;
             }
-            let hits_person = forecast
-                .as_slice()
-                .iter()
-                .any(|q| p.distance(q.at(t_s, forecast.dt_s).position) < radius_m + q.radius_m);
+            let hits_person = forecast.as_slice().iter().any(|q| {
+                let f = q.at(t_s, forecast.dt_s);
+                p.distance(f.position) < radius_m + q.radius_m + sigma_scale * f.sigma_m
+            });
             if field.distance_m(p) < radius_m || hits_person {
                 return Some(t_s);
             }
@@ -57,8 +68,39 @@ mod tests {
         }
         let standing = Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] };
         let field = DistanceField::default();
-        let t = first_collision_s(&standing, 4.0, 0.3, &field, &forecast).expect("a collision");
+        let mut check = Feasibility {
+            lookahead_s: 4.0,
+            radius_m: 0.3,
+            field: &field,
+            forecast: &forecast,
+            sigma_scale: 0.0,
+        };
+        let t = first_collision_s(&standing, &check).expect("a collision");
         assert!((t - 2.4).abs() <= 0.05 + 1e-9, "{t}");
-        assert_eq!(first_collision_s(&standing, 2.0, 0.3, &field, &forecast), None);
+        check.lookahead_s = 2.0;
+        assert_eq!(first_collision_s(&standing, &check), None);
+    }
+
+    #[test]
+    fn an_uncertain_forecast_widens_the_person() {
+        let mut forecast = Forecast::EMPTY;
+        forecast.dt_s = 0.4;
+        // Forecast to pass 0.8 m beside the robot (0.2 m clear), σ 0.5 m from the first step.
+        let a = forecast.push_agent(1, Vec2::new(3.0, 0.8), 0.3).unwrap();
+        for k in 1..=12 {
+            a.push(ForecastPoint { position: Vec2::new(3.0 - 0.4 * k as f64, 0.8), sigma_m: 0.5 }).unwrap();
+        }
+        let standing = Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] };
+        let field = DistanceField::default();
+        let mut check = Feasibility {
+            lookahead_s: 4.0,
+            radius_m: 0.3,
+            field: &field,
+            forecast: &forecast,
+            sigma_scale: 0.0,
+        };
+        assert_eq!(first_collision_s(&standing, &check), None);
+        check.sigma_scale = 1.0;
+        assert!(first_collision_s(&standing, &check).is_some());
     }
 }

@@ -65,6 +65,9 @@ pub struct TebParams {
     /// The chosen band's first this-many seconds must be free of collisions with obstacles and
     /// forecast people (teb's `feasibility_check_no_poses`, in time), s.
     pub feasibility_check_lookahead_s: f64,
+    /// In that check, a person's disc grows by this many σ of their forecast (0: the mean
+    /// forecast only, as teb).
+    pub feasibility_check_sigma_scale: f64,
 }
 
 impl Default for TebParams {
@@ -98,6 +101,7 @@ impl Default for TebParams {
             selection_cost_hysteresis: 0.7,
             xy_goal_tolerance: 0.2,
             feasibility_check_lookahead_s: 1.5,
+            feasibility_check_sigma_scale: 0.0,
         }
     }
 }
@@ -136,6 +140,7 @@ impl TebParams {
             ("xy_goal_tolerance", p.xy_goal_tolerance),
             ("selection_cost_hysteresis", p.selection_cost_hysteresis),
             ("feasibility_check_lookahead_s", p.feasibility_check_lookahead_s),
+            ("feasibility_check_sigma_scale", p.feasibility_check_sigma_scale),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));

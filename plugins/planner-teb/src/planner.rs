@@ -9,7 +9,7 @@ use socnav_core::{
 
 use crate::band::{plan_path, point_at, Band};
 use crate::candidates::{escape_bands, plan_candidates, warm_start};
-use crate::feasibility::first_collision_s;
+use crate::feasibility::{first_collision_s, Feasibility};
 use crate::optimizer::Scene;
 use crate::params::TebParams;
 
@@ -129,7 +129,14 @@ impl KinematicPlanner for TebPlanner {
         // soft-constraint optimum may still cut through a wall or a person.
         let check_s = p.feasibility_check_lookahead_s;
         let collides = |band: &Band, field: &DistanceField| {
-            first_collision_s(band, check_s, robot.radius_m, field, input.forecast)
+            let check = Feasibility {
+                lookahead_s: check_s,
+                radius_m: robot.radius_m,
+                field,
+                forecast: input.forecast,
+                sigma_scale: p.feasibility_check_sigma_scale,
+            };
+            first_collision_s(band, &check)
         };
         let mut escaping = false;
         let mut chosen = optimised.iter().position(|(_, b)| collides(b, &self.field).is_none());
