@@ -42,6 +42,20 @@ pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i]
 }
 
+/// The circle crossing `base` with `n` people on a circle of radius `max(4, 0.3·n)` m, the
+/// robot crossing it from bottom to top.
+pub(crate) fn circle_crossing_with(base: &Scenario, n: usize) -> Scenario {
+    let mut scenario = base.clone();
+    let radius = (0.3 * n as f64).max(4.0);
+    if let Some(c) = scenario.pedestrians.circle.as_mut() {
+        c.count = n;
+        c.radius_m = radius;
+    }
+    scenario.robot.start = [0.0, -radius];
+    scenario.robot.goal = [0.0, radius];
+    scenario
+}
+
 /// Runs the benchmark for each crowd size.
 pub fn run(pedestrian_counts: &[usize], ticks: usize) -> Result<Vec<BenchRow>, RunError> {
     let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
@@ -49,14 +63,7 @@ pub fn run(pedestrian_counts: &[usize], ticks: usize) -> Result<Vec<BenchRow>, R
     let registry = builtin_registry();
     let mut rows = Vec::new();
     for &n in pedestrian_counts {
-        let mut scenario = base.clone();
-        let radius = (0.3 * n as f64).max(4.0);
-        if let Some(c) = scenario.pedestrians.circle.as_mut() {
-            c.count = n;
-            c.radius_m = radius;
-        }
-        scenario.robot.start = [0.0, -radius];
-        scenario.robot.goal = [0.0, radius];
+        let scenario = circle_crossing_with(&base, n);
         let mut exec = Executor::from_config(&cfg, &registry)?;
         let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
         let mut obs = Box::<Observation>::default();

@@ -17,7 +17,7 @@ use socnav_core::{Executor, KinematicInput, Observation, PipelineConfig, Velocit
 use socnav_sim::episode::steps_per_tick;
 use socnav_sim::{Scenario, World};
 
-use crate::bench::percentile;
+use crate::bench::{circle_crossing_with, percentile};
 use crate::{builtin_registry, RunError, DEFAULT_PIPELINE_TOML, DEFAULT_SCENARIO_TOML};
 
 /// One crowd size's figures.
@@ -51,14 +51,7 @@ pub fn run(
     let mut teb = registry.build_kinematic(&teb_cfg.kinematic)?;
     let mut rows = Vec::new();
     for &n in obstacle_counts {
-        let mut scenario = base.clone();
-        let radius = (0.3 * n as f64).max(4.0);
-        if let Some(c) = scenario.pedestrians.circle.as_mut() {
-            c.count = n;
-            c.radius_m = radius;
-        }
-        scenario.robot.start = [0.0, -radius];
-        scenario.robot.goal = [0.0, radius];
+        let scenario = circle_crossing_with(&base, n);
         let mut exec = Executor::from_config(&cfg, &registry)?;
         let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
         let mut obs = Box::<Observation>::default();

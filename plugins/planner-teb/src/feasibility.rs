@@ -57,24 +57,33 @@ mod tests {
     use super::*;
     use socnav_core::{ForecastPoint, Pose2, Vec2};
 
-    #[test]
-    fn a_person_walking_into_a_standing_robot_is_found_at_the_time_of_contact() {
+    /// A person walking from `start` along −x at 1 m/s (0.4 s steps), σ fixed at `sigma_m`.
+    fn walking_left(start: Vec2, sigma_m: f64) -> Forecast {
         let mut forecast = Forecast::EMPTY;
         forecast.dt_s = 0.4;
-        // From 3 m away at 1 m/s: touches the 0.6 m of radii after 2.4 s.
-        let a = forecast.push_agent(1, Vec2::new(3.0, 0.0), 0.3).unwrap();
+        let a = forecast.push_agent(1, start, 0.3).unwrap();
         for k in 1..=12 {
-            a.push(ForecastPoint { position: Vec2::new(3.0 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
+            a.push(ForecastPoint { position: start - Vec2::new(0.4 * k as f64, 0.0), sigma_m }).unwrap();
         }
-        let standing = Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] };
-        let field = DistanceField::default();
-        let mut check = Feasibility {
-            lookahead_s: 4.0,
-            radius_m: 0.3,
-            field: &field,
-            forecast: &forecast,
-            sigma_scale: 0.0,
-        };
+        forecast
+    }
+
+    /// A 0.3 m robot standing at the origin for 4 s.
+    fn standing_robot() -> Band {
+        Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] }
+    }
+
+    /// The check over 4 s, people's discs not widened.
+    fn four_seconds_of<'a>(field: &'a DistanceField, forecast: &'a Forecast) -> Feasibility<'a> {
+        Feasibility { lookahead_s: 4.0, radius_m: 0.3, field, forecast, sigma_scale: 0.0 }
+    }
+
+    #[test]
+    fn a_person_walking_into_a_standing_robot_is_found_at_the_time_of_contact() {
+        // From 3 m away at 1 m/s: touches the 0.6 m of radii after 2.4 s.
+        let forecast = walking_left(Vec2::new(3.0, 0.0), 0.0);
+        let (standing, field) = (standing_robot(), DistanceField::default());
+        let mut check = four_seconds_of(&field, &forecast);
         let t = first_collision_s(&standing, &check).expect("a collision");
         assert!((t - 2.4).abs() <= 0.05 + 1e-9, "{t}");
         check.lookahead_s = 2.0;
@@ -83,22 +92,10 @@ mod tests {
 
     #[test]
     fn an_uncertain_forecast_widens_the_person() {
-        let mut forecast = Forecast::EMPTY;
-        forecast.dt_s = 0.4;
-        // Forecast to pass 0.8 m beside the robot (0.2 m clear), σ 0.5 m from the first step.
-        let a = forecast.push_agent(1, Vec2::new(3.0, 0.8), 0.3).unwrap();
-        for k in 1..=12 {
-            a.push(ForecastPoint { position: Vec2::new(3.0 - 0.4 * k as f64, 0.8), sigma_m: 0.5 }).unwrap();
-        }
-        let standing = Band { poses: vec![Pose2::new(0.0, 0.0, 0.0); 2], dts: vec![4.0] };
-        let field = DistanceField::default();
-        let mut check = Feasibility {
-            lookahead_s: 4.0,
-            radius_m: 0.3,
-            field: &field,
-            forecast: &forecast,
-            sigma_scale: 0.0,
-        };
+        // Forecast to pass 0.8 m beside the robot (0.2 m clear), σ 0.5 m.
+        let forecast = walking_left(Vec2::new(3.0, 0.8), 0.5);
+        let (standing, field) = (standing_robot(), DistanceField::default());
+        let mut check = four_seconds_of(&field, &forecast);
         assert_eq!(first_collision_s(&standing, &check), None);
         check.sigma_scale = 1.0;
         assert!(first_collision_s(&standing, &check).is_some());

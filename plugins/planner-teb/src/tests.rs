@@ -56,6 +56,32 @@ fn command(
     out
 }
 
+/// Adds person `id` walking from `start` at `velocity` to `forecast` (0.4 s steps, 4.8 s), σ
+/// growing from `sigma0_m` at `sigma_growth_mps`.
+fn push_walker(
+    forecast: &mut Forecast,
+    id: u32,
+    start: Vec2,
+    velocity: Vec2,
+    sigma0_m: f64,
+    sigma_growth_mps: f64,
+) {
+    forecast.dt_s = 0.4;
+    let a = forecast.push_agent(id, start, 0.3).unwrap();
+    for k in 1..=12 {
+        let t = 0.4 * k as f64;
+        a.push(ForecastPoint { position: start + velocity * t, sigma_m: sigma0_m + sigma_growth_mps * t })
+            .unwrap();
+    }
+}
+
+/// One person walking from `start` at `velocity`, σ 0.
+fn walker(start: Vec2, velocity: Vec2) -> Forecast {
+    let mut forecast = Forecast::EMPTY;
+    push_walker(&mut forecast, 1, start, velocity, 0.0, 0.0);
+    forecast
+}
+
 fn wall_image() -> OccupancyImage {
     let mut img = OccupancyImage::EMPTY;
     img.reshape(60, 60, 0.1, Vec2::new(-1.0, -3.0)).unwrap();
@@ -98,13 +124,8 @@ fn band_goes_around_a_static_obstacle() {
 #[test]
 fn band_keeps_clear_of_a_crossing_pedestrian_at_the_bands_time() {
     let mut t = planner();
-    let mut forecast = Forecast::EMPTY;
-    forecast.dt_s = 0.4;
     // Crossing from (1.5, -2) upwards at 1 m/s: at the line y = 0 after 2 s.
-    let a = forecast.push_agent(1, Vec2::new(1.5, -2.0), 0.3).unwrap();
-    for k in 1..=12 {
-        a.push(ForecastPoint { position: Vec2::new(1.5, -2.0 + 0.4 * k as f64), sigma_m: 0.0 }).unwrap();
-    }
+    let forecast = walker(Vec2::new(1.5, -2.0), Vec2::new(0.0, 1.0));
     let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.8);
     let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
     let worst = worst_gap_m(&t, &forecast);
@@ -123,13 +144,8 @@ fn worst_gap_m(t: &TebPlanner, forecast: &Forecast) -> f64 {
 #[test]
 fn band_passes_an_oncoming_pedestrian_to_one_side() {
     let mut t = planner();
-    let mut forecast = Forecast::EMPTY;
-    forecast.dt_s = 0.4;
     // Walking head-on down the robot's line at 1 m/s, from 4 m ahead.
-    let a = forecast.push_agent(1, Vec2::new(4.0, 0.0), 0.3).unwrap();
-    for k in 1..=12 {
-        a.push(ForecastPoint { position: Vec2::new(4.0 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
-    }
+    let forecast = walker(Vec2::new(4.0, 0.0), Vec2::new(-1.0, 0.0));
     let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.8);
     let plan = plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0));
     let cmd = command(&mut t, &r, &plan, &forecast, &OccupancyImage::EMPTY);
@@ -155,13 +171,8 @@ fn a_holonomic_base_is_commanded_sideways_without_turning_first() {
 #[test]
 fn a_person_about_to_walk_into_a_stopped_robot_is_escaped() {
     let mut t = planner();
-    let mut forecast = Forecast::EMPTY;
-    forecast.dt_s = 0.4;
     // Someone 1.2 m ahead walking straight at the robot, which stands on its plan's line.
-    let a = forecast.push_agent(1, Vec2::new(1.5, 0.0), 0.3).unwrap();
-    for k in 1..=12 {
-        a.push(ForecastPoint { position: Vec2::new(1.5 - 0.4 * k as f64, 0.0), sigma_m: 0.0 }).unwrap();
-    }
+    let forecast = walker(Vec2::new(1.5, 0.0), Vec2::new(-1.0, 0.0));
     let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.0);
     let cmd =
         command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
@@ -206,11 +217,7 @@ fn degenerate_inputs_give_finite_commands() {
     assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
     // A pedestrian standing on the goal.
     let mut forecast = Forecast::EMPTY;
-    forecast.dt_s = 0.4;
-    let a = forecast.push_agent(1, Vec2::new(2.0, 0.0), 0.3).unwrap();
-    for _ in 0..12 {
-        a.push(ForecastPoint { position: Vec2::new(2.0, 0.0), sigma_m: 0.1 }).unwrap();
-    }
+    push_walker(&mut forecast, 1, Vec2::new(2.0, 0.0), Vec2::ZERO, 0.1, 0.0);
     let c = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(2.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
     assert!(c.vx_mps.is_finite() && c.omega_rad_s.is_finite());
 }
@@ -240,13 +247,8 @@ proptest! {
         v in 0.0f64..1.0,
     ) {
         let mut forecast = Forecast::EMPTY;
-        forecast.dt_s = 0.4;
         for (id, (x, y, vx, vy)) in people.into_iter().enumerate() {
-            let a = forecast.push_agent(id as u32, Vec2::new(x, y), 0.3).unwrap();
-            for k in 1..=12 {
-                let t = 0.4 * k as f64;
-                a.push(ForecastPoint { position: Vec2::new(x + vx * t, y + vy * t), sigma_m: 0.1 * t }).unwrap();
-            }
+            push_walker(&mut forecast, id as u32, Vec2::new(x, y), Vec2::new(vx, vy), 0.0, 0.1);
         }
         let mut t = planner();
         let r = robot(0.0, 0.0, Vec2::new(4.0, 0.0), v);
