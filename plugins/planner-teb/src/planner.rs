@@ -184,10 +184,12 @@ impl KinematicPlanner for TebPlanner {
         });
         self.command_from_first_segment(&band, robot, out)?;
 
-        // An escape band is not a plan to the goal, and a band whose first segment collapsed
-        // onto a robot at rest is a local minimum warm starting would keep: start afresh.
-        let first_step_m = band.poses[0].position.distance(band.poses[1].position);
-        let stuck = robot.forward_speed_mps().abs() < 0.05 && first_step_m < 0.02 && length_m > 0.5;
+        // An escape band is not a plan to the goal, and a band that leaves a robot at rest
+        // standing (its first segment collapsed onto the robot, or pointing backwards where
+        // the base may not reverse) is a local minimum warm starting would keep: start afresh.
+        let stuck = robot.forward_speed_mps().abs() < 0.05
+            && Vec2::new(out.vx_mps, out.vy_mps).norm() < 0.01
+            && length_m > 0.5;
         self.previous = (!escaping && !stuck).then_some(band);
         Ok(())
     }
@@ -262,7 +264,19 @@ impl TebPlanner {
             Kinematics::Unicycle => {
                 let v0 = robot.forward_speed_mps();
                 let v = (d.x / dt).clamp(-p.max_vel_x_backwards, p.max_vel_x).clamp(v0 - dv, v0 + dv);
-                VelocityCmd::unicycle(v, w)
+                // A band that starts backwards on a base that may not reverse: turn on the spot
+                // towards where the band goes (its first pose 0.2 m away), which is what its
+                // first segment cannot say.
+                let reverse_forbidden = d.x < 0.0 && p.max_vel_x_backwards <= 0.0;
+                let ahead = band.poses.iter().find(|q| q.position.distance(a.position) > 0.2);
+                match ahead {
+                    Some(q) if reverse_forbidden => {
+                        let bearing = (q.position - a.position).rotated(-a.theta_rad).angle();
+                        let turn = (2.0 * bearing).clamp(-p.max_vel_theta, p.max_vel_theta);
+                        VelocityCmd::unicycle(v, turn)
+                    }
+                    _ => VelocityCmd::unicycle(v, w),
+                }
             }
         };
         if !(out.vx_mps.is_finite() && out.vy_mps.is_finite() && out.omega_rad_s.is_finite()) {
@@ -275,4 +289,34 @@ impl TebPlanner {
 
 fn polyline_length_m(path: &[Vec2]) -> f64 {
     path.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use socnav_core::config::PipelineInfo;
+    use socnav_core::{Pose2, RobotState, StageKind};
+
+    #[test]
+    fn a_band_starting_backwards_turns_a_base_that_may_not_reverse_on_the_spot() {
+        let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+        let body = "plugin = \"teb\"\nmax_vel_x = 1.0\nmax_vel_theta = 2.0\nmax_vel_x_backwards = 0.0";
+        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
+        let planner = TebPlanner::from_config(&cfg).unwrap();
+        // The first segment steps 5 cm back without turning; the band then goes ahead-left.
+        let band = Band {
+            poses: vec![
+                Pose2::new(0.0, 0.0, 0.0),
+                Pose2::new(-0.05, 0.0, 0.0),
+                Pose2::new(0.1, 0.5, 1.2),
+                Pose2::new(0.3, 1.0, 1.2),
+            ],
+            dts: vec![0.5; 3],
+        };
+        let robot = RobotState { pose: Pose2::new(0.0, 0.0, 0.0), ..Default::default() };
+        let mut out = VelocityCmd::ZERO;
+        planner.command_from_first_segment(&band, &robot, &mut out).unwrap();
+        assert!(out.vx_mps.abs() < 1e-12, "{out:?}");
+        assert!(out.omega_rad_s > 1.0, "turns left, towards the band: {out:?}");
+    }
 }

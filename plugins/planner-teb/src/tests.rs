@@ -13,9 +13,16 @@ use crate::optimizer::Scene;
 use crate::{TebParams, TebPlanner};
 
 fn planner() -> TebPlanner {
+    planner_with("")
+}
+
+/// The test base's limits plus `extra` TOML lines.
+fn planner_with(extra: &str) -> TebPlanner {
     let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-    let body = "plugin = \"teb\"\nmax_vel_x = 1.0\nmax_vel_theta = 2.0\nacc_lim_x = 1.5\nacc_lim_theta = 4.0";
-    TebPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap()).unwrap()
+    let body = format!(
+        "plugin = \"teb\"\nmax_vel_x = 1.0\nmax_vel_theta = 2.0\nacc_lim_x = 1.5\nacc_lim_theta = 4.0\n{extra}"
+    );
+    TebPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap()).unwrap()
 }
 
 fn plan_to(from: Vec2, to: Vec2) -> LocalPlan {
@@ -153,6 +160,23 @@ fn band_passes_an_oncoming_pedestrian_to_one_side() {
     let side_m = t.band().unwrap().poses.iter().map(|p| p.position.y.abs()).fold(0.0, f64::max);
     assert!(side_m > 0.5, "the band stays on the line: {side_m} m");
     assert!(cmd.omega_rad_s.abs() > 0.05, "the robot does not start turning: {cmd:?}");
+}
+
+#[test]
+fn a_robot_facing_away_from_its_plan_turns_on_the_spot() {
+    let mut t = planner_with("max_vel_x_backwards = 0.0");
+    // Facing −x at rest, the plan going +x: the band starts backwards, which the base may not.
+    let r = RobotState { pose: Pose2::new(0.0, 0.0, 3.0), ..robot(0.0, 0.0, Vec2::new(5.0, 0.0), 0.0) };
+    for _ in 0..3 {
+        let cmd = command(
+            &mut t,
+            &r,
+            &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)),
+            &Forecast::EMPTY,
+            &OccupancyImage::EMPTY,
+        );
+        assert!(cmd.vx_mps.abs() < 1e-9 && cmd.omega_rad_s.abs() > 1.0, "{cmd:?}");
+    }
 }
 
 #[test]
