@@ -1,13 +1,8 @@
 //! The `socnav` binary as a user runs it.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn socnav() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
-    c.current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".."));
-    c
-}
+use common::socnav;
 
 #[test]
 fn run_json_has_the_documented_keys() {

@@ -1,24 +1,12 @@
 //! The CNN-CNP as a user meets it: `socnav demos` for both kinds of demonstrations, spec
 //! errors with file and line, and `configs/pipelines/cnp_dwa.toml` reaching the goal.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use common::{repo, run_seed_one, socnav, temp_dir};
 
-fn socnav() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
-    c.current_dir(repo());
-    c
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("socnav-cnp-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn temp(name: &str) -> std::path::PathBuf {
+    temp_dir("cnp", name)
 }
 
 fn manifest(dir: &std::path::Path) -> serde_json::Value {
@@ -86,18 +74,7 @@ fn a_spec_error_names_file_line_and_key() {
 
 #[test]
 fn cnp_dwa_reaches_the_goal_on_the_frontal_approach() {
-    let out = socnav()
-        .args([
-            "run",
-            "configs/pipelines/cnp_dwa.toml",
-            "--scenario",
-            "configs/scenarios/frontal_approach.toml",
-        ])
-        .args(["--seed", "1", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = run_seed_one("configs/pipelines/cnp_dwa.toml", "configs/scenarios/frontal_approach.toml");
     assert_eq!(v["success"], true, "{v}");
     assert_eq!(v["collisions"], 0, "{v}");
 }

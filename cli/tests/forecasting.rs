@@ -2,18 +2,11 @@
 //! `../shared/data/eth_ucy`, beside the checkout), `configs/pipelines/lstm_dwa.toml`, and the
 //! errors when ONNX Runtime or the model is missing.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn socnav() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
-    c.current_dir(repo());
-    c
-}
+use common::{repo, run_seed_one, socnav};
 
 fn eth_ucy() -> PathBuf {
     let dir = repo().join("../shared/data/eth_ucy");
@@ -50,13 +43,7 @@ fn forecast_eval_prints_a_table_for_one_scene() {
 
 #[test]
 fn lstm_dwa_pipeline_runs_an_episode() {
-    let out = socnav()
-        .args(["run", "configs/pipelines/lstm_dwa.toml", "--scenario", "configs/scenarios/crossing.toml"])
-        .args(["--seed", "1", "--json"])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = run_seed_one("configs/pipelines/lstm_dwa.toml", "configs/scenarios/crossing.toml");
     assert_eq!(v["success"], true, "{v}");
     assert_eq!(v["collisions"], 0, "{v}");
 }

@@ -3,11 +3,15 @@
 //! the restart policy brings it back, a launch after `kill -9` works, and two pipelines run
 //! side by side without crosstalk.
 
+mod common;
+
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
+
+use common::{repo, socnav};
 
 /// These tests start many processes each; one at a time keeps a 2-core machine responsive
 /// enough for the real-time ones.
@@ -17,21 +21,8 @@ fn serial() -> std::sync::MutexGuard<'static, ()> {
     SERIAL.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn socnav() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_socnav"));
-    c.current_dir(repo());
-    c
-}
-
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("socnav-mp-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::temp_dir("mp", name)
 }
 
 /// The default pipeline renamed (its services are named after it) with a `[transport]` table.

@@ -22,7 +22,6 @@ pub struct TebPlanner {
     path: Vec<Vec2>,
     via: Vec<Vec2>,
     relevant: Vec<usize>,
-    last_cost: f64,
     escape_heading_rad: Option<f64>,
 }
 
@@ -43,14 +42,8 @@ impl TebPlanner {
             path: Vec::new(),
             via: Vec::new(),
             relevant: Vec::new(),
-            last_cost: f64::NAN,
             escape_heading_rad: None,
         })
-    }
-
-    /// Cost of the band chosen last tick.
-    pub fn last_cost(&self) -> f64 {
-        self.last_cost
     }
 
     /// The band chosen last tick.
@@ -168,16 +161,14 @@ impl KinematicPlanner for TebPlanner {
             let latest = (0..optimised.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
             chosen = free_escape.or(latest.filter(|&i| times[i] > standing_s));
         }
-        let Some((cost, band)) = chosen.map(|i| optimised.swap_remove(i)) else {
+        let Some((_, band)) = chosen.map(|i| optimised.swap_remove(i)) else {
             // Standing still is the least bad: brake as hard as allowed, plan afresh next cycle.
             let v0 = robot.forward_speed_mps();
             let dv = p.acc_lim_x * self.period_s.max(0.05);
             *out = VelocityCmd::unicycle(v0.signum() * (v0.abs() - dv).max(0.0), 0.0);
             self.previous = None;
-            self.last_cost = f64::INFINITY;
             return Ok(());
         };
-        self.last_cost = cost;
         self.escape_heading_rad = escaping.then(|| {
             let n = band.poses.len();
             (band.poses[n - 1].position - band.poses[0].position).angle()

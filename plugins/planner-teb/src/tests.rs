@@ -89,6 +89,11 @@ fn walker(start: Vec2, velocity: Vec2) -> Forecast {
     forecast
 }
 
+/// The command towards a plan from the origin to `to`, with nobody and nothing around.
+fn command_in_the_open(t: &mut TebPlanner, r: &RobotState, to: Vec2) -> VelocityCmd {
+    command(t, r, &plan_to(Vec2::ZERO, to), &Forecast::EMPTY, &OccupancyImage::EMPTY)
+}
+
 fn wall_image() -> OccupancyImage {
     let mut img = OccupancyImage::EMPTY;
     img.reshape(60, 60, 0.1, Vec2::new(-1.0, -3.0)).unwrap();
@@ -105,13 +110,7 @@ fn wall_image() -> OccupancyImage {
 fn straight_line_drives_forward() {
     let mut t = planner();
     let r = robot(0.0, 0.0, Vec2::new(5.0, 0.0), 0.5);
-    let cmd = command(
-        &mut t,
-        &r,
-        &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)),
-        &Forecast::EMPTY,
-        &OccupancyImage::EMPTY,
-    );
+    let cmd = command_in_the_open(&mut t, &r, Vec2::new(3.0, 0.0));
     assert!(cmd.vx_mps > 0.4 && cmd.omega_rad_s.abs() < 0.05, "{cmd:?}");
 }
 
@@ -168,13 +167,7 @@ fn a_robot_facing_away_from_its_plan_turns_on_the_spot() {
     // Facing −x at rest, the plan going +x: the band starts backwards, which the base may not.
     let r = RobotState { pose: Pose2::new(0.0, 0.0, 3.0), ..robot(0.0, 0.0, Vec2::new(5.0, 0.0), 0.0) };
     for _ in 0..3 {
-        let cmd = command(
-            &mut t,
-            &r,
-            &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)),
-            &Forecast::EMPTY,
-            &OccupancyImage::EMPTY,
-        );
+        let cmd = command_in_the_open(&mut t, &r, Vec2::new(3.0, 0.0));
         assert!(cmd.vx_mps.abs() < 1e-9 && cmd.omega_rad_s.abs() > 1.0, "{cmd:?}");
     }
 }
@@ -186,8 +179,7 @@ fn a_holonomic_base_is_commanded_sideways_without_turning_first() {
         kinematics: socnav_core::Kinematics::Holonomic,
         ..robot(0.0, 0.0, Vec2::new(0.0, 3.0), 0.0)
     };
-    let plan = plan_to(Vec2::ZERO, Vec2::new(0.0, 3.0));
-    let cmd = command(&mut t, &r, &plan, &Forecast::EMPTY, &OccupancyImage::EMPTY);
+    let cmd = command_in_the_open(&mut t, &r, Vec2::new(0.0, 3.0));
     assert!(cmd.vy_mps > 0.1 && cmd.vx_mps.abs() < 0.05, "{cmd:?}");
     assert!(Vec2::new(cmd.vx_mps, cmd.vy_mps).norm() <= 1.5 * 0.1 + 1e-9, "acceleration window: {cmd:?}");
 }
