@@ -5,7 +5,7 @@ use socnav_core::{normalize_angle, LocalPlan, Pose2, Vec2};
 
 /// Poses `poses[0..n]` (the first is the robot, the last the local goal) and the time
 /// `dts[k]` between poses `k` and `k + 1`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Band {
     /// The poses.
     pub poses: Vec<Pose2>,

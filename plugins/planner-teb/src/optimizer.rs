@@ -104,6 +104,39 @@ fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) 
     (dir * d.norm() / dt.max(1e-3), normalize_angle(b.theta_rad - a.theta_rad) / dt.max(1e-3))
 }
 
+/// The terms of a band and the variables each reads, flat, so that rebuilding them for
+/// another band reuses the same memory.
+#[derive(Clone, Debug, Default)]
+struct TermList {
+    terms: Vec<(Term, std::ops::Range<usize>)>,
+    vars: Vec<usize>,
+}
+
+impl TermList {
+    fn clear(&mut self) {
+        self.terms.clear();
+        self.vars.clear();
+    }
+
+    fn push(&mut self, term: Term, vars: impl IntoIterator<Item = usize>) {
+        let start = self.vars.len();
+        self.vars.extend(vars);
+        self.terms.push((term, start..self.vars.len()));
+    }
+}
+
+/// Buffers [`Scene::optimize`] reuses from call to call (the planner keeps one), so that a
+/// cycle does not allocate them anew for every band and iteration.
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    list: TermList,
+    jac: Vec<(usize, [f64; 2])>,
+    grad: Vec<f64>,
+    hess: Vec<f64>,
+    triplets: Vec<Triplet<usize, usize, f64>>,
+    trial: Band,
+}
+
 /// One group of residuals and the variables it reads.
 #[derive(Clone, Debug)]
 enum Term {
@@ -126,41 +159,40 @@ impl Term {
 }
 
 impl Scene<'_> {
-    fn terms(&self, n: usize, out: &mut Vec<(Term, Vec<usize>)>) {
+    fn terms(&self, n: usize, out: &mut TermList) {
         out.clear();
         let pv = |i: usize| (0..3).filter_map(move |c| pose_var(n, i, c));
         let times = |i: usize| (0..i).map(move |k| dt_var(n, k));
         for i in 1..n - 1 {
-            out.push((Term::Via(i), pv(i).collect()));
+            out.push(Term::Via(i), pv(i));
             if self.field.has_obstacles() {
-                out.push((Term::Obstacle(i), pv(i).take(2).collect()));
+                out.push(Term::Obstacle(i), pv(i).take(2));
             }
         }
         if self.field.has_obstacles() {
             for k in 0..n - 1 {
-                out.push((Term::ObstacleBetween(k), pv(k).take(2).chain(pv(k + 1).take(2)).collect()));
+                out.push(Term::ObstacleBetween(k), pv(k).take(2).chain(pv(k + 1).take(2)));
             }
         }
         for k in 0..n - 1 {
             for &j in self.relevant {
-                let vars = pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)).collect();
-                out.push((Term::Pedestrian(k, j), vars));
+                out.push(Term::Pedestrian(k, j), pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)));
             }
         }
         for k in 0..n - 1 {
-            let vars: Vec<usize> = pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]).collect();
-            out.push((Term::Velocity(k), vars.clone()));
+            out.push(Term::Velocity(k), pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]));
             if !self.holonomic {
-                out.push((Term::Kinematics(k), vars));
+                out.push(Term::Kinematics(k), pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]));
             }
-            out.push((Term::Time(k), vec![dt_var(n, k)]));
+            out.push(Term::Time(k), [dt_var(n, k)]);
         }
         for k in 0..n.saturating_sub(2) {
-            let vars =
-                pv(k).chain(pv(k + 1)).chain(pv(k + 2)).chain([dt_var(n, k), dt_var(n, k + 1)]).collect();
-            out.push((Term::Acceleration(k), vars));
+            out.push(
+                Term::Acceleration(k),
+                pv(k).chain(pv(k + 1)).chain(pv(k + 2)).chain([dt_var(n, k), dt_var(n, k + 1)]),
+            );
         }
-        out.push((Term::StartAcceleration, pv(1).chain([dt_var(n, 0)]).collect()));
+        out.push(Term::StartAcceleration, pv(1).chain([dt_var(n, 0)]));
     }
 
     fn eval(&self, t: &Term, b: &Band, r: &mut [f64; 2]) -> usize {
@@ -236,13 +268,13 @@ impl Scene<'_> {
 
     /// Σ r² over every term.
     pub fn cost(&self, b: &Band) -> f64 {
-        let mut terms = Vec::new();
-        self.terms(b.poses.len(), &mut terms);
-        self.cost_of(&terms, b)
+        let mut list = TermList::default();
+        self.terms(b.poses.len(), &mut list);
+        self.cost_of(&list.terms, b)
     }
 
     /// Σ r² over `terms` (built for `b`'s size).
-    fn cost_of(&self, terms: &[(Term, Vec<usize>)], b: &Band) -> f64 {
+    fn cost_of(&self, terms: &[(Term, std::ops::Range<usize>)], b: &Band) -> f64 {
         let mut r = [0.0; 2];
         terms
             .iter()
@@ -253,33 +285,36 @@ impl Scene<'_> {
             .sum()
     }
 
-    /// Runs `iterations` Levenberg–Marquardt steps on `band`; returns the final cost.
-    pub fn optimize(&self, band: &mut Band, iterations: usize) -> f64 {
+    /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
+    /// final cost.
+    pub fn optimize(&self, band: &mut Band, iterations: usize, ws: &mut Workspace) -> f64 {
+        let Workspace { list, jac, grad, hess, triplets, trial } = ws;
         let n = band.poses.len();
+        self.terms(n, list);
+        let terms = &list.terms;
         if n < 3 {
-            return self.cost(band);
+            return self.cost_of(terms, band);
         }
         let nv = pose_vars(n) + (n - 1);
-        let mut terms = Vec::new();
-        self.terms(n, &mut terms);
         let mut lambda = 1e-2;
-        let mut cost = self.cost_of(&terms, band);
-        let mut hess: Vec<f64> = Vec::new();
+        let mut cost = self.cost_of(terms, band);
         for _ in 0..iterations {
             // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (at most
             // 160 × 160), handed to the sparse Cholesky as its non-zeros.
             hess.clear();
             hess.resize(nv * nv, 0.0);
-            let mut grad = vec![0.0; nv];
+            grad.clear();
+            grad.resize(nv, 0.0);
             let mut r0 = [0.0; 2];
             let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
-            for (t, vars) in &terms {
+            for (t, range) in terms {
+                let vars = &list.vars[range.clone()];
                 let m = self.eval(t, band, &mut r0);
                 // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
                 if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
                     continue;
                 }
-                let mut jac: Vec<(usize, [f64; 2])> = Vec::with_capacity(vars.len());
+                jac.clear();
                 // A pedestrian term on segment k reads the intervals before k only through
                 // their sum (the segment's start time): one derivative serves them all.
                 let shared_before = match *t {
@@ -322,7 +357,7 @@ impl Scene<'_> {
             }
             let mut accepted = false;
             for _ in 0..12 {
-                let mut triplets: Vec<Triplet<usize, usize, f64>> = Vec::new();
+                triplets.clear();
                 for i in 0..nv {
                     for j in 0..i {
                         let v = hess[i * nv + j];
@@ -333,7 +368,7 @@ impl Scene<'_> {
                     let diag = hess[i * nv + i];
                     triplets.push(Triplet::new(i, i, diag + lambda * (diag + 1e-6) + 1e-9));
                 }
-                let Ok(h) = SparseColMat::<usize, f64>::try_new_from_triplets(nv, nv, &triplets) else {
+                let Ok(h) = SparseColMat::<usize, f64>::try_new_from_triplets(nv, nv, triplets) else {
                     break;
                 };
                 let Ok(llt) = h.sp_cholesky(Side::Lower) else {
@@ -342,12 +377,12 @@ impl Scene<'_> {
                 };
                 let mut step = Mat::<f64>::from_fn(nv, 1, |i, _| -grad[i]);
                 llt.solve_in_place(step.as_mut());
-                let mut trial = band.clone();
+                trial.clone_from(band);
                 for v in 0..nv {
                     let s = step[(v, 0)];
                     if s.is_finite() {
-                        let x = get(&trial, v);
-                        set(&mut trial, v, x + s);
+                        let x = get(trial, v);
+                        set(trial, v, x + s);
                     }
                 }
                 for dt in &mut trial.dts {
@@ -356,9 +391,9 @@ impl Scene<'_> {
                 for pose in &mut trial.poses {
                     pose.theta_rad = normalize_angle(pose.theta_rad);
                 }
-                let c = self.cost_of(&terms, &trial);
+                let c = self.cost_of(terms, trial);
                 if c.is_finite() && c < cost {
-                    *band = trial;
+                    band.clone_from(trial);
                     cost = c;
                     lambda = (lambda / 3.0).max(1e-7);
                     accepted = true;

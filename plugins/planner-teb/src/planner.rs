@@ -10,7 +10,7 @@ use socnav_core::{
 use crate::band::{plan_path, point_at, Band};
 use crate::candidates::{escape_bands, plan_candidates, warm_start};
 use crate::feasibility::{first_collision_s, Feasibility};
-use crate::optimizer::Scene;
+use crate::optimizer::{Scene, Workspace};
 use crate::params::TebParams;
 
 /// The Timed Elastic Band planner.
@@ -22,6 +22,7 @@ pub struct TebPlanner {
     path: Vec<Vec2>,
     via: Vec<Vec2>,
     relevant: Vec<usize>,
+    workspace: Workspace,
     escape_heading_rad: Option<f64>,
 }
 
@@ -42,6 +43,7 @@ impl TebPlanner {
             path: Vec::new(),
             via: Vec::new(),
             relevant: Vec::new(),
+            workspace: Workspace::default(),
             escape_heading_rad: None,
         })
     }
@@ -205,26 +207,26 @@ impl TebPlanner {
     /// teb's outer loop on `band`: resize, spread the via-points along `via_path`, run
     /// Levenberg–Marquardt. Returns the final cost.
     fn optimise(&mut self, band: &mut Band, via_path: &[Vec2], input: &KinematicInput<'_>) -> f64 {
-        let p = &self.params;
+        let Self { params: p, field, via, relevant, workspace, .. } = self;
         let robot = input.robot;
         let length_m = polyline_length_m(via_path);
         let mut cost = f64::INFINITY;
         for _ in 0..p.no_outer_iterations {
             band.resize(p.dt_ref, p.dt_hysteresis, p.min_samples, p.max_samples);
             let n = band.poses.len();
-            self.via.clear();
-            self.via.extend((0..n).map(|i| point_at(via_path, length_m * i as f64 / (n - 1) as f64)));
+            via.clear();
+            via.extend((0..n).map(|i| point_at(via_path, length_m * i as f64 / (n - 1) as f64)));
             let scene = Scene {
                 p,
-                field: &self.field,
+                field,
                 forecast: input.forecast,
-                relevant: &self.relevant,
+                relevant,
                 radius_m: robot.radius_m,
                 start_velocity: (robot.forward_speed_mps(), robot.omega_rad_s),
-                via: &self.via,
+                via,
                 holonomic: robot.kinematics == Kinematics::Holonomic,
             };
-            cost = scene.optimize(band, p.no_inner_iterations);
+            cost = scene.optimize(band, p.no_inner_iterations, workspace);
         }
         cost
     }

@@ -214,7 +214,7 @@ fn optimisation_lowers_the_cost() {
         holonomic: false,
     };
     let before = scene.cost(&band);
-    let after = scene.optimize(&mut band, 10);
+    let after = scene.optimize(&mut band, 10, &mut crate::optimizer::Workspace::default());
     assert!(after < before, "{after} ≥ {before}");
 }
 
