@@ -238,20 +238,20 @@ pub fn write_outputs(
     let summary = summarize(rows);
     let json =
         serde_json::json!({ "pipeline": pipeline, "suite": suite, "episodes": rows, "summary": summary });
-    let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over episodes; n = episodes where a metric is defined.\n\n| metric |");
+    let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over the episodes where a metric is defined (the last column says which: safety and social metrics count every episode, collisions and timeouts included).\n\n| metric |");
     let groups: Vec<&String> = summary.keys().collect();
     for g in &groups {
         md.push_str(&format!(" {g} |"));
     }
-    md.push_str("\n|---|");
-    md.push_str(&"---|".repeat(groups.len()));
+    md.push_str(" averaged over |\n|---|");
+    md.push_str(&"---|".repeat(groups.len() + 1));
     md.push('\n');
-    for m in SocialMetrics::NAMES {
+    for (m, over) in SocialMetrics::NAMES.iter().zip(SocialMetrics::AVERAGED_OVER) {
         md.push_str(&format!("| {m} |"));
         for g in &groups {
-            md.push_str(&format!(" {} |", fmt_stat(&summary[*g][m])));
+            md.push_str(&format!(" {} |", fmt_stat(&summary[*g][*m])));
         }
-        md.push('\n');
+        md.push_str(&format!(" {over} |\n"));
     }
     let paths = vec![dir.join("episodes.csv"), dir.join("results.json"), dir.join("summary.md")];
     std::fs::write(&paths[0], csv)?;

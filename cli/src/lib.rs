@@ -34,6 +34,7 @@ pub fn builtin_registry() -> Registry {
     socnav_forecast_lstm::register(&mut r);
     socnav_social_goal::register(&mut r);
     socnav_social_cnp::register(&mut r);
+    socnav_social_expert::register(&mut r);
     socnav_planner_dwa::register(&mut r);
     socnav_planner_crowd::register(&mut r);
     socnav_planner_teb::register(&mut r);

@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
 use crate::messages::{CheckFinite, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
+use crate::privileged::Simulation;
 use crate::registry::Registry;
 use crate::stage::{
     Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
@@ -185,7 +186,13 @@ impl Executor {
 
     /// Runs perception → forecaster → social → kinematic on one observation.
     pub fn tick(&mut self, obs: &Observation) -> TickReport {
-        match self.run_stages(obs) {
+        self.tick_with(obs, None)
+    }
+
+    /// [`Self::tick`], handing the social planner privileged access to the running
+    /// `simulation` when there is one (see [`crate::privileged`]).
+    pub fn tick_with(&mut self, obs: &Observation, simulation: Option<&dyn Simulation>) -> TickReport {
+        match self.run_stages(obs, simulation) {
             Ok(()) => TickReport { cmd: self.slots.cmd, fault: None },
             Err(fault) => {
                 self.slots.cmd = VelocityCmd::ZERO;
@@ -194,13 +201,17 @@ impl Executor {
         }
     }
 
-    fn run_stages(&mut self, obs: &Observation) -> Result<(), StageFault> {
+    fn run_stages(
+        &mut self,
+        obs: &Observation,
+        simulation: Option<&dyn Simulation>,
+    ) -> Result<(), StageFault> {
         let Self { pipeline, slots, timings } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
         run_perception(&mut *pipeline.perception, &mut timings[0], obs, perceived)?;
         run_forecaster(&mut *pipeline.forecaster, &mut timings[1], &obs.robot, &perceived.tracks, forecast)?;
-        let social_in =
-            SocialInput { robot: &obs.robot, tracks: &perceived.tracks, forecast, image: &perceived.image };
+        let social_in = SocialInput::new(&obs.robot, &perceived.tracks, forecast, &perceived.image)
+            .with_simulation(simulation);
         run_social(&mut *pipeline.social, &mut timings[2], &social_in, plan)?;
         let kin_in = KinematicInput {
             robot: &obs.robot,
@@ -277,6 +288,11 @@ pub trait Controller {
     fn reset(&mut self);
     /// One tick: the command for this observation, and the fault if the robot had to stop.
     fn tick(&mut self, obs: &Observation) -> TickReport;
+    /// One tick inside the simulator, which stages may use through privileged access. A
+    /// controller whose stages run elsewhere cannot pass it on and ticks as [`Self::tick`].
+    fn tick_in_simulation(&mut self, obs: &Observation, _simulation: &dyn Simulation) -> TickReport {
+        self.tick(obs)
+    }
     /// Per-stage timing so far, in `StageKind::ALL` order (zeros when not measured here).
     fn timings(&self) -> [StageTiming; 4] {
         [StageTiming::default(); 4]
@@ -292,6 +308,9 @@ impl Controller for Executor {
     }
     fn tick(&mut self, obs: &Observation) -> TickReport {
         Executor::tick(self, obs)
+    }
+    fn tick_in_simulation(&mut self, obs: &Observation, simulation: &dyn Simulation) -> TickReport {
+        Executor::tick_with(self, obs, Some(simulation))
     }
     fn timings(&self) -> [StageTiming; 4] {
         self.timings

@@ -5,6 +5,7 @@
 //! - [`messages`]: the plain-data, fixed-capacity messages that flow between stages. They are
 //!   `#[repr(C)]` and `Copy` so the same bytes can cross a thread, a process or a C ABI.
 //! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
+//! - [`privileged`]: what only a simulation can give a stage (the true world, rolled forward).
 //! - [`registry`]: named plugin factories.
 //! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
 //! - [`distance_field`]: clearance to static obstacles from an occupancy image.
@@ -19,6 +20,7 @@ pub mod executor;
 pub mod geometry;
 pub mod kalman;
 pub mod messages;
+pub mod privileged;
 pub mod registry;
 pub mod stage;
 
@@ -26,6 +28,7 @@ pub use config::{ConfigError, PipelineConfig, StageConfig};
 pub use executor::{Executor, FaultKind, StageFault, TickReport};
 pub use geometry::{normalize_angle, Pose2, Vec2};
 pub use messages::*;
+pub use privileged::{Simulation, SimulationFork};
 pub use registry::{LibraryLoader, PluginInfo, Registry};
 pub use stage::{
     Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,

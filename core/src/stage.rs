@@ -13,6 +13,7 @@
 use crate::messages::{
     Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks, VelocityCmd,
 };
+use crate::privileged::Simulation;
 
 /// Which of the four stages a plugin implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -86,7 +87,7 @@ pub trait Forecaster: Send {
 }
 
 /// What the social planner sees each tick.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy)]
 pub struct SocialInput<'a> {
     /// The robot's state and goal.
     pub robot: &'a RobotState,
@@ -96,6 +97,38 @@ pub struct SocialInput<'a> {
     pub forecast: &'a Forecast,
     /// Ego-centred image of the static surroundings.
     pub image: &'a OccupancyImage,
+    /// Privileged access to the running simulation: `Some` only when the episode runs
+    /// in-process in the simulator (see [`crate::privileged`]); `None` on a robot, in a stage
+    /// process and behind the plugin C ABI.
+    pub simulation: Option<&'a dyn Simulation>,
+}
+
+impl<'a> SocialInput<'a> {
+    /// The input of a stage that sees only what a robot sees (no [`Self::simulation`]).
+    pub fn new(
+        robot: &'a RobotState,
+        tracks: &'a Tracks,
+        forecast: &'a Forecast,
+        image: &'a OccupancyImage,
+    ) -> Self {
+        Self { robot, tracks, forecast, image, simulation: None }
+    }
+
+    /// The same input with privileged access to `simulation`.
+    pub fn with_simulation(self, simulation: Option<&'a dyn Simulation>) -> Self {
+        Self { simulation, ..self }
+    }
+}
+
+impl std::fmt::Debug for SocialInput<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SocialInput")
+            .field("robot", self.robot)
+            .field("tracks", &self.tracks.count)
+            .field("forecast", &self.forecast.count)
+            .field("simulation", &self.simulation.is_some())
+            .finish_non_exhaustive()
+    }
 }
 
 /// Produces a timed local plan that is socially appropriate.

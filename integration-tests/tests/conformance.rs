@@ -123,8 +123,7 @@ fn run_social(
     let mut outputs = Vec::new();
     for ((o, p), f) in obs.iter().zip(per).zip(fc) {
         let mut out = Box::<LocalPlan>::default();
-        s.plan(&SocialInput { robot: &o.robot, tracks: &p.tracks, forecast: f, image: &p.image }, &mut out)
-            .unwrap();
+        s.plan(&SocialInput::new(&o.robot, &p.tracks, f, &p.image), &mut out).unwrap();
         assert!(out.count >= 1);
         let pts = out.as_slice();
         assert!(pts.windows(2).all(|w| w[1].t_s > w[0].t_s), "waypoints are timed in order");
@@ -134,11 +133,7 @@ fn run_social(
     // At the goal: a plan without NaN.
     let at_goal = RobotState { goal: obs[0].robot.pose.position, ..obs[0].robot };
     let mut out = Box::<LocalPlan>::default();
-    s.plan(
-        &SocialInput { robot: &at_goal, tracks: &per[0].tracks, forecast: &fc[0], image: &per[0].image },
-        &mut out,
-    )
-    .unwrap();
+    s.plan(&SocialInput::new(&at_goal, &per[0].tracks, &fc[0], &per[0].image), &mut out).unwrap();
     assert!(out.as_slice().iter().all(|q| q.position.is_finite()));
     outputs
 }
@@ -154,12 +149,7 @@ fn run_kinematic(
     let mut outputs = Vec::new();
     for ((o, p), f) in obs.iter().zip(per).zip(fc) {
         let mut plan = Box::<LocalPlan>::default();
-        social
-            .plan(
-                &SocialInput { robot: &o.robot, tracks: &p.tracks, forecast: f, image: &p.image },
-                &mut plan,
-            )
-            .unwrap();
+        social.plan(&SocialInput::new(&o.robot, &p.tracks, f, &p.image), &mut plan).unwrap();
         let mut out = VelocityCmd::ZERO;
         let input = KinematicInput {
             robot: &o.robot,

@@ -121,7 +121,7 @@ pub fn run_episode_with(
         let mut fault = None;
         if step % every == 0 {
             world.observe(&mut obs);
-            let report = executor.tick(&obs);
+            let report = executor.tick_in_simulation(&obs, &world);
             ticks += 1;
             cmd = report.cmd;
             if let Some(f) = report.fault {

@@ -6,6 +6,7 @@
 //! - [`pedestrians`]: Social Force Model and ORCA crowds.
 //! - [`lidar`]: a 360° planar lidar by ray casting.
 //! - [`world`]: the simulation state and its step; builds each tick's [`Observation`].
+//! - [`fork`]: privileged access — a copy of the world a stage may roll forward.
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
 //! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
 //!   top-down picture and an animated replay.
@@ -17,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod episode;
+pub mod fork;
 pub mod lidar;
 pub mod map;
 pub mod metrics;

@@ -135,13 +135,8 @@ impl World {
     /// Advances the world by one scenario step under `cmd`.
     pub fn step(&mut self, cmd: &VelocityCmd) {
         let dt = self.scenario.scenario.dt_s;
-        let robot = self.scenario.scenario.robot_visible.then(|| Neighbour {
-            position: self.robot.pose.position,
-            velocity: self.robot.world_velocity(),
-            radius_m: self.robot.radius_m,
-        });
-        self.crowd.step(robot, &self.map, self.time_s, dt);
-        self.robot.step(cmd, dt);
+        let visible = self.scenario.scenario.robot_visible;
+        step_bodies(&mut self.crowd, &mut self.robot, &self.map, visible, self.time_s, dt, cmd);
         self.steps += 1;
         self.time_s = self.steps as f64 * dt;
     }
@@ -182,6 +177,26 @@ impl World {
     pub fn robot_at_goal(&self) -> bool {
         self.robot.pose.position.distance(self.goal) <= self.scenario.robot.goal_tolerance_m
     }
+}
+
+/// One simulation step of the moving bodies: the crowd reacts to the robot where it is now
+/// (when `robot_visible`), then the robot follows `cmd`. The world and its forks share it.
+pub(crate) fn step_bodies(
+    crowd: &mut Crowd,
+    robot: &mut RobotBody,
+    map: &StaticMap,
+    robot_visible: bool,
+    time_s: f64,
+    dt_s: f64,
+    cmd: &VelocityCmd,
+) {
+    let seen = robot_visible.then(|| Neighbour {
+        position: robot.pose.position,
+        velocity: robot.world_velocity(),
+        radius_m: robot.radius_m,
+    });
+    crowd.step(seen, map, time_s, dt_s);
+    robot.step(cmd, dt_s);
 }
 
 pub(crate) fn new_pedestrian(

@@ -296,12 +296,13 @@ fn step<S: Service>(
             obs.with_latest(|o| {
                 per.with_latest(|p| {
                     fc.with_latest(|f| {
-                        let input = SocialInput {
-                            robot: &o.payload.robot,
-                            tracks: &p.payload.tracks,
-                            forecast: &f.payload,
-                            image: &p.payload.image,
-                        };
+                        // A stage process has no simulator to give privileged access to.
+                        let input = SocialInput::new(
+                            &o.payload.robot,
+                            &p.payload.tracks,
+                            &f.payload,
+                            &p.payload.image,
+                        );
                         if let Err(fault) = run_social(&mut **s, timing, &input, &mut e.payload) {
                             e.fault = FaultWire::from_fault(&fault);
                         }

@@ -173,9 +173,7 @@ pub unsafe extern "C" fn step_social(
             )
         };
         // SAFETY: the input pointers are valid for the call.
-        let input = unsafe {
-            SocialInput { robot: &*i.robot, tracks: &*i.tracks, forecast: &*i.forecast, image: &*i.image }
-        };
+        let input = unsafe { SocialInput::new(&*i.robot, &*i.tracks, &*i.forecast, &*i.image) };
         s.plan(&input, out)
     })
 }

@@ -36,7 +36,7 @@ fn plan(planner: &mut CnpPlanner, tracks: &Tracks, forecast: &Forecast) -> Local
     let robot = robot();
     let image = OccupancyImage::EMPTY;
     let mut out = LocalPlan::default();
-    planner.plan(&SocialInput { robot: &robot, tracks, forecast, image: &image }, &mut out).unwrap();
+    planner.plan(&SocialInput::new(&robot, tracks, forecast, &image), &mut out).unwrap();
     out
 }
 

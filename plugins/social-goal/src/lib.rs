@@ -174,11 +174,7 @@ mod tests {
             RobotState { pose: Pose2::new(0.0, 0.0, 0.0), goal: Vec2::new(0.0, 2.0), ..Default::default() };
         let (tracks, forecast, image) = (Tracks::EMPTY, Forecast::EMPTY, OccupancyImage::EMPTY);
         let mut plan = LocalPlan::EMPTY;
-        g.plan(
-            &SocialInput { robot: &robot, tracks: &tracks, forecast: &forecast, image: &image },
-            &mut plan,
-        )
-        .unwrap();
+        g.plan(&SocialInput::new(&robot, &tracks, &forecast, &image), &mut plan).unwrap();
         assert_eq!(plan.count, 6);
         assert_eq!(plan.points[0].position, Vec2::new(0.0, 0.5));
         assert_eq!(plan.last().unwrap().position, Vec2::new(0.0, 2.0));
@@ -186,11 +182,7 @@ mod tests {
         // At the goal: every waypoint is the goal, no NaN.
         let at_goal =
             RobotState { pose: Pose2::new(0.0, 2.0, 0.3), goal: Vec2::new(0.0, 2.0), ..Default::default() };
-        g.plan(
-            &SocialInput { robot: &at_goal, tracks: &tracks, forecast: &forecast, image: &image },
-            &mut plan,
-        )
-        .unwrap();
+        g.plan(&SocialInput::new(&at_goal, &tracks, &forecast, &image), &mut plan).unwrap();
         assert!(plan.as_slice().iter().all(|p| p.position == Vec2::new(0.0, 2.0) && p.heading_rad == 0.3));
     }
 }

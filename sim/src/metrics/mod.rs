@@ -12,6 +12,7 @@
 //! - `min_ped_dist_m`: min over frames and pedestrians of ‖p_robot − p_ped‖ − r_robot − r_ped
 //!   (edge to edge; negative while overlapping); `None` when there was nobody.
 
+pub mod maneuver;
 mod social;
 
 pub use social::{time_to_collision, SocialMetrics, INTIMATE_M, PERSONAL_M};

@@ -24,6 +24,11 @@
 //! | `social_work` | Σ_k Σ_j ‖f_SFM(robot → j)‖·dt, the Helbing–Molnár repulsion the robot exerts on people (SocNavBench's social work, m/s) |
 //! | `ped_deceleration_mps2` | mean over frames and people within 2 m of the robot of max(0, −d‖u_j‖/dt) |
 //! | `angular_jerk_rad_s3` | mean of |ω_{k+1} − 2ω_k + ω_{k−1}| / dt² |
+//! | `early_deviation_m`, `maneuver_lead_s` | early maneuvers, see [`super::maneuver`] |
+//!
+//! Every metric is computed on every episode, collisions and timeouts included; where one is
+//! undefined it is NaN and left out of a summary's mean ([`SocialMetrics::AVERAGED_OVER`]
+//! says over which episodes each is averaged).
 
 use serde::Serialize;
 use socnav_core::Vec2;
@@ -80,6 +85,10 @@ pub struct SocialMetrics {
     pub ped_deceleration_mps2: f64,
     /// See the module table.
     pub angular_jerk_rad_s3: f64,
+    /// See [`super::maneuver`].
+    pub early_deviation_m: f64,
+    /// See [`super::maneuver`].
+    pub maneuver_lead_s: f64,
 }
 
 /// Hall's intimate-space radius, m.
@@ -117,7 +126,7 @@ pub fn time_to_collision(dp: Vec2, dv: Vec2, radii: f64) -> Option<f64> {
 
 impl SocialMetrics {
     /// Column names, in field order.
-    pub const NAMES: [&'static str; 23] = [
+    pub const NAMES: [&'static str; 25] = [
         "success",
         "human_collision",
         "obstacle_collision",
@@ -141,10 +150,46 @@ impl SocialMetrics {
         "social_work",
         "ped_deceleration_mps2",
         "angular_jerk_rad_s3",
+        "early_deviation_m",
+        "maneuver_lead_s",
     ];
 
+    /// Over which episodes a summary averages each metric (in [`Self::NAMES`] order): those
+    /// where it is defined.
+    pub const AVERAGED_OVER: [&'static str; 25] = {
+        const ALL: &str = "all episodes";
+        const PEOPLE: &str = "episodes with people";
+        [
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            "episodes that reached the goal",
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            PEOPLE,
+            ALL,
+            ALL,
+            "episodes where someone was on a collision course",
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            ALL,
+            "episodes where someone came within 4 s time to collision",
+            PEOPLE,
+        ]
+    };
+
     /// The values, in [`Self::NAMES`] order.
-    pub fn values(&self) -> [f64; 23] {
+    pub fn values(&self) -> [f64; 25] {
         [
             self.success,
             self.human_collision,
@@ -169,6 +214,8 @@ impl SocialMetrics {
             self.social_work,
             self.ped_deceleration_mps2,
             self.angular_jerk_rad_s3,
+            self.early_deviation_m,
+            self.maneuver_lead_s,
         ]
     }
 
@@ -235,6 +282,7 @@ impl SocialMetrics {
         }
         let n = frames.len().max(1) as f64;
         let nan_if_none = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        let (early_deviation_m, maneuver_lead_s) = super::maneuver::early_maneuver(rec);
         Self {
             success: head.success as u8 as f64,
             human_collision: (head.human_collisions > 0) as u8 as f64,
@@ -259,6 +307,8 @@ impl SocialMetrics {
             social_work,
             ped_deceleration_mps2: mean(&decel),
             angular_jerk_rad_s3: mean(&ang_jerk),
+            early_deviation_m,
+            maneuver_lead_s,
         }
     }
 }

@@ -165,3 +165,47 @@ fn collisions_and_path_ratio() {
     assert_eq!(m.spl, 0.0, "no success, no SPL");
     assert_eq!(SocialMetrics::NAMES.len(), m.values().len());
 }
+
+/// Robot from (0,0) to (8,0) at 1 m/s; a person walks at it from (8, 0) at 1 m/s, so the time
+/// to collision is (gap − 0.5) / 2 at frame k. The robot steps aside to `aside_m` at
+/// `swerve_at_s`.
+fn head_on(swerve_at_s: f64, aside_m: f64) -> Recording {
+    let frames = (0..=8)
+        .map(|k| {
+            let t = k as f64;
+            let y = if t >= swerve_at_s { aside_m } else { 0.0 };
+            let person = ped(1, 8.0 - t, 0.0, -1.0, 0.0);
+            frame(t, robot(t, y, 0.0, 1.0, 0.0, 0.0), vec![person])
+        })
+        .collect();
+    Recording { header: header([8.0, 0.0], vec![]), frames }
+}
+
+#[test]
+fn early_deviation_and_maneuver_lead_by_hand() {
+    // Gap at frame k: 8 − 2k, edge gap 7.5 − 2k; closing at 2 m/s → TTC (7.5 − 2k) / 2 < 4
+    // first at k = 0 (3.75 s): the robot has not deviated yet.
+    let late = SocialMetrics::compute(&head_on(2.0, 0.5));
+    assert_eq!(late.early_deviation_m, 0.0);
+    // Closest approach at k = 4 (robot at (4, 0.5), person at (4, 0)); deviation > 0.2 m
+    // from t = 2: a lead of 2 s.
+    assert_eq!(late.maneuver_lead_s, 2.0);
+    // Already 0.4 m aside at t = 0 (still on a collision course with radii 0.5: TTC 3.85 s):
+    // deviation 0.4 m when the threat appears.
+    let early = SocialMetrics::compute(&head_on(0.0, 0.4));
+    assert_eq!(early.early_deviation_m, 0.4);
+    assert_eq!(early.maneuver_lead_s, 4.0);
+    // Never aside: no lead.
+    let never = SocialMetrics::compute(&head_on(99.0, 0.5));
+    assert_eq!((never.early_deviation_m, never.maneuver_lead_s), (0.0, 0.0));
+}
+
+#[test]
+fn early_maneuver_metrics_are_undefined_without_people() {
+    let mut rec = straight_run();
+    for f in &mut rec.frames {
+        f.pedestrians.clear();
+    }
+    let m = SocialMetrics::compute(&rec);
+    assert!(m.early_deviation_m.is_nan() && m.maneuver_lead_s.is_nan());
+}

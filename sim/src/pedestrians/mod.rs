@@ -96,7 +96,7 @@ impl Pedestrian {
 }
 
 /// The crowd and the model that moves it.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct Crowd {
     /// The pedestrians, in id order.
     pub pedestrians: Vec<Pedestrian>,

@@ -41,7 +41,7 @@ impl Default for OrcaParams {
 }
 
 /// Reusable storage for one ORCA solve.
-#[derive(Default, Debug)]
+#[derive(Clone, Default, Debug)]
 pub struct OrcaScratch {
     lines: Vec<Line>,
     projected: Vec<Line>,

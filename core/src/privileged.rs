@@ -1,0 +1,43 @@
+//! Privileged simulator access: what only a simulation can give a stage.
+//!
+//! A real robot sees the world through its sensors. In simulation a stage may be handed more:
+//! the true state of every person and a private copy of the world it can roll forward under
+//! candidate commands, with people reacting to the robot as they would. That is what an
+//! *expert* (a demonstrator, an upper bound) needs, and nothing else should use it.
+//!
+//! The access is explicit and typed, never a global: the episode loop passes a
+//! [`Simulation`] into [`SocialInput::simulation`](crate::SocialInput::simulation) for the
+//! duration of one `plan` call. Outside an in-process simulation — a stage process over
+//! iceoryx2, a plugin library behind the C ABI, a real robot — the field is `None`, and a
+//! stage that needs it must fail with a clear [`StageError`](crate::StageError).
+
+use crate::geometry::Vec2;
+use crate::messages::{RobotState, Tracks, VelocityCmd};
+
+/// The running simulation, as a stage may see it during one call.
+pub trait Simulation {
+    /// A private copy of the world as it is now; stepping it never touches the real one.
+    fn fork(&self) -> Box<dyn SimulationFork + '_>;
+}
+
+/// A private copy of the world that can be stepped and rewound.
+pub trait SimulationFork {
+    /// Back to the state the fork was taken in.
+    fn rewind(&mut self);
+    /// Advances the copy by one simulation step with the robot commanded by `cmd` (the base's
+    /// limits apply, and people react to the robot when the scenario lets them see it).
+    fn step(&mut self, cmd: &VelocityCmd);
+    /// Hides the robot from the people of this copy (or shows it again, if the scenario lets
+    /// them see it): the counterfactual "what would they do without the robot".
+    fn set_robot_hidden(&mut self, hidden: bool);
+    /// The simulation step, s.
+    fn dt_s(&self) -> f64;
+    /// Seconds simulated since the fork was taken.
+    fn elapsed_s(&self) -> f64;
+    /// The robot's true state.
+    fn robot(&self) -> RobotState;
+    /// Every person in the scene now, true positions and velocities (no noise, no occlusion).
+    fn people(&self, out: &mut Tracks);
+    /// Distance from `p` to the nearest static obstacle, m (`f64::INFINITY` when there is none).
+    fn static_clearance_m(&self, p: Vec2) -> f64;
+}

@@ -1,0 +1,162 @@
+//! [`ExpertPlanner`]: each tick, every candidate (offset × speed) is rolled forward in a
+//! private copy of the simulated world and the cheapest one — with a consistency cost against
+//! last tick's plan — becomes the local plan (the rolled-out robot's own poses, so the plan is
+//! one the base can drive).
+
+use socnav_core::{
+    ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Tracks, Vec2,
+};
+use socnav_social_goal::grid_route::GridRouter;
+
+use crate::params::ExpertParams;
+use crate::rollout::{roll_out, Candidate, Counterfactual, Rollout};
+use crate::route::Route;
+
+/// The privileged expert.
+pub struct ExpertPlanner {
+    params: ExpertParams,
+    router: Box<GridRouter>,
+    waypoints: Vec<Vec2>,
+    route: Route,
+    people: Box<Tracks>,
+    trial: Rollout,
+    best: Rollout,
+    counterfactual: Counterfactual,
+    previous: Option<(f64, Vec<PlanPoint>)>,
+}
+
+impl std::fmt::Debug for ExpertPlanner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExpertPlanner").field("params", &self.params).finish_non_exhaustive()
+    }
+}
+
+/// The message of a plan call without privileged access.
+pub const NEEDS_SIMULATION: &str = "the `expert` social planner needs privileged simulator access: \
+run it in-process in the simulator (`socnav run`, `socnav eval`, `socnav demos`), not in a stage \
+process (`socnav launch`), as a plugin library or on a robot";
+
+impl ExpertPlanner {
+    /// Builds the stage from its TOML table.
+    pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let params: ExpertParams = cfg.parse()?;
+        params.validate(cfg)?;
+        Ok(Self::new(params))
+    }
+
+    /// The planner with validated `params`.
+    pub fn new(params: ExpertParams) -> Self {
+        Self {
+            params,
+            router: Box::default(),
+            waypoints: Vec::new(),
+            route: Route::default(),
+            people: Box::new(Tracks::EMPTY),
+            trial: Rollout::default(),
+            best: Rollout::default(),
+            counterfactual: Counterfactual::default(),
+            previous: None,
+        }
+    }
+
+    /// Mean distance, m, between a roll-out's poses at the plan times and last tick's plan at
+    /// the same absolute times (0 without a previous plan).
+    fn inconsistency_m(&self, now_s: f64, dt_s: f64, rollout: &Rollout) -> f64 {
+        let Some((t0, prev)) = &self.previous else { return 0.0 };
+        let (mut sum, mut n) = (0.0, 0usize);
+        for q in prev {
+            let rel = t0 + q.t_s - now_s;
+            if rel <= 0.0 {
+                continue;
+            }
+            let k = ((rel / dt_s).round() as usize).saturating_sub(1);
+            if let Some(pose) = rollout.poses.get(k) {
+                sum += pose.position.distance(q.position);
+                n += 1;
+            }
+        }
+        if n == 0 {
+            0.0
+        } else {
+            sum / n as f64
+        }
+    }
+}
+
+impl SocialPlanner for ExpertPlanner {
+    fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        let sim = input.simulation.ok_or_else(|| StageError::InvalidInput(NEEDS_SIMULATION.into()))?;
+        let robot = input.robot;
+        let from = robot.pose.position;
+        // The route around walls; from inside the inflated zone next to a wall, with less
+        // clearance, so the search can always leave its start cell.
+        for margin in [self.params.route_margin_m, 0.0] {
+            let clearance = robot.radius_m + margin;
+            self.router.route(input.image, from, robot.goal, clearance, &mut self.waypoints);
+            let stuck = self.waypoints.len() == 1 && self.waypoints[0].distance(from) < 0.05;
+            if !stuck {
+                break;
+            }
+        }
+        self.route.rebuild(from, &self.waypoints);
+        let mut fork = sim.fork();
+        let dt = fork.dt_s();
+        self.counterfactual.record(&self.params, &mut *fork, &mut self.people);
+        let mut best_cost = f64::INFINITY;
+        let offsets = self.params.offsets_m.clone();
+        let speeds = self.params.speed_fractions.clone();
+        for &offset_m in &offsets {
+            for &f in &speeds {
+                let c = Candidate { offset_m, speed_mps: f * self.params.max_speed_mps };
+                roll_out(
+                    &self.params,
+                    &mut *fork,
+                    &self.route,
+                    c,
+                    &self.counterfactual,
+                    &mut self.people,
+                    &mut self.trial,
+                );
+                let cost = self.trial.cost
+                    + self.params.w_consistency * self.inconsistency_m(robot.time_s, dt, &self.trial);
+                if std::env::var_os("EXPERT_DEBUG").is_some() {
+                    eprintln!(
+                        "t={:.1} d={offset_m} v={:.2} cost={cost:.3} coll={:?} end={:?}",
+                        robot.time_s,
+                        c.speed_mps,
+                        self.trial.collision_s,
+                        self.trial.poses.last().map(|p| p.position)
+                    );
+                }
+                if cost < best_cost {
+                    best_cost = cost;
+                    std::mem::swap(&mut self.trial, &mut self.best);
+                }
+            }
+        }
+        out.clear();
+        out.time_s = robot.time_s;
+        let mut last = robot.pose.position;
+        let mut heading = robot.pose.theta_rad;
+        for i in 1..=self.params.plan_points() {
+            let t_s = i as f64 * self.params.plan_dt_s;
+            let k =
+                ((t_s / dt).round() as usize).saturating_sub(1).min(self.best.poses.len().saturating_sub(1));
+            let position = self.best.poses.get(k).map_or(last, |p| p.position);
+            if position.distance(last) > 1e-3 {
+                heading = (position - last).angle();
+            }
+            out.push(PlanPoint { t_s, position, heading_rad: heading, sigma_m: self.params.sigma_m })?;
+            last = position;
+        }
+        let kept = self.previous.get_or_insert_with(|| (0.0, Vec::with_capacity(out.as_slice().len())));
+        kept.0 = robot.time_s;
+        kept.1.clear();
+        kept.1.extend_from_slice(out.as_slice());
+        Ok(())
+    }
+}

@@ -1,0 +1,64 @@
+//! The two metrics of the paper's claim, *early* social maneuvers, from a recording.
+//!
+//! The lateral offset `ℓ_k` is the robot's distance from the straight line start → goal at
+//! frame `k`. The threat at frame `k` is the smallest time to collision to any person at
+//! constant velocities (as `min_ttc_s`).
+//!
+//! | metric | definition |
+//! |---|---|
+//! | `early_deviation_m` | `ℓ_k` at the first frame whose threat drops below [`THREAT_TTC_S`] (NaN when it never does) |
+//! | `maneuver_lead_s` | time from the first frame with `ℓ_k` > [`DEVIATION_M`] to the frame of closest approach to any person; 0 when the robot had not deviated by then (NaN without people) |
+//!
+//! A robot that swerves at the last moment has `early_deviation_m ≈ 0` and a small lead; one
+//! that moves aside as soon as it sees the conflict coming has both large. Both read the
+//! straight line as the reference path, so in scenarios whose route must bend around walls
+//! (a blind corner) they include that bend.
+
+use socnav_core::Vec2;
+
+use super::social::time_to_collision;
+use crate::recording::Recording;
+
+/// Time to collision below which a person counts as a threat, s.
+pub const THREAT_TTC_S: f64 = 4.0;
+/// Lateral offset that counts as a maneuver, m.
+pub const DEVIATION_M: f64 = 0.2;
+
+/// `(early_deviation_m, maneuver_lead_s)` of `rec` (a recording ends at the goal).
+pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
+    let h = &rec.header;
+    let (start, goal) = (Vec2::from(h.robot_start), Vec2::from(h.goal));
+    let dir = (goal - start).normalized_or_zero();
+    let r = h.robot_radius_m;
+    let offset = |p: Vec2| dir.cross(p - start).abs();
+    let mut early = f64::NAN;
+    let mut first_deviation_s = None;
+    let mut closest: Option<(f64, f64)> = None; // (edge distance, time)
+    for f in &rec.frames {
+        let p = Vec2::new(f.robot.x, f.robot.y);
+        let v = Vec2::new(f.robot.vx, f.robot.vy);
+        let l = offset(p);
+        if first_deviation_s.is_none() && l > DEVIATION_M {
+            first_deviation_s = Some(f.t_s);
+        }
+        for ped in &f.pedestrians {
+            let q = Vec2::new(ped.x, ped.y);
+            let edge = p.distance(q) - r - ped.radius_m;
+            if closest.is_none_or(|(d, _)| edge < d) {
+                closest = Some((edge, f.t_s));
+            }
+            if early.is_nan() {
+                let ttc = time_to_collision(q - p, Vec2::new(ped.vx, ped.vy) - v, r + ped.radius_m);
+                if ttc.is_some_and(|t| t < THREAT_TTC_S) {
+                    early = l;
+                }
+            }
+        }
+    }
+    let lead = match (closest, first_deviation_s) {
+        (None, _) => f64::NAN,
+        (Some((_, t_close)), Some(t_dev)) if t_dev <= t_close => t_close - t_dev,
+        (Some(_), _) => 0.0,
+    };
+    (early, lead)
+}
