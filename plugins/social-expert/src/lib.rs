@@ -10,7 +10,10 @@
 //! base's limits and sums the cost terms of [`cost`]: route still to go, collisions, Hall's
 //! intimate and personal space, time to collision (a conflict resolved early costs less),
 //! wall clearance, the passing side (keep right), distance from last tick's plan
-//! (consistency), and the offset itself. The cheapest candidate's rolled-out poses are the plan.
+//! (consistency), and the offset itself, plus how much the robot makes people walk differently
+//! than they would without it (a counterfactual roll-out with the robot hidden). The cheapest
+//! candidate's timed reference is the plan; `plan-tracker` ([`tracker`]) executes it with the
+//! roll-outs' own [`tracking`] law, so what the expert predicted is what the base does.
 //!
 //! Without privileged access (a stage process, a plugin library, a robot) every tick fails
 //! with [`planner::NEEDS_SIMULATION`].
@@ -21,14 +24,23 @@ pub mod params;
 pub mod planner;
 pub mod rollout;
 pub mod route;
+pub mod tracker;
+pub mod tracking;
 
 pub use params::ExpertParams;
 pub use planner::ExpertPlanner;
 
 use socnav_core::{PluginInfo, Registry};
 
-/// Registers `expert`.
+/// Registers `expert` (social) and `plan-tracker` (kinematic).
 pub fn register(r: &mut Registry) {
+    r.add_kinematic(
+        PluginInfo::new::<tracker::TrackerParams>(
+            "plan-tracker",
+            "follows a timed plan with the expert's tracking law (no checks of its own: use it behind `expert`)",
+        ),
+        |cfg| Ok(Box::new(tracker::PlanTracker::from_config(cfg)?)),
+    );
     r.add_social(
         PluginInfo::new::<ExpertParams>(
             "expert",

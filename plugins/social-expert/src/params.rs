@@ -10,7 +10,8 @@ use socnav_core::{ConfigError, StageConfig, MAX_PLAN_POINTS};
 pub struct ExpertParams {
     /// How far each candidate is rolled forward in the copied world, s (0.5–10).
     pub horizon_s: f64,
-    /// Time between the written plan's waypoints, s (0.05–1).
+    /// Time between the written plan's waypoints, s (0.05–1; the simulation step makes the
+    /// executed plan match the roll-out exactly).
     pub plan_dt_s: f64,
     /// Length of the written plan, s (≤ `horizon_s`, at most 64 waypoints).
     pub plan_horizon_s: f64,
@@ -67,8 +68,8 @@ impl Default for ExpertParams {
     fn default() -> Self {
         Self {
             horizon_s: 4.0,
-            plan_dt_s: 0.25,
-            plan_horizon_s: 3.0,
+            plan_dt_s: 0.1,
+            plan_horizon_s: 4.0,
             offsets_m: vec![-1.8, -1.2, -0.8, -0.45, -0.2, 0.0, 0.2, 0.45, 0.8, 1.2, 1.8],
             speed_fractions: vec![0.0, 0.4, 0.7, 1.0],
             max_speed_mps: 1.0,
@@ -150,6 +151,15 @@ impl ExpertParams {
             in_range(cfg, key, w, 0.0, 1e6)?;
         }
         Ok(())
+    }
+
+    /// The tracking law of the roll-outs (and of the `plan-tracker` stage with the same values).
+    pub fn tracking_law(&self) -> crate::tracking::TrackingLaw {
+        crate::tracking::TrackingLaw {
+            lookahead_s: self.lookahead_s,
+            max_speed_mps: self.max_speed_mps,
+            max_omega_rad_s: self.max_omega_rad_s,
+        }
     }
 
     /// Waypoints in the written plan.

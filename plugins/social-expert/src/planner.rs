@@ -1,7 +1,7 @@
-//! [`ExpertPlanner`]: each tick, every candidate (offset × speed) is rolled forward in a
-//! private copy of the simulated world and the cheapest one — with a consistency cost against
-//! last tick's plan — becomes the local plan (the rolled-out robot's own poses, so the plan is
-//! one the base can drive).
+//! [`ExpertPlanner`]: each tick, every candidate (offset × speed, and pulling over) is rolled
+//! forward in a private copy of the simulated world and the cheapest one — with a consistency
+//! cost against last tick's plan — becomes the local plan: its timed reference, which
+//! `plan-tracker` follows with the same law the roll-out used.
 
 use socnav_core::{
     ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Tracks, Vec2,
@@ -59,7 +59,7 @@ impl ExpertPlanner {
         }
     }
 
-    /// Mean distance, m, between a roll-out's poses at the plan times and last tick's plan at
+    /// Mean distance, m, between a roll-out's reference at the plan times and last tick's plan at
     /// the same absolute times (0 without a previous plan).
     fn inconsistency_m(&self, now_s: f64, dt_s: f64, rollout: &Rollout) -> f64 {
         let Some((t0, prev)) = &self.previous else { return 0.0 };
@@ -70,8 +70,8 @@ impl ExpertPlanner {
                 continue;
             }
             let k = ((rel / dt_s).round() as usize).saturating_sub(1);
-            if let Some(pose) = rollout.poses.get(k) {
-                sum += pose.position.distance(q.position);
+            if let Some(position) = rollout.reference.get(k) {
+                sum += position.distance(q.position);
                 n += 1;
             }
         }
@@ -106,14 +106,24 @@ impl SocialPlanner for ExpertPlanner {
         let mut fork = sim.fork();
         let dt = fork.dt_s();
         self.counterfactual.record(&self.params, &mut *fork, &mut self.people);
+        let law = self.params.tracking_law();
         let mut best_cost = f64::INFINITY;
         let offsets = self.params.offsets_m.clone();
         let speeds = self.params.speed_fractions.clone();
-        for &offset_m in &offsets {
-            for &f in &speeds {
-                let c = Candidate { offset_m, speed_mps: f * self.params.max_speed_mps };
+        let pull_over_speed = 0.5 * self.params.max_speed_mps;
+        let candidates = offsets.iter().flat_map(|&offset_m| {
+            let cruise = speeds.iter().map(move |&f| (offset_m, f, false));
+            // Pulling over: aside at half speed, then wait.
+            let pull_over = (offset_m != 0.0).then_some((offset_m, 0.5, true));
+            cruise.chain(pull_over)
+        });
+        {
+            for (offset_m, f, pull_over) in candidates {
+                let speed_mps = if pull_over { pull_over_speed } else { f * self.params.max_speed_mps };
+                let c = Candidate { offset_m, speed_mps, pull_over };
                 roll_out(
                     &self.params,
+                    &law,
                     &mut *fork,
                     &self.route,
                     c,
@@ -123,15 +133,6 @@ impl SocialPlanner for ExpertPlanner {
                 );
                 let cost = self.trial.cost
                     + self.params.w_consistency * self.inconsistency_m(robot.time_s, dt, &self.trial);
-                if std::env::var_os("EXPERT_DEBUG").is_some() {
-                    eprintln!(
-                        "t={:.1} d={offset_m} v={:.2} cost={cost:.3} coll={:?} end={:?}",
-                        robot.time_s,
-                        c.speed_mps,
-                        self.trial.collision_s,
-                        self.trial.poses.last().map(|p| p.position)
-                    );
-                }
                 if cost < best_cost {
                     best_cost = cost;
                     std::mem::swap(&mut self.trial, &mut self.best);
@@ -140,13 +141,15 @@ impl SocialPlanner for ExpertPlanner {
         }
         out.clear();
         out.time_s = robot.time_s;
+        // The plan is the chosen candidate's timed reference: what the tracking law followed in
+        // the roll-out, and what `plan-tracker` follows on the real base.
         let mut last = robot.pose.position;
         let mut heading = robot.pose.theta_rad;
+        let reference = &self.best.reference;
         for i in 1..=self.params.plan_points() {
             let t_s = i as f64 * self.params.plan_dt_s;
-            let k =
-                ((t_s / dt).round() as usize).saturating_sub(1).min(self.best.poses.len().saturating_sub(1));
-            let position = self.best.poses.get(k).map_or(last, |p| p.position);
+            let k = ((t_s / dt).round() as usize).saturating_sub(1).min(reference.len().saturating_sub(1));
+            let position = reference.get(k).copied().unwrap_or(last);
             if position.distance(last) > 1e-3 {
                 heading = (position - last).angle();
             }

@@ -1,20 +1,31 @@
-//! One candidate rolled forward in the copied world: a tracking controller drives the copy's
-//! robot along the candidate path at the candidate's speed profile (within the base's limits,
-//! people reacting as they would), and every step is scored with [`crate::cost`].
+//! One candidate rolled forward in the copied world: the expert's [`TrackingLaw`] drives the
+//! copy's robot along the candidate's timed reference (within the base's limits, people
+//! reacting as they would), and every step is scored with [`crate::cost`].
 
-use socnav_core::{normalize_angle, Kinematics, SimulationFork, Tracks, Vec2, VelocityCmd};
+use socnav_core::{SimulationFork, Tracks, Vec2, VelocityCmd};
 
 use crate::cost::{person_cost_rate, wall_cost_rate, RobotAt};
 use crate::params::ExpertParams;
 use crate::route::Route;
+use crate::tracking::TrackingLaw;
 
-/// Where a candidate goes: a lateral offset from the route and a cruise speed.
+/// Where a candidate goes: a lateral offset from the route and a cruise speed, and whether it
+/// stops once it has moved aside (pulling over to let people by).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Candidate {
     /// Offset to the left of the route (negative: right), m.
     pub offset_m: f64,
     /// Cruise speed, m/s.
     pub speed_mps: f64,
+    /// Stop once the offset is reached (pull over and wait).
+    pub pull_over: bool,
+}
+
+impl Candidate {
+    /// Arc length over which the offset is eased in, m (gentler for larger offsets).
+    pub fn ramp_m(&self) -> f64 {
+        (2.5 * self.offset_m.abs()).max(1.5)
+    }
 }
 
 /// A pose of the rolled-out robot.
@@ -31,6 +42,9 @@ pub struct RolledPose {
 pub struct Rollout {
     /// The robot after each step (`poses[k]` at `(k + 1)·dt`).
     pub poses: Vec<RolledPose>,
+    /// The timed reference the robot was driven along (`reference[k]` for `(k + 1)·dt`),
+    /// `lookahead_s` longer than the roll-out: the plan the expert writes.
+    pub reference: Vec<Vec2>,
     /// Total cost.
     pub cost: f64,
     /// Time of the first collision, if one happened, s.
@@ -73,6 +87,9 @@ impl Counterfactual {
     }
 }
 
+/// Least clearance between the robot's edge and a wall that a candidate path keeps, m.
+const WALL_CLEARANCE_M: f64 = 0.05;
+
 /// Distance at which a roll-out counts the goal as reached, m.
 const AT_GOAL_M: f64 = 0.15;
 
@@ -80,39 +97,10 @@ fn approach(current: f64, target: f64, max_delta: f64) -> f64 {
     current + (target - current).clamp(-max_delta, max_delta)
 }
 
-/// The command that drives the robot at `pose` towards `carrot` at up to `speed_mps`.
-fn track(
-    p: &ExpertParams,
-    kinematics: Kinematics,
-    pose: RolledPose,
-    carrot: Vec2,
-    speed_mps: f64,
-) -> VelocityCmd {
-    let to = carrot - pose.position;
-    let dist = to.norm();
-    if dist < 1e-3 {
-        return VelocityCmd::ZERO;
-    }
-    let v = speed_mps.min(dist / p.lookahead_s).min(p.max_speed_mps);
-    let err = normalize_angle(to.angle() - pose.heading_rad);
-    let omega = (3.0 * err).clamp(-p.max_omega_rad_s, p.max_omega_rad_s);
-    match kinematics {
-        Kinematics::Unicycle => {
-            let forward = if err.abs() < std::f64::consts::FRAC_PI_2 { v * err.cos() } else { 0.0 };
-            VelocityCmd::unicycle(forward, omega)
-        }
-        Kinematics::Holonomic => {
-            let body = (to / dist * v).rotated(-pose.heading_rad);
-            VelocityCmd { vx_mps: body.x, vy_mps: body.y, omega_rad_s: omega }
-        }
-    }
-}
-
 /// The candidate's point at arc length `s`, its offset shrunk (bisection) until the point
-/// keeps the robot's radius plus half the wall margin from every wall: an offset towards a
+/// keeps the robot's radius plus [`WALL_CLEARANCE_M`] from every wall: an offset towards a
 /// wall becomes "as close to the wall as is safe" instead of a path into it.
 fn clear_carrot(
-    p: &ExpertParams,
     fork: &dyn SimulationFork,
     route: &Route,
     s: f64,
@@ -120,7 +108,7 @@ fn clear_carrot(
     ramp_m: f64,
     radius_m: f64,
 ) -> Vec2 {
-    let needed = radius_m + 0.5 * p.wall_margin_m;
+    let needed = radius_m + WALL_CLEARANCE_M;
     let full = route.offset_point(s, offset_m, ramp_m);
     if offset_m == 0.0 || fork.static_clearance_m(full) >= needed {
         return full;
@@ -137,10 +125,13 @@ fn clear_carrot(
     route.offset_point(s, offset_m * lo, ramp_m)
 }
 
-/// Rolls `candidate` forward from the fork's start (the fork is rewound first) and scores it;
-/// `consistency(poses)` adds the cost of straying from last tick's plan.
+/// Rolls `candidate` forward from the fork's start (the fork is rewound first) and scores it:
+/// first its timed reference (the path eased sideways, walked at the speed profile), then the
+/// copy's robot driven along it by the [`TrackingLaw`] the `plan-tracker` stage executes.
+#[allow(clippy::too_many_arguments)]
 pub fn roll_out(
     p: &ExpertParams,
+    law: &TrackingLaw,
     fork: &mut dyn SimulationFork,
     route: &Route,
     candidate: Candidate,
@@ -150,30 +141,34 @@ pub fn roll_out(
 ) {
     fork.rewind();
     out.poses.clear();
+    out.reference.clear();
     out.cost = 0.0;
     out.collision_s = None;
     let dt = fork.dt_s();
     let steps = (p.horizon_s / dt).round().max(1.0) as usize;
+    let lookahead_steps = (law.lookahead_s / dt).round().max(1.0) as usize;
     let start = fork.robot();
     let goal = start.goal;
-    let ramp_m = (2.5 * candidate.offset_m.abs()).max(1.5);
+    let ramp_m = candidate.ramp_m();
+    // The timed reference: reference[k] is where the robot should be at (k + 1)·dt.
     let mut path_speed = start.forward_speed_mps().max(0.0);
     let mut s = 0.0;
-    let mut pose = RolledPose { position: start.pose.position, heading_rad: start.pose.theta_rad };
+    for _ in 0..steps + lookahead_steps {
+        let cruise = if candidate.pull_over && s >= ramp_m { 0.0 } else { candidate.speed_mps };
+        path_speed = approach(path_speed, cruise, p.max_accel_mps2 * dt);
+        s = (s + path_speed * dt).min(route.length_m());
+        out.reference.push(clear_carrot(fork, route, s, candidate.offset_m, ramp_m, start.radius_m));
+    }
     let mut reached = start.pose.position.distance(goal) <= AT_GOAL_M;
+    let mut pose = RolledPose { position: start.pose.position, heading_rad: start.pose.theta_rad };
     for k in 0..steps {
         if reached {
             out.poses.push(pose);
             continue;
         }
-        path_speed = approach(path_speed, candidate.speed_mps, p.max_accel_mps2 * dt);
-        s += path_speed * dt;
-        let ahead = s + path_speed.max(0.2) * p.lookahead_s;
-        let carrot = clear_carrot(p, fork, route, ahead, candidate.offset_m, ramp_m, start.radius_m);
-        // A little faster than the reference lets a lagging robot catch up; the carrot's distance
-        // caps it when the robot is on the reference.
-        let cmd = track(p, start.kinematics, pose, carrot, path_speed + 0.3);
-        fork.step(&cmd);
+        let carrot = out.reference[k + lookahead_steps - 1];
+        let now = fork.robot();
+        fork.step(&law.command(start.kinematics, now.pose, carrot));
         let now = fork.robot();
         pose = RolledPose { position: now.pose.position, heading_rad: now.pose.theta_rad };
         out.poses.push(pose);
