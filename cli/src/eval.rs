@@ -11,70 +11,14 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-use socnav_core::config::Document;
+use serde::Serialize;
 use socnav_core::{Executor, PipelineConfig};
 use socnav_sim::episode::{run_episode, EpisodeOptions};
 use socnav_sim::metrics::SocialMetrics;
-use socnav_sim::Scenario;
 
 use crate::{builtin_registry, RunError};
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SuiteFile {
-    suite: SuiteMeta,
-    scenario: Vec<SuiteEntry>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SuiteMeta {
-    name: String,
-    #[serde(default = "ten")]
-    episodes: usize,
-}
-
-fn ten() -> usize {
-    10
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SuiteEntry {
-    file: String,
-    #[serde(default)]
-    episodes: Option<usize>,
-}
-
-/// A loaded suite.
-#[derive(Clone, Debug)]
-pub struct Suite {
-    /// Suite name.
-    pub name: String,
-    /// Scenarios with their episode counts.
-    pub scenarios: Vec<(Scenario, usize)>,
-}
-
-impl Suite {
-    /// Reads a suite file; scenario paths are relative to it.
-    pub fn load(path: &Path) -> Result<Self, RunError> {
-        let doc = Document::load(path)?;
-        let root = doc.root();
-        let f: SuiteFile = root.parse()?;
-        let mut scenarios = Vec::new();
-        for (i, e) in f.scenario.iter().enumerate() {
-            let file = root.resolve_path(&e.file);
-            if !file.exists() {
-                return Err(root
-                    .file_error(&format!("scenario.{i}.file"), format!("{} does not exist", file.display()))
-                    .into());
-            }
-            scenarios.push((Scenario::load(&file)?, e.episodes.unwrap_or(f.suite.episodes)));
-        }
-        Ok(Self { name: f.suite.name, scenarios })
-    }
-}
+pub use socnav_sim::suite::Suite;
 
 /// One episode's result.
 #[derive(Clone, Debug, Serialize, PartialEq)]

@@ -5,11 +5,13 @@ use std::path::Path;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::json;
+use socnav_core::{PipelineConfig, Registry};
 use socnav_datasets::Recording;
+use socnav_sim::suite::Suite;
 use socnav_social_cnp::image::{ImageGeometry, CHANNELS};
 
 use crate::picture::{self, Panel};
-use crate::spec::{BarsSpec, DemoSpec, EthUcySpec};
+use crate::spec::{BarsSpec, DemoSpec, EthUcySpec, ExpertSpec};
 use crate::store::{write_manifest, SplitWriter};
 use crate::{social, synthetic};
 
@@ -28,6 +30,9 @@ pub enum DemoError {
     /// The dataset could not be read.
     #[error(transparent)]
     Data(#[from] socnav_datasets::EthUcyError),
+    /// The expert pipeline or a scenario failed.
+    #[error("{0}")]
+    Expert(String),
     /// The picture could not be drawn.
     #[error("drawing {path}: {message}")]
     Picture {
@@ -41,8 +46,14 @@ pub enum DemoError {
 /// Counts per split, for the caller to print.
 pub type Counts = Vec<(String, usize)>;
 
-/// Writes the demonstrations of `spec` into `out` (created if needed).
-pub fn generate(spec: &DemoSpec, out: &Path) -> Result<Counts, DemoError> {
+/// Writes the demonstrations of `spec` into `out` (created if needed); `registry` builds the
+/// pipeline of expert demonstrations. `progress` draws a progress bar on stderr.
+pub fn generate(
+    spec: &DemoSpec,
+    out: &Path,
+    registry: &Registry,
+    progress: bool,
+) -> Result<Counts, DemoError> {
     let io = |path: &Path| {
         let path = path.display().to_string();
         move |source| DemoError::Io { path: path.clone(), source }
@@ -51,6 +62,7 @@ pub fn generate(spec: &DemoSpec, out: &Path) -> Result<Counts, DemoError> {
     match spec {
         DemoSpec::SyntheticBars(s) => bars(s, out),
         DemoSpec::EthUcy(s) => eth_ucy(s, out),
+        DemoSpec::Expert(s) => expert_demos(s, out, registry, progress),
     }
 }
 
@@ -162,6 +174,111 @@ fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
         picture::write(
             &file,
             "ETH/UCY walkers as robots: path (black), constant velocity (blue)",
+            &panels,
+            3,
+        )
+        .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
+    }
+    Ok(counts)
+}
+
+fn expert_demos(
+    spec: &ExpertSpec,
+    out: &Path,
+    registry: &Registry,
+    progress: bool,
+) -> Result<Counts, DemoError> {
+    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let failed = |e: &dyn std::fmt::Display| DemoError::Expert(e.to_string());
+    let pipeline = PipelineConfig::load(&spec.pipeline_file).map_err(|e| failed(&e))?;
+    let suite = Suite::load(&spec.suite_file).map_err(|e| failed(&e))?;
+    let scenarios: Vec<_> = suite.scenarios.into_iter().map(|(s, _)| s).collect();
+    let Some(held_out) = scenarios.iter().position(|s| s.scenario.name == spec.held_out) else {
+        let names: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
+        return Err(DemoError::Expert(format!(
+            "held_out = `{}` is not a scenario of {} ({})",
+            spec.held_out,
+            spec.suite_file.display(),
+            names.join(", ")
+        )));
+    };
+    let seeds = |[first, count]: [u64; 2]| first..first + count;
+    let families = |keep: &dyn Fn(usize) -> bool, range: [u64; 2]| -> Vec<(usize, u64)> {
+        (0..scenarios.len()).filter(|i| keep(*i)).flat_map(|i| seeds(range).map(move |s| (i, s))).collect()
+    };
+    let splits = [
+        ("train", families(&|i| i != held_out, spec.train_seeds)),
+        ("val", families(&|i| i != held_out, spec.validation_seeds)),
+        ("test", families(&|i| i == held_out, spec.test_seeds)),
+    ];
+    let total: usize = splits.iter().map(|(_, jobs)| jobs.len()).sum();
+    let bar =
+        if progress { indicatif::ProgressBar::new(total as u64) } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "expert demonstrations [{bar:40}] {pos}/{len} episodes, eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let geometry = ImageGeometry::default();
+    let image_len = CHANNELS * geometry.side * geometry.side;
+    let mut counts = Vec::new();
+    let mut shown: Vec<social::SocialDemo> = Vec::new();
+    for (split, jobs) in &splits {
+        let demos = crate::expert::demos_of(spec, &pipeline, registry, &scenarios, jobs, &|| bar.inc(1))
+            .map_err(|e| failed(&e))?;
+        let mut w = SplitWriter::create(out, split, image_len, social::POINTS, true).map_err(io)?;
+        for (k, demo) in demos.into_iter().enumerate() {
+            w.push(&demo.image, &demo.path, demo.goal, Some((&demo.cv_path, demo.previous, &demo.people)))
+                .map_err(io)?;
+            if *split == "val" && shown.len() < 6 && k % 97 == 0 {
+                shown.push(demo);
+            }
+        }
+        counts.push(((*split).to_owned(), w.finish().map_err(io)?));
+    }
+    bar.finish_and_clear();
+    let half = 0.5 * geometry.side as f64 * geometry.resolution_m;
+    let extent = (-geometry.behind_m, 2.0 * half - geometry.behind_m, -half, half);
+    let families: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
+    let manifest = json!({
+        "format": "socnav-demos/1",
+        "kind": "expert",
+        "coordinate_scale": 8.0,
+        "units": "metres in the robot's frame (origin at the robot now, +x along its heading)",
+        "image": { "channels": CHANNELS, "side": geometry.side, "resolution_m": geometry.resolution_m, "behind_m": geometry.behind_m,
+                   "layout": "[channel][iy][ix]; channels: static obstacles, people now, forecasts (fading)", "extent": [extent.0, extent.1, extent.2, extent.3] },
+        "points": social::POINTS,
+        "horizon_s": social::HORIZON_S,
+        "time": "t = k / (points - 1), k·0.4 s after now",
+        "conditioning": "previous+start",
+        "nearest_people": social::NEAREST_PEOPLE,
+        "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
+        "spec": {
+            "pipeline": spec.pipeline_file.display().to_string(), "suite": spec.suite_file.display().to_string(),
+            "families": families, "held_out": spec.held_out,
+            "train_seeds": spec.train_seeds, "validation_seeds": spec.validation_seeds, "test_seeds": spec.test_seeds,
+            "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts,
+            "lookahead_m": spec.lookahead_m, "obstacle_margin_m": spec.obstacle_margin_m,
+        },
+    });
+    write_manifest(out, &manifest).map_err(io)?;
+    let panels: Vec<Panel<'_>> = shown
+        .iter()
+        .map(|d| Panel {
+            image: &d.image,
+            channels: CHANNELS,
+            side: geometry.side,
+            extent,
+            path: &d.path,
+            other: Some(&d.cv_path),
+        })
+        .collect();
+    for name in ["samples.svg", "samples.png"] {
+        let file = out.join(name);
+        picture::write(
+            &file,
+            "expert demonstrations: the expert's path (black), constant velocity (blue)",
             &panels,
             3,
         )

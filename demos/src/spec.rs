@@ -23,6 +23,56 @@ pub enum DemoSpec {
     SyntheticBars(BarsSpec),
     /// ETH/UCY walkers as robots.
     EthUcy(EthUcySpec),
+    /// The privileged expert driving the robot in the simulator.
+    Expert(ExpertSpec),
+}
+
+/// `kind = "expert"`: the expert pipeline run over a suite's scenario families.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ExpertSpec {
+    /// Always `expert`.
+    pub kind: String,
+    /// The pipeline that drives (its social stage is the expert), relative to the spec file.
+    pub pipeline: String,
+    /// The suite whose scenarios are the families, relative to the spec file.
+    pub suite: String,
+    /// The family (scenario name) kept out of training and validation: the test split.
+    pub held_out: String,
+    /// `[first, count]`: training seeds per family.
+    pub train_seeds: [u64; 2],
+    /// `[first, count]`: validation seeds per family (model selection).
+    pub validation_seeds: [u64; 2],
+    /// `[first, count]`: test seeds of the held-out family.
+    pub test_seeds: [u64; 2],
+    /// Keep every `stride`-th tick of an episode.
+    #[serde(default = "one_usize")]
+    pub stride: usize,
+    /// Skip ticks closer than this to the goal (the planner follows the route there), m.
+    #[serde(default = "min_goal")]
+    pub min_goal_m: f64,
+    /// Draw the people's forecasts into the image (channel 2).
+    #[serde(default = "yes")]
+    pub forecasts: bool,
+    /// The local goal's distance along the route, m (the `cnn-cnp` planner's `lookahead_m`).
+    #[serde(default = "lookahead")]
+    pub lookahead_m: f64,
+    /// Clearance from walls when routing to the local goal (the planner's `obstacle_margin_m`), m.
+    #[serde(default = "route_margin")]
+    pub obstacle_margin_m: f64,
+    /// Resolved `pipeline` (not a TOML key).
+    #[serde(skip)]
+    pub pipeline_file: PathBuf,
+    /// Resolved `suite` (not a TOML key).
+    #[serde(skip)]
+    pub suite_file: PathBuf,
+}
+
+fn lookahead() -> f64 {
+    4.8
+}
+fn route_margin() -> f64 {
+    0.2
 }
 
 /// `kind = "synthetic-bars"`.
@@ -139,10 +189,53 @@ impl DemoSpec {
                 }
                 Ok(Self::EthUcy(spec))
             }
-            other => {
-                Err(section
-                    .error("kind", format!("unknown kind `{other}`; expected synthetic-bars or eth-ucy")))
+            "expert" => {
+                let mut spec: ExpertSpec = section.parse()?;
+                if spec.stride == 0 {
+                    return Err(section.error("stride", "must be ≥ 1"));
+                }
+                for (key, [first, count]) in [
+                    ("train_seeds", spec.train_seeds),
+                    ("validation_seeds", spec.validation_seeds),
+                    ("test_seeds", spec.test_seeds),
+                ] {
+                    if count == 0 || count > 100_000 || first.checked_add(count).is_none() {
+                        return Err(section.error(key, "needs [first, count] with 1 ≤ count ≤ 100000"));
+                    }
+                }
+                let ranges = [spec.train_seeds, spec.validation_seeds, spec.test_seeds];
+                for (i, a) in ranges.iter().enumerate() {
+                    for b in &ranges[i + 1..] {
+                        if a[0] < b[0] + b[1] && b[0] < a[0] + a[1] {
+                            return Err(section.error(
+                                "validation_seeds",
+                                "the train, validation and test seed ranges must not overlap",
+                            ));
+                        }
+                    }
+                }
+                for (key, v) in [
+                    ("min_goal_m", spec.min_goal_m),
+                    ("lookahead_m", spec.lookahead_m),
+                    ("obstacle_margin_m", spec.obstacle_margin_m),
+                ] {
+                    if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+                        return Err(section.error(key, format!("must be in 0..=100, got {v}")));
+                    }
+                }
+                spec.pipeline_file = section.resolve_path(&spec.pipeline);
+                spec.suite_file = section.resolve_path(&spec.suite);
+                for (key, file) in [("pipeline", &spec.pipeline_file), ("suite", &spec.suite_file)] {
+                    if !file.is_file() {
+                        return Err(section.file_error(key, format!("{} does not exist", file.display())));
+                    }
+                }
+                Ok(Self::Expert(spec))
             }
+            other => Err(section.error(
+                "kind",
+                format!("unknown kind `{other}`; expected synthetic-bars, eth-ucy or expert"),
+            )),
         }
     }
 }

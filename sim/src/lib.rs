@@ -7,6 +7,7 @@
 //! - [`lidar`]: a 360° planar lidar by ray casting.
 //! - [`world`]: the simulation state and its step; builds each tick's [`Observation`].
 //! - [`fork`]: privileged access — a copy of the world a stage may roll forward.
+//! - [`suite`]: scenario suites (the families an evaluation runs).
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
 //! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
 //!   top-down picture and an animated replay.
@@ -29,6 +30,7 @@ pub mod replay;
 pub mod robot;
 pub mod scenario;
 pub mod spawn;
+pub mod suite;
 pub mod world;
 
 pub use episode::{run_episode, run_episode_with, EpisodeOptions, EpisodeOutcome};

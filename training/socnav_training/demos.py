@@ -1,4 +1,5 @@
-"""Reader for demonstration folders written by ``socnav demos SPEC --out DIR`` (``socnav-demos/1``).
+"""Reader for demonstration folders written by ``socnav demos SPEC --out DIR`` (``socnav-demos/1``);
+``load_many`` mixes several (ETH/UCY walkers and expert demonstrations, say).
 
 ``DIR/manifest.json`` names the kind, image shape and coordinate scale; ``DIR/<split>/images.u8``
 is ``[N, channels, side, side]`` (pixel · 255), ``paths.f32`` ``[N, points, 2]``, ``goals.f32``
@@ -75,3 +76,33 @@ def load(directory: str) -> Demos:
             images=images.astype(np.float32) / 255.0, paths=paths, goals=goals, cv_paths=cv, previous=prev, people=people
         )
     return Demos(manifest=manifest, splits=splits)
+
+
+def concat(splits: list[Split]) -> Split:
+    """One split holding every demonstration of ``splits``, in order (same shapes required)."""
+    def cat(name: str):
+        parts = [getattr(s, name) for s in splits]
+        return None if any(p is None for p in parts) else np.concatenate(parts)
+
+    return Split(images=cat("images"), paths=cat("paths"), goals=cat("goals"), cv_paths=cat("cv_paths"), previous=cat("previous"), people=cat("people"))
+
+
+def load_many(directories: list[str]) -> tuple[Demos, list[Demos]]:
+    """Several demonstration folders as one: train and val concatenated, the first's manifest;
+    the folders must agree on image, points, horizon, conditioning and coordinate scale.
+    Returns the merged set and each folder's own."""
+    each = [load(d) for d in directories]
+    first = each[0].manifest
+    for d, m in zip(directories[1:], (e.manifest for e in each[1:])):
+        for key in ("image", "points", "conditioning", "coordinate_scale", "horizon_s", "nearest_people"):
+            if key in ("image",):
+                same = all(m[key].get(k) == first[key].get(k) for k in ("channels", "side", "resolution_m", "behind_m"))
+            else:
+                same = m.get(key) == first.get(key)
+            if not same:
+                raise ValueError(f"{d}: `{key}` differs from {directories[0]}'s; these demonstrations cannot be mixed")
+    splits = {name: concat([e.splits[name] for e in each if name in e.splits]) for name in ("train", "val")}
+    if "test" in each[0].splits:
+        splits["test"] = each[0].splits["test"]
+    manifest = dict(first, sources=[{"folder": d, "kind": e.kind, "splits": e.manifest["splits"]} for d, e in zip(directories, each)])
+    return Demos(manifest=manifest, splits=splits), each

@@ -146,6 +146,24 @@ def social_report(split: demo_io.Split, mean: np.ndarray) -> dict:
     }
 
 
+def calibration_scale(split: demo_io.Split, mean: np.ndarray, sigma: np.ndarray) -> float:
+    """The factor on σ that puts 68.3 % of the per-axis errors (points after the start) within 1σ."""
+    z = np.abs(mean[:, 1:] - split.paths[:, 1:]) / np.maximum(sigma[:, 1:], 1e-6)
+    return float(np.quantile(z, 0.6827))
+
+
+def coverage_report(split: demo_io.Split, mean: np.ndarray, sigma: np.ndarray, scale: float) -> dict:
+    """Share of per-axis errors within 1σ and 2σ (68.3 % and 95.4 % when calibrated), raw and
+    after multiplying σ by the calibration ``scale``."""
+    z = np.abs(mean[:, 1:] - split.paths[:, 1:]) / np.maximum(sigma[:, 1:], 1e-6)
+    return {
+        "coverage_1sigma_raw": float((z <= 1).mean()),
+        "coverage_2sigma_raw": float((z <= 2).mean()),
+        "coverage_1sigma": float((z <= scale).mean()),
+        "coverage_2sigma": float((z <= 2 * scale).mean()),
+    }
+
+
 def bars_picture(path: str, split: demo_io.Split, mean: np.ndarray, sigma: np.ndarray, count: int = 6) -> None:
     """SVG: bars (grey), demonstration (black), CNP mean (red) and ±2σ in y (light red)."""
     side, cell, cols = split.images.shape[-1], 8, 3
@@ -231,7 +249,7 @@ def train(args: argparse.Namespace) -> dict:
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.threads)
     rng = np.random.default_rng(args.seed)
-    data = demo_io.load(args.demos)
+    data, sources = demo_io.load_many(args.demos)
     train_split, val_split = data.splits["train"], data.splits["val"]
     test_split = data.splits.get("test", val_split)
     endpoints = data.conditioning == "endpoints"
@@ -277,13 +295,22 @@ def train(args: argparse.Namespace) -> dict:
         model.load_state_dict(best_state)
     os.makedirs(args.out, exist_ok=True)
     mean, sigma = predict(model, test_split, endpoints)
+    sigma_scale, by_source = 1.0, {}
     if data.kind == "synthetic-bars":
         report = bars_report(test_split, mean, data.coordinate_scale)
         bars_picture(os.path.join(args.out, f"{args.name}.predictions.svg"), test_split, mean, sigma)
     else:
-        report = social_report(test_split, mean)
+        # σ calibrated on validation (never on test): the factor that puts 68.3 % of the
+        # per-axis errors within 1σ; the planner multiplies the model's σ by it.
+        val_mean, val_sigma = predict(model, val_split, endpoints)
+        sigma_scale = calibration_scale(val_split, val_mean, val_sigma)
+        report = {**social_report(test_split, mean), **coverage_report(test_split, mean, sigma, sigma_scale)}
+        for folder, demos in zip(args.demos, sources):
+            if "test" in demos.splits:
+                m, s_ = predict(model, demos.splits["test"], endpoints)
+                by_source[folder] = {**social_report(demos.splits["test"], m), **coverage_report(demos.splits["test"], m, s_, sigma_scale)}
     onnx_path = os.path.join(args.out, f"{args.name}.onnx")
-    export(model, onnx_path, data.manifest, {"socnav.name": args.name, "socnav.size": args.size, "socnav.surroundings": args.surroundings})
+    export(model, onnx_path, data.manifest, {"socnav.name": args.name, "socnav.size": args.size, "socnav.surroundings": args.surroundings, "socnav.sigma_scale": f"{sigma_scale:.6g}"})
     write_parity(model, test_split, os.path.join(args.out, f"{args.name}.parity.json"), endpoints)
     result = {
         "name": args.name,
@@ -300,7 +327,9 @@ def train(args: argparse.Namespace) -> dict:
         "eval_split": "test" if "test" in data.splits else "val",
         "eval_demos": len(test_split),
         "train_minutes": round((time.monotonic() - started) / 60, 2),
+        "sigma_scale": sigma_scale,
         **report,
+        "test_by_demos": by_source,
         "history": history,
     }
     with open(os.path.join(args.out, f"{args.name}.json"), "w", encoding="utf-8") as f:
@@ -311,7 +340,7 @@ def train(args: argparse.Namespace) -> dict:
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--demos", required=True, help="folder written by `socnav demos`")
+    p.add_argument("--demos", required=True, nargs="+", help="folder(s) written by `socnav demos`; several are mixed (train and val concatenated, the first's test reported)")
     p.add_argument("--out", default="models/cnp")
     p.add_argument("--name", required=True, help="model file stem")
     p.add_argument("--size", choices=sorted(SIZES), default="cpu", help="cpu (default) or the paper's sizes")

@@ -10,10 +10,10 @@
 //!   library the learned plugins load); `test` does this first.
 //! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
 //!   forecasters into `models/lstm/`.
-//! - `cargo xtask train-cnp`: writes the demonstrations (`socnav demos configs/demos/*.toml`)
-//!   and trains the four CNN-CNPs (bars task; ETH/UCY with and without forecasts, and on the
-//!   nearest people as a vector) into
-//!   `models/cnp/`.
+//! - `cargo xtask train-cnp [--force]`: writes the demonstrations (`socnav demos
+//!   configs/demos/*.toml`) and trains the six CNN-CNPs (bars task; ETH/UCY with and without
+//!   forecasts, and on the nearest people as a vector; the expert's demonstrations, alone and
+//!   with ETH/UCY) into `models/cnp/`; what is newer than its inputs is kept.
 //!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
 //! idempotently.
@@ -31,7 +31,7 @@ fn main() -> ExitCode {
         Some("test") => test(&args[1..]),
         Some("venv") => venv::ensure(),
         Some("train-lstm") => train_lstm(&args[1..]),
-        Some("train-cnp") => train_cnp(),
+        Some("train-cnp") => train_cnp(&args[1..]),
         _ => {
             eprintln!(
                 "usage: cargo xtask <demo|test|venv|train-lstm>\n  \
@@ -130,46 +130,66 @@ fn train_lstm(extra: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// `(demo spec, model name, extra trainer arguments)` of the shipped CNPs.
-const CNP_MODELS: [(&str, &str, &[&str]); 4] = [
-    ("synthetic_bars", "bars", &["--epochs", "300", "--lr", "5e-4", "--max-minutes", "12"]),
-    ("eth_ucy", "eth_ucy_forecast", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
-    ("eth_ucy_plain", "eth_ucy_plain", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
+/// `(demo specs, model name, extra trainer arguments)` of the shipped CNPs; a model on several
+/// specs trains on all of them (the first's test split is the one reported).
+const CNP_MODELS: [(&[&str], &str, &[&str]); 6] = [
+    (&["synthetic_bars"], "bars", &["--epochs", "300", "--lr", "5e-4", "--max-minutes", "12"]),
+    (&["eth_ucy"], "eth_ucy_forecast", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
+    (&["eth_ucy_plain"], "eth_ucy_plain", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
     (
-        "eth_ucy_plain",
+        &["eth_ucy_plain"],
         "eth_ucy_people",
         &["--surroundings", "people", "--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"],
     ),
+    (&["expert"], "expert", &["--epochs", "40", "--lr", "5e-4", "--max-minutes", "15"]),
+    (&["expert", "eth_ucy"], "expert_eth_ucy", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "15"]),
 ];
 
-fn train_cnp() -> Result<()> {
+/// Modification time of `path`, if it exists.
+fn modified(path: &str) -> Option<std::time::SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+}
+
+/// `cargo xtask train-cnp`: every demonstration folder and model of [`CNP_MODELS`]. Resumable:
+/// a demonstration folder newer than its spec, and a model newer than its demonstrations, are
+/// kept (`--force` redoes everything).
+fn train_cnp(extra: &[String]) -> Result<()> {
     venv::ensure()?;
+    let force = extra.iter().any(|a| a == "--force");
     let exe = release_socnav()?;
     let mut written: Vec<&str> = Vec::new();
-    for (spec, name, args) in CNP_MODELS {
-        let demos = format!("out/demos/{spec}");
-        // Two models train on the same demonstrations: write them once.
-        if !written.contains(&spec) {
+    for (specs, name, args) in CNP_MODELS {
+        for &spec in specs {
+            if written.contains(&spec) {
+                continue; // several models train on the same demonstrations: write them once
+            }
             written.push(spec);
+            let (demos, file) = (format!("out/demos/{spec}"), format!("configs/demos/{spec}.toml"));
+            let manifest = format!("{demos}/manifest.json");
+            if !force && modified(&manifest) > modified(&file) {
+                eprintln!("==> {demos} is newer than {file}: kept (--force writes it again)");
+                continue;
+            }
             step(
-                &format!("socnav demos configs/demos/{spec}.toml --out {demos}"),
-                Command::new(&exe).args(["demos", &format!("configs/demos/{spec}.toml"), "--out", &demos]),
+                &format!("socnav demos {file} --out {demos}"),
+                Command::new(&exe).args(["demos", &file, "--out", &demos]),
             )?;
         }
+        let model = format!("models/cnp/{name}.onnx");
+        let newest_demos =
+            specs.iter().filter_map(|s| modified(&format!("out/demos/{s}/manifest.json"))).max();
+        if !force && modified(&model) > newest_demos {
+            eprintln!("==> {model} is newer than its demonstrations: kept (--force trains it again)");
+            continue;
+        }
+        let folders: Vec<String> = specs.iter().map(|s| format!("../out/demos/{s}")).collect();
         step(
-            &format!("training the CNN-CNP {name} on {demos}"),
+            &format!("training the CNN-CNP {name} on {}", specs.join(" + ")),
             Command::new(venv::python_absolute()?)
                 .current_dir("training")
-                .args([
-                    "-m",
-                    "socnav_training.train_cnp",
-                    "--demos",
-                    &format!("../{demos}"),
-                    "--out",
-                    "../models/cnp",
-                    "--name",
-                    name,
-                ])
+                .args(["-m", "socnav_training.train_cnp", "--demos"])
+                .args(&folders)
+                .args(["--out", "../models/cnp", "--name", name])
                 .args(args),
         )?;
     }

@@ -1,6 +1,7 @@
 //! `socnav demos SPEC --out DIR`: writes demonstrations for the CNP trainer (see
 //! [`socnav_demos`]).
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -10,7 +11,7 @@ use socnav_demos::{generate, DemoSpec};
 /// Arguments of `socnav demos`.
 #[derive(Args)]
 pub struct DemosArgs {
-    /// Demonstration spec (configs/demos/synthetic_bars.toml, configs/demos/eth_ucy.toml).
+    /// Demonstration spec (configs/demos/synthetic_bars.toml, eth_ucy.toml, expert.toml).
     pub spec: PathBuf,
     /// Output folder (manifest.json, <split>/*.u8|*.f32, samples.svg).
     #[arg(long)]
@@ -21,7 +22,8 @@ pub struct DemosArgs {
 pub fn run(a: DemosArgs) -> anyhow::Result<ExitCode> {
     let spec = DemoSpec::load(&a.spec)?;
     let started = std::time::Instant::now();
-    let counts = generate(&spec, &a.out)?;
+    let progress = std::io::stderr().is_terminal();
+    let counts = generate(&spec, &a.out, &socnav_cli::builtin_registry(), progress)?;
     for (split, n) in &counts {
         println!("{split:<6} {n:>7} demonstrations");
     }

@@ -13,8 +13,10 @@
 
 pub mod image;
 mod planner;
+pub mod view;
 
 pub use planner::{CnpParams, CnpPlanner, CNP_CONTRACT};
+pub use view::CnpView;
 
 use socnav_core::{PluginInfo, Registry};
 

@@ -1,15 +1,13 @@
 //! [`CnpPlanner`]: image + local goal → one ONNX call → `LocalPlan`.
 
+use crate::image::{ImageGeometry, CHANNELS};
+use crate::view::{nearest_people, CnpView};
 use serde::{Deserialize, Serialize};
 use socnav_core::{
     ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Vec2,
     MAX_PLAN_POINTS,
 };
 use socnav_onnx::{Contract, Dim, OnnxModel, Port};
-use socnav_social_goal::grid_route::GridRouter;
-use socnav_social_goal::walk_route;
-
-use crate::image::{fade, render, EgoFrame, ImageGeometry, Mark, CHANNELS};
 
 /// The model contract (see `models/cnp/README.md`).
 pub const CNP_CONTRACT: Contract = Contract {
@@ -56,7 +54,8 @@ pub struct CnpParams {
     /// The goal given to the CNP: the point this far along the route to the robot's goal (the
     /// goal itself when nearer), m. Walkers in the training data were a median 8 m from theirs.
     pub lookahead_m: f64,
-    /// σ of a plan point = `sigma_scale` × the CNP's larger axis σ, m/m.
+    /// σ of a plan point = `sigma_scale` × the CNP's larger axis σ × the model's calibration
+    /// factor (metadata `socnav.sigma_scale`, fitted on validation in training), m/m.
     pub sigma_scale: f64,
     /// Upper bound on a plan point's σ, m.
     pub sigma_max_m: f64,
@@ -97,16 +96,13 @@ impl Default for CnpParams {
 pub struct CnpPlanner {
     params: CnpParams,
     model: OnnxModel,
-    geometry: ImageGeometry,
-    horizon_s: f64,
-    forecasts: bool,
     conditioning: Conditioning,
     /// People of the vector variant (0: the model takes the image).
     nearest_people: usize,
     people: Vec<f32>,
-    router: Box<GridRouter>,
-    route: Vec<Vec2>,
-    image: Vec<f32>,
+    view: CnpView,
+    /// σ calibration measured in training (metadata `socnav.sigma_scale`; 1 without it).
+    calibrated_sigma_scale: f64,
     query_t: Vec<f32>,
     mean: Vec<f32>,
     sigma: Vec<f32>,
@@ -157,8 +153,8 @@ impl CnpPlanner {
             (None, Some(shape)) => shape[1] as usize,
             _ => return Err(bad("needs exactly one of the inputs `image` and `people`".into())),
         };
-        if model.metadata("socnav.kind").as_deref() != Some("eth-ucy") {
-            return Err(bad("not a social model (metadata socnav.kind must be eth-ucy; the bars model is for the synthetic task)".into()));
+        if !matches!(model.metadata("socnav.kind").as_deref(), Some("eth-ucy" | "expert")) {
+            return Err(bad("not a social model (metadata socnav.kind must be eth-ucy or expert; the bars model is for the synthetic task)".into()));
         }
         let (Some(resolution_m), Some(behind_m), Some(horizon_s)) = (
             metadata_f64(&model, "socnav.image_resolution_m"),
@@ -178,119 +174,57 @@ impl CnpPlanner {
             Some("previous+start") => Conditioning::PreviousAndStart,
             Some(other) => return Err(bad(format!("unknown metadata socnav.conditioning = `{other}`"))),
         };
+        let forecasts = p.use_forecasts.unwrap_or(trained_with);
+        let calibrated_sigma_scale = metadata_f64(&model, "socnav.sigma_scale").unwrap_or(1.0);
         Ok(Self {
+            calibrated_sigma_scale,
             people: vec![0.0; 5 * nearest_people],
             nearest_people,
             conditioning,
-            forecasts: p.use_forecasts.unwrap_or(trained_with),
-            image: vec![0.0; CHANNELS * geometry.side * geometry.side],
+            view: CnpView::new(geometry, horizon_s, forecasts, p.lookahead_m, p.obstacle_margin_m),
             query_t: (1..=p.plan_points).map(|k| k as f32 / p.plan_points as f32).collect(),
             mean: Vec::with_capacity(2 * p.plan_points),
             sigma: Vec::with_capacity(2 * p.plan_points),
-            router: Box::default(),
-            route: Vec::with_capacity(64),
             params: p,
             model,
-            geometry,
-            horizon_s,
         })
     }
 
     /// The model's horizon (t = 1), s.
     pub fn horizon_s(&self) -> f64 {
-        self.horizon_s
+        self.view.horizon_s
     }
 
-    /// The CNP's goal: `lookahead_m` along the route from the robot to its goal.
-    fn local_goal(&mut self, input: &SocialInput<'_>) -> Vec2 {
-        let robot = input.robot;
-        let from = robot.pose.position;
-        let clearance = robot.radius_m + self.params.obstacle_margin_m;
-        self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
-        if self.route.is_empty() {
-            self.route.push(robot.goal);
-        }
-        let mut left = self.params.lookahead_m;
-        let mut at = from;
-        for &next in &self.route {
-            let d = at.distance(next);
-            if d >= left {
-                return at.lerp(next, left / d.max(1e-12));
-            }
-            left -= d;
-            at = next;
-        }
-        at
-    }
-}
-
-/// The vector variant's input: the `out.len() / 5` nearest tracks, `(x, y, vx, vy, 1)` in the
-/// robot's frame (m, m/s), nearest first; missing ones are zeros.
-fn nearest_people(frame: &EgoFrame, tracks: &socnav_core::Tracks, out: &mut [f32]) {
-    out.fill(0.0);
-    let mut order: [(f64, usize); socnav_core::MAX_AGENTS] = [(f64::INFINITY, 0); socnav_core::MAX_AGENTS];
-    let agents = tracks.as_slice();
-    for (i, a) in agents.iter().enumerate() {
-        order[i] = (a.position.distance(frame.origin), i);
-    }
-    let order = &mut order[..agents.len()];
-    order.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (slot, &(_, i)) in out.chunks_exact_mut(5).zip(order.iter()) {
-        let a = &agents[i];
-        let p = frame.to_ego(a.position);
-        let v = frame.to_ego(frame.origin + a.velocity);
-        slot.copy_from_slice(&[p.x as f32, p.y as f32, v.x as f32, v.y as f32, 1.0]);
-    }
-}
-
-impl CnpPlanner {
-    /// The route (from [`Self::local_goal`]) walked at `direct_speed_mps`.
+    /// The route (from [`CnpView::local_goal`]) walked at `direct_speed_mps`.
     fn follow_route(&self, robot: &socnav_core::RobotState, out: &mut LocalPlan) -> Result<(), StageError> {
-        let times = self.query_t.iter().map(|t| *t as f64 * self.horizon_s);
-        Ok(walk_route(robot, &self.route, self.params.direct_speed_mps, times, 0.1, out)?)
+        let times = self.query_t.iter().map(|t| *t as f64 * self.view.horizon_s);
+        self.view.follow_route(robot, self.params.direct_speed_mps, times, out)
     }
 }
 
 impl SocialPlanner for CnpPlanner {
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
         let robot = input.robot;
-        let frame = EgoFrame::new(robot.pose.position, robot.pose.theta_rad);
-        let goal_world = self.local_goal(input);
+        let frame = CnpView::frame(robot);
+        let goal_world = self.view.local_goal(input);
         if robot.pose.position.distance(robot.goal) < self.params.direct_within_m {
             return self.follow_route(robot, out);
         }
         let goal = frame.to_ego(goal_world);
-        let people = input.tracks.as_slice().iter().map(|a| Mark {
-            position: a.position,
-            radius_m: a.radius_m,
-            intensity: 1.0,
-        });
-        let step_s = self.horizon_s / 12.0;
-        let horizon_s = self.horizon_s;
-        let predicted = input.forecast.as_slice().iter().filter(|_| self.forecasts).flat_map(|f| {
-            (1..=12).map(move |k| {
-                let t = k as f64 * step_s;
-                Mark {
-                    position: f.at(t, input.forecast.dt_s).position,
-                    radius_m: f.radius_m,
-                    intensity: fade(t, horizon_s),
-                }
-            })
-        });
         if self.nearest_people == 0 {
-            render(&self.geometry, &frame, Some(input.image), people, predicted, &mut self.image);
+            self.view.render(input, &frame);
         } else {
             nearest_people(&frame, input.tracks, &mut self.people);
         }
-        let side = self.geometry.side;
+        let side = self.view.geometry.side;
         let kp = self.nearest_people;
         let context = match self.conditioning {
             // The robot now (t = 0) and the goal at t = 1.
             Conditioning::Endpoints => [0.0f32, 0.0, 0.0, 1.0, goal.x as f32, goal.y as f32],
             // Where the robot would have been a horizon ago at its current velocity (t = −1), and now.
             Conditioning::PreviousAndStart => {
-                let v = frame.to_ego(robot.pose.position + robot.velocity) * self.horizon_s;
-                [-1.0, -v.x as f32, -v.y as f32, 0.0, 0.0, 0.0]
+                let [t, x, y] = self.view.velocity_context(robot, &frame);
+                [t, x, y, 0.0, 0.0, 0.0]
             }
         };
         let goal_xy = [goal.x as f32, goal.y as f32];
@@ -302,7 +236,7 @@ impl SocialPlanner for CnpPlanner {
                     (&[1, 2], &[1.0, 1.0]),
                     (&[1, 2], &goal_xy),
                     (&[1, q], &self.query_t),
-                    (&[1, CHANNELS, side, side], &self.image),
+                    (&[1, CHANNELS, side, side], self.view.image()),
                     (&[1, kp, 5], &self.people),
                 ],
                 &mut [&mut self.mean, &mut self.sigma],
@@ -315,7 +249,7 @@ impl SocialPlanner for CnpPlanner {
         let clearance = robot.radius_m + self.params.obstacle_margin_m;
         let hits_wall = (0..q).any(|k| {
             let p = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
-            self.router.clearance_m(p) < clearance
+            self.view.clearance_m(p) < clearance
         });
         // The walkers it learned from had no walls and always made progress: outside that,
         // follow the route for this tick.
@@ -327,12 +261,14 @@ impl SocialPlanner for CnpPlanner {
         let mut previous = robot.pose.position;
         for k in 0..q {
             let position = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
-            let sigma = (self.sigma[2 * k].max(self.sigma[2 * k + 1]) as f64 * self.params.sigma_scale)
+            let sigma = (self.sigma[2 * k].max(self.sigma[2 * k + 1]) as f64
+                * self.calibrated_sigma_scale
+                * self.params.sigma_scale)
                 .min(self.params.sigma_max_m);
             let d = position - previous;
             let heading_rad = if d.norm() > 1e-6 { d.angle() } else { robot.pose.theta_rad };
             out.push(PlanPoint {
-                t_s: self.query_t[k] as f64 * self.horizon_s,
+                t_s: self.query_t[k] as f64 * self.view.horizon_s,
                 position,
                 heading_rad,
                 sigma_m: sigma,

@@ -9,7 +9,7 @@ use socnav_core::{
 use socnav_social_goal::grid_route::GridRouter;
 
 use crate::params::ExpertParams;
-use crate::rollout::{roll_out, Candidate, Counterfactual, Rollout};
+use crate::rollout::{candidate_reference, roll_out, Candidate, Counterfactual, Rollout};
 use crate::route::Route;
 
 /// The privileged expert.
@@ -23,6 +23,8 @@ pub struct ExpertPlanner {
     best: Rollout,
     counterfactual: Counterfactual,
     previous: Option<(f64, Vec<PlanPoint>)>,
+    previous_reference: Option<(f64, Vec<Vec2>)>,
+    previous_offset_m: f64,
 }
 
 impl std::fmt::Debug for ExpertPlanner {
@@ -56,6 +58,8 @@ impl ExpertPlanner {
             best: Rollout::default(),
             counterfactual: Counterfactual::default(),
             previous: None,
+            previous_reference: None,
+            previous_offset_m: 0.0,
         }
     }
 
@@ -86,6 +90,7 @@ impl ExpertPlanner {
 impl SocialPlanner for ExpertPlanner {
     fn reset(&mut self) {
         self.previous = None;
+        self.previous_reference = None;
     }
 
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
@@ -108,6 +113,7 @@ impl SocialPlanner for ExpertPlanner {
         self.counterfactual.record(&self.params, &mut *fork, &mut self.people);
         let law = self.params.tracking_law();
         let mut best_cost = f64::INFINITY;
+        let mut best_offset_m = 0.0;
         let offsets = self.params.offsets_m.clone();
         let speeds = self.params.speed_fractions.clone();
         let pull_over_speed = 0.5 * self.params.max_speed_mps;
@@ -121,12 +127,13 @@ impl SocialPlanner for ExpertPlanner {
             for (offset_m, f, pull_over) in candidates {
                 let speed_mps = if pull_over { pull_over_speed } else { f * self.params.max_speed_mps };
                 let c = Candidate { offset_m, speed_mps, pull_over };
+                candidate_reference(&self.params, &law, &*fork, &self.route, c, &mut self.trial.reference);
                 roll_out(
                     &self.params,
                     &law,
                     &mut *fork,
                     &self.route,
-                    c,
+                    c.offset_m,
                     &self.counterfactual,
                     &mut self.people,
                     &mut self.trial,
@@ -136,9 +143,38 @@ impl SocialPlanner for ExpertPlanner {
                 if cost < best_cost {
                     best_cost = cost;
                     std::mem::swap(&mut self.trial, &mut self.best);
+                    best_offset_m = c.offset_m;
                 }
             }
         }
+        // Last tick's plan, continued: if it was clear, its continuation still is (the world
+        // copy predicts people exactly), so the expert can never be cornered by replanning.
+        if let Some((t0, prev)) = &self.previous_reference {
+            let elapsed = ((robot.time_s - t0) / dt).round().max(0.0) as usize;
+            if elapsed > 0 && elapsed < prev.len() {
+                self.trial.reference.clear();
+                self.trial.reference.extend_from_slice(&prev[elapsed..]);
+                roll_out(
+                    &self.params,
+                    &law,
+                    &mut *fork,
+                    &self.route,
+                    self.previous_offset_m,
+                    &self.counterfactual,
+                    &mut self.people,
+                    &mut self.trial,
+                );
+                if self.trial.cost < best_cost {
+                    std::mem::swap(&mut self.trial, &mut self.best);
+                    best_offset_m = self.previous_offset_m;
+                }
+            }
+        }
+        let kept = self.previous_reference.get_or_insert_with(|| (0.0, Vec::new()));
+        kept.0 = robot.time_s;
+        kept.1.clear();
+        kept.1.extend_from_slice(&self.best.reference);
+        self.previous_offset_m = best_offset_m;
         out.clear();
         out.time_s = robot.time_s;
         // The plan is the chosen candidate's timed reference: what the tracking law followed in

@@ -125,39 +125,63 @@ fn clear_carrot(
     route.offset_point(s, offset_m * lo, ramp_m)
 }
 
-/// Rolls `candidate` forward from the fork's start (the fork is rewound first) and scores it:
-/// first its timed reference (the path eased sideways, walked at the speed profile), then the
-/// copy's robot driven along it by the [`TrackingLaw`] the `plan-tracker` stage executes.
-#[allow(clippy::too_many_arguments)]
-pub fn roll_out(
+/// Steps a roll-out looks ahead: the horizon, and the tracker's lookahead beyond it.
+pub fn steps(p: &ExpertParams, law: &TrackingLaw, dt_s: f64) -> (usize, usize) {
+    ((p.horizon_s / dt_s).round().max(1.0) as usize, (law.lookahead_s / dt_s).round().max(1.0) as usize)
+}
+
+/// Writes `candidate`'s timed reference into `reference` (`reference[k]` is where the robot
+/// should be at `(k + 1)·dt`, for the horizon plus the tracker's lookahead): the route eased
+/// sideways, walked at the candidate's speed profile from the robot's speed now.
+pub fn candidate_reference(
     p: &ExpertParams,
     law: &TrackingLaw,
-    fork: &mut dyn SimulationFork,
+    fork: &dyn SimulationFork,
     route: &Route,
     candidate: Candidate,
-    counterfactual: &Counterfactual,
-    people: &mut Tracks,
-    out: &mut Rollout,
+    reference: &mut Vec<Vec2>,
 ) {
-    fork.rewind();
-    out.poses.clear();
-    out.reference.clear();
-    out.cost = 0.0;
-    out.collision_s = None;
+    reference.clear();
     let dt = fork.dt_s();
-    let steps = (p.horizon_s / dt).round().max(1.0) as usize;
-    let lookahead_steps = (law.lookahead_s / dt).round().max(1.0) as usize;
+    let (steps, lookahead_steps) = steps(p, law, dt);
     let start = fork.robot();
-    let goal = start.goal;
     let ramp_m = candidate.ramp_m();
-    // The timed reference: reference[k] is where the robot should be at (k + 1)·dt.
     let mut path_speed = start.forward_speed_mps().max(0.0);
     let mut s = 0.0;
     for _ in 0..steps + lookahead_steps {
         let cruise = if candidate.pull_over && s >= ramp_m { 0.0 } else { candidate.speed_mps };
         path_speed = approach(path_speed, cruise, p.max_accel_mps2 * dt);
         s = (s + path_speed * dt).min(route.length_m());
-        out.reference.push(clear_carrot(fork, route, s, candidate.offset_m, ramp_m, start.radius_m));
+        reference.push(clear_carrot(fork, route, s, candidate.offset_m, ramp_m, start.radius_m));
+    }
+}
+
+/// Rolls the timed reference already in `out.reference` forward from the fork's start (the
+/// fork is rewound first) — the copy's robot driven along it by the [`TrackingLaw`] the
+/// `plan-tracker` stage executes — and scores it; `offset_m` is the candidate's offset (its
+/// own small cost).
+#[allow(clippy::too_many_arguments)]
+pub fn roll_out(
+    p: &ExpertParams,
+    law: &TrackingLaw,
+    fork: &mut dyn SimulationFork,
+    route: &Route,
+    offset_m: f64,
+    counterfactual: &Counterfactual,
+    people: &mut Tracks,
+    out: &mut Rollout,
+) {
+    fork.rewind();
+    out.poses.clear();
+    out.cost = 0.0;
+    out.collision_s = None;
+    let dt = fork.dt_s();
+    let (steps, lookahead_steps) = steps(p, law, dt);
+    let start = fork.robot();
+    let goal = start.goal;
+    if out.reference.len() < steps + lookahead_steps {
+        let last = out.reference.last().copied().unwrap_or(start.pose.position);
+        out.reference.resize(steps + lookahead_steps, last);
     }
     let mut reached = start.pose.position.distance(goal) <= AT_GOAL_M;
     let mut pose = RolledPose { position: start.pose.position, heading_rad: start.pose.theta_rad };
@@ -207,5 +231,5 @@ pub fn roll_out(
     }
     let end = out.poses.last().map_or(start.pose.position, |q| q.position);
     let remaining = if reached { 0.0 } else { route.remaining_m(end, p.lateral_progress_weight) };
-    out.cost += p.w_progress * remaining + p.w_offset * candidate.offset_m.abs();
+    out.cost += p.w_progress * remaining + p.w_offset * offset_m.abs();
 }

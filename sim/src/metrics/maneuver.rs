@@ -1,12 +1,16 @@
 //! The two metrics of the paper's claim, *early* social maneuvers, from a recording.
 //!
 //! The lateral offset `ℓ_k` is the robot's distance from the straight line start → goal at
-//! frame `k`. The threat at frame `k` is the smallest time to collision to any person at
-//! constant velocities (as `min_ttc_s`).
+//! frame `k`. The threat at frame `k` is the smallest time to collision, at constant
+//! velocities, between any person and the robot *as it would be on that line*: at the robot's
+//! progress along the line (its position projected onto it), moving along it at the robot's
+//! speed. Measured against the line rather than the robot itself, a robot that moved aside so
+//! early that it was never on a collision course still has a moment at which the threat
+//! appeared, and is credited for its offset then.
 //!
 //! | metric | definition |
 //! |---|---|
-//! | `early_deviation_m` | `ℓ_k` at the first frame whose threat drops below [`THREAT_TTC_S`] (NaN when it never does) |
+//! | `early_deviation_m` | `ℓ_k` at the first frame whose threat drops below [`THREAT_TTC_S`] (NaN when it never does: nobody ever crossed the line's way) |
 //! | `maneuver_lead_s` | time from the first frame with `ℓ_k` > [`DEVIATION_M`] to the frame of closest approach to any person; 0 when the robot had not deviated by then (NaN without people) |
 //!
 //! A robot that swerves at the last moment has `early_deviation_m ≈ 0` and a small lead; one
@@ -48,7 +52,9 @@ pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
                 closest = Some((edge, f.t_s));
             }
             if early.is_nan() {
-                let ttc = time_to_collision(q - p, Vec2::new(ped.vx, ped.vy) - v, r + ped.radius_m);
+                let on_line = start + dir * (p - start).dot(dir);
+                let along = dir * v.norm();
+                let ttc = time_to_collision(q - on_line, Vec2::new(ped.vx, ped.vy) - along, r + ped.radius_m);
                 if ttc.is_some_and(|t| t < THREAT_TTC_S) {
                     early = l;
                 }

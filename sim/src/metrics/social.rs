@@ -183,7 +183,7 @@ impl SocialMetrics {
             ALL,
             ALL,
             ALL,
-            "episodes where someone came within 4 s time to collision",
+            "episodes where someone came within 4 s time to collision of the straight path",
             PEOPLE,
         ]
     };

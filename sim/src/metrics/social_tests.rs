@@ -195,6 +195,11 @@ fn early_deviation_and_maneuver_lead_by_hand() {
     let early = SocialMetrics::compute(&head_on(0.0, 0.4));
     assert_eq!(early.early_deviation_m, 0.4);
     assert_eq!(early.maneuver_lead_s, 4.0);
+    // So far aside (1 m) that the robot itself is never on a collision course: the threat to
+    // the straight line still appears at t = 0, and the robot is credited with its 1 m.
+    let wide = SocialMetrics::compute(&head_on(0.0, 1.0));
+    assert_eq!(wide.early_deviation_m, 1.0);
+    assert!(wide.min_ttc_s.is_nan());
     // Never aside: no lead.
     let never = SocialMetrics::compute(&head_on(99.0, 0.5));
     assert_eq!((never.early_deviation_m, never.maneuver_lead_s), (0.0, 0.0));
