@@ -8,6 +8,9 @@
 //! did: the robot's positions over the next 4.8 s (13 points), in that frame. So the learner
 //! is trained on exactly the inputs it will be given when it plans.
 //!
+//! DAgger (`learner = …` in the spec): the learner's pipeline drives instead, and the expert,
+//! called on the very same input each tick, labels the state with its own plan.
+//!
 //! Splits: `train` and `val` are every family but `held_out`, on disjoint seed ranges; `test`
 //! is the held-out family alone, never used in training or model selection.
 
@@ -34,15 +37,19 @@ const STEP_S: f64 = HORIZON_S / (POINTS - 1) as f64;
 struct TickSample {
     t_s: f64,
     frame: EgoFrame,
+    /// The labeller's plan, `POINTS` points in the frame (DAgger); `None`: the executed path.
+    label: Option<Vec<[f64; 2]>>,
     image: Vec<f32>,
     goal: [f64; 2],
     previous: [f64; 2],
     people: Vec<f32>,
 }
 
-/// The expert, with the CNP's view of each tick written down beside its plan.
+/// The driving social stage, with the CNP's view of each tick written down — and, for DAgger,
+/// the expert's plan for the same input as the label.
 struct Recorder {
     inner: Box<dyn SocialPlanner>,
+    labeller: Option<(Box<dyn SocialPlanner>, Box<LocalPlan>)>,
     view: CnpView,
     stride: usize,
     min_goal_m: f64,
@@ -53,6 +60,9 @@ struct Recorder {
 impl SocialPlanner for Recorder {
     fn reset(&mut self) {
         self.inner.reset();
+        if let Some((l, _)) = &mut self.labeller {
+            l.reset();
+        }
         self.tick = 0;
     }
 
@@ -61,10 +71,18 @@ impl SocialPlanner for Recorder {
         let tick = self.tick;
         self.tick += 1;
         let robot = input.robot;
+        let frame = CnpView::frame(robot);
+        // The labeller plans every tick (its plans are consistent with its previous ones).
+        let label = match &mut self.labeller {
+            Some((expert, plan)) => {
+                expert.plan(input, plan)?;
+                Some(label_path(plan, robot.pose.position, &frame))
+            }
+            None => None,
+        };
         if tick % self.stride != 0 || robot.distance_to_goal_m() < self.min_goal_m {
             return Ok(());
         }
-        let frame = CnpView::frame(robot);
         let goal = frame.to_ego(self.view.local_goal(input));
         let image = self.view.render(input, &frame).to_vec();
         // Where it was one path step ago at its current velocity (the context point t = −1/12).
@@ -74,6 +92,7 @@ impl SocialPlanner for Recorder {
         let sample = TickSample {
             t_s: robot.time_s,
             frame,
+            label,
             image,
             goal: [goal.x, goal.y],
             previous: [-v.x * STEP_S, -v.y * STEP_S],
@@ -82,6 +101,36 @@ impl SocialPlanner for Recorder {
         self.samples.lock().map_err(|_| StageError::Failed("demo recorder poisoned".into()))?.push(sample);
         Ok(())
     }
+}
+
+/// The expert's plan as a label: its positions at the path times (the robot now at t = 0),
+/// in `frame`; past the plan's end, continued at its last segment's velocity.
+fn label_path(plan: &LocalPlan, now: Vec2, frame: &EgoFrame) -> Vec<[f64; 2]> {
+    let points = plan.as_slice();
+    let at = |t_s: f64| -> Vec2 {
+        let Some(last) = points.last() else { return now };
+        if t_s <= 0.0 {
+            return now;
+        }
+        if t_s > last.t_s {
+            let before =
+                points.len().checked_sub(2).map_or((0.0, now), |i| (points[i].t_s, points[i].position));
+            let span = last.t_s - before.0;
+            let v = if span > 0.0 { (last.position - before.1) / span } else { Vec2::ZERO };
+            return last.position + v * (t_s - last.t_s);
+        }
+        let i = points.partition_point(|p| p.t_s < t_s);
+        let (t0, p0) = if i == 0 { (0.0, now) } else { (points[i - 1].t_s, points[i - 1].position) };
+        let b = &points[i];
+        let frac = if b.t_s > t0 { (t_s - t0) / (b.t_s - t0) } else { 1.0 };
+        p0.lerp(b.position, frac)
+    };
+    (0..POINTS)
+        .map(|k| {
+            let q = frame.to_ego(at(k as f64 * STEP_S));
+            [q.x, q.y]
+        })
+        .collect()
 }
 
 /// Why an expert episode gave no demonstrations.
@@ -100,14 +149,24 @@ pub enum ExpertDemoError {
 pub fn episode_demos(
     spec: &ExpertSpec,
     pipeline: &PipelineConfig,
+    learner: Option<&PipelineConfig>,
     registry: &Registry,
     scenario: &Scenario,
     seed: u64,
 ) -> Result<Vec<SocialDemo>, ExpertDemoError> {
-    let Pipeline { info, perception, forecaster, social, kinematic } = Pipeline::build(pipeline, registry)?;
+    let expert = Pipeline::build(pipeline, registry)?;
+    // DAgger: the learner drives, the expert labels; else the expert drives.
+    let (driver, labeller) = match learner {
+        Some(learner) => {
+            (Pipeline::build(learner, registry)?, Some((expert.social, Box::new(LocalPlan::EMPTY))))
+        }
+        None => (expert, None),
+    };
+    let Pipeline { info, perception, forecaster, social, kinematic } = driver;
     let samples = Arc::new(Mutex::new(Vec::new()));
     let social = Box::new(Recorder {
         inner: social,
+        labeller,
         view: CnpView::new(
             ImageGeometry::default(),
             HORIZON_S,
@@ -136,7 +195,9 @@ pub fn episode_demos(
                 let q = s.frame.to_ego(p);
                 [q.x, q.y]
             };
-            let path = (0..POINTS).map(|k| to(position(s.t_s + k as f64 * STEP_S))).collect();
+            let path = s
+                .label
+                .unwrap_or_else(|| (0..POINTS).map(|k| to(position(s.t_s + k as f64 * STEP_S))).collect());
             let cv_path =
                 (0..POINTS).map(|k| [-s.previous[0] * k as f64, -s.previous[1] * k as f64]).collect();
             SocialDemo { image: s.image, path, goal: s.goal, previous: s.previous, cv_path, people: s.people }
@@ -148,6 +209,7 @@ pub fn episode_demos(
 pub fn demos_of(
     spec: &ExpertSpec,
     pipeline: &PipelineConfig,
+    learner: Option<&PipelineConfig>,
     registry: &Registry,
     scenarios: &[Scenario],
     jobs: &[(usize, u64)],
@@ -156,7 +218,7 @@ pub fn demos_of(
     let per_episode: Result<Vec<Vec<SocialDemo>>, ExpertDemoError> = jobs
         .par_iter()
         .map(|&(i, seed)| {
-            let d = episode_demos(spec, pipeline, registry, &scenarios[i], seed);
+            let d = episode_demos(spec, pipeline, learner, registry, &scenarios[i], seed);
             done();
             d
         })

@@ -191,6 +191,20 @@ fn expert_demos(
     let io = |source| DemoError::Io { path: out.display().to_string(), source };
     let failed = |e: &dyn std::fmt::Display| DemoError::Expert(e.to_string());
     let pipeline = PipelineConfig::load(&spec.pipeline_file).map_err(|e| failed(&e))?;
+    let learner = match &spec.learner_file {
+        Some(f) => {
+            let mut cfg = PipelineConfig::load(f).map_err(|e| failed(&e))?;
+            if let Some(model) = &spec.learner_model_file {
+                let model = std::fs::canonicalize(model).map_err(io)?;
+                let social = cfg
+                    .stage(socnav_core::StageKind::Social)
+                    .with_param("model", model.display().to_string().into());
+                *cfg.stage_mut(socnav_core::StageKind::Social) = social;
+            }
+            Some(cfg)
+        }
+        None => None,
+    };
     let suite = Suite::load(&spec.suite_file).map_err(|e| failed(&e))?;
     let scenarios: Vec<_> = suite.scenarios.into_iter().map(|(s, _)| s).collect();
     let Some(held_out) = scenarios.iter().position(|s| s.scenario.name == spec.held_out) else {
@@ -225,7 +239,10 @@ fn expert_demos(
     let mut counts = Vec::new();
     let mut shown: Vec<social::SocialDemo> = Vec::new();
     for (split, jobs) in &splits {
-        let demos = crate::expert::demos_of(spec, &pipeline, registry, &scenarios, jobs, &|| bar.inc(1))
+        let demos =
+            crate::expert::demos_of(spec, &pipeline, learner.as_ref(), registry, &scenarios, jobs, &|| {
+                bar.inc(1)
+            })
             .map_err(|e| failed(&e))?;
         let mut w = SplitWriter::create(out, split, image_len, social::POINTS, true).map_err(io)?;
         for (k, demo) in demos.into_iter().enumerate() {
@@ -255,7 +272,7 @@ fn expert_demos(
         "nearest_people": social::NEAREST_PEOPLE,
         "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
         "spec": {
-            "pipeline": spec.pipeline_file.display().to_string(), "suite": spec.suite_file.display().to_string(),
+            "pipeline": spec.pipeline_file.display().to_string(), "learner": spec.learner_file.as_ref().map(|f| f.display().to_string()), "learner_model": spec.learner_model_file.as_ref().map(|f| f.display().to_string()), "suite": spec.suite_file.display().to_string(),
             "families": families, "held_out": spec.held_out,
             "train_seeds": spec.train_seeds, "validation_seeds": spec.validation_seeds, "test_seeds": spec.test_seeds,
             "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts,

@@ -33,8 +33,17 @@ pub enum DemoSpec {
 pub struct ExpertSpec {
     /// Always `expert`.
     pub kind: String,
-    /// The pipeline that drives (its social stage is the expert), relative to the spec file.
+    /// The expert's pipeline (its social stage is the expert), relative to the spec file.
     pub pipeline: String,
+    /// DAgger: a learner's pipeline that drives instead, the expert labelling the states it
+    /// visits with its own plan (relative to the spec file). Without it the expert drives and
+    /// its executed path is the label.
+    #[serde(default)]
+    pub learner: Option<String>,
+    /// The learner's model, replacing its pipeline's `social.model` (relative to the spec
+    /// file): one learner pipeline serves every DAgger round.
+    #[serde(default)]
+    pub learner_model: Option<String>,
     /// The suite whose scenarios are the families, relative to the spec file.
     pub suite: String,
     /// The family (scenario name) kept out of training and validation: the test split.
@@ -66,6 +75,12 @@ pub struct ExpertSpec {
     /// Resolved `suite` (not a TOML key).
     #[serde(skip)]
     pub suite_file: PathBuf,
+    /// Resolved `learner` (not a TOML key).
+    #[serde(skip)]
+    pub learner_file: Option<PathBuf>,
+    /// Resolved `learner_model` (not a TOML key).
+    #[serde(skip)]
+    pub learner_model_file: Option<PathBuf>,
 }
 
 fn lookahead() -> f64 {
@@ -225,8 +240,20 @@ impl DemoSpec {
                 }
                 spec.pipeline_file = section.resolve_path(&spec.pipeline);
                 spec.suite_file = section.resolve_path(&spec.suite);
-                for (key, file) in [("pipeline", &spec.pipeline_file), ("suite", &spec.suite_file)] {
-                    if !file.is_file() {
+                spec.learner_file = spec.learner.as_deref().map(|l| section.resolve_path(l));
+                spec.learner_model_file = spec.learner_model.as_deref().map(|l| section.resolve_path(l));
+                if spec.learner_model.is_some() && spec.learner.is_none() {
+                    return Err(section
+                        .error("learner_model", "needs `learner`, the pipeline it replaces the model of"));
+                }
+                let files = [
+                    ("pipeline", Some(&spec.pipeline_file)),
+                    ("suite", Some(&spec.suite_file)),
+                    ("learner", spec.learner_file.as_ref()),
+                    ("learner_model", spec.learner_model_file.as_ref()),
+                ];
+                for (key, file) in files {
+                    if let Some(file) = file.filter(|f| !f.is_file()) {
                         return Err(section.file_error(key, format!("{} does not exist", file.display())));
                     }
                 }

@@ -37,9 +37,13 @@ fn expert_demonstrations_hold_the_expert_path_in_the_robot_frame_and_hold_one_fa
     let paths = read_f32(&out.join("train/paths.f32"));
     assert_eq!(paths.len(), count("train") * 13 * 2);
     for path in paths.chunks_exact(26) {
-        // Each path starts at the robot (the origin of its frame) and moves forward overall.
+        // Each path starts at the robot (the origin of its frame) and is one the base can
+        // drive: at most 1 m/s, so at most 0.4 m between points 0.4 s apart.
         assert_eq!((path[0], path[1]), (0.0, 0.0));
-        assert!(path[24] > -0.5, "{path:?}");
+        for w in path.chunks_exact(2).collect::<Vec<_>>().windows(2) {
+            let step = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt();
+            assert!(step <= 0.41, "{step} m in 0.4 s: {path:?}");
+        }
     }
     let images = std::fs::read(out.join("test/images.u8")).unwrap();
     assert_eq!(images.len(), count("test") * 3 * 32 * 32);

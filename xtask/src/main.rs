@@ -10,7 +10,7 @@
 //!   library the learned plugins load); `test` does this first.
 //! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
 //!   forecasters into `models/lstm/`.
-//! - `cargo xtask train-cnp [--force]`: writes the demonstrations (`socnav demos
+//! - `cargo xtask train-cnp [--force] [--only a,b]`: writes the demonstrations (`socnav demos
 //!   configs/demos/*.toml`) and trains the six CNN-CNPs (bars task; ETH/UCY with and without
 //!   forecasts, and on the nearest people as a vector; the expert's demonstrations, alone and
 //!   with ETH/UCY) into `models/cnp/`; what is newer than its inputs is kept.
@@ -156,9 +156,22 @@ fn modified(path: &str) -> Option<std::time::SystemTime> {
 fn train_cnp(extra: &[String]) -> Result<()> {
     venv::ensure()?;
     let force = extra.iter().any(|a| a == "--force");
+    // `--only a,b`: just these models (`expert_dagger` for the DAgger rounds).
+    let only: Option<Vec<String>> = match extra.iter().position(|a| a == "--only") {
+        Some(i) => Some(
+            extra
+                .get(i + 1)
+                .context("--only needs model names, e.g. expert,expert_dagger")?
+                .split(',')
+                .map(str::to_owned)
+                .collect(),
+        ),
+        None => None,
+    };
+    let wanted = |name: &str| only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
     let exe = release_socnav()?;
     let mut written: Vec<&str> = Vec::new();
-    for (specs, name, args) in CNP_MODELS {
+    for (specs, name, args) in CNP_MODELS.into_iter().filter(|(_, name, _)| wanted(name)) {
         for &spec in specs {
             if written.contains(&spec) {
                 continue; // several models train on the same demonstrations: write them once
@@ -183,15 +196,77 @@ fn train_cnp(extra: &[String]) -> Result<()> {
             continue;
         }
         let folders: Vec<String> = specs.iter().map(|s| format!("../out/demos/{s}")).collect();
-        step(
-            &format!("training the CNN-CNP {name} on {}", specs.join(" + ")),
-            Command::new(venv::python_absolute()?)
-                .current_dir("training")
-                .args(["-m", "socnav_training.train_cnp", "--demos"])
-                .args(&folders)
-                .args(["--out", "../models/cnp", "--name", name])
-                .args(args),
-        )?;
+        train_one_cnp(name, &folders, "../models/cnp", args)?;
+    }
+    if wanted("expert_dagger") {
+        dagger(&exe, force)?;
+    }
+    Ok(())
+}
+
+/// Trains one CNN-CNP on `folders` (relative to `training/`) into `out` (likewise).
+fn train_one_cnp(name: &str, folders: &[String], out: &str, args: &[&str]) -> Result<()> {
+    step(
+        &format!("training the CNN-CNP {name} on {}", folders.join(" + ")),
+        Command::new(venv::python_absolute()?)
+            .current_dir("training")
+            .args(["-m", "socnav_training.train_cnp", "--demos"])
+            .args(folders)
+            .args(["--out", out, "--name", name])
+            .args(args),
+    )
+}
+
+/// DAgger rounds after the expert's demonstrations: the CNP of the previous round drives
+/// (`configs/pipelines/cnp_expert_dwa.toml`), the expert labels the states it visits, and the
+/// next CNP trains on everything so far. The last round is `models/cnp/expert_dagger.onnx`.
+const DAGGER_ROUNDS: usize = 3;
+
+fn dagger(exe: &std::path::Path, force: bool) -> Result<()> {
+    std::fs::create_dir_all("out/dagger/models")?;
+    let mut folders = vec!["../out/demos/expert".to_owned()];
+    let mut previous = "models/cnp/expert.onnx".to_owned();
+    for round in 1..=DAGGER_ROUNDS {
+        let spec = format!("out/dagger/round{round}.toml");
+        let seeds = |base: u64| {
+            format!("[{}, {}]", base + 10_000 * round as u64, if base == 100_001 { 20 } else { 2 })
+        };
+        let text = format!(
+            "# DAgger round {round}, written by `cargo xtask train-cnp`.\n[demos]\nkind = \"expert\"\n\
+             pipeline = \"../../configs/pipelines/expert.toml\"\nlearner = \"../../configs/pipelines/cnp_expert_dwa.toml\"\n\
+             learner_model = \"../../{previous}\"\nsuite = \"../../configs/suites/francis2023.toml\"\nheld_out = \"walking_group\"\n\
+             train_seeds = {}\nvalidation_seeds = {}\ntest_seeds = {}\nstride = 2\n",
+            seeds(100_001),
+            seeds(200_001),
+            seeds(300_001)
+        );
+        let demos = format!("out/demos/dagger{round}");
+        let manifest = format!("{demos}/manifest.json");
+        // The last round is the shipped model.
+        let (name, out_dir) = if round == DAGGER_ROUNDS {
+            ("expert_dagger".to_owned(), "models/cnp".to_owned())
+        } else {
+            (format!("round{round}"), "out/dagger/models".to_owned())
+        };
+        let model = format!("{out_dir}/{name}.onnx");
+        let fresh =
+            !force && modified(&manifest) > modified(&previous) && modified(&model) > modified(&manifest);
+        folders.push(format!("../{demos}"));
+        if fresh {
+            eprintln!("==> DAgger round {round}: {model} is newer than its demonstrations: kept");
+        } else {
+            std::fs::write(&spec, text)?;
+            step(
+                &format!(
+                    "DAgger round {round}: the CNP of round {} drives, the expert labels ({demos})",
+                    round - 1
+                ),
+                Command::new(exe).args(["demos", &spec, "--out", &demos]),
+            )?;
+            let out = format!("../{out_dir}");
+            train_one_cnp(&name, &folders, &out, &["--epochs", "40", "--lr", "5e-4", "--max-minutes", "15"])?;
+        }
+        previous = model;
     }
     Ok(())
 }

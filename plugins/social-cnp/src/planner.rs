@@ -66,8 +66,16 @@ pub struct CnpParams {
     /// Within this distance of the goal the plan follows the route to it (the walkers of the
     /// training data were all at least 2 m from their goals), m.
     pub direct_within_m: f64,
-    /// Speed along the route when it is followed instead of the CNP, m/s.
+    /// Speed along the route when it is followed instead of the CNP, m/s (the `goal`
+    /// planner's `speed_mps`).
     pub direct_speed_mps: f64,
+    /// σ of the route's waypoints when it is followed, m (the `goal` planner's `sigma_m`: a
+    /// tracker may go around people on it).
+    pub route_sigma_m: f64,
+    /// Once the route replaces the CNP, it is followed for at least this long, s, so the plan
+    /// does not jump between the two every tick. Measured (expert+DAgger model, seeds 1–10):
+    /// 1 s made the blind corner 0/10 and 0.3 s 4/10 against 9/10 without, so the default is 0.
+    pub fallback_hold_s: f64,
     /// A CNP plan that ends less than this much nearer its goal than the robot is now, or that
     /// passes closer to a static obstacle than the routing clearance, is replaced by the route
     /// for that tick (the model is outside what it learned: walkers without walls), m.
@@ -85,7 +93,9 @@ impl Default for CnpParams {
             obstacle_margin_m: 0.2,
             use_forecasts: None,
             direct_within_m: 2.0,
-            direct_speed_mps: 0.8,
+            direct_speed_mps: 1.0,
+            route_sigma_m: 0.5,
+            fallback_hold_s: 0.0,
             min_progress_m: 0.5,
         }
     }
@@ -103,6 +113,8 @@ pub struct CnpPlanner {
     view: CnpView,
     /// σ calibration measured in training (metadata `socnav.sigma_scale`; 1 without it).
     calibrated_sigma_scale: f64,
+    /// The route is followed (not the CNP) until this time, s.
+    route_until_s: f64,
     query_t: Vec<f32>,
     mean: Vec<f32>,
     sigma: Vec<f32>,
@@ -134,6 +146,8 @@ impl CnpPlanner {
             ("obstacle_margin_m", p.obstacle_margin_m),
             ("direct_within_m", p.direct_within_m),
             ("direct_speed_mps", p.direct_speed_mps),
+            ("route_sigma_m", p.route_sigma_m),
+            ("fallback_hold_s", p.fallback_hold_s),
             ("min_progress_m", p.min_progress_m),
         ] {
             if !(v >= 0.0 && v.is_finite()) {
@@ -178,6 +192,7 @@ impl CnpPlanner {
         let calibrated_sigma_scale = metadata_f64(&model, "socnav.sigma_scale").unwrap_or(1.0);
         Ok(Self {
             calibrated_sigma_scale,
+            route_until_s: f64::NEG_INFINITY,
             people: vec![0.0; 5 * nearest_people],
             nearest_people,
             conditioning,
@@ -198,16 +213,22 @@ impl CnpPlanner {
     /// The route (from [`CnpView::local_goal`]) walked at `direct_speed_mps`.
     fn follow_route(&self, robot: &socnav_core::RobotState, out: &mut LocalPlan) -> Result<(), StageError> {
         let times = self.query_t.iter().map(|t| *t as f64 * self.view.horizon_s);
-        self.view.follow_route(robot, self.params.direct_speed_mps, times, out)
+        self.view.follow_route(robot, self.params.direct_speed_mps, self.params.route_sigma_m, times, out)
     }
 }
 
 impl SocialPlanner for CnpPlanner {
+    fn reset(&mut self) {
+        self.route_until_s = f64::NEG_INFINITY;
+    }
+
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
         let robot = input.robot;
         let frame = CnpView::frame(robot);
         let goal_world = self.view.local_goal(input);
-        if robot.pose.position.distance(robot.goal) < self.params.direct_within_m {
+        if robot.pose.position.distance(robot.goal) < self.params.direct_within_m
+            || robot.time_s < self.route_until_s
+        {
             return self.follow_route(robot, out);
         }
         let goal = frame.to_ego(goal_world);
@@ -254,6 +275,7 @@ impl SocialPlanner for CnpPlanner {
         // The walkers it learned from had no walls and always made progress: outside that,
         // follow the route for this tick.
         if hits_wall || end.distance(goal) > goal.norm() - self.params.min_progress_m {
+            self.route_until_s = robot.time_s + self.params.fallback_hold_s;
             return self.follow_route(robot, out);
         }
         out.clear();

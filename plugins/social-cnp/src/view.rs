@@ -61,8 +61,17 @@ impl CnpView {
     pub fn local_goal(&mut self, input: &SocialInput<'_>) -> Vec2 {
         let robot = input.robot;
         let from = robot.pose.position;
-        let clearance = robot.radius_m + self.obstacle_margin_m;
-        self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
+        // From inside the inflated zone beside a wall (a door jamb) no neighbour cell has the
+        // clearance, and the search cannot leave its start cell: then route with less.
+        for clearance in [robot.radius_m + self.obstacle_margin_m, robot.radius_m, 0.0] {
+            self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
+            let stuck = self.route.len() == 1
+                && self.route[0].distance(from) < 0.05
+                && robot.goal.distance(from) > 0.05;
+            if !stuck {
+                break;
+            }
+        }
         if self.route.is_empty() {
             self.route.push(robot.goal);
         }
@@ -85,15 +94,16 @@ impl CnpView {
     }
 
     /// The last route (from [`Self::local_goal`]) walked at `speed_mps`, one point per time in
-    /// `times_s`.
+    /// `times_s`, each with σ `sigma_m`.
     pub fn follow_route(
         &self,
         robot: &RobotState,
         speed_mps: f64,
+        sigma_m: f64,
         times_s: impl IntoIterator<Item = f64>,
         out: &mut LocalPlan,
     ) -> Result<(), StageError> {
-        Ok(walk_route(robot, &self.route, speed_mps, times_s, 0.1, out)?)
+        Ok(walk_route(robot, &self.route, speed_mps, times_s, sigma_m, out)?)
     }
 
     /// Renders the image of `input` in `frame` (static obstacles, people now, their forecasts

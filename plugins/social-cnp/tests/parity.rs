@@ -18,7 +18,15 @@ fn tensor(doc: &serde_json::Value, key: &str) -> (Vec<usize>, Vec<f32>) {
 
 #[test]
 fn ort_matches_pytorch_on_every_shipped_cnp() {
-    for name in ["bars", "eth_ucy_forecast", "eth_ucy_plain", "eth_ucy_people"] {
+    for name in [
+        "bars",
+        "eth_ucy_forecast",
+        "eth_ucy_plain",
+        "eth_ucy_people",
+        "expert",
+        "expert_dagger",
+        "expert_eth_ucy",
+    ] {
         let doc: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(models_dir().join(format!("{name}.parity.json"))).unwrap(),
         )
