@@ -255,6 +255,23 @@ pub fn closest_point_on_segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
     (p.distance(c), c)
 }
 
+/// Time until two discs at relative position `dp` closing at relative velocity `dv` touch,
+/// given the sum of their radii, s: 0 when they already overlap, `None` when at these
+/// velocities they never do. (The time to collision of social-navigation metrics and planners.)
+pub fn time_to_collision(dp: Vec2, dv: Vec2, radii: f64) -> Option<f64> {
+    let c = dp.norm_squared() - radii * radii;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let a = dv.norm_squared();
+    let b = dp.dot(dv);
+    if a < 1e-12 || b >= 0.0 {
+        return None;
+    }
+    let disc = b * b - a * c;
+    (disc >= 0.0).then(|| (-b - disc.sqrt()) / a)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

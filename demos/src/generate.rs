@@ -140,45 +140,10 @@ fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
         }
         counts.push((split.to_owned(), w.finish().map_err(io)?));
     }
-    let half = 0.5 * geometry.side as f64 * geometry.resolution_m;
-    let extent = (-geometry.behind_m, 2.0 * half - geometry.behind_m, -half, half);
-    let manifest = json!({
-        "format": "socnav-demos/1",
-        "kind": "eth-ucy",
-        "coordinate_scale": 8.0,
-        "units": "metres in the walker's frame (origin at the walker now, +x along its heading)",
-        "image": { "channels": CHANNELS, "side": geometry.side, "resolution_m": geometry.resolution_m, "behind_m": geometry.behind_m,
-                   "layout": "[channel][iy][ix]; channels: static obstacles, people now, forecasts (fading)", "extent": [extent.0, extent.1, extent.2, extent.3] },
-        "points": social::POINTS,
-        "horizon_s": social::HORIZON_S,
-        "time": "t = k / (points - 1), k·0.4 s after now",
-        "conditioning": "previous+start",
-        "nearest_people": social::NEAREST_PEOPLE,
-        "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
-        "spec": { "fold": spec.fold, "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts, "data": spec.data_dir.display().to_string() },
-    });
-    write_manifest(out, &manifest).map_err(io)?;
-    let panels: Vec<Panel<'_>> = shown
-        .iter()
-        .map(|d| Panel {
-            image: &d.image,
-            channels: CHANNELS,
-            side: geometry.side,
-            extent,
-            path: &d.path,
-            other: Some(&d.cv_path),
-        })
-        .collect();
-    for name in ["samples.svg", "samples.png"] {
-        let file = out.join(name);
-        picture::write(
-            &file,
-            "ETH/UCY walkers as robots: path (black), constant velocity (blue)",
-            &panels,
-            3,
-        )
-        .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
-    }
+    let units = "metres in the walker's frame (origin at the walker now, +x along its heading)";
+    let spec_json = json!({ "fold": spec.fold, "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts, "data": spec.data_dir.display().to_string() });
+    let title = "ETH/UCY walkers as robots: path (black), constant velocity (blue)";
+    write_social_folder(out, "eth-ucy", units, &counts, spec_json, &shown, title)?;
     Ok(counts)
 }
 
@@ -255,14 +220,43 @@ fn expert_demos(
         counts.push(((*split).to_owned(), w.finish().map_err(io)?));
     }
     bar.finish_and_clear();
+    let families: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
+    let spec_json = json!({
+        "pipeline": spec.pipeline_file.display().to_string(),
+        "learner": spec.learner_file.as_ref().map(|f| f.display().to_string()),
+        "learner_model": spec.learner_model_file.as_ref().map(|f| f.display().to_string()),
+        "suite": spec.suite_file.display().to_string(),
+        "families": families, "held_out": spec.held_out,
+        "train_seeds": spec.train_seeds, "validation_seeds": spec.validation_seeds, "test_seeds": spec.test_seeds,
+        "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts,
+        "lookahead_m": spec.lookahead_m, "obstacle_margin_m": spec.obstacle_margin_m,
+    });
+    let units = "metres in the robot's frame (origin at the robot now, +x along its heading)";
+    let title = "expert demonstrations: the expert's path (black), constant velocity (blue)";
+    write_social_folder(out, "expert", units, &counts, spec_json, &shown, title)?;
+    Ok(counts)
+}
+
+/// `manifest.json` and `samples.svg`/`.png` of a folder of social demonstrations (walkers or
+/// the expert: the same image geometry, path points and conditioning).
+fn write_social_folder(
+    out: &Path,
+    kind: &str,
+    units: &str,
+    counts: &Counts,
+    spec: serde_json::Value,
+    shown: &[social::SocialDemo],
+    title: &str,
+) -> Result<(), DemoError> {
+    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let geometry = ImageGeometry::default();
     let half = 0.5 * geometry.side as f64 * geometry.resolution_m;
     let extent = (-geometry.behind_m, 2.0 * half - geometry.behind_m, -half, half);
-    let families: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
     let manifest = json!({
         "format": "socnav-demos/1",
-        "kind": "expert",
+        "kind": kind,
         "coordinate_scale": 8.0,
-        "units": "metres in the robot's frame (origin at the robot now, +x along its heading)",
+        "units": units,
         "image": { "channels": CHANNELS, "side": geometry.side, "resolution_m": geometry.resolution_m, "behind_m": geometry.behind_m,
                    "layout": "[channel][iy][ix]; channels: static obstacles, people now, forecasts (fading)", "extent": [extent.0, extent.1, extent.2, extent.3] },
         "points": social::POINTS,
@@ -271,13 +265,7 @@ fn expert_demos(
         "conditioning": "previous+start",
         "nearest_people": social::NEAREST_PEOPLE,
         "splits": counts.iter().map(|(s, n)| (s.clone(), json!({ "count": n }))).collect::<serde_json::Map<_, _>>(),
-        "spec": {
-            "pipeline": spec.pipeline_file.display().to_string(), "learner": spec.learner_file.as_ref().map(|f| f.display().to_string()), "learner_model": spec.learner_model_file.as_ref().map(|f| f.display().to_string()), "suite": spec.suite_file.display().to_string(),
-            "families": families, "held_out": spec.held_out,
-            "train_seeds": spec.train_seeds, "validation_seeds": spec.validation_seeds, "test_seeds": spec.test_seeds,
-            "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts,
-            "lookahead_m": spec.lookahead_m, "obstacle_margin_m": spec.obstacle_margin_m,
-        },
+        "spec": spec,
     });
     write_manifest(out, &manifest).map_err(io)?;
     let panels: Vec<Panel<'_>> = shown
@@ -293,13 +281,8 @@ fn expert_demos(
         .collect();
     for name in ["samples.svg", "samples.png"] {
         let file = out.join(name);
-        picture::write(
-            &file,
-            "expert demonstrations: the expert's path (black), constant velocity (blue)",
-            &panels,
-            3,
-        )
-        .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
+        picture::write(&file, title, &panels, 3)
+            .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
     }
-    Ok(counts)
+    Ok(())
 }

@@ -24,7 +24,7 @@ pub enum DemoSpec {
     /// ETH/UCY walkers as robots.
     EthUcy(EthUcySpec),
     /// The privileged expert driving the robot in the simulator.
-    Expert(ExpertSpec),
+    Expert(Box<ExpertSpec>),
 }
 
 /// `kind = "expert"`: the expert pipeline run over a suite's scenario families.
@@ -257,7 +257,7 @@ impl DemoSpec {
                         return Err(section.file_error(key, format!("{} does not exist", file.display())));
                     }
                 }
-                Ok(Self::Expert(spec))
+                Ok(Self::Expert(Box::new(spec)))
             }
             other => Err(section.error(
                 "kind",

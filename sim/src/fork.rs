@@ -5,12 +5,12 @@
 //! No sensor is simulated in a fork and no randomness is drawn, so forking and rolling out
 //! never change the real episode: an episode with an expert is as deterministic as any other.
 
-use socnav_core::{RobotState, Simulation, SimulationFork, TrackedAgent, Tracks, Vec2, VelocityCmd};
+use socnav_core::{RobotState, Simulation, SimulationFork, Tracks, Vec2, VelocityCmd};
 
 use crate::map::StaticMap;
 use crate::pedestrians::Crowd;
 use crate::robot::RobotBody;
-use crate::world::{step_bodies, World};
+use crate::world::{step_bodies, true_people, World};
 
 /// A private copy of a [`World`]'s moving bodies.
 pub struct WorldFork<'w> {
@@ -79,21 +79,7 @@ impl SimulationFork for WorldFork<'_> {
     }
 
     fn people(&self, out: &mut Tracks) {
-        out.clear();
-        out.time_s = self.time_s();
-        for p in self.crowd.pedestrians.iter().filter(|p| p.active) {
-            let agent = TrackedAgent {
-                id: p.id,
-                _reserved: 0,
-                position: p.position,
-                velocity: p.velocity,
-                radius_m: p.radius_m,
-                position_cov_m2: [0.0; 4],
-            };
-            if out.push(agent).is_err() {
-                break; // validated: scenarios hold at most MAX_AGENTS pedestrians
-            }
-        }
+        true_people(&self.crowd.pedestrians, self.time_s(), out);
     }
 
     fn static_clearance_m(&self, p: Vec2) -> f64 {

@@ -3,7 +3,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use socnav_core::{Observation, Pose2, TrackedAgent, Vec2, VelocityCmd};
+use socnav_core::{Observation, Pose2, TrackedAgent, Tracks, Vec2, VelocityCmd};
 
 use crate::map::{MapRaster, StaticMap};
 use crate::pedestrians::{Crowd, Neighbour, Pedestrian};
@@ -153,22 +153,7 @@ impl World {
             &mut self.sensor_rng,
             &mut obs.scan,
         );
-        let truth = &mut obs.ground_truth_agents;
-        truth.clear();
-        truth.time_s = self.time_s;
-        for p in self.crowd.pedestrians.iter().filter(|p| p.active) {
-            let agent = TrackedAgent {
-                id: p.id,
-                _reserved: 0,
-                position: p.position,
-                velocity: p.velocity,
-                radius_m: p.radius_m,
-                position_cov_m2: [0.0; 4],
-            };
-            if truth.push(agent).is_err() {
-                break; // validated: scenarios hold at most MAX_AGENTS pedestrians
-            }
-        }
+        true_people(&self.crowd.pedestrians, self.time_s, &mut obs.ground_truth_agents);
         self.raster.window(self.robot.pose.position, self.scenario.map.image_cells, &mut obs.static_map);
         obs.static_map.time_s = self.time_s;
     }
@@ -176,6 +161,25 @@ impl World {
     /// The robot is within the goal tolerance.
     pub fn robot_at_goal(&self) -> bool {
         self.robot.pose.position.distance(self.goal) <= self.scenario.robot.goal_tolerance_m
+    }
+}
+
+/// Every pedestrian in the scene, as exact tracks at `time_s` (the oracle's view).
+pub(crate) fn true_people(pedestrians: &[Pedestrian], time_s: f64, out: &mut Tracks) {
+    out.clear();
+    out.time_s = time_s;
+    for p in pedestrians.iter().filter(|p| p.active) {
+        let agent = TrackedAgent {
+            id: p.id,
+            _reserved: 0,
+            position: p.position,
+            velocity: p.velocity,
+            radius_m: p.radius_m,
+            position_cov_m2: [0.0; 4],
+        };
+        if out.push(agent).is_err() {
+            break; // validated: scenarios hold at most MAX_AGENTS pedestrians
+        }
     }
 }
 

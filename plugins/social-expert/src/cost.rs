@@ -1,6 +1,7 @@
 //! The expert's cost terms, each a pure function of one roll-out step, summed over the
 //! roll-out by [`crate::rollout`]. Lower is better; a collision dominates everything else.
 
+use socnav_core::geometry::time_to_collision;
 use socnav_core::{TrackedAgent, Vec2};
 
 use crate::params::ExpertParams;
@@ -18,22 +19,6 @@ pub fn falloff(x: f64, limit: f64) -> f64 {
         let u = 1.0 - x.max(0.0) / limit;
         u * u
     }
-}
-
-/// Time until two discs at relative position `dp` closing at `dv` touch (`radii` apart);
-/// `None` when they never do, 0 when they already overlap.
-pub fn time_to_collision_s(dp: Vec2, dv: Vec2, radii: f64) -> Option<f64> {
-    let c = dp.norm_squared() - radii * radii;
-    if c <= 0.0 {
-        return Some(0.0);
-    }
-    let a = dv.norm_squared();
-    let b = dp.dot(dv);
-    if a < 1e-12 || b >= 0.0 {
-        return None;
-    }
-    let disc = b * b - a * c;
-    (disc >= 0.0).then(|| (-b - disc.sqrt()) / a)
 }
 
 /// The robot at one roll-out step.
@@ -56,7 +41,7 @@ pub fn person_cost_rate(p: &ExpertParams, robot: &RobotAt, person: &TrackedAgent
     let edge_m = rel.norm() - robot.radius_m - person.radius_m;
     let mut rate = p.w_intimate * falloff(edge_m, INTIMATE_M) + p.w_personal * falloff(edge_m, PERSONAL_M);
     let radii = robot.radius_m + person.radius_m;
-    if let Some(ttc) = time_to_collision_s(rel, person.velocity - robot.velocity, radii) {
+    if let Some(ttc) = time_to_collision(rel, person.velocity - robot.velocity, radii) {
         rate += p.w_ttc * falloff(ttc, p.ttc_threshold_s);
     }
     // Passing side: an oncoming person ahead on the robot's right means the robot is passing
@@ -106,9 +91,9 @@ mod tests {
         assert!((falloff(0.6, 1.2) - 0.25).abs() < 1e-12);
         assert_eq!(falloff(1.2, 1.2), 0.0);
         // 4 m apart edge to edge… centres 4.6 m, closing at 2 m/s: 2 s.
-        let t = time_to_collision_s(Vec2::new(4.6, 0.0), Vec2::new(-2.0, 0.0), 0.6).unwrap();
+        let t = time_to_collision(Vec2::new(4.6, 0.0), Vec2::new(-2.0, 0.0), 0.6).unwrap();
         assert!((t - 2.0).abs() < 1e-12);
-        assert_eq!(time_to_collision_s(Vec2::new(4.6, 0.0), Vec2::new(2.0, 0.0), 0.6), None);
+        assert_eq!(time_to_collision(Vec2::new(4.6, 0.0), Vec2::new(2.0, 0.0), 0.6), None);
     }
 
     #[test]

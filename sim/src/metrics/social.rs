@@ -108,21 +108,7 @@ fn max(v: &[f64]) -> f64 {
     v.iter().copied().fold(0.0, f64::max)
 }
 
-/// Time until two discs at `dp` (relative position) closing with `dv` (relative velocity)
-/// touch, given the sum of radii; `None` when they never do.
-pub fn time_to_collision(dp: Vec2, dv: Vec2, radii: f64) -> Option<f64> {
-    let c = dp.norm_squared() - radii * radii;
-    if c <= 0.0 {
-        return Some(0.0);
-    }
-    let a = dv.norm_squared();
-    let b = dp.dot(dv);
-    if a < 1e-12 || b >= 0.0 {
-        return None;
-    }
-    let disc = b * b - a * c;
-    (disc >= 0.0).then(|| (-b - disc.sqrt()) / a)
-}
+pub use socnav_core::geometry::time_to_collision;
 
 impl SocialMetrics {
     /// Column names, in field order.
