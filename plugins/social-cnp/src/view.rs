@@ -61,17 +61,8 @@ impl CnpView {
     pub fn local_goal(&mut self, input: &SocialInput<'_>) -> Vec2 {
         let robot = input.robot;
         let from = robot.pose.position;
-        // From inside the inflated zone beside a wall (a door jamb) no neighbour cell has the
-        // clearance, and the search cannot leave its start cell: then route with less.
-        for clearance in [robot.radius_m + self.obstacle_margin_m, robot.radius_m, 0.0] {
-            self.router.route(input.image, from, robot.goal, clearance, &mut self.route);
-            let stuck = self.route.len() == 1
-                && self.route[0].distance(from) < 0.05
-                && robot.goal.distance(from) > 0.05;
-            if !stuck {
-                break;
-            }
-        }
+        let clearances = [robot.radius_m + self.obstacle_margin_m, robot.radius_m, 0.0];
+        self.router.route_leaving_inflation(input.image, from, robot.goal, &clearances, &mut self.route);
         if self.route.is_empty() {
             self.route.push(robot.goal);
         }

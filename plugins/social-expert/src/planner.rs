@@ -97,16 +97,9 @@ impl SocialPlanner for ExpertPlanner {
         let sim = input.simulation.ok_or_else(|| StageError::InvalidInput(NEEDS_SIMULATION.into()))?;
         let robot = input.robot;
         let from = robot.pose.position;
-        // The route around walls; from inside the inflated zone next to a wall, with less
-        // clearance, so the search can always leave its start cell.
-        for margin in [self.params.route_margin_m, 0.0] {
-            let clearance = robot.radius_m + margin;
-            self.router.route(input.image, from, robot.goal, clearance, &mut self.waypoints);
-            let stuck = self.waypoints.len() == 1 && self.waypoints[0].distance(from) < 0.05;
-            if !stuck {
-                break;
-            }
-        }
+        // The route around walls, with less clearance from inside the inflated zone.
+        let clearances = [robot.radius_m + self.params.route_margin_m, robot.radius_m];
+        self.router.route_leaving_inflation(input.image, from, robot.goal, &clearances, &mut self.waypoints);
         self.route.rebuild(from, &self.waypoints);
         let mut fork = sim.fork();
         let dt = fork.dt_s();

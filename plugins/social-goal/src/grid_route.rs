@@ -75,8 +75,29 @@ impl GridRouter {
         }
     }
 
+    /// [`Self::route`] with each clearance of `clearances_m` in turn until the route leaves its
+    /// start: from inside the inflated zone beside a wall (a door jamb) no neighbour cell has
+    /// the first clearance and the search cannot leave its start cell, so it routes again with
+    /// the next, smaller one.
+    pub fn route_leaving_inflation(
+        &mut self,
+        image: &OccupancyImage,
+        start: Vec2,
+        goal: Vec2,
+        clearances_m: &[f64],
+        out: &mut Vec<Vec2>,
+    ) {
+        for &clearance_m in clearances_m {
+            if self.route(image, start, goal, clearance_m, out) {
+                return;
+            }
+        }
+    }
+
     /// Writes the route's waypoints after `start` into `out` (the last is the goal, or the
     /// reachable point nearest to it). `clearance_m` is the least distance to obstacles.
+    /// Returns false when the search could not leave the start cell (every neighbour is closer
+    /// to an obstacle than `clearance_m`): `out` is then the straight line to the goal.
     pub fn route(
         &mut self,
         image: &OccupancyImage,
@@ -84,12 +105,12 @@ impl GridRouter {
         goal: Vec2,
         clearance_m: f64,
         out: &mut Vec<Vec2>,
-    ) {
+    ) -> bool {
         out.clear();
         self.field.update(image, 128);
         if !self.field.has_obstacles() || self.line_clear(image, start, goal, clearance_m) {
             out.push(goal);
-            return;
+            return true;
         }
         let (w, h) = (image.width as i64, image.height as i64);
         let index = |ix: i64, iy: i64| (iy * w + ix) as usize;
@@ -169,9 +190,11 @@ impl GridRouter {
             out.pop();
             out.push(goal);
         }
+        let left_start = self.cells.len() > 1;
         if out.is_empty() {
             out.push(goal);
         }
+        left_start
     }
 
     /// The segment keeps `clearance_m` from obstacles inside the image.
@@ -225,5 +248,18 @@ mod tests {
             .any(|(a, b)| a.x <= 0.05 && b.x >= -0.05 && a.y.abs() < 0.8 && b.y.abs() < 0.8);
         let first_near_door = out.iter().any(|p| p.y.abs() < 0.6 && p.x.abs() < 0.5);
         assert!(crossing || first_near_door, "{out:?}");
+    }
+
+    #[test]
+    fn from_beside_a_door_jamb_the_route_still_leaves_its_start() {
+        // 0.15 m from the wall, inside the 0.35 m inflation: with that clearance
+        // alone the search cannot leave its start cell; with the next, smaller one it can.
+        let (img, from, goal) = (wall_with_door(), Vec2::new(-0.15, 2.0), Vec2::new(3.0, 2.0));
+        let mut r = GridRouter::default();
+        let mut out = Vec::new();
+        assert!(!r.route(&img, from, goal, 0.35, &mut out), "stuck with 0.35 m alone: {out:?}");
+        assert_eq!(out, vec![goal], "stuck: the straight line through the wall");
+        r.route_leaving_inflation(&img, from, goal, &[0.35, 0.2], &mut out);
+        assert!(out.len() >= 2 && *out.last().unwrap() == goal, "{out:?}");
     }
 }
