@@ -22,7 +22,7 @@ pub struct ExpertPlanner {
     trial: Rollout,
     best: Rollout,
     counterfactual: Counterfactual,
-    previous: Option<(f64, Vec<PlanPoint>)>,
+    /// Last tick's chosen reference and its start time (the plan written is sampled from it).
     previous_reference: Option<(f64, Vec<Vec2>)>,
     previous_offset_m: f64,
 }
@@ -57,25 +57,35 @@ impl ExpertPlanner {
             trial: Rollout::default(),
             best: Rollout::default(),
             counterfactual: Counterfactual::default(),
-            previous: None,
             previous_reference: None,
             previous_offset_m: 0.0,
         }
     }
 
+    /// The plan written from a timed `reference` (`reference[k]` at `(k + 1)·dt_s`): its
+    /// waypoint times and positions.
+    fn plan_samples<'r>(&self, reference: &'r [Vec2], dt_s: f64) -> impl Iterator<Item = (f64, Vec2)> + 'r {
+        let plan_dt_s = self.params.plan_dt_s;
+        (1..=self.params.plan_points()).filter_map(move |i| {
+            let t_s = i as f64 * plan_dt_s;
+            let k = ((t_s / dt_s).round() as usize).saturating_sub(1).min(reference.len().saturating_sub(1));
+            reference.get(k).map(|&p| (t_s, p))
+        })
+    }
+
     /// Mean distance, m, between a roll-out's reference at the plan times and last tick's plan at
     /// the same absolute times (0 without a previous plan).
     fn inconsistency_m(&self, now_s: f64, dt_s: f64, rollout: &Rollout) -> f64 {
-        let Some((t0, prev)) = &self.previous else { return 0.0 };
+        let Some((t0, prev)) = &self.previous_reference else { return 0.0 };
         let (mut sum, mut n) = (0.0, 0usize);
-        for q in prev {
-            let rel = t0 + q.t_s - now_s;
+        for (t_s, position) in self.plan_samples(prev, dt_s) {
+            let rel = t0 + t_s - now_s;
             if rel <= 0.0 {
                 continue;
             }
             let k = ((rel / dt_s).round() as usize).saturating_sub(1);
-            if let Some(position) = rollout.reference.get(k) {
-                sum += position.distance(q.position);
+            if let Some(p) = rollout.reference.get(k) {
+                sum += p.distance(position);
                 n += 1;
             }
         }
@@ -89,7 +99,6 @@ impl ExpertPlanner {
 
 impl SocialPlanner for ExpertPlanner {
     fn reset(&mut self) {
-        self.previous = None;
         self.previous_reference = None;
     }
 
@@ -107,37 +116,39 @@ impl SocialPlanner for ExpertPlanner {
         let law = self.params.tracking_law();
         let mut best_cost = f64::INFINITY;
         let mut best_offset_m = 0.0;
-        let offsets = self.params.offsets_m.clone();
-        let speeds = self.params.speed_fractions.clone();
-        let pull_over_speed = 0.5 * self.params.max_speed_mps;
-        let candidates = offsets.iter().flat_map(|&offset_m| {
-            let cruise = speeds.iter().map(move |&f| (offset_m, f, false));
-            // Pulling over: aside at half speed, then wait.
-            let pull_over = (offset_m != 0.0).then_some((offset_m, 0.5, true));
+        let p = &self.params;
+        // Per offset: each cruise speed, then pulling over (aside at half speed, then wait).
+        let candidates = p.offsets_m.iter().flat_map(|&offset_m| {
+            let cruise = p.speed_fractions.iter().map(move |&f| Candidate {
+                offset_m,
+                speed_mps: f * p.max_speed_mps,
+                pull_over: false,
+            });
+            let pull_over = (offset_m != 0.0).then_some(Candidate {
+                offset_m,
+                speed_mps: 0.5 * p.max_speed_mps,
+                pull_over: true,
+            });
             cruise.chain(pull_over)
         });
-        {
-            for (offset_m, f, pull_over) in candidates {
-                let speed_mps = if pull_over { pull_over_speed } else { f * self.params.max_speed_mps };
-                let c = Candidate { offset_m, speed_mps, pull_over };
-                candidate_reference(&self.params, &law, &*fork, &self.route, c, &mut self.trial.reference);
-                roll_out(
-                    &self.params,
-                    &law,
-                    &mut *fork,
-                    &self.route,
-                    c.offset_m,
-                    &self.counterfactual,
-                    &mut self.people,
-                    &mut self.trial,
-                );
-                let cost = self.trial.cost
-                    + self.params.w_consistency * self.inconsistency_m(robot.time_s, dt, &self.trial);
-                if cost < best_cost {
-                    best_cost = cost;
-                    std::mem::swap(&mut self.trial, &mut self.best);
-                    best_offset_m = c.offset_m;
-                }
+        for c in candidates {
+            candidate_reference(p, &law, &*fork, &self.route, c, &mut self.trial.reference);
+            roll_out(
+                p,
+                &law,
+                &mut *fork,
+                &self.route,
+                c.offset_m,
+                &self.counterfactual,
+                &mut self.people,
+                &mut self.trial,
+            );
+            let cost =
+                self.trial.cost + p.w_consistency * self.inconsistency_m(robot.time_s, dt, &self.trial);
+            if cost < best_cost {
+                best_cost = cost;
+                std::mem::swap(&mut self.trial, &mut self.best);
+                best_offset_m = c.offset_m;
             }
         }
         // Last tick's plan, continued: if it was clear, its continuation still is (the world
@@ -174,21 +185,13 @@ impl SocialPlanner for ExpertPlanner {
         // the roll-out, and what `plan-tracker` follows on the real base.
         let mut last = robot.pose.position;
         let mut heading = robot.pose.theta_rad;
-        let reference = &self.best.reference;
-        for i in 1..=self.params.plan_points() {
-            let t_s = i as f64 * self.params.plan_dt_s;
-            let k = ((t_s / dt).round() as usize).saturating_sub(1).min(reference.len().saturating_sub(1));
-            let position = reference.get(k).copied().unwrap_or(last);
+        for (t_s, position) in self.plan_samples(&self.best.reference, dt) {
             if position.distance(last) > 1e-3 {
                 heading = (position - last).angle();
             }
             out.push(PlanPoint { t_s, position, heading_rad: heading, sigma_m: self.params.sigma_m })?;
             last = position;
         }
-        let kept = self.previous.get_or_insert_with(|| (0.0, Vec::with_capacity(out.as_slice().len())));
-        kept.0 = robot.time_s;
-        kept.1.clear();
-        kept.1.extend_from_slice(out.as_slice());
         Ok(())
     }
 }

@@ -28,27 +28,14 @@ impl Candidate {
     }
 }
 
-/// A pose of the rolled-out robot.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RolledPose {
-    /// Position, m.
-    pub position: Vec2,
-    /// Heading, rad.
-    pub heading_rad: f64,
-}
-
 /// The roll-out of one candidate.
 #[derive(Debug, Default)]
 pub struct Rollout {
-    /// The robot after each step (`poses[k]` at `(k + 1)·dt`).
-    pub poses: Vec<RolledPose>,
     /// The timed reference the robot was driven along (`reference[k]` for `(k + 1)·dt`),
     /// `lookahead_s` longer than the roll-out: the plan the expert writes.
     pub reference: Vec<Vec2>,
     /// Total cost.
     pub cost: f64,
-    /// Time of the first collision, if one happened, s.
-    pub collision_s: Option<f64>,
 }
 
 /// Range (edge to edge) within which a change of a person's velocity is blamed on the robot, m.
@@ -172,9 +159,7 @@ pub fn roll_out(
     out: &mut Rollout,
 ) {
     fork.rewind();
-    out.poses.clear();
     out.cost = 0.0;
-    out.collision_s = None;
     let dt = fork.dt_s();
     let (steps, lookahead_steps) = steps(p, law, dt);
     let start = fork.robot();
@@ -184,18 +169,16 @@ pub fn roll_out(
         out.reference.resize(steps + lookahead_steps, last);
     }
     let mut reached = start.pose.position.distance(goal) <= AT_GOAL_M;
-    let mut pose = RolledPose { position: start.pose.position, heading_rad: start.pose.theta_rad };
+    let mut end = start.pose.position;
     for k in 0..steps {
         if reached {
-            out.poses.push(pose);
-            continue;
+            break;
         }
         let carrot = out.reference[k + lookahead_steps - 1];
         let now = fork.robot();
         fork.step(&law.command(start.kinematics, now.pose, carrot));
         let now = fork.robot();
-        pose = RolledPose { position: now.pose.position, heading_rad: now.pose.theta_rad };
-        out.poses.push(pose);
+        end = now.pose.position;
         let at = RobotAt {
             position: now.pose.position,
             velocity: now.velocity,
@@ -219,17 +202,13 @@ pub fn roll_out(
         }
         out.cost += rate * dt;
         if hit {
+            // The sooner the collision, the worse.
             let t = (k + 1) as f64 * dt;
-            out.collision_s = Some(t);
             out.cost += p.w_collision * (2.0 - t / p.horizon_s);
-            while out.poses.len() < steps {
-                out.poses.push(pose);
-            }
             break;
         }
         reached = at.position.distance(goal) <= AT_GOAL_M;
     }
-    let end = out.poses.last().map_or(start.pose.position, |q| q.position);
     let remaining = if reached { 0.0 } else { route.remaining_m(end, p.lateral_progress_weight) };
     out.cost += p.w_progress * remaining + p.w_offset * offset_m.abs();
 }
