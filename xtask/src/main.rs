@@ -228,17 +228,16 @@ fn dagger(exe: &std::path::Path, force: bool) -> Result<()> {
     let mut previous = "models/cnp/expert.onnx".to_owned();
     for round in 1..=DAGGER_ROUNDS {
         let spec = format!("out/dagger/round{round}.toml");
-        let seeds = |base: u64| {
-            format!("[{}, {}]", base + 10_000 * round as u64, if base == 100_001 { 20 } else { 2 })
-        };
+        // New seeds each round: 20 training and 2 validation/test episodes per family.
+        let seeds = |first: u64, count: u64| format!("[{}, {count}]", first + 10_000 * round as u64);
         let text = format!(
             "# DAgger round {round}, written by `cargo xtask train-cnp`.\n[demos]\nkind = \"expert\"\n\
              pipeline = \"../../configs/pipelines/expert.toml\"\nlearner = \"../../configs/pipelines/cnp_expert_dwa.toml\"\n\
              learner_model = \"../../{previous}\"\nsuite = \"../../configs/suites/francis2023.toml\"\nheld_out = \"walking_group\"\n\
              train_seeds = {}\nvalidation_seeds = {}\ntest_seeds = {}\nstride = 2\n",
-            seeds(100_001),
-            seeds(200_001),
-            seeds(300_001)
+            seeds(100_001, 20),
+            seeds(200_001, 2),
+            seeds(300_001, 2)
         );
         let demos = format!("out/demos/dagger{round}");
         let manifest = format!("{demos}/manifest.json");
