@@ -218,7 +218,7 @@ fn train_one_cnp(name: &str, folders: &[String], out: &str, args: &[&str]) -> Re
 }
 
 /// DAgger rounds after the expert's demonstrations: the CNP of the previous round drives
-/// (`configs/pipelines/cnp_expert_dwa.toml`), the expert labels the states it visits, and the
+/// (`configs/pipelines/cnp_dwa.toml`), the expert labels the states it visits, and the
 /// next CNP trains on everything so far. The last round is `models/cnp/expert_dagger.onnx`.
 const DAGGER_ROUNDS: usize = 3;
 
@@ -232,7 +232,7 @@ fn dagger(exe: &std::path::Path, force: bool) -> Result<()> {
         let seeds = |first: u64, count: u64| format!("[{}, {count}]", first + 10_000 * round as u64);
         let text = format!(
             "# DAgger round {round}, written by `cargo xtask train-cnp`.\n[demos]\nkind = \"expert\"\n\
-             pipeline = \"../../configs/pipelines/expert.toml\"\nlearner = \"../../configs/pipelines/cnp_expert_dwa.toml\"\n\
+             pipeline = \"../../configs/pipelines/expert.toml\"\nlearner = \"../../configs/pipelines/cnp_dwa.toml\"\n\
              learner_model = \"../../{previous}\"\nsuite = \"../../configs/suites/francis2023.toml\"\nheld_out = \"walking_group\"\n\
              train_seeds = {}\nvalidation_seeds = {}\ntest_seeds = {}\nstride = 2\n",
             seeds(100_001, 20),
