@@ -2,15 +2,16 @@
 //! fixed order perception → forecaster → social → kinematic.
 //!
 //! The executor owns every stage output (the [`Slots`]), times each stage, and contains
-//! faults: a stage error, a panic, or a NaN/inf in any output yields a zero-velocity command
-//! and a [`StageFault`] in the [`TickReport`] — never a crash. A tick allocates nothing unless
+//! faults: a stage error, a panic, or an invalid output (a NaN, a count past its capacity, a
+//! zero time step: [`CheckMessage`]) yields a zero-velocity command and a [`StageFault`] in
+//! the [`TickReport`] — never a crash. A tick allocates nothing unless
 //! a fault has to be described.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
 use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
-use crate::messages::{CheckFinite, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
+use crate::messages::{CheckMessage, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
 use crate::privileged::Simulation;
 use crate::registry::Registry;
 use crate::stage::{
@@ -96,8 +97,11 @@ pub enum FaultKind {
     Error(StageError),
     /// The stage panicked; the panic message.
     Panic(String),
-    /// The stage's output (or the observation) held NaN or infinity in this field.
-    NonFinite(&'static str),
+    /// The stage's output was invalid: a NaN, a count past its capacity, a value out of
+    /// range ([`crate::messages::MessageFault`]'s description).
+    InvalidOutput(String),
+    /// The stage was handed an invalid observation (the same description).
+    InvalidInput(String),
     /// No command arrived from a stage process within the watchdog time, ms.
     Watchdog(u64),
 }
@@ -116,9 +120,8 @@ impl std::fmt::Display for StageFault {
         match &self.kind {
             FaultKind::Error(e) => write!(f, "{} stage failed: {e}", self.stage),
             FaultKind::Panic(m) => write!(f, "{} stage panicked: {m}", self.stage),
-            FaultKind::NonFinite(field) => {
-                write!(f, "{} stage produced a non-finite value in `{field}`", self.stage)
-            }
+            FaultKind::InvalidOutput(what) => write!(f, "{} stage produced {what}", self.stage),
+            FaultKind::InvalidInput(what) => write!(f, "{} stage was given {what}", self.stage),
             FaultKind::Watchdog(ms) => {
                 write!(
                     f,
@@ -146,12 +149,15 @@ pub struct Executor {
     pipeline: Pipeline,
     slots: Box<Slots>,
     timings: [StageTiming; 4],
+    /// A stage whose `reset` failed: its state is unknown, so every tick of this episode
+    /// reports the fault and stops the robot until a later reset succeeds.
+    reset_fault: Option<StageFault>,
 }
 
 impl Executor {
     /// Wraps a built pipeline.
     pub fn new(pipeline: Pipeline) -> Self {
-        Self { pipeline, slots: Box::default(), timings: [StageTiming::default(); 4] }
+        Self { pipeline, slots: Box::default(), timings: [StageTiming::default(); 4], reset_fault: None }
     }
 
     /// Builds the pipeline from its config and wraps it.
@@ -164,12 +170,18 @@ impl Executor {
         &self.pipeline.info
     }
 
-    /// Starts a new episode: resets every stage, the outputs and the timings.
+    /// Starts a new episode: resets every stage, the outputs and the timings. A stage that
+    /// panics in `reset` is contained like a panic in a tick: the first such fault is kept and
+    /// every tick reports it (zero velocity) until a later reset succeeds.
     pub fn reset(&mut self) {
-        self.pipeline.perception.reset();
-        self.pipeline.forecaster.reset();
-        self.pipeline.social.reset();
-        self.pipeline.kinematic.reset();
+        let p = &mut self.pipeline;
+        let faults = [
+            contain(StageKind::Perception, || p.perception.reset()),
+            contain(StageKind::Forecaster, || p.forecaster.reset()),
+            contain(StageKind::Social, || p.social.reset()),
+            contain(StageKind::Kinematic, || p.kinematic.reset()),
+        ];
+        self.reset_fault = faults.into_iter().flatten().next();
         *self.slots = Slots::default();
         self.timings = [StageTiming::default(); 4];
     }
@@ -192,6 +204,10 @@ impl Executor {
     /// [`Self::tick`], handing the social planner privileged access to the running
     /// `simulation` when there is one (see [`crate::privileged`]).
     pub fn tick_with(&mut self, obs: &Observation, simulation: Option<&dyn Simulation>) -> TickReport {
+        if let Some(fault) = &self.reset_fault {
+            self.slots.cmd = VelocityCmd::ZERO;
+            return TickReport { cmd: VelocityCmd::ZERO, fault: Some(fault.clone()) };
+        }
         match self.run_stages(obs, simulation) {
             Ok(()) => TickReport { cmd: self.slots.cmd, fault: None },
             Err(fault) => {
@@ -206,7 +222,7 @@ impl Executor {
         obs: &Observation,
         simulation: Option<&dyn Simulation>,
     ) -> Result<(), StageFault> {
-        let Self { pipeline, slots, timings } = self;
+        let Self { pipeline, slots, timings, .. } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
         run_perception(&mut *pipeline.perception, &mut timings[0], obs, perceived)?;
         run_forecaster(&mut *pipeline.forecaster, &mut timings[1], &obs.robot, &perceived.tracks, forecast)?;
@@ -225,7 +241,7 @@ impl Executor {
     }
 }
 
-/// Runs a perception stage as the executor does: refuses a non-finite robot state, clears the
+/// Runs a perception stage as the executor does: refuses an invalid observation, clears the
 /// output, times the call, contains panics and checks the output. Multi-process stage nodes
 /// use these runners so that a stage behaves the same in or out of process.
 pub fn run_perception(
@@ -234,12 +250,15 @@ pub fn run_perception(
     obs: &Observation,
     out: &mut Perceived,
 ) -> Result<(), StageFault> {
-    if let Some(field) = obs.robot.first_non_finite() {
-        return Err(StageFault { stage: StageKind::Perception, kind: FaultKind::NonFinite(field) });
+    if let Some(fault) = obs.first_fault() {
+        return Err(StageFault {
+            stage: StageKind::Perception,
+            kind: FaultKind::InvalidInput(fault.to_string()),
+        });
     }
     out.tracks.clear();
     timed(timing, StageKind::Perception, || stage.perceive(obs, out))?;
-    check(StageKind::Perception, &out.tracks)
+    check(StageKind::Perception, out)
 }
 
 /// Runs a forecaster as the executor does (see [`run_perception`]).
@@ -333,10 +352,18 @@ fn timed(
     }
 }
 
-fn check(stage: StageKind, output: &impl CheckFinite) -> Result<(), StageFault> {
-    match output.first_non_finite() {
+/// Runs a stage's `reset`, turning a panic into a fault that names the reset.
+fn contain(stage: StageKind, f: impl FnOnce()) -> Option<StageFault> {
+    catch_unwind(AssertUnwindSafe(f)).err().map(|payload| StageFault {
+        stage,
+        kind: FaultKind::Panic(format!("in reset: {}", panic_message(&payload))),
+    })
+}
+
+fn check(stage: StageKind, output: &impl CheckMessage) -> Result<(), StageFault> {
+    match output.first_fault() {
         None => Ok(()),
-        Some(field) => Err(StageFault { stage, kind: FaultKind::NonFinite(field) }),
+        Some(fault) => Err(StageFault { stage, kind: FaultKind::InvalidOutput(fault.to_string()) }),
     }
 }
 
@@ -380,6 +407,7 @@ mod tests {
                 Mode::Panic => panic!("forecaster exploded"),
                 Mode::Error => Err(StageError::Failed("model file vanished".into())),
                 Mode::NaN => {
+                    out.dt_s = 0.4;
                     let a = out.push_agent(1, Vec2::ZERO, 0.3)?;
                     a.push(ForecastPoint { position: Vec2::new(f64::NAN, 0.0), sigma_m: 0.1 })?;
                     Ok(())
@@ -458,7 +486,10 @@ mod tests {
         assert!(r.fault.unwrap().to_string().contains("model file vanished"));
         let r = exec(Mode::NaN).tick(&obs());
         assert_eq!(r.cmd, VelocityCmd::ZERO);
-        assert_eq!(r.fault.unwrap().kind, FaultKind::NonFinite("forecast.position"));
+        assert_eq!(
+            r.fault.unwrap().to_string(),
+            "forecaster stage produced a non-finite value in `forecast.position`"
+        );
     }
 
     #[test]
@@ -468,7 +499,81 @@ mod tests {
         o.robot.pose.position.x = f64::INFINITY;
         let r = e.tick(&o);
         assert_eq!(r.cmd, VelocityCmd::ZERO);
-        assert_eq!(r.fault.unwrap().kind, FaultKind::NonFinite("robot.pose"));
+        assert_eq!(
+            r.fault.unwrap().to_string(),
+            "perception stage was given a non-finite value in `robot.pose`"
+        );
         assert_eq!(e.timings()[0].calls, 0);
+    }
+
+    #[test]
+    fn a_panic_in_reset_is_a_fault_on_every_tick_until_a_reset_succeeds() {
+        struct BadReset(bool);
+        impl SocialPlanner for BadReset {
+            fn reset(&mut self) {
+                if self.0 {
+                    self.0 = false;
+                    panic!("reset exploded");
+                }
+            }
+            fn plan(&mut self, _i: &SocialInput<'_>, _out: &mut LocalPlan) -> Result<(), StageError> {
+                Ok(())
+            }
+        }
+        let mut e = exec(Mode::Good);
+        e.pipeline.social = Box::new(BadReset(true));
+        e.reset();
+        for _ in 0..2 {
+            let r = e.tick(&obs());
+            assert_eq!(r.cmd, VelocityCmd::ZERO);
+            assert_eq!(r.fault.unwrap().to_string(), "social stage panicked: in reset: reset exploded");
+        }
+        e.reset();
+        assert_eq!(e.tick(&obs()).fault, None);
+    }
+
+    #[test]
+    fn counts_past_capacity_are_stage_faults_not_crashes() {
+        struct Overfull(&'static str);
+        impl Forecaster for Overfull {
+            fn forecast(
+                &mut self,
+                _r: &RobotState,
+                _t: &Tracks,
+                out: &mut Forecast,
+            ) -> Result<(), StageError> {
+                out.dt_s = 0.4;
+                match self.0 {
+                    "forecast" => out.count = 1000,
+                    _ => {
+                        out.push_agent(1, Vec2::ZERO, 0.3)?;
+                        out.agents[0].count = 1000;
+                    }
+                }
+                Ok(())
+            }
+        }
+        for which in ["forecast", "agent"] {
+            let mut e = exec(Mode::Good);
+            e.pipeline.forecaster = Box::new(Overfull(which));
+            let r = e.tick(&obs());
+            assert_eq!(r.cmd, VelocityCmd::ZERO);
+            let text = r.fault.unwrap().to_string();
+            assert!(text.contains("= 1000, past the message's capacity"), "{text}");
+        }
+        struct OverfullPlan;
+        impl SocialPlanner for OverfullPlan {
+            fn plan(&mut self, _i: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+                out.count = u32::MAX;
+                Ok(())
+            }
+        }
+        let mut e = exec(Mode::Good);
+        e.pipeline.social = Box::new(OverfullPlan);
+        assert!(e.tick(&obs()).fault.unwrap().to_string().contains("`plan.count`"));
+        let mut o = obs();
+        o.scan.count = 99_999;
+        let r = exec(Mode::Good).tick(&o);
+        assert!(r.fault.unwrap().to_string().contains("was given `scan.count` = 99999"));
     }
 }

@@ -20,6 +20,7 @@ pub mod executor;
 pub mod geometry;
 pub mod kalman;
 pub mod messages;
+pub mod panic_log;
 pub mod privileged;
 pub mod registry;
 pub mod stage;

@@ -69,6 +69,20 @@ fn layout_hash_mismatch() {
 }
 
 #[test]
+fn a_library_built_with_panic_abort_is_refused() {
+    let dir = temp_dir("lib-abort");
+    let p = pipeline_with_forecaster(&dir, "p.toml", &library_line(&example_library("panic_abort")));
+    let err = load_error(&p);
+    assert!(err.contains("was built with `panic = \"abort\"`") && err.contains("rebuild it"), "{err}");
+}
+
+#[test]
+fn every_library_built_here_declares_that_it_unwinds() {
+    let loaded = socnav_plugin_host::load_declaration(&example_library("forecast_cv_library")).unwrap();
+    assert_eq!(loaded.declaration.panic_strategy, socnav_core::abi::PANIC_UNWIND);
+}
+
+#[test]
 fn wrong_stage_kind_for_the_table() {
     let dir = temp_dir("lib-kind");
     let text = std::fs::read_to_string(config("pipelines/default.toml")).unwrap();
@@ -121,6 +135,36 @@ fn panic_inside_a_library_stops_the_robot_and_is_reported() {
     // reset() crosses the boundary too: a second episode panics on its third tick again.
     let again = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
     assert_eq!(again.faults.len(), 1);
+}
+
+#[test]
+fn panic_in_a_library_reset_is_reported_on_every_tick() {
+    let dir = temp_dir("lib-reset-panic");
+    let lib = example_library("panicking_forecaster");
+    let table = format!("{}\npanic_on_call = 1000000\npanic_in_reset = true", library_line(&lib));
+    let p = pipeline_with_forecaster(&dir, "p.toml", &table);
+    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
+    assert_eq!(o.faults.len() as u64, o.ticks, "the stage's state is unknown after a failed reset");
+    assert_eq!(o.faults[0].message, "forecaster stage panicked: in reset: fixture plugin panicked in reset");
+    assert!(o.recording.frames.iter().all(|f| f.cmd == [0.0, 0.0, 0.0]));
+}
+
+#[test]
+fn a_library_writing_a_count_past_capacity_is_a_fault_not_a_crash() {
+    let dir = temp_dir("lib-overfill");
+    let lib = example_library("panicking_forecaster");
+    let table = format!("{}\npanic_on_call = 1000000\noverfill = true", library_line(&lib));
+    let p = pipeline_with_forecaster(&dir, "p.toml", &table);
+    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
+    assert_eq!(o.faults.len() as u64, o.ticks);
+    assert_eq!(
+        o.faults[0].message,
+        "forecaster stage produced `forecast.count` = 1000, past the message's capacity of 64"
+    );
 }
 
 #[test]

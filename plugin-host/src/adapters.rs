@@ -1,6 +1,22 @@
-//! [`DynStage`]: a stage living in a plugin library, seen through the ordinary stage traits.
+//! [`LibraryStage`]: a stage living in a plugin library, seen through the ordinary stage trait
+//! of its own kind — and only that one.
+//!
+//! The library's `step` reads its inputs as the struct of the kind it declared; handing it
+//! another kind's inputs would be undefined behaviour. So a `LibraryStage<K>` checks, when it
+//! is created, that the library declares kind `K`, and implements only `K`'s trait:
+//!
+//! ```
+//! fn is_perception<T: socnav_core::Perception>() {}
+//! is_perception::<socnav_plugin_host::adapters::LibraryStage<socnav_plugin_host::adapters::AsPerception>>();
+//! ```
+//!
+//! ```compile_fail
+//! fn is_perception<T: socnav_core::Perception>() {}
+//! is_perception::<socnav_plugin_host::adapters::LibraryStage<socnav_plugin_host::adapters::AsForecaster>>();
+//! ```
 
 use std::ffi::c_void;
+use std::marker::PhantomData;
 
 use socnav_core::abi::{
     CreateArgs, ErrorBuffer, ForecasterInputs, KinematicInputs, PerceptionInputs, SocialInputs, StrRef,
@@ -8,13 +24,75 @@ use socnav_core::abi::{
 };
 use socnav_core::{
     ConfigError, Forecast, Forecaster, KinematicInput, KinematicPlanner, LocalPlan, Observation, Perceived,
-    Perception, RobotState, SocialInput, SocialPlanner, StageConfig, StageError, Tracks, VelocityCmd,
+    Perception, RobotState, SocialInput, SocialPlanner, StageConfig, StageError, StageKind, Tracks,
+    VelocityCmd,
 };
 
 use crate::library::LoadedPlugin;
 
-/// One stage instance inside a plugin library.
-pub struct DynStage {
+/// The stage kind a [`LibraryStage`] is used as (sealed: one marker per kind).
+pub trait Kind: sealed::Sealed {
+    /// The kind the library must declare.
+    const KIND: StageKind;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::AsPerception {}
+    impl Sealed for super::AsForecaster {}
+    impl Sealed for super::AsSocial {}
+    impl Sealed for super::AsKinematic {}
+}
+
+/// A library perception stage.
+#[derive(Debug)]
+pub enum AsPerception {}
+/// A library forecaster.
+#[derive(Debug)]
+pub enum AsForecaster {}
+/// A library social planner.
+#[derive(Debug)]
+pub enum AsSocial {}
+/// A library kinematic planner.
+#[derive(Debug)]
+pub enum AsKinematic {}
+
+impl Kind for AsPerception {
+    const KIND: StageKind = StageKind::Perception;
+}
+impl Kind for AsForecaster {
+    const KIND: StageKind = StageKind::Forecaster;
+}
+impl Kind for AsSocial {
+    const KIND: StageKind = StageKind::Social;
+}
+impl Kind for AsKinematic {
+    const KIND: StageKind = StageKind::Kinematic;
+}
+
+/// One stage instance inside a plugin library, usable only as its declared kind `K`.
+#[derive(Debug)]
+pub struct LibraryStage<K: Kind> {
+    inner: DynStage,
+    kind: PhantomData<K>,
+}
+
+impl<K: Kind> LibraryStage<K> {
+    /// Loads the table's `library`, checks that it declares kind `K` (and its ABI version and
+    /// layout), and creates the stage with the table's parameters.
+    pub fn create(cfg: &StageConfig) -> Result<Self, ConfigError> {
+        let plugin = LoadedPlugin::for_stage(cfg, K::KIND)?;
+        Ok(Self { inner: DynStage::create(plugin, cfg)?, kind: PhantomData })
+    }
+
+    /// The plugin's name.
+    pub fn name(&self) -> &'static str {
+        self.inner.plugin.name
+    }
+}
+
+/// The untyped stage: private, so nothing outside can call it as another kind.
+struct DynStage {
     plugin: LoadedPlugin,
     state: *mut c_void,
     error: Box<ErrorBuffer>,
@@ -32,7 +110,7 @@ impl std::fmt::Debug for DynStage {
 
 impl DynStage {
     /// Calls the library's `create` with this stage's configuration.
-    pub fn create(plugin: LoadedPlugin, cfg: &StageConfig) -> Result<Self, ConfigError> {
+    fn create(plugin: LoadedPlugin, cfg: &StageConfig) -> Result<Self, ConfigError> {
         let (path, source, params) = cfg.abi_parts();
         let info = cfg.pipeline();
         let args = CreateArgs {
@@ -54,11 +132,6 @@ impl DynStage {
             )));
         }
         Ok(Self { plugin, state, error })
-    }
-
-    /// The plugin's name.
-    pub fn name(&self) -> &'static str {
-        self.plugin.name
     }
 
     fn step(&mut self, inputs: *const c_void, output: *mut c_void) -> Result<(), StageError> {
@@ -86,19 +159,19 @@ impl Drop for DynStage {
     }
 }
 
-impl Perception for DynStage {
+impl Perception for LibraryStage<AsPerception> {
     fn reset(&mut self) {
-        self.reset_state();
+        self.inner.reset_state();
     }
     fn perceive(&mut self, obs: &Observation, out: &mut Perceived) -> Result<(), StageError> {
         let inputs = PerceptionInputs { observation: obs };
-        self.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
+        self.inner.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
     }
 }
 
-impl Forecaster for DynStage {
+impl Forecaster for LibraryStage<AsForecaster> {
     fn reset(&mut self) {
-        self.reset_state();
+        self.inner.reset_state();
     }
     fn forecast(
         &mut self,
@@ -107,13 +180,13 @@ impl Forecaster for DynStage {
         out: &mut Forecast,
     ) -> Result<(), StageError> {
         let inputs = ForecasterInputs { robot, tracks };
-        self.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
+        self.inner.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
     }
 }
 
-impl SocialPlanner for DynStage {
+impl SocialPlanner for LibraryStage<AsSocial> {
     fn reset(&mut self) {
-        self.reset_state();
+        self.inner.reset_state();
     }
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
         let inputs = SocialInputs {
@@ -122,13 +195,13 @@ impl SocialPlanner for DynStage {
             forecast: input.forecast,
             image: input.image,
         };
-        self.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
+        self.inner.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
     }
 }
 
-impl KinematicPlanner for DynStage {
+impl KinematicPlanner for LibraryStage<AsKinematic> {
     fn reset(&mut self) {
-        self.reset_state();
+        self.inner.reset_state();
     }
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
         let inputs = KinematicInputs {
@@ -139,6 +212,6 @@ impl KinematicPlanner for DynStage {
             image: input.image,
             scan: input.scan,
         };
-        self.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
+        self.inner.step(&inputs as *const _ as *const c_void, out as *mut _ as *mut c_void)
     }
 }

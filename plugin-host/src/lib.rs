@@ -6,8 +6,9 @@
 //! `socnav_plugin_declaration`, its ABI version equals ours, its message-layout hash equals
 //! ours, and it implements the stage kind of the table it is in. Libraries stay loaded for the
 //! life of the process (they are never unloaded, so no code or static can vanish under a live
-//! stage). The adapters in [`adapters`] implement the ordinary stage traits, so the executor
-//! cannot tell a library stage from a compiled-in one.
+//! stage). A library stage ([`adapters::LibraryStage`]) implements the ordinary trait of its own
+//! kind only, so the executor cannot tell it from a compiled-in one and nothing can call it as
+//! another kind.
 #![warn(missing_docs)]
 
 pub mod adapters;
@@ -15,9 +16,10 @@ mod library;
 
 pub use library::{load_declaration, LoadedPlugin};
 
+use adapters::{AsForecaster, AsKinematic, AsPerception, AsSocial, LibraryStage};
 use socnav_core::{
     ConfigError, Forecaster, KinematicPlanner, LibraryLoader, Perception, Registry, SocialPlanner,
-    StageConfig, StageKind,
+    StageConfig,
 };
 
 /// The [`LibraryLoader`] backed by `libloading`.
@@ -26,16 +28,16 @@ pub struct DylibLoader;
 
 impl LibraryLoader for DylibLoader {
     fn perception(&self, cfg: &StageConfig) -> Result<Box<dyn Perception>, ConfigError> {
-        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Perception)?, cfg)?))
+        Ok(Box::new(LibraryStage::<AsPerception>::create(cfg)?))
     }
     fn forecaster(&self, cfg: &StageConfig) -> Result<Box<dyn Forecaster>, ConfigError> {
-        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Forecaster)?, cfg)?))
+        Ok(Box::new(LibraryStage::<AsForecaster>::create(cfg)?))
     }
     fn social(&self, cfg: &StageConfig) -> Result<Box<dyn SocialPlanner>, ConfigError> {
-        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Social)?, cfg)?))
+        Ok(Box::new(LibraryStage::<AsSocial>::create(cfg)?))
     }
     fn kinematic(&self, cfg: &StageConfig) -> Result<Box<dyn KinematicPlanner>, ConfigError> {
-        Ok(Box::new(adapters::DynStage::create(LoadedPlugin::for_stage(cfg, StageKind::Kinematic)?, cfg)?))
+        Ok(Box::new(LibraryStage::<AsKinematic>::create(cfg)?))
     }
 }
 

@@ -80,6 +80,12 @@ pub fn load_declaration(path: &Path) -> Result<LoadedPlugin, String> {
     }
     // SAFETY: version and layout match ours, so the whole declaration has our layout.
     let declaration: &'static PluginDeclaration = unsafe { &*ptr };
+    if declaration.panic_strategy != abi::PANIC_UNWIND {
+        return Err(format!(
+            "{} was built with `panic = \"abort\"`: a panic in it would abort this whole process instead of being reported as a stage fault; rebuild it with the default `panic = \"unwind\"` (remove `panic = \"abort\"` from its Cargo profile)",
+            path.display()
+        ));
+    }
     // SAFETY: the name is a static string of the loaded (never unloaded) library.
     let name = unsafe { declaration.name.as_str() };
     Ok(LoadedPlugin { declaration, name })

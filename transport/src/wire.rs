@@ -8,9 +8,32 @@ use socnav_core::{
 
 /// A core message that may travel in an envelope; `WIRE_NAME` is its iceoryx2 type name
 /// (versioned, so incompatible peers fail to open the service instead of misreading it).
-pub trait WirePayload: Copy + Default + std::fmt::Debug + 'static {
+///
+/// Sealed: implementing it is what makes [`Envelope<T>`] shareable as raw bytes between
+/// processes, which is sound only for the pointer-free `#[repr(C)]` core messages listed
+/// here. A type holding a reference cannot opt in:
+///
+/// ```compile_fail
+/// #[derive(Clone, Copy, Default, Debug)]
+/// struct Borrowed(&'static str);
+/// impl socnav_transport::WirePayload for Borrowed {
+///     const WIRE_NAME: &'static str = "borrowed";
+/// }
+/// ```
+pub trait WirePayload: sealed::Sealed + Copy + Default + std::fmt::Debug + 'static {
     /// The iceoryx2 type name.
     const WIRE_NAME: &'static str;
+}
+
+mod sealed {
+    /// Only this module's list of core messages may travel.
+    pub trait Sealed {}
+    impl Sealed for socnav_core::LaserScan {}
+    impl Sealed for socnav_core::Observation {}
+    impl Sealed for socnav_core::Perceived {}
+    impl Sealed for socnav_core::Forecast {}
+    impl Sealed for socnav_core::LocalPlan {}
+    impl Sealed for socnav_core::VelocityCmd {}
 }
 
 impl WirePayload for socnav_core::LaserScan {
@@ -41,11 +64,11 @@ pub const FAULT_CAPACITY: usize = 480;
 pub struct FaultWire {
     /// 0: no fault; else `socnav_core::abi::kind_code` of the faulty stage.
     pub stage: u32,
-    /// 1 error, 2 panic, 3 non-finite output.
+    /// 1 error, 2 panic, 3 invalid output, 4 watchdog, 5 invalid input.
     pub kind: u32,
     /// Bytes used in `message`.
     pub len: u32,
-    /// The error text, the panic message, or the non-finite field's name.
+    /// The error text, the panic message, the invalid value's description or the watchdog's ms.
     pub message: [u8; FAULT_CAPACITY],
 }
 
@@ -54,24 +77,6 @@ impl Default for FaultWire {
         Self { stage: 0, kind: 0, len: 0, message: [0; FAULT_CAPACITY] }
     }
 }
-
-const NON_FINITE_FIELDS: &[&str] = &[
-    "robot.time_s",
-    "robot.pose",
-    "robot.velocity",
-    "robot.goal",
-    "robot.radius_m",
-    "cmd",
-    "tracks.position",
-    "tracks.velocity",
-    "tracks.radius_or_covariance",
-    "forecast.dt_s",
-    "forecast.start",
-    "forecast.position",
-    "forecast.sigma_m",
-    "plan.points",
-    "plan.sigma_m",
-];
 
 impl FaultWire {
     /// No fault.
@@ -89,8 +94,9 @@ impl FaultWire {
         let (kind, text) = match &f.kind {
             FaultKind::Error(e) => (1, e.to_string()),
             FaultKind::Panic(m) => (2, m.clone()),
-            FaultKind::NonFinite(field) => (3, (*field).to_owned()),
+            FaultKind::InvalidOutput(what) => (3, what.clone()),
             FaultKind::Watchdog(ms) => (4, ms.to_string()),
+            FaultKind::InvalidInput(what) => (5, what.clone()),
         };
         let mut w = Self { stage: socnav_core::abi::kind_code(f.stage), kind, ..Self::default() };
         let mut end = text.len().min(FAULT_CAPACITY);
@@ -109,10 +115,9 @@ impl FaultWire {
             String::from_utf8_lossy(&self.message[..(self.len as usize).min(FAULT_CAPACITY)]).into_owned();
         let kind = match self.kind {
             2 => FaultKind::Panic(text),
-            3 => FaultKind::NonFinite(
-                NON_FINITE_FIELDS.iter().copied().find(|f| *f == text).unwrap_or("unknown field"),
-            ),
+            3 => FaultKind::InvalidOutput(text),
             4 => FaultKind::Watchdog(text.parse().unwrap_or(0)),
+            5 => FaultKind::InvalidInput(text),
             _ => FaultKind::Error(StageError::Failed(text)),
         };
         Some(StageFault { stage, kind })
@@ -154,7 +159,16 @@ mod tests {
                 stage: StageKind::Social,
                 kind: FaultKind::Error(StageError::InvalidInput("bad".into())),
             },
-            StageFault { stage: StageKind::Kinematic, kind: FaultKind::NonFinite("cmd") },
+            StageFault {
+                stage: StageKind::Kinematic,
+                kind: FaultKind::InvalidOutput("a non-finite value in `cmd`".into()),
+            },
+            StageFault {
+                stage: StageKind::Perception,
+                kind: FaultKind::InvalidInput(
+                    "`scan.count` = 5000, past the message's capacity of 1440".into(),
+                ),
+            },
             StageFault { stage: StageKind::Kinematic, kind: FaultKind::Watchdog(250) },
         ];
         for f in faults {

@@ -21,8 +21,28 @@ use std::ffi::c_void;
 use crate::messages::{Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, RobotState, Tracks};
 use crate::stage::StageKind;
 
-/// Version of the declaration and of the shims' calling convention. Bumped on any change.
-pub const ABI_VERSION: u32 = 1;
+/// Version of the declaration and of the shims' calling convention. Bumped on any change
+/// (2: the declaration says the library's panic strategy).
+pub const ABI_VERSION: u32 = 2;
+
+/// [`PluginDeclaration::panic_strategy`] of a library built with `panic = "unwind"` (the
+/// default): its panics are caught by the shims and reported as stage faults.
+pub const PANIC_UNWIND: u32 = 1;
+/// [`PluginDeclaration::panic_strategy`] of a library built with `panic = "abort"`: any panic
+/// in it would abort the host process, so the host refuses to load it.
+pub const PANIC_ABORT: u32 = 2;
+
+/// The panic strategy of the crate this expands in ([`PANIC_UNWIND`] or [`PANIC_ABORT`]).
+#[macro_export]
+macro_rules! panic_strategy {
+    () => {
+        if cfg!(panic = "unwind") {
+            $crate::abi::PANIC_UNWIND
+        } else {
+            $crate::abi::PANIC_ABORT
+        }
+    };
+}
 
 /// The exported symbol (a `extern "C" fn() -> *const PluginDeclaration`), NUL-terminated.
 pub const DECLARATION_SYMBOL: &[u8] = b"socnav_plugin_declaration\0";
@@ -214,6 +234,9 @@ pub struct PluginDeclaration {
     pub step: StepFn,
     /// Destructor.
     pub destroy: DestroyFn,
+    /// How the library was built to handle panics: [`PANIC_UNWIND`] or [`PANIC_ABORT`]
+    /// (`export_plugin!` fills it in from the library's own build).
+    pub panic_strategy: u32,
 }
 
 // SAFETY: a declaration is immutable static data (function pointers and a pointer to a static

@@ -1,8 +1,8 @@
 //! The `extern "C"` shims behind [`export_plugin!`](crate::export_plugin). Each one catches
 //! panics; errors and panic messages go into the host's [`ErrorBuffer`].
 //!
-//! A stage lives behind the boundary as a thin `*mut Box<dyn Trait>`, created and destroyed on
-//! the plugin's side only.
+//! A stage lives behind the boundary as a thin `*mut Held<dyn Trait>`, created and destroyed
+//! on the plugin's side only.
 
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -16,6 +16,31 @@ use crate::stage::{
     Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
     StageKind,
 };
+
+/// A stage and what its last `reset` left: a panic there makes every step fail with that
+/// message until a later reset succeeds (the host cannot be told from `reset` itself, which
+/// returns nothing across the ABI).
+pub struct Held<T: ?Sized> {
+    reset_panic: Option<String>,
+    stage: Box<T>,
+}
+
+impl<T: ?Sized> Held<T> {
+    fn reset_with(&mut self, reset: impl FnOnce(&mut T)) {
+        let stage = &mut *self.stage;
+        self.reset_panic = catch_unwind(AssertUnwindSafe(|| reset(stage)))
+            .err()
+            .map(|payload| format!("in reset: {}", panic_message(&payload)));
+    }
+
+    /// The stage, or the reset's panic as a step error.
+    fn ready(&mut self) -> Result<&mut T, StageError> {
+        match &self.reset_panic {
+            Some(m) => Err(StageError::Panicked(m.clone())),
+            None => Ok(&mut *self.stage),
+        }
+    }
+}
 
 /// Builds a stage from the host's arguments with `ctor`.
 ///
@@ -44,7 +69,7 @@ pub unsafe fn create<T: ?Sized>(
         ctor(&cfg)
     }));
     match result {
-        Ok(Ok(stage)) => Box::into_raw(Box::new(stage)) as *mut c_void,
+        Ok(Ok(stage)) => Box::into_raw(Box::new(Held { reset_panic: None, stage })) as *mut c_void,
         Ok(Err(e)) => {
             err.set(&e.to_string());
             std::ptr::null_mut()
@@ -59,6 +84,11 @@ pub unsafe fn create<T: ?Sized>(
 fn guarded(err: *mut ErrorBuffer, f: impl FnOnce() -> Result<(), StageError>) -> i32 {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(())) => STEP_OK,
+        Ok(Err(StageError::Panicked(m))) => {
+            // SAFETY: the host passes a valid error buffer.
+            unsafe { (*err).set(&m) };
+            STEP_PANIC
+        }
         Ok(Err(e)) => {
             // SAFETY: the host passes a valid error buffer.
             unsafe { (*err).set(&e.to_string()) };
@@ -74,14 +104,14 @@ fn guarded(err: *mut ErrorBuffer, f: impl FnOnce() -> Result<(), StageError>) ->
 
 macro_rules! lifecycle_shims {
     ($trait:ident, $reset:ident, $destroy:ident) => {
-        /// Resets the stage (panics are contained and ignored: the next step reports them).
+        /// Resets the stage. A panic is contained and kept: every later step reports it.
         ///
         /// # Safety
         /// `state` must come from this library's `create`.
         pub unsafe extern "C" fn $reset(state: *mut c_void) {
-            // SAFETY: `state` is a `Box<dyn Trait>` made by `create`.
-            let s = unsafe { &mut *(state as *mut Box<dyn $trait>) };
-            let _ = catch_unwind(AssertUnwindSafe(|| s.reset()));
+            // SAFETY: `state` is a `Held<dyn Trait>` made by `create`.
+            let s = unsafe { &mut *(state as *mut Held<dyn $trait>) };
+            s.reset_with(|stage| stage.reset());
         }
 
         /// Frees the stage.
@@ -93,7 +123,7 @@ macro_rules! lifecycle_shims {
                 return;
             }
             // SAFETY: `state` was made by `Box::into_raw` in `create`.
-            let b = unsafe { Box::from_raw(state as *mut Box<dyn $trait>) };
+            let b = unsafe { Box::from_raw(state as *mut Held<dyn $trait>) };
             let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
         }
     };
@@ -119,13 +149,13 @@ pub unsafe extern "C" fn step_perception(
         // SAFETY: see the function's contract.
         let (s, i, out) = unsafe {
             (
-                &mut *(state as *mut Box<dyn Perception>),
+                &mut *(state as *mut Held<dyn Perception>),
                 &*(inputs as *const PerceptionInputs),
                 &mut *(output as *mut Perceived),
             )
         };
         // SAFETY: the input pointers are valid for the call.
-        s.perceive(unsafe { &*i.observation }, out)
+        s.ready()?.perceive(unsafe { &*i.observation }, out)
     })
 }
 
@@ -143,13 +173,13 @@ pub unsafe extern "C" fn step_forecaster(
         // SAFETY: see the function's contract.
         let (s, i, out) = unsafe {
             (
-                &mut *(state as *mut Box<dyn Forecaster>),
+                &mut *(state as *mut Held<dyn Forecaster>),
                 &*(inputs as *const ForecasterInputs),
                 &mut *(output as *mut Forecast),
             )
         };
         // SAFETY: the input pointers are valid for the call.
-        s.forecast(unsafe { &*i.robot }, unsafe { &*i.tracks }, out)
+        s.ready()?.forecast(unsafe { &*i.robot }, unsafe { &*i.tracks }, out)
     })
 }
 
@@ -167,14 +197,14 @@ pub unsafe extern "C" fn step_social(
         // SAFETY: see the function's contract.
         let (s, i, out) = unsafe {
             (
-                &mut *(state as *mut Box<dyn SocialPlanner>),
+                &mut *(state as *mut Held<dyn SocialPlanner>),
                 &*(inputs as *const SocialInputs),
                 &mut *(output as *mut LocalPlan),
             )
         };
         // SAFETY: the input pointers are valid for the call.
         let input = unsafe { SocialInput::new(&*i.robot, &*i.tracks, &*i.forecast, &*i.image) };
-        s.plan(&input, out)
+        s.ready()?.plan(&input, out)
     })
 }
 
@@ -192,7 +222,7 @@ pub unsafe extern "C" fn step_kinematic(
         // SAFETY: see the function's contract.
         let (s, i, out) = unsafe {
             (
-                &mut *(state as *mut Box<dyn KinematicPlanner>),
+                &mut *(state as *mut Held<dyn KinematicPlanner>),
                 &*(inputs as *const KinematicInputs),
                 &mut *(output as *mut VelocityCmd),
             )
@@ -208,7 +238,7 @@ pub unsafe extern "C" fn step_kinematic(
                 scan: &*i.scan,
             }
         };
-        s.command(&input, out)
+        s.ready()?.command(&input, out)
     })
 }
 
@@ -281,6 +311,7 @@ macro_rules! __export_plugin {
                 args: *const $crate::abi::CreateArgs,
                 err: *mut $crate::abi::ErrorBuffer,
             ) -> *mut ::std::ffi::c_void {
+                $crate::panic_log::install();
                 // SAFETY: the host passes valid pointers.
                 unsafe {
                     $crate::abi::shims::create::<dyn $crate::stage::$trait>(
@@ -304,6 +335,7 @@ macro_rules! __export_plugin {
                 reset: $crate::abi::shims::$reset,
                 step: $crate::abi::shims::$step,
                 destroy: $crate::abi::shims::$destroy,
+                panic_strategy: $crate::panic_strategy!(),
             };
             &DECLARATION
         }

@@ -1,6 +1,7 @@
 //! [`Forecast`]: predicted future positions of each tracked agent.
 
-use super::{CapacityError, CheckFinite, MAX_AGENTS, MAX_FORECAST_POINTS};
+use super::check::{all_finite, within_capacity};
+use super::{CapacityError, CheckMessage, MessageFault, MAX_AGENTS, MAX_FORECAST_POINTS};
 use crate::geometry::Vec2;
 
 /// One predicted position and its isotropic standard deviation.
@@ -42,13 +43,23 @@ impl AgentForecast {
 
     /// The valid future points.
     pub fn points(&self) -> &[ForecastPoint] {
-        &self.points[..self.count as usize]
+        &self.points[..self.len()]
+    }
+
+    /// Number of valid future points (`count`, never more than the capacity).
+    pub fn len(&self) -> usize {
+        (self.count as usize).min(MAX_FORECAST_POINTS)
+    }
+
+    /// True when no future point is held.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     /// Predicted position and σ at `t_s` after the forecast time, linearly interpolated
     /// between points (`dt_s` apart) and held constant after the last one.
     pub fn at(&self, t_s: f64, dt_s: f64) -> ForecastPoint {
-        let n = self.count as usize;
+        let n = self.len();
         if n == 0 || dt_s <= 0.0 || t_s <= 0.0 {
             let sigma_m = if n > 0 && t_s > 0.0 { self.points[0].sigma_m } else { 0.0 };
             return ForecastPoint { position: self.start, sigma_m };
@@ -128,12 +139,12 @@ impl Forecast {
 
     /// The valid agent forecasts.
     pub fn as_slice(&self) -> &[AgentForecast] {
-        &self.agents[..self.count as usize]
+        &self.agents[..(self.count as usize).min(MAX_AGENTS)]
     }
 
     /// Horizon covered by the forecast, s.
     pub fn horizon_s(&self) -> f64 {
-        self.as_slice().iter().map(|a| a.count).max().unwrap_or(0) as f64 * self.dt_s
+        self.as_slice().iter().map(|a| a.len()).max().unwrap_or(0) as f64 * self.dt_s
     }
 }
 
@@ -150,23 +161,36 @@ impl AgentForecast {
     }
 }
 
-impl CheckFinite for Forecast {
-    fn first_non_finite(&self) -> Option<&'static str> {
-        if !self.dt_s.is_finite() {
-            return Some("forecast.dt_s");
+impl CheckMessage for Forecast {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.check().err()
+    }
+}
+
+impl Forecast {
+    fn check(&self) -> Result<(), MessageFault> {
+        within_capacity("forecast.count", self.count, MAX_AGENTS)?;
+        all_finite("forecast.time_s", &[self.time_s])?;
+        all_finite("forecast.dt_s", &[self.dt_s])?;
+        let has_points = self.as_slice().iter().any(|a| a.count > 0);
+        if has_points && self.dt_s <= 0.0 {
+            // `at` would hold every agent at its start: a forecast that predicts nothing.
+            return Err(MessageFault::OutOfRange {
+                field: "forecast.dt_s",
+                value: self.dt_s,
+                expected: "> 0",
+            });
         }
         for a in self.as_slice() {
-            if !a.start.is_finite() {
-                return Some("forecast.start");
-            }
-            if a.points().iter().any(|p| !p.position.is_finite()) {
-                return Some("forecast.position");
-            }
-            if a.points().iter().any(|p| !p.sigma_m.is_finite()) {
-                return Some("forecast.sigma_m");
+            within_capacity("forecast.agents.count", a.count, MAX_FORECAST_POINTS)?;
+            all_finite("forecast.start", &[a.start.x, a.start.y])?;
+            all_finite("forecast.radius_m", &[a.radius_m])?;
+            for p in a.points() {
+                all_finite("forecast.position", &[p.position.x, p.position.y])?;
+                all_finite("forecast.sigma_m", &[p.sigma_m])?;
             }
         }
-        None
+        Ok(())
     }
 }
 
@@ -189,6 +213,38 @@ mod tests {
         assert!((mid.position.x - 1.5).abs() < 1e-12 && (mid.sigma_m - 0.3).abs() < 1e-12);
         assert_eq!(a.at(9.0, 0.5).position, Vec2::new(2.0, 0.0));
         assert!((f.horizon_s() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn counts_past_capacity_are_faults_not_panics() {
+        let mut f = Forecast::EMPTY;
+        f.dt_s = 0.4;
+        f.count = 1000;
+        assert!(matches!(f.first_fault(), Some(MessageFault::OverCapacity { field: "forecast.count", .. })));
+        assert_eq!(f.as_slice().len(), MAX_AGENTS);
+        f.count = 1;
+        f.agents[0].count = 1000;
+        assert!(matches!(
+            f.first_fault(),
+            Some(MessageFault::OverCapacity { field: "forecast.agents.count", count: 1000, .. })
+        ));
+        assert_eq!(f.agents[0].points().len(), MAX_FORECAST_POINTS);
+        let _ = f.agents[0].at(100.0, 0.4);
+        assert_eq!(f.horizon_s(), MAX_FORECAST_POINTS as f64 * 0.4);
+    }
+
+    #[test]
+    fn a_zero_time_step_with_points_is_refused() {
+        let mut f = Forecast::EMPTY;
+        let a = f.push_agent(1, Vec2::ZERO, 0.3).unwrap();
+        a.push(ForecastPoint { position: Vec2::new(1.0, 0.0), sigma_m: 0.1 }).unwrap();
+        assert!(matches!(f.first_fault(), Some(MessageFault::OutOfRange { field: "forecast.dt_s", .. })));
+        f.dt_s = 0.4;
+        assert_eq!(f.first_fault(), None);
+        // No points at all (e.g. the `static` forecaster's people) needs no time step.
+        let mut none = Forecast::EMPTY;
+        none.push_agent(1, Vec2::ZERO, 0.3).unwrap();
+        assert_eq!(none.first_fault(), None);
     }
 
     #[test]

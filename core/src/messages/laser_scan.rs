@@ -1,6 +1,7 @@
 //! [`LaserScan`]: one revolution of a planar lidar, as ROS `sensor_msgs/LaserScan`.
 
-use super::{CapacityError, MAX_BEAMS};
+use super::check::{all_finite, within_capacity};
+use super::{CapacityError, CheckMessage, MessageFault, MAX_BEAMS};
 
 /// Ranges measured by a planar lidar mounted at the robot's centre, angles in the robot's
 /// body frame (0 = straight ahead, counter-clockwise positive).
@@ -55,11 +56,43 @@ impl LaserScan {
 
     /// The valid ranges.
     pub fn ranges(&self) -> &[f32] {
-        &self.ranges_m[..self.count as usize]
+        &self.ranges_m[..(self.count as usize).min(MAX_BEAMS)]
     }
 
     /// Body-frame angle of beam `i`, radians.
     pub fn beam_angle_rad(&self, i: usize) -> f64 {
         self.angle_min_rad + self.angle_increment_rad * i as f64
+    }
+}
+
+impl CheckMessage for LaserScan {
+    /// Ranges may be `+inf` (no return) or NaN (invalid reading), as REP 117 says; the
+    /// count and the beam geometry must be valid.
+    fn first_fault(&self) -> Option<MessageFault> {
+        within_capacity("scan.count", self.count, MAX_BEAMS)
+            .and_then(|()| {
+                all_finite(
+                    "scan.geometry",
+                    &[self.time_s, self.angle_min_rad, self.angle_increment_rad, self.range_min_m],
+                )
+            })
+            .err()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_count_past_capacity_is_a_fault_not_a_panic() {
+        let mut scan = LaserScan::EMPTY;
+        scan.count = 5000;
+        assert!(matches!(scan.first_fault(), Some(MessageFault::OverCapacity { field: "scan.count", .. })));
+        assert_eq!(scan.ranges().len(), MAX_BEAMS);
+        scan.count = 3;
+        scan.ranges_m[0] = f32::NAN;
+        scan.ranges_m[1] = f32::INFINITY;
+        assert_eq!(scan.first_fault(), None);
     }
 }

@@ -1,6 +1,7 @@
 //! [`LocalPlan`]: the social planner's timed path for the next few seconds.
 
-use super::{CapacityError, CheckFinite, MAX_PLAN_POINTS};
+use super::check::{all_finite, within_capacity};
+use super::{CapacityError, CheckMessage, MessageFault, MAX_PLAN_POINTS};
 use crate::geometry::Vec2;
 
 /// One timed waypoint of a local plan.
@@ -65,7 +66,7 @@ impl LocalPlan {
 
     /// The valid waypoints.
     pub fn as_slice(&self) -> &[PlanPoint] {
-        &self.points[..self.count as usize]
+        &self.points[..(self.count as usize).min(MAX_PLAN_POINTS)]
     }
 
     /// The last waypoint, if any.
@@ -74,16 +75,20 @@ impl LocalPlan {
     }
 }
 
-impl CheckFinite for LocalPlan {
-    fn first_non_finite(&self) -> Option<&'static str> {
+impl CheckMessage for LocalPlan {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.check().err()
+    }
+}
+
+impl LocalPlan {
+    fn check(&self) -> Result<(), MessageFault> {
+        within_capacity("plan.count", self.count, MAX_PLAN_POINTS)?;
+        all_finite("plan.time_s", &[self.time_s])?;
         for p in self.as_slice() {
-            if !p.position.is_finite() || !p.t_s.is_finite() || !p.heading_rad.is_finite() {
-                return Some("plan.points");
-            }
-            if !p.sigma_m.is_finite() {
-                return Some("plan.sigma_m");
-            }
+            all_finite("plan.points", &[p.position.x, p.position.y, p.t_s, p.heading_rad])?;
+            all_finite("plan.sigma_m", &[p.sigma_m])?;
         }
-        None
+        Ok(())
     }
 }

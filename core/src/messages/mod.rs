@@ -5,9 +5,10 @@
 //! a C ABI. Capacities are the `MAX_*` constants below; writers that would exceed them get an
 //! error instead of a silent truncation. Times are seconds, distances metres, angles radians.
 //!
-//! Each message can report the first non-finite value it holds
-//! ([`CheckFinite::first_non_finite`]); the executor uses this to refuse NaN/inf outputs.
+//! Each message reports the first fault it holds — a count past its capacity, a NaN, a zero
+//! time step ([`CheckMessage::first_fault`]); the executor refuses such outputs.
 
+mod check;
 mod forecast;
 mod laser_scan;
 mod local_plan;
@@ -17,6 +18,7 @@ mod robot_state;
 mod tracks;
 mod velocity_cmd;
 
+pub use check::{CheckMessage, MessageFault};
 pub use forecast::{AgentForecast, Forecast, ForecastPoint};
 pub use laser_scan::LaserScan;
 pub use local_plan::{LocalPlan, PlanPoint};
@@ -45,14 +47,4 @@ pub struct CapacityError {
     pub message: &'static str,
     /// Its capacity.
     pub capacity: usize,
-}
-
-/// Reports the first NaN or infinite value a message holds, by field name.
-pub trait CheckFinite {
-    /// `None` when every meaningful value is finite, else the name of the offending field.
-    fn first_non_finite(&self) -> Option<&'static str>;
-}
-
-pub(crate) fn finite(v: f64) -> bool {
-    v.is_finite()
 }

@@ -1,6 +1,6 @@
 //! [`Observation`], what perception receives each tick, and [`Perceived`], what it produces.
 
-use super::{LaserScan, OccupancyImage, RobotState, Tracks};
+use super::{CheckMessage, LaserScan, MessageFault, OccupancyImage, RobotState, Tracks};
 
 /// Everything the robot's sensors (or a simulator) hand to perception in one tick.
 ///
@@ -27,4 +27,20 @@ pub struct Perceived {
     pub tracks: Tracks,
     /// Ego-centred image of the static surroundings.
     pub image: OccupancyImage,
+}
+
+impl CheckMessage for Observation {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.robot
+            .first_fault()
+            .or_else(|| self.scan.first_fault())
+            .or_else(|| self.ground_truth_agents.first_fault())
+            .or_else(|| self.static_map.first_fault())
+    }
+}
+
+impl CheckMessage for Perceived {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.tracks.first_fault().or_else(|| self.image.first_fault())
+    }
 }

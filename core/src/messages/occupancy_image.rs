@@ -1,6 +1,7 @@
 //! [`OccupancyImage`]: a small top-down raster of the robot's surroundings.
 
-use super::{CapacityError, MAX_IMAGE_SIDE};
+use super::check::{all_finite, within_capacity};
+use super::{CapacityError, CheckMessage, MessageFault, MAX_IMAGE_SIDE};
 use crate::geometry::Vec2;
 
 /// A row-major `width × height` grid of `u8` cells (0 = free, 255 = occupied; values between
@@ -68,21 +69,32 @@ impl OccupancyImage {
 
     /// The valid cells, row-major.
     pub fn data(&self) -> &[u8] {
-        &self.cells[..(self.width * self.height) as usize]
+        &self.cells[..self.columns() * self.rows()]
     }
 
     /// The valid cells, mutable.
     pub fn data_mut(&mut self) -> &mut [u8] {
-        let n = (self.width * self.height) as usize;
+        let n = self.columns() * self.rows();
         &mut self.cells[..n]
+    }
+
+    /// Number of columns (`width`, never more than the capacity).
+    pub fn columns(&self) -> usize {
+        (self.width as usize).min(MAX_IMAGE_SIDE)
+    }
+
+    /// Number of rows (`height`, never more than the capacity).
+    pub fn rows(&self) -> usize {
+        (self.height as usize).min(MAX_IMAGE_SIDE)
     }
 
     /// Cell value, or `None` outside the image.
     pub fn get(&self, ix: i64, iy: i64) -> Option<u8> {
-        if ix < 0 || iy < 0 || ix >= self.width as i64 || iy >= self.height as i64 {
+        let (columns, rows) = (self.columns(), self.rows());
+        if ix < 0 || iy < 0 || ix >= columns as i64 || iy >= rows as i64 {
             return None;
         }
-        Some(self.cells[iy as usize * self.width as usize + ix as usize])
+        Some(self.cells[iy as usize * columns + ix as usize])
     }
 
     /// Cell containing a world point (may lie outside the image).
@@ -111,9 +123,47 @@ impl OccupancyImage {
     }
 }
 
+impl CheckMessage for OccupancyImage {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.check().err()
+    }
+}
+
+impl OccupancyImage {
+    fn check(&self) -> Result<(), MessageFault> {
+        within_capacity("image.width", self.width, MAX_IMAGE_SIDE)?;
+        within_capacity("image.height", self.height, MAX_IMAGE_SIDE)?;
+        all_finite("image.time_s", &[self.time_s])?;
+        all_finite("image.origin", &[self.origin.x, self.origin.y])?;
+        all_finite("image.resolution_m", &[self.resolution_m])?;
+        if self.width > 0 && self.height > 0 && self.resolution_m <= 0.0 {
+            return Err(MessageFault::OutOfRange {
+                field: "image.resolution_m",
+                value: self.resolution_m,
+                expected: "> 0",
+            });
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sides_past_capacity_are_faults_not_panics() {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(4, 4, 0.1, Vec2::ZERO).unwrap();
+        assert_eq!(img.first_fault(), None);
+        img.width = 100_000;
+        img.height = 100_000;
+        assert!(matches!(img.first_fault(), Some(MessageFault::OverCapacity { field: "image.width", .. })));
+        assert_eq!(img.data().len(), MAX_IMAGE_SIDE * MAX_IMAGE_SIDE);
+        assert_eq!(img.get(MAX_IMAGE_SIDE as i64 - 1, MAX_IMAGE_SIDE as i64 - 1), Some(0));
+        img.reshape(4, 4, 0.0, Vec2::ZERO).unwrap();
+        assert!(matches!(img.first_fault(), Some(MessageFault::OutOfRange { .. })));
+    }
 
     #[test]
     fn cell_lookup_round_trips() {

@@ -1,6 +1,6 @@
 //! [`RobotState`]: what the robot knows about itself at one instant.
 
-use super::{finite, CheckFinite};
+use super::{CheckMessage, MessageFault};
 use crate::geometry::{Pose2, Vec2};
 
 /// Which velocity commands the robot's base can follow.
@@ -47,20 +47,21 @@ impl RobotState {
     }
 }
 
-impl CheckFinite for RobotState {
-    fn first_non_finite(&self) -> Option<&'static str> {
-        if !finite(self.time_s) {
-            Some("robot.time_s")
+impl CheckMessage for RobotState {
+    fn first_fault(&self) -> Option<MessageFault> {
+        let field = if !self.time_s.is_finite() {
+            "robot.time_s"
         } else if !self.pose.is_finite() {
-            Some("robot.pose")
-        } else if !self.velocity.is_finite() || !finite(self.omega_rad_s) {
-            Some("robot.velocity")
+            "robot.pose"
+        } else if !self.velocity.is_finite() || !self.omega_rad_s.is_finite() {
+            "robot.velocity"
         } else if !self.goal.is_finite() {
-            Some("robot.goal")
-        } else if !finite(self.radius_m) {
-            Some("robot.radius_m")
+            "robot.goal"
+        } else if !self.radius_m.is_finite() {
+            "robot.radius_m"
         } else {
-            None
-        }
+            return None;
+        };
+        Some(MessageFault::NonFinite(field))
     }
 }

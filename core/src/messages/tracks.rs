@@ -1,6 +1,7 @@
 //! [`Tracks`]: the agents (pedestrians) perception believes are around the robot.
 
-use super::{finite, CapacityError, CheckFinite, MAX_AGENTS};
+use super::check::{all_finite, within_capacity};
+use super::{CapacityError, CheckMessage, MessageFault, MAX_AGENTS};
 use crate::geometry::Vec2;
 
 /// One tracked agent in the world frame.
@@ -75,12 +76,12 @@ impl Tracks {
 
     /// The valid agents.
     pub fn as_slice(&self) -> &[TrackedAgent] {
-        &self.agents[..self.count as usize]
+        &self.agents[..self.len()]
     }
 
-    /// Number of valid agents.
+    /// Number of valid agents (`count`, never more than the capacity).
     pub fn len(&self) -> usize {
-        self.count as usize
+        (self.count as usize).min(MAX_AGENTS)
     }
 
     /// True when no agent is tracked.
@@ -89,19 +90,38 @@ impl Tracks {
     }
 }
 
-impl CheckFinite for Tracks {
-    fn first_non_finite(&self) -> Option<&'static str> {
+impl CheckMessage for Tracks {
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.check().err()
+    }
+}
+
+impl Tracks {
+    fn check(&self) -> Result<(), MessageFault> {
+        within_capacity("tracks.count", self.count, MAX_AGENTS)?;
+        all_finite("tracks.time_s", &[self.time_s])?;
         for a in self.as_slice() {
-            if !a.position.is_finite() {
-                return Some("tracks.position");
-            }
-            if !a.velocity.is_finite() {
-                return Some("tracks.velocity");
-            }
-            if !finite(a.radius_m) || !a.position_cov_m2.iter().all(|v| v.is_finite()) {
-                return Some("tracks.radius_or_covariance");
-            }
+            all_finite("tracks.position", &[a.position.x, a.position.y])?;
+            all_finite("tracks.velocity", &[a.velocity.x, a.velocity.y])?;
+            all_finite("tracks.radius_or_covariance", &[a.radius_m])?;
+            all_finite("tracks.radius_or_covariance", &a.position_cov_m2)?;
         }
-        None
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_count_past_capacity_is_a_fault_not_a_panic() {
+        let mut t = Tracks::EMPTY;
+        t.count = u32::MAX;
+        assert!(matches!(t.first_fault(), Some(MessageFault::OverCapacity { field: "tracks.count", .. })));
+        assert_eq!(t.as_slice().len(), MAX_AGENTS);
+        t.count = 1;
+        t.agents[0].velocity.x = f64::NAN;
+        assert_eq!(t.first_fault(), Some(MessageFault::NonFinite("tracks.velocity")));
     }
 }

@@ -1,6 +1,7 @@
 //! [`VelocityCmd`]: what the kinematic planner asks the base to do.
 
-use super::{finite, CheckFinite};
+use super::check::all_finite;
+use super::{CheckMessage, MessageFault};
 
 /// A body-frame velocity command (ROS `Twist` in the plane).
 ///
@@ -27,12 +28,8 @@ impl VelocityCmd {
     }
 }
 
-impl CheckFinite for VelocityCmd {
-    fn first_non_finite(&self) -> Option<&'static str> {
-        if finite(self.vx_mps) && finite(self.vy_mps) && finite(self.omega_rad_s) {
-            None
-        } else {
-            Some("cmd")
-        }
+impl CheckMessage for VelocityCmd {
+    fn first_fault(&self) -> Option<MessageFault> {
+        all_finite("cmd", &[self.vx_mps, self.vy_mps, self.omega_rad_s]).err()
     }
 }
