@@ -109,12 +109,7 @@ pub fn evaluate(
 ) -> Result<Vec<EpisodeRow>, RunError> {
     let registry = builtin_registry();
     Executor::from_config(pipeline, &registry)?; // report configuration errors before forking work
-    let jobs: Vec<(usize, u64)> = suite
-        .scenarios
-        .iter()
-        .enumerate()
-        .flat_map(|(i, (_, n))| (0..episodes.unwrap_or(*n) as u64).map(move |k| (i, seed + k)))
-        .collect();
+    let jobs = episode_jobs(suite, episodes, seed)?;
     let bar = if progress {
         indicatif::ProgressBar::new(jobs.len() as u64)
     } else {
@@ -146,6 +141,37 @@ pub fn evaluate(
         .collect();
     bar.finish_and_clear();
     rows
+}
+
+/// Most episodes one scenario may run in one evaluation.
+pub const MAX_EPISODES_PER_SCENARIO: usize = 100_000;
+
+/// `(scenario index, seed)` of every episode: `episodes` (or each scenario's count) seeds from
+/// `seed` on; an empty run, more than [`MAX_EPISODES_PER_SCENARIO`] or a seed past `u64::MAX`
+/// is an error rather than a run that does nothing or wraps around.
+pub fn episode_jobs(
+    suite: &Suite,
+    episodes: Option<usize>,
+    seed: u64,
+) -> Result<Vec<(usize, u64)>, RunError> {
+    let mut jobs = Vec::new();
+    for (i, (scenario, n)) in suite.scenarios.iter().enumerate() {
+        let n = episodes.unwrap_or(*n);
+        let name = &scenario.scenario.name;
+        if n == 0 || n > MAX_EPISODES_PER_SCENARIO {
+            return Err(RunError::Arguments(format!(
+                "{name}: {n} episodes; must be in 1..={MAX_EPISODES_PER_SCENARIO}"
+            )));
+        }
+        let last = seed.checked_add(n as u64 - 1).ok_or_else(|| {
+            RunError::Arguments(format!("{name}: seeds {seed} + {n} episodes run past u64::MAX"))
+        })?;
+        jobs.extend((seed..=last).map(|s| (i, s)));
+    }
+    if jobs.is_empty() {
+        return Err(RunError::Arguments(format!("suite {} has no scenarios", suite.name)));
+    }
+    Ok(jobs)
 }
 
 fn fmt_stat(s: &Stat) -> String {
@@ -207,6 +233,20 @@ pub fn write_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn empty_runs_and_seeds_past_the_end_are_errors() {
+        let suite =
+            Suite::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/suites/default.toml"))
+                .unwrap();
+        assert!(episode_jobs(&suite, Some(0), 1).unwrap_err().to_string().contains("0 episodes"));
+        let err = episode_jobs(&suite, Some(4_000_000_000), 1).unwrap_err().to_string();
+        assert!(err.contains("must be in 1..=100000"), "{err}");
+        let err = episode_jobs(&suite, Some(2), u64::MAX).unwrap_err().to_string();
+        assert!(err.contains("past u64::MAX"), "{err}");
+        let jobs = episode_jobs(&suite, Some(1), u64::MAX).unwrap();
+        assert!(jobs.iter().all(|&(_, s)| s == u64::MAX));
+    }
 
     #[test]
     fn confidence_interval_hand_computed() {

@@ -34,6 +34,14 @@ pub enum ForecastEvalError {
         /// Its predicted steps.
         pred: i64,
     },
+    /// A scene's test split has no window of the protocol's length to score.
+    #[error("{scene}: no track in {data} is long enough for one {OBS_LEN} + {PRED_LEN}-step window (an empty or truncated file?); nothing to score")]
+    NoWindows {
+        /// The scene.
+        scene: String,
+        /// The dataset root.
+        data: String,
+    },
 }
 
 /// ADE and FDE of one predictor on one scene, m.
@@ -124,6 +132,12 @@ pub fn evaluate(
     let mut rows = Vec::new();
     for scene in &chosen {
         let windows = WindowSet::read_split(data, scene, "test")?;
+        if windows.is_empty() {
+            return Err(ForecastEvalError::NoWindows {
+                scene: scene.clone(),
+                data: data.display().to_string(),
+            });
+        }
         let mut cv = DisplacementErrors::default();
         for w in &windows.tracks {
             cv.add(&constant_velocity(w), &w[OBS_LEN..]);
@@ -206,4 +220,20 @@ pub fn to_text(report: &ForecastReport) -> String {
     }
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_empty_test_file_is_an_error_not_nan() {
+        let root = std::env::temp_dir().join(format!("socnav-forecast-eval-empty-{}", std::process::id()));
+        let split = root.join("zara1").join("test");
+        std::fs::create_dir_all(&split).unwrap();
+        std::fs::write(split.join("crowds_zara01.txt"), "").unwrap();
+        let err = evaluate(&root, &["zara1".to_owned()], &ModelChoice::None).unwrap_err().to_string();
+        std::fs::remove_dir_all(&root).ok();
+        assert!(err.contains("zara1: no track") && err.contains("nothing to score"), "{err}");
+    }
 }

@@ -57,6 +57,9 @@ pub enum RunError {
     /// A stage failed outside the executor (for example in an evaluation harness).
     #[error(transparent)]
     Stage(#[from] socnav_core::StageError),
+    /// The requested run is empty or out of range (no episodes, seeds past `u64::MAX`).
+    #[error("{0}")]
+    Arguments(String),
 }
 
 /// Loads a pipeline file and builds its stages with the built-in plugins.

@@ -50,6 +50,23 @@ fn library_that_is_not_a_plugin() {
 }
 
 #[test]
+fn a_truncated_library_is_refused_before_it_is_mapped() {
+    let dir = temp_dir("lib-truncated");
+    let whole = std::fs::read(example_library("forecast_cv_library")).unwrap();
+    for keep in [whole.len() / 2, whole.len() - 4096, 100] {
+        let lib = dir.join(format!("libtruncated_{keep}.so"));
+        std::fs::write(&lib, &whole[..keep]).unwrap();
+        let p = pipeline_with_forecaster(&dir, &format!("p{keep}.toml"), &library_line(&lib));
+        let err = load_error(&p);
+        assert!(err.contains("is not a loadable shared library") && err.contains("truncated"), "{err}");
+    }
+    let text = dir.join("libtext.so");
+    std::fs::write(&text, "not an ELF file").unwrap();
+    let p = pipeline_with_forecaster(&dir, "text.toml", &library_line(&text));
+    assert!(load_error(&p).contains("its ELF headers do not parse"));
+}
+
+#[test]
 fn abi_version_mismatch_names_both_versions() {
     let dir = temp_dir("lib-version");
     let p = pipeline_with_forecaster(&dir, "p.toml", &library_line(&example_library("wrong_abi_version")));

@@ -2,7 +2,8 @@
 //!
 //! [`install`] gives a [`Registry`] the ability to build any stage whose table says
 //! `library = "path/libname.so"` instead of `plugin = "name"`. Before calling anything in the
-//! library the host checks, in order: the file exists and loads, it exports
+//! library the host checks, in order: the file exists, is a complete ELF shared object (a
+//! truncated file would otherwise pass `dlopen` and kill the process with SIGBUS), loads, it exports
 //! `socnav_plugin_declaration`, its ABI version equals ours, its message-layout hash equals
 //! ours, and it implements the stage kind of the table it is in. Libraries stay loaded for the
 //! life of the process (they are never unloaded, so no code or static can vanish under a live
@@ -12,6 +13,8 @@
 #![warn(missing_docs)]
 
 pub mod adapters;
+#[cfg(target_os = "linux")]
+mod elf_check;
 mod library;
 
 pub use library::{load_declaration, LoadedPlugin};

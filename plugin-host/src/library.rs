@@ -31,6 +31,8 @@ fn open(path: &Path) -> Result<&'static libloading::Library, String> {
     if let Some(lib) = map.get(&canonical) {
         return Ok(lib);
     }
+    #[cfg(target_os = "linux")]
+    crate::elf_check::check_shared_object(&canonical)?;
     // SAFETY: loading a library runs its initialisers; socnav plugins are Rust cdylibs built
     // with export_plugin!, and anything else is rejected below before any of its functions is
     // called. Initialisers of arbitrary libraries are the user's responsibility, as with any

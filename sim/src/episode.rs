@@ -43,9 +43,37 @@ pub struct EpisodeOutcome {
     pub ticks: u64,
 }
 
-/// Simulation steps per pipeline tick for a pipeline rate and a scenario step.
+/// Simulation steps per pipeline tick for a pipeline rate and a scenario step (at least one).
 pub fn steps_per_tick(rate_hz: f64, dt_s: f64) -> usize {
     ((1.0 / rate_hz) / dt_s).round().max(1.0) as usize
+}
+
+/// [`steps_per_tick`], refusing a rate that does not fit the scenario: faster than its step
+/// (the stages would assume a shorter period than they get), a period that is not a whole
+/// number of steps, or one longer than the episode (one tick, then the robot coasts).
+pub fn checked_steps_per_tick(rate_hz: f64, scenario: &Scenario) -> Result<usize, SpawnError> {
+    let dt_s = scenario.scenario.dt_s;
+    let steps = (1.0 / rate_hz) / dt_s;
+    let whole = steps.round();
+    let problem = if whole < 1.0 {
+        Some(format!("ticks faster than the simulator steps; use at most {} Hz", 1.0 / dt_s))
+    } else if (steps - whole).abs() > 1e-6 * whole {
+        Some(format!("its period {} s is not a whole number of steps", 1.0 / rate_hz))
+    } else if whole * dt_s > scenario.scenario.duration_s {
+        Some(format!(
+            "its period {} s is longer than the episode ({} s)",
+            1.0 / rate_hz,
+            scenario.scenario.duration_s
+        ))
+    } else {
+        None
+    };
+    match problem {
+        Some(problem) => {
+            Err(SpawnError::PipelineRate { scenario: scenario.scenario.name.clone(), dt_s, rate_hz, problem })
+        }
+        None => Ok(whole as usize),
+    }
 }
 
 fn frame_of(world: &World, cmd: &VelocityCmd, fault: Option<String>) -> Frame {
@@ -95,10 +123,10 @@ pub fn run_episode_with(
     executor: &mut impl Controller,
     options: EpisodeOptions,
 ) -> Result<EpisodeOutcome, SpawnError> {
+    let every = checked_steps_per_tick(executor.info().rate_hz, scenario)?;
     let mut world = World::new(scenario, options.seed)?;
     executor.reset();
     let dt = scenario.scenario.dt_s;
-    let every = steps_per_tick(executor.info().rate_hz, dt);
     let header = RecordingHeader {
         format: FORMAT.into(),
         scenario: scenario.scenario.name.clone(),
@@ -139,4 +167,29 @@ pub fn run_episode_with(
     let recording = Recording { header, frames };
     let metrics = EpisodeMetrics::compute(&recording);
     Ok(EpisodeOutcome { recording, metrics, faults, timings: executor.timings(), ticks })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario() -> Scenario {
+        let text = "[scenario]\nname = \"t\"\nduration_s = 10.0\ndt_s = 0.1\n\n[robot]\nstart = [0.0, 0.0]\ngoal = [5.0, 0.0]\n\n[pedestrians]\nmodel = \"sfm\"\n";
+        Scenario::parse(std::path::Path::new("t.toml"), text).unwrap()
+    }
+
+    #[test]
+    fn a_pipeline_rate_that_does_not_fit_the_scenario_is_refused() {
+        let s = scenario();
+        assert_eq!(checked_steps_per_tick(10.0, &s).unwrap(), 1);
+        assert_eq!(checked_steps_per_tick(5.0, &s).unwrap(), 2);
+        for (rate_hz, words) in [
+            (1000.0, "faster than the simulator steps"),
+            (4.0, "not a whole number of steps"),
+            (0.01, "longer than the episode"),
+        ] {
+            let err = checked_steps_per_tick(rate_hz, &s).unwrap_err().to_string();
+            assert!(err.contains(words), "{rate_hz}: {err}");
+        }
+    }
 }

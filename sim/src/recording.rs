@@ -161,14 +161,118 @@ impl Recording {
         if header.format != FORMAT {
             return Err(err(1, format!("format {:?}, expected {FORMAT:?}", header.format)));
         }
-        let mut frames = Vec::new();
+        if !(header.dt_s.is_finite() && header.dt_s > 0.0) {
+            return Err(err(1, format!("`dt_s` must be > 0, got {}", header.dt_s)));
+        }
+        if !(header.duration_s.is_finite() && header.duration_s > 0.0) {
+            return Err(err(1, format!("`duration_s` must be > 0, got {}", header.duration_s)));
+        }
+        let mut frames: Vec<Frame> = Vec::new();
+        let mut last_line = 1;
         for (i, line) in lines.enumerate() {
             let line = line.map_err(|source| RecordingError::Io { path: name.clone(), source })?;
             if line.trim().is_empty() {
                 continue;
             }
-            frames.push(serde_json::from_str(&line).map_err(|e| err(i + 2, e.to_string()))?);
+            let frame: Frame = serde_json::from_str(&line).map_err(|e| err(i + 2, e.to_string()))?;
+            let expected_s = frames.len() as f64 * header.dt_s;
+            if (frame.t_s - expected_s).abs() > header.dt_s / 2.0 {
+                return Err(err(
+                    i + 2,
+                    format!(
+                        "frame at t = {} s where t = {expected_s:.3} s was expected: a frame is missing or out of order",
+                        frame.t_s
+                    ),
+                ));
+            }
+            frames.push(frame);
+            last_line = i + 2;
+        }
+        let last = frames.last().ok_or_else(|| err(2, "no frames after the header".into()))?;
+        let to_goal_m = (last.robot.x - header.goal[0]).hypot(last.robot.y - header.goal[1]);
+        let ran_to_the_end = last.t_s >= header.duration_s - header.dt_s / 2.0;
+        if !ran_to_the_end && to_goal_m > header.goal_tolerance_m {
+            return Err(err(
+                last_line,
+                format!(
+                    "the recording ends at t = {} s, before the episode did (duration {} s, goal {to_goal_m:.2} m away): the file is truncated",
+                    last.t_s, header.duration_s
+                ),
+            ));
         }
         Ok(Self { header, frames })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recording(frames: usize) -> Recording {
+        let header = RecordingHeader {
+            format: FORMAT.into(),
+            scenario: "s".into(),
+            pipeline: "p".into(),
+            seed: 1,
+            dt_s: 0.1,
+            duration_s: 1.0,
+            robot_radius_m: 0.3,
+            robot_start: [0.0, 0.0],
+            goal: [5.0, 0.0],
+            goal_tolerance_m: 0.3,
+            obstacles: Vec::new(),
+        };
+        let robot = RobotFrame { x: 0.0, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 };
+        let frames = (0..frames)
+            .map(|i| Frame {
+                t_s: i as f64 * 0.1,
+                robot,
+                cmd: [0.0; 3],
+                pedestrians: Vec::new(),
+                fault: None,
+            })
+            .collect();
+        Recording { header, frames }
+    }
+
+    fn read_lines(name: &str, lines: &[String]) -> Result<Recording, RecordingError> {
+        let path = std::env::temp_dir().join(format!("socnav-recording-{}-{name}.jsonl", std::process::id()));
+        std::fs::write(&path, lines.join("\n")).unwrap();
+        let r = Recording::read_jsonl(&path);
+        std::fs::remove_file(&path).ok();
+        r
+    }
+
+    fn lines_of(r: &Recording) -> Vec<String> {
+        let mut bytes = Vec::new();
+        r.write_to(&mut bytes).unwrap();
+        String::from_utf8(bytes).unwrap().lines().map(str::to_owned).collect()
+    }
+
+    #[test]
+    fn a_whole_recording_reads_back() {
+        let r = recording(11);
+        assert_eq!(read_lines("whole", &lines_of(&r)).unwrap(), r);
+    }
+
+    #[test]
+    fn a_recording_cut_at_a_line_boundary_is_refused() {
+        let lines = lines_of(&recording(11));
+        let err = read_lines("cut", &lines[..8]).unwrap_err().to_string();
+        assert!(err.contains("the file is truncated") && err.contains(":8:"), "{err}");
+        let err = read_lines("header-only", &lines[..1]).unwrap_err().to_string();
+        assert!(err.contains("no frames"), "{err}");
+    }
+
+    #[test]
+    fn a_missing_frame_and_a_zero_time_step_are_refused() {
+        let mut lines = lines_of(&recording(11));
+        lines.remove(4);
+        let err = read_lines("gap", &lines).unwrap_err().to_string();
+        assert!(err.contains("a frame is missing or out of order"), "{err}");
+        let mut r = recording(11);
+        r.header.dt_s = 0.0;
+        let err = read_lines("dt", &lines_of(&r)).unwrap_err().to_string();
+        assert!(err.contains("`dt_s` must be > 0"), "{err}");
     }
 }

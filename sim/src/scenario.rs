@@ -390,6 +390,12 @@ impl Scenario {
             }
         };
         positive("scenario.duration_s", self.scenario.duration_s)?;
+        if self.scenario.duration_s > MAX_DURATION_S {
+            return Err(root.error(
+                "scenario.duration_s",
+                format!("must be ≤ {MAX_DURATION_S} s (one hour), got {}", self.scenario.duration_s),
+            ));
+        }
         positive("scenario.dt_s", self.scenario.dt_s)?;
         if self.scenario.dt_s > 1.0 {
             return Err(root.error("scenario.dt_s", format!("must be ≤ 1 s, got {}", self.scenario.dt_s)));
@@ -485,17 +491,91 @@ impl Scenario {
                 root.error("map.image_cells", format!("must be in 1..={}", socnav_core::MAX_IMAGE_SIDE))
             );
         }
+        self.validate_points(root)?;
+        self.validate_robot_clear_of_walls(root)
+    }
+
+    /// Every position in the file is finite.
+    fn validate_points(&self, root: &Section) -> Result<(), ConfigError> {
+        let finite = |key: String, p: &[f64; 2]| {
+            if p.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(root.error(&key, format!("must be a finite position, got [{}, {}]", p[0], p[1])))
+            }
+        };
+        finite("robot.start".into(), &self.robot.start)?;
+        finite("robot.goal".into(), &self.robot.goal)?;
+        let p = &self.pedestrians;
+        if let Some(c) = &p.circle {
+            finite("pedestrians.circle.center".into(), &c.center)?;
+        }
+        if let Some(c) = &p.square {
+            finite("pedestrians.square.center".into(), &c.center)?;
+        }
+        if let Some(c) = &p.random {
+            finite("pedestrians.random.min".into(), &c.min)?;
+            finite("pedestrians.random.max".into(), &c.max)?;
+        }
+        if let Some(g) = &p.group {
+            finite("pedestrians.group.start".into(), &g.start)?;
+            finite("pedestrians.group.goal".into(), &g.goal)?;
+        }
+        for (i, a) in p.agent.iter().enumerate() {
+            finite(format!("pedestrians.agent.{i}.start"), &a.start)?;
+            finite(format!("pedestrians.agent.{i}.goal"), &a.goal)?;
+            for v in &a.via {
+                finite(format!("pedestrians.agent.{i}.via"), v)?;
+            }
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            match o {
+                ObstacleSpec::Polygon { points } => {
+                    for q in points {
+                        finite(format!("obstacles.{i}.points"), q)?;
+                    }
+                }
+                ObstacleSpec::Circle { center, .. } => finite(format!("obstacles.{i}.center"), center)?,
+                ObstacleSpec::Segment { a, b } => {
+                    finite(format!("obstacles.{i}.a"), a)?;
+                    finite(format!("obstacles.{i}.b"), b)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The robot's start and goal leave room for its footprint (before jitter): a robot that
+    /// starts in a wall faults every tick, one whose goal is in a wall can only time out.
+    fn validate_robot_clear_of_walls(&self, root: &Section) -> Result<(), ConfigError> {
+        if self.obstacles.is_empty() {
+            return Ok(());
+        }
+        let map = crate::map::StaticMap::new(&self.obstacles);
+        for (key, p) in [("robot.start", self.robot.start), ("robot.goal", self.robot.goal)] {
+            let clearance_m = map.distance(socnav_core::Vec2::new(p[0], p[1]));
+            if clearance_m < self.robot.radius_m {
+                return Err(root.error(
+                    key,
+                    format!(
+                        "[{}, {}] is {clearance_m:.3} m from an obstacle, less than the robot's radius {} m: the robot would be inside a wall",
+                        p[0], p[1], self.robot.radius_m
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
     /// Most pedestrians an episode of this scenario can have.
     pub fn pedestrian_count(&self) -> usize {
         let p = &self.pedestrians;
-        p.agent.len()
-            + p.circle.as_ref().map_or(0, |c| c.count)
-            + p.square.as_ref().map_or(0, |c| c.count)
-            + p.random.as_ref().map_or(0, |c| c.count_max)
-            + p.group.as_ref().map_or(0, |g| g.count_max)
+        p.agent
+            .len()
+            .saturating_add(p.circle.as_ref().map_or(0, |c| c.count))
+            .saturating_add(p.square.as_ref().map_or(0, |c| c.count))
+            .saturating_add(p.random.as_ref().map_or(0, |c| c.count_max))
+            .saturating_add(p.group.as_ref().map_or(0, |g| g.count_max))
     }
 
     /// Number of simulation steps before the time limit.
@@ -503,6 +583,9 @@ impl Scenario {
         (self.scenario.duration_s / self.scenario.dt_s).round() as usize
     }
 }
+
+/// Longest episode a scenario may ask for, s.
+pub const MAX_DURATION_S: f64 = 3600.0;
 
 fn d_dt() -> f64 {
     0.1
@@ -590,6 +673,37 @@ goal = [0.0, 0.0]
         let text = MIN.replace("goal = [0.0, 0.0]", "goall = [0.0, 0.0]");
         let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
         assert!(err.starts_with("s.toml:14:1: `pedestrians.agent[0].goall`"), "{err}");
+    }
+
+    #[test]
+    fn non_finite_positions_are_rejected_with_their_key() {
+        for (from, to, key) in [
+            ("goal = [5.0, 0.0]", "goal = [nan, 0.0]", "`robot.goal`"),
+            ("start = [5.0, 0.0]", "start = [inf, 0.0]", "`pedestrians.agent[0].start`"),
+        ] {
+            let err =
+                Scenario::parse(Path::new("s.toml"), &MIN.replacen(from, to, 1)).unwrap_err().to_string();
+            assert!(err.contains(key) && err.contains("must be a finite position"), "{err}");
+        }
+    }
+
+    #[test]
+    fn a_start_or_goal_inside_a_wall_is_rejected() {
+        let wall = "\n[[obstacles]]\nkind = \"circle\"\ncenter = [5.0, 0.0]\nradius_m = 0.5\n";
+        let err = Scenario::parse(Path::new("s.toml"), &format!("{MIN}{wall}")).unwrap_err().to_string();
+        assert!(err.contains("`robot.goal`") && err.contains("inside a wall"), "{err}");
+        let wall = "\n[[obstacles]]\nkind = \"segment\"\na = [-1.0, 0.1]\nb = [1.0, 0.1]\n";
+        let err = Scenario::parse(Path::new("s.toml"), &format!("{MIN}{wall}")).unwrap_err().to_string();
+        assert!(err.contains("`robot.start`"), "{err}");
+    }
+
+    #[test]
+    fn an_episode_longer_than_an_hour_is_rejected() {
+        let err =
+            Scenario::parse(Path::new("s.toml"), &MIN.replace("duration_s = 10.0", "duration_s = 1e300"))
+                .unwrap_err()
+                .to_string();
+        assert!(err.contains("`scenario.duration_s`") && err.contains("one hour"), "{err}");
     }
 
     #[test]

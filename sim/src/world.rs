@@ -27,6 +27,18 @@ pub enum SpawnError {
         /// Seed.
         seed: u64,
     },
+    /// The pipeline's rate does not fit the scenario's time step.
+    #[error("scenario {scenario} steps every {dt_s} s, pipeline rate {rate_hz} Hz: {problem}")]
+    PipelineRate {
+        /// Scenario name.
+        scenario: String,
+        /// The scenario's step, s.
+        dt_s: f64,
+        /// The pipeline's rate, Hz.
+        rate_hz: f64,
+        /// What does not fit.
+        problem: String,
+    },
 }
 
 /// One running episode.

@@ -22,8 +22,14 @@ pub struct RenderArgs {
     pub fps: f64,
 }
 
+/// Most GIF frames per second (GIF frame delays are in hundredths of a second).
+const MAX_FPS: f64 = 50.0;
+
 /// Runs `socnav render`.
 pub fn run(a: RenderArgs) -> anyhow::Result<ExitCode> {
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= MAX_FPS) {
+        anyhow::bail!("--fps must be in (0, {MAX_FPS}], got {}", a.fps);
+    }
     let rec = Recording::read_jsonl(&a.recording)?;
     let ext = a.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if ext.as_deref() == Some("gif") {

@@ -268,19 +268,20 @@ mod tests {
         #[repr(C)]
         struct Before {
             speed: f64,
-            count: u32,
+            count: u64,
         }
         #[allow(dead_code)]
         #[repr(C)]
         struct After {
             speed: f32,
             _pad: u32,
-            count: u32,
+            count: u64,
         }
         assert_eq!(offset_of!(Before, count), offset_of!(After, count));
         assert_eq!(size_of::<Before>(), size_of::<After>());
-        let before = layout!(FNV_OFFSET, Before, speed: f64, count: u32);
-        let after = layout!(FNV_OFFSET, After, speed: f32, count: u32);
+        assert_eq!(align_of::<Before>(), align_of::<After>());
+        let before = layout!(FNV_OFFSET, Before, speed: f64, count: u64);
+        let after = layout!(FNV_OFFSET, After, speed: f32, count: u64);
         assert_ne!(before, after);
     }
 

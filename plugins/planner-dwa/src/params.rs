@@ -118,6 +118,12 @@ impl Default for DwaParams {
 pub const MAX_SAMPLES_PER_AXIS: usize = 64;
 /// Largest number of points one trajectory is simulated with.
 pub const MAX_SIM_STEPS: usize = 400;
+/// Longest `ped_horizon_s`, s: the people check's cost grows with it, and forecasts (at most
+/// 32 points) end long before.
+pub const MAX_PED_HORIZON_S: f64 = 20.0;
+/// Fastest `max_vel_x` / `-min_vel_x` / `max_vel_y`, m/s, and `max_vel_theta`, rad/s, a
+/// configuration may ask for (a mobile robot, not a typo of units).
+pub const MAX_SPEED: f64 = 20.0;
 
 impl DwaParams {
     /// Parses and validates the stage table.
@@ -140,6 +146,23 @@ impl DwaParams {
         for (key, v) in positive {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+            }
+        }
+        if p.ped_horizon_s > MAX_PED_HORIZON_S {
+            return Err(cfg.invalid(
+                "ped_horizon_s",
+                format!("must be ≤ {MAX_PED_HORIZON_S} s, got {}", p.ped_horizon_s),
+            ));
+        }
+        for (key, v) in [
+            ("max_vel_x", p.max_vel_x),
+            ("min_vel_x", -p.min_vel_x),
+            ("max_vel_y", p.max_vel_y.abs()),
+            ("min_vel_y", p.min_vel_y.abs()),
+            ("max_vel_theta", p.max_vel_theta),
+        ] {
+            if v > MAX_SPEED {
+                return Err(cfg.invalid(key, format!("magnitude must be ≤ {MAX_SPEED}, got {v}")));
             }
         }
         let non_negative = [
@@ -193,5 +216,27 @@ impl DwaParams {
             ));
         }
         Ok(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use socnav_core::config::PipelineInfo;
+    use socnav_core::StageKind;
+
+    fn parse(extra: &str) -> Result<DwaParams, ConfigError> {
+        let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+        let body = format!("plugin = \"dwa\"\n{extra}");
+        DwaParams::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap())
+    }
+
+    #[test]
+    fn values_that_would_hang_or_mislead_are_refused_with_their_own_key() {
+        let err = parse("ped_horizon_s = 1e9").unwrap_err().to_string();
+        assert!(err.contains("`kinematic.ped_horizon_s`") && err.contains("≤ 20"), "{err}");
+        let err = parse("max_vel_x = 1e300").unwrap_err().to_string();
+        assert!(err.contains("`kinematic.max_vel_x`"), "{err}");
+        assert!(parse("ped_horizon_s = 4.0").is_ok());
     }
 }

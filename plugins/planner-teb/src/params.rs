@@ -152,9 +152,17 @@ impl TebParams {
         if p.min_samples < 3 || p.max_samples < p.min_samples || p.max_samples > 200 {
             return Err(cfg.invalid("max_samples", "need 3 ≤ min_samples ≤ max_samples ≤ 200"));
         }
-        if p.no_inner_iterations == 0 || p.no_outer_iterations == 0 {
-            return Err(cfg.invalid("no_inner_iterations", "iterations must be ≥ 1"));
+        for (key, n) in
+            [("no_inner_iterations", p.no_inner_iterations), ("no_outer_iterations", p.no_outer_iterations)]
+        {
+            if n == 0 || n > MAX_ITERATIONS {
+                return Err(cfg.invalid(key, format!("must be in 1..={MAX_ITERATIONS}, got {n}")));
+            }
         }
         Ok(p)
     }
 }
+
+/// Most inner (Gauss-Newton) or outer (band resizing) iterations per cycle: each costs a
+/// sparse factorisation, and teb_local_planner's defaults are 5 and 4.
+pub const MAX_ITERATIONS: usize = 100;

@@ -277,3 +277,15 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn iteration_counts_that_would_hang_are_refused() {
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    for key in ["no_inner_iterations", "no_outer_iterations"] {
+        let body = format!("plugin = \"teb\"\n{key} = 1000000000\n");
+        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, &body, info.clone()).unwrap();
+        let Err(err) = TebPlanner::from_config(&cfg) else { panic!("{key} = 1e9 was accepted") };
+        let err = err.to_string();
+        assert!(err.contains(&format!("`kinematic.{key}`")) && err.contains("1..=100"), "{err}");
+    }
+}
