@@ -47,7 +47,7 @@ enum Command {
     /// Run one stage as its own process (connects over iceoryx2).
     Node(commands::node::NodeArgs),
     /// Run the simulator as the command side of a multi-process pipeline.
-    SimNode(commands::run::RunArgs),
+    SimNode(commands::sim_node::SimNodeArgs),
     /// Score the lidar perception against simulator truth (precision, recall, MOTA, RMSE).
     PerceptionEval(commands::perception_eval::PerceptionEvalArgs),
     /// Score constant velocity and an ONNX forecaster (ADE/FDE) on ETH/UCY, per scene.

@@ -45,7 +45,8 @@ pub struct RunReport {
     pub stage_faults: usize,
     /// The first few fault messages.
     pub fault_messages: Vec<String>,
-    /// Per-stage time, keyed by stage.
+    /// Per-stage time, keyed by stage; only stages timed in this process (empty under
+    /// `socnav launch`, where each `socnav node` prints its own).
     pub stage_time_ms: std::collections::BTreeMap<String, StageTime>,
 }
 
@@ -56,6 +57,7 @@ impl RunReport {
         let stage_time_ms = StageKind::ALL
             .iter()
             .zip(o.timings.iter())
+            .filter(|(_, t)| t.calls > 0)
             .map(|(k, t)| {
                 (
                     k.table_name().to_owned(),
@@ -120,7 +122,7 @@ impl RunReport {
             s.push_str(&format!("  fault: {m}\n"));
         }
         // Stages in other processes are timed there (each `socnav node` prints its own).
-        if self.stage_time_ms.values().any(|t| t.max_ms > 0.0) {
+        if !self.stage_time_ms.is_empty() {
             s.push_str("stage time (mean / max per tick):");
             for k in StageKind::ALL {
                 if let Some(t) = self.stage_time_ms.get(k.table_name()) {

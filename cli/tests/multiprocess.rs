@@ -77,14 +77,29 @@ fn pid_in(line: &str) -> u32 {
     line.split("pid ").nth(1).unwrap().split(|c: char| !c.is_ascii_digit()).next().unwrap().parse().unwrap()
 }
 
-fn finish(mut child: Child, rx: mpsc::Receiver<String>, mut seen: Vec<String>) -> Vec<String> {
+fn finish(child: Child, rx: mpsc::Receiver<String>, seen: Vec<String>) -> Vec<String> {
+    let (status, seen) = finish_with_status(child, rx, seen);
+    assert!(status.success(), "launcher failed: {status}\n{}", seen.join("\n"));
+    seen
+}
+
+fn finish_with_status(
+    mut child: Child,
+    rx: mpsc::Receiver<String>,
+    mut seen: Vec<String>,
+) -> (std::process::ExitStatus, Vec<String>) {
     let status = child.wait().unwrap();
     seen.extend(rx.try_iter());
     // The stderr reader may still be draining.
     std::thread::sleep(Duration::from_millis(100));
     seen.extend(rx.try_iter());
-    assert!(status.success(), "launcher failed: {status}\n{}", seen.join("\n"));
-    seen
+    (status, seen)
+}
+
+fn alive(pid: u32) -> bool {
+    // A zombie (exited, not yet reaped by its new parent) counts as gone.
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .is_ok_and(|stat| stat.rsplit(") ").next().is_some_and(|rest| !rest.starts_with('Z')))
 }
 
 fn frames(recording: &Path) -> Vec<serde_json::Value> {
@@ -135,9 +150,12 @@ fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
     wait_for_line(&rx, "node mp_kill/kinematic: ready", &mut seen);
     std::thread::sleep(Duration::from_millis(2000));
     assert!(Command::new("kill").args(["-9", &forecaster.to_string()]).status().unwrap().success());
-    let seen = finish(child, rx, seen);
+    let (status, seen) = finish_with_status(child, rx, seen);
     let died = format!("launcher: stage `forecaster` (pid {forecaster}) died: signal: 9");
     assert!(seen.iter().any(|l| l.contains(&died)), "{}", seen.join("\n"));
+    // The episode ran without one of its stages: not a success for scripts either.
+    assert_eq!(status.code(), Some(2), "{}", seen.join("\n"));
+    assert!(seen.iter().any(|l| l.contains("ran without the forecaster stage")), "{}", seen.join("\n"));
     // From the first watchdog fault on, every command is zero and the robot comes to rest.
     let fr = frames(&rec);
     // The last tick with a live command, then only the watchdog's zero velocity.
@@ -145,7 +163,9 @@ fn killed_forecaster_stops_the_robot_within_the_watchdog_and_is_named() {
     assert!(last_good >= 10, "the robot ran before the kill");
     assert!(last_good + 10 < fr.len(), "commands went on after the kill");
     for f in &fr[last_good + 1..] {
-        assert!(f["fault"].as_str().is_some_and(|m| m.contains("watchdog")), "{f}");
+        // The watchdog names the stage that stopped answering, not the last one.
+        let fault = f["fault"].as_str().unwrap_or_default();
+        assert!(fault.contains("watchdog") && fault.contains("the forecaster stage"), "{f}");
         assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
     }
     let last = fr.last().unwrap();
@@ -277,5 +297,70 @@ fn a_stalled_stage_stops_the_robot_and_it_resumes_when_the_stage_does() {
     for f in &fr[first..stalled_end] {
         assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
     }
+    assert!(fr[first]["fault"].as_str().unwrap().contains("the social stage"), "{}", fr[first]);
     assert!(fr[stalled_end..].iter().any(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])));
+}
+
+#[test]
+fn two_launches_of_the_same_pipeline_do_not_drive_each_others_robot() {
+    let _one = serial();
+    let dir = temp_dir("twins");
+    let scenario = repo().join("configs/scenarios/crossing.toml");
+    let p = pipeline(&dir, "mp_twins", "mode = \"lockstep\"");
+    let mut runs = Vec::new();
+    for seed in ["5", "6"] {
+        let rec = dir.join(format!("twin{seed}.jsonl"));
+        let (child, rx) =
+            launch(&["--seed", seed, "--json", "--scenario"], &[&scenario, Path::new("--record"), &rec, &p]);
+        runs.push((rec, seed, child, rx));
+    }
+    for (rec, seed, mut child, rx) in runs {
+        let mut stdout = String::new();
+        std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut stdout).unwrap();
+        let _ = finish(child, rx, Vec::new());
+        // Stage times are measured in the node processes, not reported here as zeros.
+        let json: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+        assert_eq!(json["stage_time_ms"], serde_json::json!({}), "{json}");
+        let solo = dir.join("solo.jsonl");
+        let out = socnav()
+            .arg("run")
+            .arg(&p)
+            .arg("--scenario")
+            .arg(&scenario)
+            .args(["--seed", seed, "--record"])
+            .arg(&solo)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        assert!(
+            std::fs::read(&rec).unwrap() == std::fs::read(&solo).unwrap(),
+            "seed {seed} saw the other launch"
+        );
+    }
+}
+
+#[test]
+fn the_stage_processes_exit_when_the_launcher_is_killed() {
+    let _one = serial();
+    let dir = temp_dir("orphans");
+    let p = pipeline(&dir, "mp_orphans", "mode = \"realtime\"\nwatchdog_ms = 300");
+    let s = short_scenario(&dir, 20.0);
+    let (mut child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, &p]);
+    let mut seen = Vec::new();
+    let mut pids = Vec::new();
+    for stage in ["perception", "forecaster", "social", "kinematic", "simulator"] {
+        pids.push(pid_in(&wait_for_line(&rx, &format!("started {stage}"), &mut seen)));
+    }
+    wait_for_line(&rx, "node mp_orphans/kinematic: ready", &mut seen);
+    child.kill().unwrap(); // SIGKILL: the launcher cannot stop anything itself.
+    let _ = child.wait();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while pids.iter().any(|&pid| alive(pid)) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let left: Vec<_> = pids.iter().filter(|&&pid| alive(pid)).collect();
+    for pid in &left {
+        let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
+    }
+    assert!(left.is_empty(), "still running after the launcher's death: {left:?}");
 }

@@ -102,7 +102,8 @@ pub enum FaultKind {
     InvalidOutput(String),
     /// The stage was handed an invalid observation (the same description).
     InvalidInput(String),
-    /// No command arrived from a stage process within the watchdog time, ms.
+    /// No command arrived within the watchdog time, ms; the stage is the first one (in
+    /// pipeline order) that had not answered the tick.
     Watchdog(u64),
 }
 
@@ -125,7 +126,7 @@ impl std::fmt::Display for StageFault {
             FaultKind::Watchdog(ms) => {
                 write!(
                     f,
-                    "no velocity command from the {} stage within {ms} ms (watchdog): zero velocity sent",
+                    "no velocity command within {ms} ms (watchdog): the {} stage has not answered this tick; zero velocity sent",
                     self.stage
                 )
             }

@@ -1,6 +1,6 @@
 //! `configs/pipelines/teb.toml` (the default pipeline with the Timed Elastic Band instead of
-//! DWA) on the shipped scenarios: on seed 1 it reaches the goal without collision wherever
-//! DWA does.
+//! DWA) on the shipped scenarios its 10 Hz can tick (CrowdNav's circle crossing steps at 4 Hz):
+//! on seed 1 it reaches the goal without collision wherever DWA does.
 
 mod common;
 
@@ -13,6 +13,10 @@ fn teb_solves_seed_one_of_every_scenario_dwa_solves() {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .filter(|p| {
+            let s = socnav_sim::Scenario::load(p).unwrap();
+            socnav_sim::episode::checked_steps_per_tick(10.0, &s).is_ok()
+        })
         .collect();
     scenarios.sort();
     assert!(scenarios.len() >= 10, "{scenarios:?}");

@@ -10,7 +10,7 @@ use iceoryx2::prelude::*;
 use socnav_core::config::{PipelineInfo, TransportMode, TransportSection};
 use socnav_core::{FaultKind, Observation, PipelineConfig, StageFault, StageKind, TickReport, VelocityCmd};
 
-use crate::endpoints::{Input, Output, Topic};
+use crate::endpoints::{pipeline_scope, Input, Output, Topic};
 use crate::{ipc_err, TransportError};
 
 /// The command side's connection to the stage processes.
@@ -20,6 +20,11 @@ pub struct RemoteController<S: Service> {
     transport: TransportSection,
     obs: Output<S, Observation>,
     cmd: Input<S, VelocityCmd>,
+    /// The intermediate outputs, read only to name the stage that stalled when the watchdog
+    /// fires.
+    perceived: Input<S, socnav_core::Perceived>,
+    forecast: Input<S, socnav_core::Forecast>,
+    plan: Input<S, socnav_core::LocalPlan>,
     episode: u64,
     tick: u64,
     next_deadline: Option<Instant>,
@@ -29,14 +34,30 @@ pub struct RemoteController<S: Service> {
 impl<S: Service> RemoteController<S> {
     /// Opens the pipeline's services from the command side.
     pub fn new(cfg: &PipelineConfig) -> Result<Self, TransportError> {
-        let name = format!("socnav-{}-command-side", cfg.pipeline.name);
+        let scope = pipeline_scope(cfg);
+        let name = format!("socnav-{}-command-side", scope.replace('/', "-"));
         let node_name: NodeName = name.as_str().try_into().map_err(|e| ipc_err(&name, e))?;
         let node =
             NodeBuilder::new().name(&node_name).create::<S>().map_err(|e| ipc_err("creating the node", e))?;
-        let p = cfg.pipeline.name.as_str();
+        let p = scope.as_str();
+        let obs = Output::open(&node, p, Topic::Observation)?;
+        if obs.publishers() > 1 {
+            return Err(TransportError::Startup(format!(
+                "another simulator is already driving pipeline `{}`{} (services socnav/{scope}/…); two command sides would drive each other's robot. Stop it, or give this run its own `[transport] namespace`",
+                cfg.pipeline.name,
+                if cfg.transport.namespace.is_empty() {
+                    String::new()
+                } else {
+                    format!(" in namespace `{}`", cfg.transport.namespace)
+                }
+            )));
+        }
         Ok(Self {
-            obs: Output::open(&node, p, Topic::Observation)?,
+            obs,
             cmd: Input::open(&node, p, Topic::Cmd)?,
+            perceived: Input::open(&node, p, Topic::Perceived)?,
+            forecast: Input::open(&node, p, Topic::Forecast)?,
+            plan: Input::open(&node, p, Topic::Plan)?,
             _node: node,
             info: cfg.info(),
             transport: cfg.transport.clone(),
@@ -70,10 +91,40 @@ impl<S: Service> RemoteController<S> {
         TickReport {
             cmd: VelocityCmd::ZERO,
             fault: Some(StageFault {
-                stage: StageKind::Kinematic,
+                stage: self.stalled_stage(),
                 kind: FaultKind::Watchdog(self.transport.watchdog_ms),
             }),
         }
+    }
+
+    /// The first stage, in pipeline order, whose newest output lags behind its upstream's
+    /// (the observation for perception): the one that stalled. In lockstep any lag counts; in
+    /// real time, where stages normally trail by a tick, half the watchdog's ticks.
+    fn stalled_stage(&self) -> StageKind {
+        let threshold = match self.transport.mode {
+            TransportMode::Lockstep => 1,
+            TransportMode::Realtime => {
+                (((self.transport.watchdog_ms as f64 / 1000.0) * self.info.rate_hz / 2.0).ceil() as u64)
+                    .max(1)
+            }
+        };
+        let _ = (self.perceived.drain(), self.forecast.drain(), self.plan.drain());
+        let mut upstream = (self.episode, self.tick);
+        for (kind, stamp) in [
+            (StageKind::Perception, self.perceived.stamp()),
+            (StageKind::Forecaster, self.forecast.stamp()),
+            (StageKind::Social, self.plan.stamp()),
+        ] {
+            match stamp {
+                Some((episode, tick))
+                    if episode == upstream.0 && upstream.1.saturating_sub(tick) < threshold =>
+                {
+                    upstream = (episode, tick);
+                }
+                _ => return kind,
+            }
+        }
+        StageKind::Kinematic
     }
 
     fn report_of_latest(&self) -> Option<TickReport> {
@@ -146,6 +197,9 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
         self.next_deadline = None;
         self.last_cmd_at = None;
         self.cmd.clear();
+        self.perceived.clear();
+        self.forecast.clear();
+        self.plan.clear();
     }
 
     fn tick(&mut self, obs: &Observation) -> TickReport {

@@ -41,9 +41,18 @@ impl Topic {
     }
 }
 
-/// `socnav/<pipeline>/<topic>`: services of differently named pipelines never meet.
-pub fn service_name(pipeline: &str, topic: Topic) -> String {
-    format!("socnav/{pipeline}/{}", topic.name())
+/// `socnav/<scope>/<topic>`: services of different scopes never meet.
+pub fn service_name(scope: &str, topic: Topic) -> String {
+    format!("socnav/{scope}/{}", topic.name())
+}
+
+/// The scope of a pipeline's services: `<name>`, or `<name>/<namespace>` when its
+/// `[transport] namespace` is set (two copies of one pipeline running side by side).
+pub fn pipeline_scope(cfg: &socnav_core::PipelineConfig) -> String {
+    match cfg.transport.namespace.as_str() {
+        "" => cfg.pipeline.name.clone(),
+        ns => format!("{}/{ns}", cfg.pipeline.name),
+    }
 }
 
 fn open_data<S: Service, T: WirePayload>(
@@ -102,6 +111,11 @@ impl<S: Service, T: WirePayload> Output<S, T> {
     /// Subscribers currently connected to this topic.
     pub fn subscribers(&self) -> usize {
         self.data.dynamic_config().number_of_subscribers()
+    }
+
+    /// Publishers currently connected to this topic (this one included).
+    pub fn publishers(&self) -> usize {
+        self.data.dynamic_config().number_of_publishers()
     }
 
     /// Loans a sample in shared memory, lets `fill` write the envelope in place, sends it and

@@ -28,7 +28,7 @@ mod wire;
 
 pub use cleanup::cleanup_dead_nodes;
 pub use controller::RemoteController;
-pub use endpoints::{service_name, Input, Output, Topic};
+pub use endpoints::{pipeline_scope, service_name, Input, Output, Topic};
 pub use stage_node::{StageNode, StageNodeExit};
 pub use wire::{Envelope, FaultWire, WirePayload};
 

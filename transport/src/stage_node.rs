@@ -19,7 +19,7 @@ use socnav_core::{
     PipelineConfig, Registry, SocialInput, SocialPlanner, StageKind, VelocityCmd,
 };
 
-use crate::endpoints::{Input, Output, Topic};
+use crate::endpoints::{pipeline_scope, Input, Output, Topic};
 use crate::wire::{Envelope, FaultWire};
 use crate::{ipc_err, Ipc, TransportError};
 
@@ -105,13 +105,14 @@ pub struct StageNode<S: Service = Ipc> {
 impl StageNode<Ipc> {
     /// Builds the stage `kind` of `cfg` with `registry` and opens its services.
     pub fn new(cfg: &PipelineConfig, registry: &Registry, kind: StageKind) -> Result<Self, TransportError> {
-        let name = format!("socnav-{}-{}", cfg.pipeline.name, kind.table_name());
+        let scope = pipeline_scope(cfg);
+        let name = format!("socnav-{}-{}", scope.replace('/', "-"), kind.table_name());
         let node_name: NodeName = name.as_str().try_into().map_err(|e| ipc_err(&name, e))?;
         let node = NodeBuilder::new()
             .name(&node_name)
             .create::<Ipc>()
             .map_err(|e| ipc_err("creating the node", e))?;
-        let p = cfg.pipeline.name.as_str();
+        let p = scope.as_str();
         // Outputs first: once this node subscribes to the observation, its outputs exist.
         let stage = match kind {
             StageKind::Perception => Stage::Perception(

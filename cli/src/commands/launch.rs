@@ -2,6 +2,10 @@
 //! simulator process, supervised. The launcher names any stage process that dies, restarts it
 //! when `[transport] restart = "on-failure"`, cleans the shared memory it left, and stops
 //! everything when the episode ends.
+//!
+//! Each launch has its own services namespace (`launch-<pid>`, unless `[transport] namespace`
+//! names one), so two launches of one pipeline never drive each other's robot. Every child
+//! exits on its own when the launcher is gone, even after `kill -9` (`--exit-with-parent`).
 
 use std::process::{Child, Command, ExitCode, Stdio};
 use std::time::{Duration, Instant};
@@ -19,11 +23,17 @@ struct StageProcess {
     restarts: u32,
 }
 
-fn spawn_stage(pipeline: &std::path::Path, kind: StageKind) -> anyhow::Result<Child> {
+/// What every child is told: its namespace, and to exit with this launcher.
+fn child_args(namespace: &str) -> [String; 4] {
+    ["--namespace".into(), namespace.to_owned(), "--exit-with-parent".into(), std::process::id().to_string()]
+}
+
+fn spawn_stage(pipeline: &std::path::Path, kind: StageKind, namespace: &str) -> anyhow::Result<Child> {
     Command::new(std::env::current_exe()?)
         .arg("node")
         .arg(pipeline)
         .args(["--stage", kind.table_name()])
+        .args(child_args(namespace))
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .spawn()
@@ -51,9 +61,13 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     if cleaned > 0 {
         eprintln!("launcher: removed the shared memory of {cleaned} dead node(s) from an earlier run");
     }
+    let namespace = match cfg.transport.namespace.as_str() {
+        "" => format!("launch-{}", std::process::id()),
+        ns => ns.to_owned(),
+    };
     let mut stages = Vec::new();
     for kind in StageKind::ALL {
-        let child = spawn_stage(&a.pipeline, kind)?;
+        let child = spawn_stage(&a.pipeline, kind, &namespace)?;
         eprintln!("launcher: started {kind} (pid {})", child.id());
         stages.push(StageProcess { kind, child, restarts: 0 });
     }
@@ -62,7 +76,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         .arg(&a.pipeline)
         .arg("--scenario")
         .arg(&a.scenario)
-        .args(["--seed", &a.seed.to_string()]);
+        .args(["--seed", &a.seed.to_string()])
+        .args(child_args(&namespace));
     if let Some(r) = &a.record {
         sim.arg("--record").arg(r);
     }
@@ -73,7 +88,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         sim.arg("--json");
     }
     let mut sim = sim.stdin(Stdio::null()).spawn().context("starting the simulator process")?;
-    eprintln!("launcher: started simulator (pid {})", sim.id());
+    eprintln!("launcher: started simulator (pid {}), services namespace `{namespace}`", sim.id());
+    let mut stages_lost = Vec::new();
 
     let status = loop {
         if let Some(status) = sim.try_wait()? {
@@ -84,7 +100,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
             eprintln!("launcher: stage `{}` (pid {}) died: {status}", s.kind, s.child.id());
             cleanup_dead_nodes();
             if cfg.transport.restart == RestartPolicy::OnFailure && s.restarts < cfg.transport.max_restarts {
-                s.child = spawn_stage(&a.pipeline, s.kind)?;
+                s.child = spawn_stage(&a.pipeline, s.kind, &namespace)?;
                 s.restarts += 1;
                 eprintln!(
                     "launcher: restarted `{}` (pid {}, restart {} of {})",
@@ -96,6 +112,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
             } else {
                 // Leave it dead; keep polling the others (its slot now holds the dead child).
                 s.restarts = u32::MAX;
+                stages_lost.push(s.kind);
             }
         }
         stages.retain(|s| s.restarts != u32::MAX);
@@ -105,5 +122,14 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         terminate(&mut s.child);
     }
     cleanup_dead_nodes();
-    Ok(if status.success() { ExitCode::SUCCESS } else { ExitCode::from(status.code().unwrap_or(1) as u8) })
+    if !status.success() {
+        eprintln!("launcher: the simulator (pid {}) failed: {status}", sim.id());
+        return Ok(ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255)) as u8));
+    }
+    if !stages_lost.is_empty() {
+        let names: Vec<_> = stages_lost.iter().map(|k| k.table_name()).collect();
+        eprintln!("launcher: the episode ran without the {} stage(s), which died", names.join(", "));
+        return Ok(ExitCode::from(2));
+    }
+    Ok(ExitCode::SUCCESS)
 }

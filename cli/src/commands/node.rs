@@ -17,6 +17,41 @@ pub struct NodeArgs {
     /// Which stage to run: perception, forecaster, social or kinematic.
     #[arg(long, value_parser = parse_stage)]
     pub stage: StageKind,
+    #[command(flatten)]
+    pub process: ProcessArgs,
+}
+
+/// What the launcher tells each process it starts (also usable by hand).
+#[derive(Args, Clone, Debug, Default)]
+pub struct ProcessArgs {
+    /// Services namespace (overrides `[transport] namespace`): processes meet only within one.
+    #[arg(long)]
+    pub namespace: Option<String>,
+    /// Exit when the process with this pid is no longer this one's parent (the launcher died,
+    /// even by `kill -9`).
+    #[arg(long, value_name = "PID")]
+    pub exit_with_parent: Option<u32>,
+}
+
+impl ProcessArgs {
+    /// Applies `--namespace` to the loaded pipeline, checked like the file's value.
+    pub fn apply(&self, cfg: &mut PipelineConfig) -> anyhow::Result<()> {
+        if let Some(ns) = &self.namespace {
+            let max = socnav_core::config::MAX_NAMESPACE_LEN;
+            if !socnav_core::config::is_service_word(ns, max) {
+                anyhow::bail!(
+                    "--namespace must be at most {max} ASCII letters, digits, '-' or '_', got {ns:?}"
+                );
+            }
+            cfg.transport.namespace = ns.clone();
+        }
+        Ok(())
+    }
+
+    /// Whether the parent named by `--exit-with-parent` is gone.
+    pub fn orphaned(&self) -> bool {
+        self.exit_with_parent.is_some_and(|pid| std::os::unix::process::parent_id() != pid)
+    }
 }
 
 /// Parses a stage table name.
@@ -30,12 +65,19 @@ pub fn parse_stage(s: &str) -> Result<StageKind, String> {
 /// Runs `socnav node`.
 pub fn run(a: NodeArgs) -> anyhow::Result<ExitCode> {
     init_logging();
-    let cfg = PipelineConfig::load(&a.pipeline)?;
+    let mut cfg = PipelineConfig::load(&a.pipeline)?;
+    a.process.apply(&mut cfg)?;
+    if a.process.orphaned() {
+        anyhow::bail!("the launcher that started this node is already gone");
+    }
     cleanup_dead_nodes();
     let mut node = StageNode::new(&cfg, &socnav_cli::builtin_registry(), a.stage)
         .with_context(|| format!("starting the {} stage of pipeline {}", a.stage, cfg.pipeline.name))?;
     eprintln!("node {}/{}: ready (pid {})", cfg.pipeline.name, a.stage, std::process::id());
-    node.run(|| false)?;
+    node.run(|| a.process.orphaned())?;
+    if a.process.orphaned() {
+        eprintln!("node {}/{}: the launcher is gone; stopping", cfg.pipeline.name, a.stage);
+    }
     let t = node.timing();
     eprintln!(
         "node {}/{}: stopped after {} calls, mean {:.3} ms",

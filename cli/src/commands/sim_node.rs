@@ -12,12 +12,24 @@ use socnav_sim::Controller;
 use socnav_sim::Scenario;
 use socnav_transport::{cleanup_dead_nodes, init_logging, Ipc, RemoteController};
 
+use super::node::ProcessArgs;
 use super::run::RunArgs;
 
-/// Times each tick of the wrapped controller (wall clock, the whole round trip).
+/// Arguments of `socnav sim-node`: those of `socnav run`, and what the launcher passes.
+#[derive(clap::Args)]
+pub struct SimNodeArgs {
+    #[command(flatten)]
+    pub run: RunArgs,
+    #[command(flatten)]
+    pub process: ProcessArgs,
+}
+
+/// Times each tick of the wrapped controller (wall clock, the whole round trip), and stops the
+/// process when the launcher that started it is gone.
 struct TimedController<C> {
     inner: C,
     ticks_ns: Vec<u64>,
+    process: ProcessArgs,
 }
 
 impl<C: Controller> Controller for TimedController<C> {
@@ -28,6 +40,10 @@ impl<C: Controller> Controller for TimedController<C> {
         self.inner.reset()
     }
     fn tick(&mut self, obs: &socnav_core::Observation) -> socnav_core::TickReport {
+        if self.process.orphaned() {
+            eprintln!("sim-node: the launcher is gone; stopping without results");
+            std::process::exit(3);
+        }
         let t = std::time::Instant::now();
         let r = self.inner.tick(obs);
         self.ticks_ns.push(t.elapsed().as_nanos() as u64);
@@ -36,14 +52,16 @@ impl<C: Controller> Controller for TimedController<C> {
 }
 
 /// Runs `socnav sim-node` (same arguments as `socnav run`).
-pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+pub fn run(args: SimNodeArgs) -> anyhow::Result<ExitCode> {
+    let SimNodeArgs { run: a, process } = args;
     init_logging();
-    let cfg = PipelineConfig::load(&a.pipeline)?;
+    let mut cfg = PipelineConfig::load(&a.pipeline)?;
+    process.apply(&mut cfg)?;
     let scenario = Scenario::load(&a.scenario)?;
     cleanup_dead_nodes();
     let controller = RemoteController::<Ipc>::new(&cfg).context("opening the pipeline's services")?;
     controller.wait_for_stages()?;
-    let mut timed = TimedController { inner: controller, ticks_ns: Vec::new() };
+    let mut timed = TimedController { inner: controller, ticks_ns: Vec::new(), process };
     let outcome = run_episode_with(&scenario, &mut timed, EpisodeOptions { seed: a.seed })?;
     let mut ns = timed.ticks_ns;
     ns.sort_unstable();

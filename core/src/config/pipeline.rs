@@ -83,6 +83,11 @@ pub struct TransportSection {
     pub restart: RestartPolicy,
     /// Restarts allowed per stage.
     pub max_restarts: u32,
+    /// Keeps this pipeline's services apart from another copy of the same pipeline running at
+    /// the same time (two robots, two launches): services are `socnav/<name>/<namespace>/…`.
+    /// Empty: `socnav/<name>/…`. `socnav launch` gives each launch its own namespace unless
+    /// one is set; `socnav node --namespace` overrides it.
+    pub namespace: String,
 }
 
 impl Default for TransportSection {
@@ -93,6 +98,7 @@ impl Default for TransportSection {
             startup_timeout_s: 30.0,
             restart: RestartPolicy::Never,
             max_restarts: 3,
+            namespace: String::new(),
         }
     }
 }
@@ -300,6 +306,16 @@ pub struct PipelineConfig {
     document: Arc<Document>,
 }
 
+/// Longest pipeline name: it becomes part of shared-memory service and node names.
+pub const MAX_PIPELINE_NAME_LEN: usize = 64;
+/// Longest `[transport] namespace`.
+pub const MAX_NAMESPACE_LEN: usize = 32;
+
+/// At most `max` ASCII letters, digits, '-' or '_' (empty allowed).
+pub fn is_service_word(s: &str, max: usize) -> bool {
+    s.len() <= max && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
 impl PipelineConfig {
     /// Reads a pipeline file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
@@ -320,12 +336,13 @@ impl PipelineConfig {
             return Err(pipeline_section
                 .error("rate_hz", format!("must be in (0, 1000] Hz, got {}", pipeline.rate_hz)));
         }
-        if pipeline.name.is_empty()
-            || !pipeline.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        {
+        if pipeline.name.is_empty() || !is_service_word(&pipeline.name, MAX_PIPELINE_NAME_LEN) {
             return Err(pipeline_section.error(
                 "name",
-                format!("must be non-empty ASCII letters, digits, '-' or '_', got {:?}", pipeline.name),
+                format!(
+                    "must be 1 to {MAX_PIPELINE_NAME_LEN} ASCII letters, digits, '-' or '_', got {:?}",
+                    pipeline.name
+                ),
             ));
         }
         let transport: TransportSection = match root.subsection("transport") {
@@ -333,6 +350,15 @@ impl PipelineConfig {
                 let parsed: TransportSection = t.parse()?;
                 if parsed.watchdog_ms == 0 {
                     return Err(t.error("watchdog_ms", "must be > 0"));
+                }
+                if !is_service_word(&parsed.namespace, MAX_NAMESPACE_LEN) {
+                    return Err(t.error(
+                        "namespace",
+                        format!(
+                            "must be at most {MAX_NAMESPACE_LEN} ASCII letters, digits, '-' or '_', got {:?}",
+                            parsed.namespace
+                        ),
+                    ));
                 }
                 if !(parsed.startup_timeout_s > 0.0 && parsed.startup_timeout_s.is_finite()) {
                     return Err(t.error(
