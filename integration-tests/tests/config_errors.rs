@@ -97,3 +97,32 @@ fn scenario_errors_name_file_line_and_key() {
     let line = line_of(&p, "spread");
     assert!(err.starts_with(&format!("{}:{line}:1: `pedestrians.circle.spread`", p.display())), "{err}");
 }
+
+#[test]
+fn parameters_that_would_fault_every_tick_are_refused_at_load() {
+    let dir = temp_dir("every-tick");
+    let p = pipeline_with(&dir, "std.toml", |t| {
+        t.replace("max_range_m = 12.0", "max_range_m = 12.0\nposition_std_m = 1e300")
+    });
+    let err = build_error(&p);
+    assert!(
+        err.contains(&format!(":{}:1: `perception.position_std_m`", line_of(&p, "position_std_m"))),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(config("pipelines/sfm_robot.toml")).unwrap();
+    let p = dir.join("tau.toml");
+    std::fs::write(&p, format!("{text}\n[kinematic.sfm]\ntau_s = 0.0\n")).unwrap();
+    let err = build_error(&p);
+    assert!(err.contains("`kinematic.sfm.tau_s`") && err.contains("must be > 0"), "{err}");
+}
+
+#[test]
+fn a_pipeline_name_too_long_for_the_transport_is_refused_at_load() {
+    let dir = temp_dir("long-name");
+    let long = "n".repeat(200);
+    let p = pipeline_with(&dir, "long.toml", |t| {
+        t.replacen("name = \"default\"", &format!("name = \"{long}\""), 1)
+    });
+    let err = build_error(&p);
+    assert!(err.contains("`pipeline.name`") && err.contains("1 to 64"), "{err}");
+}

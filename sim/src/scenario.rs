@@ -424,6 +424,12 @@ impl Scenario {
             return Err(root.error("lidar.dropout_probability", "must be in [0, 1]"));
         }
         let p = &self.pedestrians;
+        if let Some((key, message)) = p.sfm.first_invalid() {
+            return Err(root.error(&format!("pedestrians.sfm.{key}"), message));
+        }
+        if let Some((key, message)) = p.orca.first_invalid() {
+            return Err(root.error(&format!("pedestrians.orca.{key}"), message));
+        }
         positive("pedestrians.radius_m", p.radius_m)?;
         positive("pedestrians.preferred_speed_mps", p.preferred_speed_mps)?;
         non_negative("pedestrians.speed_jitter_mps", p.speed_jitter_mps)?;
@@ -695,6 +701,13 @@ goal = [0.0, 0.0]
         let wall = "\n[[obstacles]]\nkind = \"segment\"\na = [-1.0, 0.1]\nb = [1.0, 0.1]\n";
         let err = Scenario::parse(Path::new("s.toml"), &format!("{MIN}{wall}")).unwrap_err().to_string();
         assert!(err.contains("`robot.start`"), "{err}");
+    }
+
+    #[test]
+    fn crowd_parameters_that_would_divide_by_zero_are_rejected() {
+        let text = MIN.replace("model = \"sfm\"", "model = \"sfm\"\n[pedestrians.sfm]\ntau_s = 0.0");
+        let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
+        assert!(err.contains("`pedestrians.sfm.tau_s`") && err.contains("must be > 0"), "{err}");
     }
 
     #[test]

@@ -28,7 +28,6 @@ pub struct RemoteController<S: Service> {
     episode: u64,
     tick: u64,
     next_deadline: Option<Instant>,
-    last_cmd_at: Option<Instant>,
 }
 
 impl<S: Service> RemoteController<S> {
@@ -64,7 +63,6 @@ impl<S: Service> RemoteController<S> {
             episode: 0,
             tick: 0,
             next_deadline: None,
-            last_cmd_at: None,
         })
     }
 
@@ -152,9 +150,7 @@ impl<S: Service> RemoteController<S> {
         let period = Duration::from_secs_f64(self.info.period_s());
         let deadline = *self.next_deadline.get_or_insert_with(|| Instant::now() + period);
         loop {
-            if self.cmd.drain()? && self.cmd.stamp().is_some_and(|(ep, _)| ep == self.episode) {
-                self.last_cmd_at = Some(Instant::now());
-            }
+            self.cmd.drain()?;
             let now = Instant::now();
             if now >= deadline {
                 break;
@@ -163,9 +159,13 @@ impl<S: Service> RemoteController<S> {
             let _ = self.cmd.listener.timed_wait(|_| {}, deadline - now);
         }
         self.next_deadline = Some(deadline + period);
-        let fresh = self
-            .last_cmd_at
-            .is_some_and(|t| t.elapsed() <= Duration::from_millis(self.transport.watchdog_ms));
+        // A command is applied only if it was computed from a recent observation: its stamp,
+        // not its arrival, must be within the watchdog's time of this tick (a stage that
+        // stalled and then caught up must not send what it decided seconds ago).
+        let max_age_ticks = ((self.transport.watchdog_ms as f64 / 1000.0) * self.info.rate_hz).floor() as u64;
+        let fresh = self.cmd.stamp().is_some_and(|(episode, tick)| {
+            episode == self.episode && self.tick.saturating_sub(tick) <= max_age_ticks
+        });
         Ok(if fresh { self.report_of_latest().unwrap_or_else(|| self.watchdog()) } else { self.watchdog() })
     }
 
@@ -195,7 +195,6 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
         self.episode += 1;
         self.tick = 0;
         self.next_deadline = None;
-        self.last_cmd_at = None;
         self.cmd.clear();
         self.perceived.clear();
         self.forecast.clear();
@@ -210,5 +209,51 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
                 kind: FaultKind::Error(socnav_core::StageError::Failed(format!("transport: {e}"))),
             }),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Local;
+    use socnav_core::executor::Controller;
+
+    #[test]
+    fn a_command_computed_from_an_old_observation_is_not_applied_in_real_time() {
+        let text = "[pipeline]\nname = \"t_stale_cmd\"\nrate_hz = 100.0\n\
+                    [perception]\nplugin = \"groundtruth\"\n[forecaster]\nplugin = \"static\"\n\
+                    [social]\nplugin = \"goal\"\n[kinematic]\nplugin = \"dwa\"\n\
+                    [transport]\nmode = \"realtime\"\nwatchdog_ms = 50\n";
+        let cfg = PipelineConfig::parse(std::path::Path::new("t.toml"), text).unwrap();
+        let mut controller = RemoteController::<Local>::new(&cfg).unwrap();
+        let node = NodeBuilder::new().create::<Local>().unwrap();
+        let kinematic = Output::<Local, VelocityCmd>::open(&node, "t_stale_cmd", Topic::Cmd).unwrap();
+        controller.reset();
+        let obs = Observation::default();
+        let send = |tick: u64| {
+            kinematic
+                .publish(|e| {
+                    e.episode = 1;
+                    e.tick = tick;
+                    e.payload = VelocityCmd::unicycle(0.5, 0.0);
+                })
+                .unwrap()
+        };
+        // A command for the current tick is applied.
+        send(0);
+        assert_eq!(controller.tick(&obs).cmd, VelocityCmd::unicycle(0.5, 0.0));
+        // Twenty ticks (200 ms) without an answer: the tick-0 command counts for the watchdog's
+        // 5 ticks, then zero velocity. Then the stage sends what it computed for tick 1.
+        for k in 1..=20 {
+            let r = controller.tick(&obs);
+            assert_eq!(r.fault.is_some(), k > 5, "tick {k}: {r:?}");
+        }
+        send(1);
+        let late = controller.tick(&obs);
+        assert_eq!(late.cmd, VelocityCmd::ZERO, "a command for an observation 200 ms old was applied");
+        assert!(matches!(late.fault.unwrap().kind, FaultKind::Watchdog(50)));
+        // A fresh one is applied again.
+        send(22);
+        assert_eq!(controller.tick(&obs).cmd, VelocityCmd::unicycle(0.5, 0.0));
     }
 }

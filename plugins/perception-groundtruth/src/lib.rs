@@ -33,6 +33,11 @@ pub struct GroundTruthPerception {
     params: GroundTruthParams,
 }
 
+/// Largest `position_std_m`, m.
+pub const MAX_POSITION_STD_M: f64 = 10.0;
+/// Largest `max_range_m`, m.
+pub const MAX_RANGE_M: f64 = 1000.0;
+
 impl GroundTruthPerception {
     /// Builds the stage from its TOML table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
@@ -40,8 +45,17 @@ impl GroundTruthPerception {
         if params.max_range_m.is_nan() || params.max_range_m <= 0.0 {
             return Err(cfg.invalid("max_range_m", format!("must be > 0, got {}", params.max_range_m)));
         }
-        if !(params.position_std_m >= 0.0 && params.position_std_m.is_finite()) {
-            return Err(cfg.invalid("position_std_m", format!("must be ≥ 0, got {}", params.position_std_m)));
+        // The covariance is σ²: 1e300 would overflow to infinity and fault every tick.
+        if !(params.position_std_m >= 0.0 && params.position_std_m <= MAX_POSITION_STD_M) {
+            return Err(cfg.invalid(
+                "position_std_m",
+                format!("must be in [0, {MAX_POSITION_STD_M}] m, got {}", params.position_std_m),
+            ));
+        }
+        if params.max_range_m > MAX_RANGE_M {
+            return Err(
+                cfg.invalid("max_range_m", format!("must be ≤ {MAX_RANGE_M} m, got {}", params.max_range_m))
+            );
         }
         Ok(Self { params })
     }

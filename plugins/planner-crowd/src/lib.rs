@@ -87,6 +87,12 @@ impl CrowdModelRobot {
                 return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
             }
         }
+        if let Some((key, message)) = p.sfm.first_invalid() {
+            return Err(cfg.invalid(&format!("sfm.{key}"), message));
+        }
+        if let Some((key, message)) = p.orca.first_invalid() {
+            return Err(cfg.invalid(&format!("orca.{key}"), message));
+        }
         Ok(Self {
             model,
             params: p,

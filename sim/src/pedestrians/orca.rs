@@ -40,6 +40,29 @@ impl Default for OrcaParams {
     }
 }
 
+impl OrcaParams {
+    /// The first invalid value as `(key, message)`, keys relative to the table.
+    pub fn first_invalid(&self) -> Option<(&'static str, String)> {
+        for (key, v) in [
+            ("neighbor_dist_m", self.neighbor_dist_m),
+            ("time_horizon_s", self.time_horizon_s),
+            ("time_horizon_obst_s", self.time_horizon_obst_s),
+            ("max_speed_factor", self.max_speed_factor),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Some((key, format!("must be > 0, got {v}")));
+            }
+        }
+        if self.max_neighbors > socnav_core::MAX_AGENTS {
+            return Some((
+                "max_neighbors",
+                format!("must be ≤ {}, got {}", socnav_core::MAX_AGENTS, self.max_neighbors),
+            ));
+        }
+        None
+    }
+}
+
 /// Reusable storage for one ORCA solve.
 #[derive(Clone, Default, Debug)]
 pub struct OrcaScratch {

@@ -43,6 +43,42 @@ pub struct SfmParams {
     pub cutoff_m: f64,
 }
 
+impl SfmParams {
+    /// The first invalid value as `(key, message)`, keys relative to the table: the force
+    /// divides by `tau_s` and `sigma_m`, so zero makes every step non-finite.
+    pub fn first_invalid(&self) -> Option<(&'static str, String)> {
+        let positive = [
+            ("tau_s", self.tau_s),
+            ("sigma_m", self.sigma_m),
+            ("step_time_s", self.step_time_s),
+            ("obstacle_range_m", self.obstacle_range_m),
+            ("max_speed_factor", self.max_speed_factor),
+            ("cutoff_m", self.cutoff_m),
+        ];
+        for (key, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Some((key, format!("must be > 0, got {v}")));
+            }
+        }
+        for (key, v) in [
+            ("v0_m2_s2", self.v0_m2_s2),
+            ("u0_m2_s2", self.u0_m2_s2),
+            ("outside_view_weight", self.outside_view_weight),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Some((key, format!("must be ≥ 0, got {v}")));
+            }
+        }
+        if !(self.field_of_view_deg > 0.0 && self.field_of_view_deg <= 360.0) {
+            return Some((
+                "field_of_view_deg",
+                format!("must be in (0, 360], got {}", self.field_of_view_deg),
+            ));
+        }
+        None
+    }
+}
+
 impl Default for SfmParams {
     fn default() -> Self {
         Self {
