@@ -33,7 +33,7 @@ enum Command {
     /// Run the default pipeline on the circle crossing, print metrics, write a picture.
     Demo(commands::demo::DemoArgs),
     /// List the registered plugins with their parameters and defaults.
-    Plugins,
+    Plugins(commands::plugins::PluginsArgs),
     /// Run a pipeline over a scenario suite in parallel; write CSV, JSON and a Markdown summary.
     Eval(commands::eval::EvalArgs),
     /// Run a matrix of pipeline variants over a suite: table, charts, manifest.
@@ -68,7 +68,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Run(a) => commands::run::run(a),
         Command::Demo(a) => commands::demo::run(a),
-        Command::Plugins => commands::plugins::run(),
+        Command::Plugins(a) => commands::plugins::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::Ablate(a) => commands::ablate::run(a),
         Command::Render(a) => commands::render::run(a),

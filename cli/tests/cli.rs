@@ -94,6 +94,26 @@ fn plugins_lists_every_stage_with_defaults() {
 }
 
 #[test]
+fn plugins_lists_a_library_once_loaded_and_refuses_a_bad_one() {
+    // Built by `cargo test --workspace` (every package's examples).
+    let exe = std::path::PathBuf::from(env!("CARGO_BIN_EXE_socnav"));
+    let lib = exe.parent().unwrap().join("examples/libforecast_cv_library.so");
+    assert!(lib.exists(), "{} is missing: `cargo build --workspace --examples`", lib.display());
+    let out = socnav().arg("plugins").arg("--library").arg(&lib).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let forecaster = &text[text.find("[forecaster]").unwrap()..text.find("[social]").unwrap()];
+    assert!(
+        forecaster.contains("libforecast_cv_library.so")
+            && forecaster.contains("plugin \"constant-velocity\""),
+        "{text}"
+    );
+    let out = socnav().args(["plugins", "--library", "Cargo.toml"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is not a loadable shared library"));
+}
+
+#[test]
 fn demo_prints_metrics_and_writes_pictures() {
     let dir = std::env::temp_dir().join(format!("socnav-demo-{}", std::process::id()));
     let out = socnav().arg("demo").arg("--out").arg(&dir).output().unwrap();

@@ -397,8 +397,11 @@ impl Scenario {
             ));
         }
         positive("scenario.dt_s", self.scenario.dt_s)?;
-        if self.scenario.dt_s > 1.0 {
-            return Err(root.error("scenario.dt_s", format!("must be ≤ 1 s, got {}", self.scenario.dt_s)));
+        if !(MIN_DT_S..=1.0).contains(&self.scenario.dt_s) {
+            return Err(root.error(
+                "scenario.dt_s",
+                format!("must be in [{MIN_DT_S}, 1] s, got {}", self.scenario.dt_s),
+            ));
         }
         let r = &self.robot;
         positive("robot.radius_m", r.radius_m)?;
@@ -441,6 +444,19 @@ impl Scenario {
         if let Some(c) = &p.circle {
             positive("pedestrians.circle.radius_m", c.radius_m)?;
             non_negative("pedestrians.circle.jitter_m", c.jitter_m)?;
+            non_negative("pedestrians.circle.discomfort_m", c.discomfort_m)?;
+        }
+        if let Some(c) = &p.square {
+            non_negative("pedestrians.square.discomfort_m", c.discomfort_m)?;
+        }
+        if let Some(c) = &p.random {
+            non_negative("pedestrians.random.discomfort_m", c.discomfort_m)?;
+        }
+        if let Some(g) = &p.group {
+            non_negative("pedestrians.group.jitter_m", g.jitter_m)?;
+            if let Some(v) = g.speed_mps {
+                positive("pedestrians.group.speed_mps", v)?;
+            }
         }
         if let Some(c) = &p.square {
             positive("pedestrians.square.width_m", c.width_m)?;
@@ -464,6 +480,8 @@ impl Scenario {
                 positive(&format!("pedestrians.agent.{i}.speed_mps"), v)?;
             }
             non_negative(&format!("pedestrians.agent.{i}.start_delay_s"), a.start_delay_s)?;
+            non_negative(&format!("pedestrians.agent.{i}.start_jitter_m"), a.start_jitter_m)?;
+            non_negative(&format!("pedestrians.agent.{i}.goal_jitter_m"), a.goal_jitter_m)?;
         }
         if self.pedestrian_count() > socnav_core::MAX_AGENTS {
             return Err(root.error(
@@ -501,18 +519,59 @@ impl Scenario {
         self.validate_robot_clear_of_walls(root)
     }
 
-    /// Every position in the file is finite.
+    /// Every position in the file is finite and within [`MAX_COORDINATE_M`] of the origin;
+    /// every distance (jitter, radius) at most that too.
     fn validate_points(&self, root: &Section) -> Result<(), ConfigError> {
         let finite = |key: String, p: &[f64; 2]| {
-            if p.iter().all(|v| v.is_finite()) {
+            if p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_M) {
                 Ok(())
             } else {
-                Err(root.error(&key, format!("must be a finite position, got [{}, {}]", p[0], p[1])))
+                Err(root.error(
+                    &key,
+                    format!("must be a finite position within {MAX_COORDINATE_M} m of the origin, got [{:e}, {:e}]", p[0], p[1]),
+                ))
             }
         };
+        let p = &self.pedestrians;
+        let r = &self.robot;
+        let mut lengths = vec![
+            ("robot.radius_m".to_owned(), r.radius_m),
+            ("robot.start_jitter_m".to_owned(), r.start_jitter_m),
+            ("robot.goal_jitter_m".to_owned(), r.goal_jitter_m),
+            ("pedestrians.radius_m".to_owned(), p.radius_m),
+            ("lidar.range_max_m".to_owned(), self.lidar.range_max_m),
+        ];
+        if let Some(c) = &p.circle {
+            lengths.extend([
+                ("pedestrians.circle.radius_m".to_owned(), c.radius_m),
+                ("pedestrians.circle.jitter_m".to_owned(), c.jitter_m),
+            ]);
+        }
+        if let Some(c) = &p.square {
+            lengths.push(("pedestrians.square.width_m".to_owned(), c.width_m));
+        }
+        if let Some(g) = &p.group {
+            lengths.extend([
+                ("pedestrians.group.spacing_m".to_owned(), g.spacing_m),
+                ("pedestrians.group.jitter_m".to_owned(), g.jitter_m),
+            ]);
+        }
+        for (i, a) in p.agent.iter().enumerate() {
+            lengths.push((format!("pedestrians.agent.{i}.start_jitter_m"), a.start_jitter_m));
+            lengths.push((format!("pedestrians.agent.{i}.goal_jitter_m"), a.goal_jitter_m));
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            if let ObstacleSpec::Circle { radius_m, .. } = o {
+                lengths.push((format!("obstacles.{i}.radius_m"), *radius_m));
+            }
+        }
+        for (key, v) in lengths {
+            if v > MAX_COORDINATE_M {
+                return Err(root.error(&key, format!("must be ≤ {MAX_COORDINATE_M} m, got {v:e}")));
+            }
+        }
         finite("robot.start".into(), &self.robot.start)?;
         finite("robot.goal".into(), &self.robot.goal)?;
-        let p = &self.pedestrians;
         if let Some(c) = &p.circle {
             finite("pedestrians.circle.center".into(), &c.center)?;
         }
@@ -592,6 +651,11 @@ impl Scenario {
 
 /// Longest episode a scenario may ask for, s.
 pub const MAX_DURATION_S: f64 = 3600.0;
+/// Shortest simulation step, s.
+pub const MIN_DT_S: f64 = 1e-3;
+/// Farthest a position may lie from the origin, and the longest distance, m (a city block is
+/// 100 m; beyond this the map raster's cell indices would overflow).
+pub const MAX_COORDINATE_M: f64 = 1e5;
 
 fn d_dt() -> f64 {
     0.1
@@ -690,6 +754,18 @@ goal = [0.0, 0.0]
             let err =
                 Scenario::parse(Path::new("s.toml"), &MIN.replacen(from, to, 1)).unwrap_err().to_string();
             assert!(err.contains(key) && err.contains("must be a finite position"), "{err}");
+        }
+        let text = MIN.replacen("start = [0.0, 0.0]", "start = [1e300, 1e300]", 1);
+        let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
+        assert!(err.contains("`robot.start`") && err.contains("within 100000 m"), "{err}");
+        for (line, key) in [("start_jitter_m = inf", "start_jitter_m"), ("dt_s = 1e-300", "scenario.dt_s")] {
+            let text = if key == "scenario.dt_s" {
+                MIN.replace("duration_s = 10.0", &format!("duration_s = 10.0\n{line}"))
+            } else {
+                MIN.replace("goal = [0.0, 0.0]", &format!("goal = [0.0, 0.0]\n{line}"))
+            };
+            let err = Scenario::parse(Path::new("s.toml"), &text).unwrap_err().to_string();
+            assert!(err.contains(key), "{err}");
         }
     }
 

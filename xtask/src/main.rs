@@ -15,6 +15,9 @@
 //!   forecasts, and on the nearest people as a vector; the expert's demonstrations, alone and
 //!   with ETH/UCY) into `models/cnp/`; what is newer than its inputs is kept.
 //!
+//! - `cargo xtask fuzz [--cases N] [--seed S]`: the fuzz test of mutated pipelines,
+//!   scenarios, recordings and plugin libraries (`cli/tests/fuzz.rs`), 5 000 cases by default.
+//!
 //! Each step says what it does before doing it, and any set-up a step needs happens here,
 //! idempotently.
 
@@ -32,6 +35,7 @@ fn main() -> ExitCode {
         Some("venv") => venv::ensure(),
         Some("train-lstm") => train_lstm(&args[1..]),
         Some("train-cnp") => train_cnp(&args[1..]),
+        Some("fuzz") => fuzz(&args[1..]),
         _ => {
             eprintln!(
                 "usage: cargo xtask <demo|test|venv|train-lstm>\n  \
@@ -39,7 +43,8 @@ fn main() -> ExitCode {
                  test        Python venv, fmt check, clippy -D warnings, Python and Rust tests\n  \
                  venv        create .venv with training/requirements.txt (ONNX Runtime for the learned plugins)\n  \
                  train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/\n  \
-                 train-cnp   write demonstrations and train the CNN-CNPs into models/cnp/"
+                 train-cnp   write demonstrations and train the CNN-CNPs into models/cnp/\n  \
+                 fuzz        [--cases N] [--seed S] mutated inputs to every command: no panic, signal or hang"
             );
             return ExitCode::from(2);
         }
@@ -268,6 +273,35 @@ fn dagger(exe: &std::path::Path, force: bool) -> Result<()> {
         previous = model;
     }
     Ok(())
+}
+
+/// `cargo xtask fuzz`: the fuzz test with more cases (the test profile `cargo xtask test`
+/// builds, so nothing is compiled twice; about 60 s per 5 000 cases on 2 cores).
+fn fuzz(args: &[String]) -> Result<()> {
+    let mut cases = "5000".to_owned();
+    let mut seed = "1".to_owned();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--cases" => cases = it.next().context("--cases needs a number")?.clone(),
+            "--seed" => seed = it.next().context("--seed needs a number")?.clone(),
+            other => bail!("unknown argument {other:?}; usage: cargo xtask fuzz [--cases N] [--seed S]"),
+        }
+    }
+    for (name, v) in [("--cases", &cases), ("--seed", &seed)] {
+        v.parse::<u64>().with_context(|| format!("{name} must be a whole number, got {v:?}"))?;
+    }
+    step(
+        "building the plugin libraries the fuzz test mutates",
+        cargo().args(["build", "--workspace", "--examples"]),
+    )?;
+    step(
+        &format!("fuzz test: {cases} cases from seed {seed} (cli/tests/fuzz.rs)"),
+        cargo()
+            .args(["test", "-p", "socnav-cli", "--test", "fuzz", "--", "--nocapture"])
+            .env("SOCNAV_FUZZ_CASES", &cases)
+            .env("SOCNAV_FUZZ_SEED", &seed),
+    )
 }
 
 fn test(extra: &[String]) -> Result<()> {
