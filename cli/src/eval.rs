@@ -122,25 +122,29 @@ pub fn evaluate(
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{} on {}", pipeline.pipeline.name, suite.name));
-    let rows: Result<Vec<EpisodeRow>, RunError> = jobs
+    let rows: Result<Vec<Option<EpisodeRow>>, RunError> = jobs
         .par_iter()
         .map_init(
             || Executor::from_config(pipeline, &registry).expect("validated above"),
             |exec, &(i, s)| {
+                // After Ctrl-C, episodes not yet started are left out (crate::interrupt).
+                if crate::interrupt::requested() {
+                    return Ok(None);
+                }
                 let scenario = &suite.scenarios[i].0;
                 let o = run_episode(scenario, exec, EpisodeOptions { seed: s })?;
                 bar.inc(1);
-                Ok(EpisodeRow {
+                Ok(Some(EpisodeRow {
                     scenario: scenario.scenario.name.clone(),
                     seed: s,
                     faults: o.faults.len(),
                     metrics: SocialMetrics::compute(&o.recording),
-                })
+                }))
             },
         )
         .collect();
     bar.finish_and_clear();
-    rows
+    Ok(rows?.into_iter().flatten().collect())
 }
 
 /// Most episodes one scenario may run in one evaluation.

@@ -9,6 +9,7 @@ pub mod bench_forecast;
 pub mod bench_planners;
 pub mod eval;
 pub mod forecast_eval;
+pub mod interrupt;
 pub mod perception_eval;
 pub mod report;
 

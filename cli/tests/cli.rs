@@ -225,3 +225,25 @@ fn eval_writes_csv_json_and_summary() {
         assert!(dir.join(f).exists(), "{f}");
     }
 }
+
+#[test]
+fn ctrl_c_during_eval_writes_the_episodes_done() {
+    let dir = std::env::temp_dir().join(format!("socnav-interrupt-{}", std::process::id()));
+    let mut child = socnav()
+        .args(["eval", "configs/pipelines/default.toml", "--suite", "configs/suites/default.toml"])
+        .args(["--episodes", "5000", "--out"])
+        .arg(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("episodes done and written"), "{stderr}");
+    let rows = std::fs::read_to_string(dir.join("episodes.csv")).unwrap().lines().count() - 1;
+    assert!(rows > 0 && rows < 4 * 5000, "{rows} rows");
+}

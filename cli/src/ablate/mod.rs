@@ -38,11 +38,18 @@ pub use outputs::{write_all, VariantResult};
 use crate::eval::{evaluate, summarize};
 use crate::RunError;
 
-/// Runs every variant of `exp`.
+/// Runs every variant of `exp`; after Ctrl-C ([`crate::interrupt`]) the variants done so far
+/// (the last one possibly partial) are returned.
 pub fn run(exp: &Experiment, progress: bool) -> Result<Vec<VariantResult>, RunError> {
     let mut results = Vec::new();
     for v in &exp.variants {
+        if crate::interrupt::requested() {
+            break;
+        }
         let rows = evaluate(&v.config, &exp.suite, exp.episodes, exp.seed, progress)?;
+        if rows.is_empty() {
+            break;
+        }
         let summary = summarize(&rows);
         results.push(VariantResult { name: v.name.clone(), config_hash: v.config_hash(), rows, summary });
     }

@@ -27,7 +27,11 @@ pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
         exp.suite.scenarios.len(),
         exp.suite.name
     );
+    socnav_cli::interrupt::install();
     let results = run_matrix(&exp, std::io::stderr().is_terminal())?;
+    if results.is_empty() {
+        anyhow::bail!("interrupted before any episode finished; nothing written");
+    }
     let files = write_all(&a.out, &exp, &results)?;
     let table = std::fs::read_to_string(&files[0])?;
     // The headline columns for the terminal; the full table is in table.md.
@@ -44,5 +48,13 @@ pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
         files.len(),
         a.out.display()
     );
+    if socnav_cli::interrupt::requested() {
+        eprintln!(
+            "interrupted: {} of {} variants written (the last may be partial: see each row's n)",
+            results.len(),
+            exp.variants.len()
+        );
+        return Ok(ExitCode::from(socnav_cli::interrupt::EXIT_CODE));
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -34,7 +34,12 @@ pub struct EvalArgs {
 pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let suite = Suite::load(&a.suite)?;
+    socnav_cli::interrupt::install();
+    let planned = socnav_cli::eval::episode_jobs(&suite, a.episodes, a.seed)?.len();
     let rows = evaluate(&cfg, &suite, a.episodes, a.seed, !a.json && std::io::stderr().is_terminal())?;
+    if rows.is_empty() {
+        anyhow::bail!("interrupted before any episode finished; nothing written");
+    }
     let paths = write_outputs(&a.out, &cfg.pipeline.name, &suite.name, &rows)?;
     if a.json {
         println!("{}", serde_json::to_string(&summarize(&rows))?);
@@ -43,6 +48,10 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
         for p in &paths {
             println!("wrote {}", p.display());
         }
+    }
+    if socnav_cli::interrupt::requested() {
+        eprintln!("interrupted: {} of {planned} episodes done and written", rows.len());
+        return Ok(ExitCode::from(socnav_cli::interrupt::EXIT_CODE));
     }
     Ok(ExitCode::SUCCESS)
 }
