@@ -229,7 +229,7 @@ fn eval_writes_csv_json_and_summary() {
 #[test]
 fn ctrl_c_during_eval_writes_the_episodes_done() {
     let dir = std::env::temp_dir().join(format!("socnav-interrupt-{}", std::process::id()));
-    let mut child = socnav()
+    let child = socnav()
         .args(["eval", "configs/pipelines/default.toml", "--suite", "configs/suites/default.toml"])
         .args(["--episodes", "5000", "--out"])
         .arg(&dir)
