@@ -247,3 +247,16 @@ fn ctrl_c_during_eval_writes_the_episodes_done() {
     let rows = std::fs::read_to_string(dir.join("episodes.csv")).unwrap().lines().count() - 1;
     assert!(rows > 0 && rows < 4 * 5000, "{rows} rows");
 }
+
+#[test]
+fn render_refuses_a_frame_rate_it_cannot_honour() {
+    for fps in ["0", "nan", "-5", "1000"] {
+        let out = socnav()
+            .args(["render", "no-such-recording.jsonl", "--out", "x.gif"])
+            .arg(format!("--fps={fps}"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "--fps {fps}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--fps must be in (0, 50]"), "--fps {fps}");
+    }
+}

@@ -364,3 +364,21 @@ fn the_stage_processes_exit_when_the_launcher_is_killed() {
     }
     assert!(left.is_empty(), "still running after the launcher's death: {left:?}");
 }
+
+#[test]
+fn the_simulators_death_is_named_and_fails_the_launch() {
+    let _one = serial();
+    let dir = temp_dir("simdeath");
+    let p = pipeline(&dir, "mp_simdeath", "mode = \"realtime\"\nwatchdog_ms = 300");
+    let s = short_scenario(&dir, 20.0);
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, &p]);
+    let mut seen = Vec::new();
+    let sim = pid_in(&wait_for_line(&rx, "started simulator", &mut seen));
+    wait_for_line(&rx, "node mp_simdeath/kinematic: ready", &mut seen);
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(Command::new("kill").args(["-9", &sim.to_string()]).status().unwrap().success());
+    let (status, seen) = finish_with_status(child, rx, seen);
+    assert!(!status.success(), "{}", seen.join("\n"));
+    let named = format!("launcher: the simulator (pid {sim}) failed: signal: 9");
+    assert!(seen.iter().any(|l| l.contains(&named)), "{}", seen.join("\n"));
+}
