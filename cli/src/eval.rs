@@ -188,6 +188,34 @@ fn fmt_stat(s: &Stat) -> String {
     }
 }
 
+/// `episodes.csv`: a header, then one row per episode of each group, the group's variant name
+/// first when there is one. Quoted as RFC 4180 says (the csv crate): names may hold commas.
+pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
+    let with_variant = groups.iter().any(|(v, _)| v.is_some());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<&str> = Vec::new();
+    if with_variant {
+        header.push("variant");
+    }
+    header.extend(["scenario", "seed", "faults"]);
+    header.extend(SocialMetrics::NAMES);
+    let mut record = Vec::new();
+    // Writing to memory cannot fail.
+    w.write_record(&header).expect("in memory");
+    for (variant, rows) in groups {
+        for r in rows.iter() {
+            record.clear();
+            if with_variant {
+                record.push(variant.unwrap_or_default().to_owned());
+            }
+            record.extend([r.scenario.clone(), r.seed.to_string(), r.faults.to_string()]);
+            record.extend(r.metrics.values().iter().map(|v| v.to_string()));
+            w.write_record(&record).expect("in memory");
+        }
+    }
+    String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8 in, UTF-8 out")
+}
+
 /// Writes `episodes.csv`, `results.json` and `summary.md` into `dir`; returns their paths.
 pub fn write_outputs(
     dir: &Path,
@@ -196,19 +224,7 @@ pub fn write_outputs(
     rows: &[EpisodeRow],
 ) -> std::io::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)?;
-    let mut csv = String::from("scenario,seed,faults");
-    for m in SocialMetrics::NAMES {
-        csv.push(',');
-        csv.push_str(m);
-    }
-    csv.push('\n');
-    for r in rows {
-        csv.push_str(&format!("{},{},{}", r.scenario, r.seed, r.faults));
-        for v in r.metrics.values() {
-            csv.push_str(&format!(",{v}"));
-        }
-        csv.push('\n');
-    }
+    let csv = episodes_csv(&[(None, rows)]);
     let summary = summarize(rows);
     let json =
         serde_json::json!({ "pipeline": pipeline, "suite": suite, "episodes": rows, "summary": summary });
@@ -237,6 +253,18 @@ pub fn write_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn variant_names_with_commas_stay_one_field() {
+        let row =
+            EpisodeRow { scenario: "doorway".into(), seed: 7, faults: 0, metrics: SocialMetrics::default() };
+        let text = episodes_csv(&[(Some("cnn-cnp, no forecasts"), std::slice::from_ref(&row))]);
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let rec = reader.records().next().unwrap().unwrap();
+        assert_eq!(&rec[0], "cnn-cnp, no forecasts");
+        assert_eq!(&rec[1], "doorway");
+        assert_eq!(rec.len(), 4 + SocialMetrics::NAMES.len());
+    }
 
     #[test]
     fn empty_runs_and_seeds_past_the_end_are_errors() {

@@ -98,22 +98,8 @@ pub fn write_all(dir: &Path, exp: &Experiment, results: &[VariantResult]) -> std
         Ok(())
     };
     put("table.md", table(exp, results))?;
-    let mut csv = String::from("variant,scenario,seed,faults");
-    for m in SocialMetrics::NAMES {
-        csv.push(',');
-        csv.push_str(m);
-    }
-    csv.push('\n');
-    for r in results {
-        for e in &r.rows {
-            csv.push_str(&format!("{},{},{},{}", r.name, e.scenario, e.seed, e.faults));
-            for v in e.metrics.values() {
-                csv.push_str(&format!(",{v}"));
-            }
-            csv.push('\n');
-        }
-    }
-    put("episodes.csv", csv)?;
+    let groups: Vec<_> = results.iter().map(|r| (Some(r.name.as_str()), r.rows.as_slice())).collect();
+    put("episodes.csv", crate::eval::episodes_csv(&groups))?;
     let results_json: Vec<_> = results
         .iter()
         .map(|r| serde_json::json!({ "variant": r.name, "config_hash": r.config_hash, "summary": r.summary }))
