@@ -79,6 +79,8 @@ pub struct CnpParams {
     /// A CNP plan that ends less than this much nearer its goal than the robot is now, or that
     /// passes closer to a static obstacle than the routing clearance, is replaced by the route
     /// for that tick (the model is outside what it learned: walkers without walls), m.
+    /// Negative lets a plan end up to that much farther from the goal: yielding, stepping
+    /// aside for a group, which a model learned from the expert does on purpose.
     pub min_progress_m: f64,
 }
 
@@ -148,11 +150,22 @@ impl CnpPlanner {
             ("direct_speed_mps", p.direct_speed_mps),
             ("route_sigma_m", p.route_sigma_m),
             ("fallback_hold_s", p.fallback_hold_s),
-            ("min_progress_m", p.min_progress_m),
         ] {
             if !(v >= 0.0 && v.is_finite()) {
                 return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
             }
+        }
+        if !(p.min_progress_m.is_finite() && p.min_progress_m.abs() <= p.lookahead_m) {
+            return Err(cfg.invalid(
+                "min_progress_m",
+                format!("must be within ±lookahead_m ({} m), got {}", p.lookahead_m, p.min_progress_m),
+            ));
+        }
+        if !(p.min_progress_m.is_finite() && p.min_progress_m.abs() <= p.lookahead_m) {
+            return Err(cfg.invalid(
+                "min_progress_m",
+                format!("must be within ±lookahead_m ({} m), got {}", p.lookahead_m, p.min_progress_m),
+            ));
         }
         let path = cfg.params().resolve_path(&p.model);
         let model = OnnxModel::load(&path, CNP_CONTRACT)
