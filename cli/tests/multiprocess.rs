@@ -102,6 +102,43 @@ fn alive(pid: u32) -> bool {
         .is_ok_and(|stat| stat.rsplit(") ").next().is_some_and(|rest| !rest.starts_with('Z')))
 }
 
+/// Launches `p` on `s` (seed 1) and waits until its last stage is ready; returns the pids of
+/// the four stages and the simulator as well.
+fn launch_all_ready(
+    p: &Path,
+    s: &Path,
+    name: &str,
+) -> (Child, mpsc::Receiver<String>, Vec<String>, Vec<u32>) {
+    let (child, rx) = launch(&["--seed", "1", "--scenario"], &[s, p]);
+    let mut seen = Vec::new();
+    let mut pids = Vec::new();
+    for stage in ["perception", "forecaster", "social", "kinematic", "simulator"] {
+        pids.push(pid_in(&wait_for_line(&rx, &format!("started {stage}"), &mut seen)));
+    }
+    wait_for_line(&rx, &format!("node {name}/kinematic: ready"), &mut seen);
+    (child, rx, seen, pids)
+}
+
+/// `socnav run` of the same pipeline, scenario and seed records exactly `recording`.
+fn assert_same_as_run(p: &Path, scenario: &Path, seed: &str, recording: &Path, dir: &Path) {
+    let solo = dir.join("solo.jsonl");
+    let out = socnav()
+        .arg("run")
+        .arg(p)
+        .arg("--scenario")
+        .arg(scenario)
+        .args(["--seed", seed, "--record"])
+        .arg(&solo)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(
+        std::fs::read(recording).unwrap() == std::fs::read(&solo).unwrap(),
+        "{} (seed {seed}) recorded something else than `socnav run`",
+        p.display()
+    );
+}
+
 fn frames(recording: &Path) -> Vec<serde_json::Value> {
     std::fs::read_to_string(recording)
         .unwrap()
@@ -215,13 +252,8 @@ fn a_launch_after_kill_minus_nine_works() {
     let dir = temp_dir("stale");
     let p = pipeline(&dir, "mp_stale", "mode = \"realtime\"\nwatchdog_ms = 300");
     let s = short_scenario(&dir, 20.0);
-    let (mut child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, &p]);
-    let mut seen = Vec::new();
-    let mut pids = Vec::new();
-    for stage in ["perception", "forecaster", "social", "kinematic", "simulator"] {
-        pids.push(pid_in(&wait_for_line(&rx, &format!("started {stage}"), &mut seen)));
-    }
-    wait_for_line(&rx, "node mp_stale/kinematic: ready", &mut seen);
+    let (mut child, rx, seen, pids) = launch_all_ready(&p, &s, "mp_stale");
+    drop((rx, seen));
     std::thread::sleep(Duration::from_millis(500));
     // Everything dies at once, without any chance to clean up.
     let _ = child.kill();
@@ -252,22 +284,7 @@ fn two_pipelines_run_side_by_side_without_crosstalk() {
     }
     for (p, rec, seed, child, rx) in runs {
         let _ = finish(child, rx, Vec::new());
-        let solo = dir.join("solo.jsonl");
-        let out = socnav()
-            .arg("run")
-            .arg(&p)
-            .arg("--scenario")
-            .arg(&scenario)
-            .args(["--seed", seed, "--record"])
-            .arg(&solo)
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        assert!(
-            std::fs::read(&rec).unwrap() == std::fs::read(&solo).unwrap(),
-            "{} saw the other pipeline",
-            p.display()
-        );
+        assert_same_as_run(&p, &scenario, seed, &rec, &dir);
     }
 }
 
@@ -321,21 +338,7 @@ fn two_launches_of_the_same_pipeline_do_not_drive_each_others_robot() {
         // Stage times are measured in the node processes, not reported here as zeros.
         let json: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
         assert_eq!(json["stage_time_ms"], serde_json::json!({}), "{json}");
-        let solo = dir.join("solo.jsonl");
-        let out = socnav()
-            .arg("run")
-            .arg(&p)
-            .arg("--scenario")
-            .arg(&scenario)
-            .args(["--seed", seed, "--record"])
-            .arg(&solo)
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        assert!(
-            std::fs::read(&rec).unwrap() == std::fs::read(&solo).unwrap(),
-            "seed {seed} saw the other launch"
-        );
+        assert_same_as_run(&p, &scenario, seed, &rec, &dir);
     }
 }
 
@@ -345,13 +348,7 @@ fn the_stage_processes_exit_when_the_launcher_is_killed() {
     let dir = temp_dir("orphans");
     let p = pipeline(&dir, "mp_orphans", "mode = \"realtime\"\nwatchdog_ms = 300");
     let s = short_scenario(&dir, 20.0);
-    let (mut child, rx) = launch(&["--seed", "1", "--scenario"], &[&s, &p]);
-    let mut seen = Vec::new();
-    let mut pids = Vec::new();
-    for stage in ["perception", "forecaster", "social", "kinematic", "simulator"] {
-        pids.push(pid_in(&wait_for_line(&rx, &format!("started {stage}"), &mut seen)));
-    }
-    wait_for_line(&rx, "node mp_orphans/kinematic: ready", &mut seen);
+    let (mut child, _rx, _seen, pids) = launch_all_ready(&p, &s, "mp_orphans");
     child.kill().unwrap(); // SIGKILL: the launcher cannot stop anything itself.
     let _ = child.wait();
     let deadline = Instant::now() + Duration::from_secs(5);
