@@ -1,4 +1,5 @@
-//! A bounded fuzz test of what users and plugin authors hand socnav: mutated pipeline TOML,
+//! A bounded fuzz test of what users and plugin authors hand socnav: mutated pipeline TOML (of
+//! eight shipped pipelines),
 //! scenario TOML, recordings and plugin library files, each fed to the `socnav` binary in a
 //! child process. Every case must end with success or socnav's error exit (2) and a message —
 //! never a panic (101), a signal or a run over 20 s.
@@ -133,8 +134,13 @@ fn run_case(args: &[&std::ffi::OsStr]) -> Result<(), String> {
     }
 }
 
+/// The pipelines whose files are mutated (the learned ones need ONNX Runtime; without it they
+/// end in a clear error, which passes).
+const PIPELINES: &[&str] =
+    &["default", "teb", "expert", "lidar_dwa", "sfm_robot", "orca_robot", "cnp_dwa", "lstm_dwa"];
+
 struct Seeds {
-    pipeline: String,
+    pipelines: Vec<String>,
     scenario: String,
     short_scenario: PathBuf,
     recording: Vec<String>,
@@ -162,8 +168,18 @@ fn seeds(dir: &Path) -> Seeds {
     let exe = PathBuf::from(env!("CARGO_BIN_EXE_socnav"));
     let lib = exe.parent().unwrap().join("examples/libforecast_cv_library.so");
     assert!(lib.exists(), "{} is missing: `cargo build --workspace --examples`", lib.display());
+    // Paths in the files are relative to configs/pipelines/; the mutated copies live elsewhere.
+    let root = repo().canonicalize().unwrap();
+    let pipelines = PIPELINES
+        .iter()
+        .map(|name| {
+            std::fs::read_to_string(repo().join(format!("configs/pipelines/{name}.toml")))
+                .unwrap()
+                .replace("\"../../", &format!("\"{}/", root.display()))
+        })
+        .collect();
     Seeds {
-        pipeline: std::fs::read_to_string(repo().join("configs/pipelines/default.toml")).unwrap(),
+        pipelines,
         scenario,
         short_scenario,
         recording: std::fs::read_to_string(&rec).unwrap().lines().map(str::to_owned).collect(),
@@ -184,7 +200,8 @@ fn mutated_inputs_never_crash_panic_or_hang() {
         let (what, result) = match case % 4 {
             0 => {
                 let p = dir.join("pipeline.toml");
-                std::fs::write(&p, mutate_text(&s.pipeline, &mut rng)).unwrap();
+                let seed_text = &s.pipelines[rng.random_range(0..s.pipelines.len())];
+                std::fs::write(&p, mutate_text(seed_text, &mut rng)).unwrap();
                 (
                     "pipeline",
                     run_case(&[
