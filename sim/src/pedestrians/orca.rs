@@ -26,6 +26,10 @@ pub struct OrcaParams {
     pub time_horizon_obst_s: f64,
     /// Agents' speed limit as a multiple of their preferred speed.
     pub max_speed_factor: f64,
+    /// Added to this agent's radius and to every neighbour's when building the velocity
+    /// obstacles, m: CrowdNav's ORCA adds 0.01 (`crowd_sim/envs/policy/orca.py`), so its
+    /// agents keep 0.02 m more apart than contact. 0 keeps RVO2's exact radii.
+    pub radius_padding_m: f64,
 }
 
 impl Default for OrcaParams {
@@ -36,6 +40,7 @@ impl Default for OrcaParams {
             time_horizon_s: 5.0,
             time_horizon_obst_s: 5.0,
             max_speed_factor: 1.0,
+            radius_padding_m: 0.0,
         }
     }
 }
@@ -52,6 +57,9 @@ impl OrcaParams {
             if !(v.is_finite() && v > 0.0) {
                 return Some((key, format!("must be > 0, got {v}")));
             }
+        }
+        if !(self.radius_padding_m.is_finite() && (0.0..=1.0).contains(&self.radius_padding_m)) {
+            return Some(("radius_padding_m", format!("must be in [0, 1] m, got {}", self.radius_padding_m)));
         }
         if self.max_neighbors > socnav_core::MAX_AGENTS {
             return Some((
@@ -87,6 +95,8 @@ pub fn orca_velocity(
 ) -> Vec2 {
     let OrcaScratch { lines, projected, order } = scratch;
     lines.clear();
+    let pad = params.radius_padding_m;
+    let radius_m = radius_m + pad;
 
     // Obstacle lines first: they stay hard in the 3-D fallback.
     for &c in obstacle_points {
@@ -121,7 +131,7 @@ pub fn orca_velocity(
             radius_m,
             n.position,
             n.velocity,
-            n.radius_m,
+            n.radius_m + pad,
             params.time_horizon_s,
             dt_s,
             0.5,
@@ -196,9 +206,8 @@ fn vo_line(
 mod tests {
     use super::*;
 
-    #[test]
-    fn two_agents_head_on_swerve_and_never_overlap() {
-        let p = OrcaParams::default();
+    /// The closest two agents 0.3 m in radius come when they pass head-on, less contact (0.6 m).
+    fn head_on_min_gap(p: &OrcaParams) -> (f64, Vec2, Vec2) {
         let mut s = OrcaScratch::default();
         let (mut a, mut b) = (Vec2::new(-4.0, 0.01), Vec2::new(4.0, -0.01));
         let (mut va, mut vb) = (Vec2::ZERO, Vec2::ZERO);
@@ -209,16 +218,31 @@ mod tests {
             let pb = (Vec2::new(-4.0, 0.0) - b).normalized_or_zero();
             let na = [Neighbour { position: b, velocity: vb, radius_m: 0.3 }];
             let nb = [Neighbour { position: a, velocity: va, radius_m: 0.3 }];
-            let new_a = orca_velocity(&p, a, va, 0.3, pa, 1.0, &na, &[], dt, &mut s);
-            let new_b = orca_velocity(&p, b, vb, 0.3, pb, 1.0, &nb, &[], dt, &mut s);
+            let new_a = orca_velocity(p, a, va, 0.3, pa, 1.0, &na, &[], dt, &mut s);
+            let new_b = orca_velocity(p, b, vb, 0.3, pb, 1.0, &nb, &[], dt, &mut s);
             va = new_a;
             vb = new_b;
             a += va * dt;
             b += vb * dt;
             min_gap = min_gap.min(a.distance(b) - 0.6);
         }
+        (min_gap, a, b)
+    }
+
+    #[test]
+    fn two_agents_head_on_swerve_and_never_overlap() {
+        let (min_gap, a, b) = head_on_min_gap(&OrcaParams::default());
         assert!(min_gap > -1e-3, "agents overlapped: {min_gap}");
         assert!(a.x > 3.0 && b.x < -3.0, "agents did not pass: {a:?} {b:?}");
+    }
+
+    #[test]
+    fn crowdnavs_radius_padding_keeps_agents_that_much_apart() {
+        let (exact, ..) = head_on_min_gap(&OrcaParams::default());
+        let (padded, a, b) = head_on_min_gap(&OrcaParams { radius_padding_m: 0.01, ..OrcaParams::default() });
+        assert!(exact < 0.01, "without padding ORCA grazes: {exact}");
+        assert!(padded > 0.02 - 1e-3, "padded agents came within {padded} m of contact");
+        assert!(a.x > 3.0 && b.x < -3.0);
     }
 
     #[test]
