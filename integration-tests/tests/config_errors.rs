@@ -126,3 +126,16 @@ fn a_pipeline_name_too_long_for_the_transport_is_refused_at_load() {
     let err = build_error(&p);
     assert!(err.contains("`pipeline.name`") && err.contains("1 to 64"), "{err}");
 }
+
+#[test]
+fn a_cnp_progress_threshold_beyond_its_lookahead_is_refused_before_the_model_loads() {
+    let dir = temp_dir("min-progress");
+    let text = std::fs::read_to_string(config("pipelines/cnp_dwa.toml")).unwrap();
+    let p = dir.join("progress.toml");
+    let text = text
+        .replace("min_progress_m = 0.0", "min_progress_m = -100.0")
+        .replace("\"../../", &format!("\"{}/", config("..").display()));
+    std::fs::write(&p, text).unwrap();
+    let err = build_error(&p);
+    assert!(err.contains("`social.min_progress_m`") && err.contains("within ±lookahead_m"), "{err}");
+}

@@ -161,12 +161,6 @@ impl CnpPlanner {
                 format!("must be within ±lookahead_m ({} m), got {}", p.lookahead_m, p.min_progress_m),
             ));
         }
-        if !(p.min_progress_m.is_finite() && p.min_progress_m.abs() <= p.lookahead_m) {
-            return Err(cfg.invalid(
-                "min_progress_m",
-                format!("must be within ±lookahead_m ({} m), got {}", p.lookahead_m, p.min_progress_m),
-            ));
-        }
         let path = cfg.params().resolve_path(&p.model);
         let model = OnnxModel::load(&path, CNP_CONTRACT)
             .map_err(|e| cfg.params().file_error("model", e.to_string()))?;
