@@ -379,28 +379,34 @@ impl Scenario {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(root.error(key, format!("must be > 0, got {v}")))
+                Err(root.error(key, format!("must be > 0, got {}", socnav_core::config::show_value(v))))
             }
         };
         let non_negative = |key: &str, v: f64| {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(root.error(key, format!("must be ≥ 0, got {v}")))
+                Err(root.error(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v))))
             }
         };
         positive("scenario.duration_s", self.scenario.duration_s)?;
         if self.scenario.duration_s > MAX_DURATION_S {
             return Err(root.error(
                 "scenario.duration_s",
-                format!("must be ≤ {MAX_DURATION_S} s (one hour), got {}", self.scenario.duration_s),
+                format!(
+                    "must be ≤ {MAX_DURATION_S} s (one hour), got {}",
+                    socnav_core::config::show_value(self.scenario.duration_s)
+                ),
             ));
         }
         positive("scenario.dt_s", self.scenario.dt_s)?;
         if !(MIN_DT_S..=1.0).contains(&self.scenario.dt_s) {
             return Err(root.error(
                 "scenario.dt_s",
-                format!("must be in [{MIN_DT_S}, 1] s, got {}", self.scenario.dt_s),
+                format!(
+                    "must be in [{MIN_DT_S}, 1] s, got {}",
+                    socnav_core::config::show_value(self.scenario.dt_s)
+                ),
             ));
         }
         let r = &self.robot;

@@ -91,3 +91,29 @@ pub struct UnknownPlugin {
     /// The names that exist.
     pub known: Vec<String>,
 }
+
+/// A number as a validation message shows it: as written for ordinary magnitudes, in
+/// scientific notation when huge or tiny (`1e300`, not three hundred digits).
+pub fn show_value(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+#[cfg(test)]
+mod show_value_tests {
+    use super::show_value;
+
+    #[test]
+    fn huge_and_tiny_numbers_are_short() {
+        assert_eq!(show_value(1e300), "1e300");
+        assert_eq!(show_value(-1e-300), "-1e-300");
+        assert_eq!(show_value(0.5), "0.5");
+        assert_eq!(show_value(-1.0), "-1");
+        assert_eq!(show_value(0.0), "0");
+        assert_eq!(show_value(f64::NAN), "NaN");
+        assert_eq!(show_value(f64::INFINITY), "inf");
+    }
+}

@@ -333,8 +333,10 @@ impl PipelineConfig {
         let pipeline_section = root.subsection("pipeline").expect("shape checked");
         let pipeline: PipelineSection = pipeline_section.parse()?;
         if !(pipeline.rate_hz.is_finite() && pipeline.rate_hz > 0.0 && pipeline.rate_hz <= 1000.0) {
-            return Err(pipeline_section
-                .error("rate_hz", format!("must be in (0, 1000] Hz, got {}", pipeline.rate_hz)));
+            return Err(pipeline_section.error(
+                "rate_hz",
+                format!("must be in (0, 1000] Hz, got {}", crate::config::show_value(pipeline.rate_hz)),
+            ));
         }
         if pipeline.name.is_empty() || !is_service_word(&pipeline.name, MAX_PIPELINE_NAME_LEN) {
             return Err(pipeline_section.error(
@@ -363,7 +365,7 @@ impl PipelineConfig {
                 if !(parsed.startup_timeout_s > 0.0 && parsed.startup_timeout_s.is_finite()) {
                     return Err(t.error(
                         "startup_timeout_s",
-                        format!("must be > 0, got {}", parsed.startup_timeout_s),
+                        format!("must be > 0, got {}", crate::config::show_value(parsed.startup_timeout_s)),
                     ));
                 }
                 parsed

@@ -57,7 +57,9 @@ impl ConstantVelocityForecaster {
     /// constant velocity); errors name the keys of `cfg`.
     pub fn new(p: ConstantVelocityParams, cfg: &StageConfig) -> Result<Self, ConfigError> {
         if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
-            return Err(cfg.invalid("dt_s", format!("must be > 0, got {}", p.dt_s)));
+            return Err(
+                cfg.invalid("dt_s", format!("must be > 0, got {}", socnav_core::config::show_value(p.dt_s)))
+            );
         }
         if !(p.horizon_s >= p.dt_s && p.horizon_s.is_finite()) {
             return Err(cfg.invalid("horizon_s", format!("must be ≥ dt_s ({}), got {}", p.dt_s, p.horizon_s)));
@@ -77,7 +79,9 @@ impl ConstantVelocityForecaster {
             ("sigma_growth_per_speed", p.sigma_growth_per_speed),
         ] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         Ok(Self { params: p, points })

@@ -43,19 +43,29 @@ impl GroundTruthPerception {
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let params: GroundTruthParams = cfg.parse()?;
         if params.max_range_m.is_nan() || params.max_range_m <= 0.0 {
-            return Err(cfg.invalid("max_range_m", format!("must be > 0, got {}", params.max_range_m)));
+            return Err(cfg.invalid(
+                "max_range_m",
+                format!("must be > 0, got {}", socnav_core::config::show_value(params.max_range_m)),
+            ));
         }
         // The covariance is σ²: 1e300 would overflow to infinity and fault every tick.
         if !(params.position_std_m >= 0.0 && params.position_std_m <= MAX_POSITION_STD_M) {
             return Err(cfg.invalid(
                 "position_std_m",
-                format!("must be in [0, {MAX_POSITION_STD_M}] m, got {}", params.position_std_m),
+                format!(
+                    "must be in [0, {MAX_POSITION_STD_M}] m, got {}",
+                    socnav_core::config::show_value(params.position_std_m)
+                ),
             ));
         }
         if params.max_range_m > MAX_RANGE_M {
-            return Err(
-                cfg.invalid("max_range_m", format!("must be ≤ {MAX_RANGE_M} m, got {}", params.max_range_m))
-            );
+            return Err(cfg.invalid(
+                "max_range_m",
+                format!(
+                    "must be ≤ {MAX_RANGE_M} m, got {}",
+                    socnav_core::config::show_value(params.max_range_m)
+                ),
+            ));
         }
         Ok(Self { params })
     }

@@ -78,7 +78,9 @@ impl LidarParams {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         for (key, v) in [
@@ -87,7 +89,9 @@ impl LidarParams {
             ("min_width_m", p.min_width_m),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         if p.breakpoint_lambda_deg >= 90.0 {

@@ -84,7 +84,9 @@ impl CrowdModelRobot {
             ("obstacle_range_m", p.obstacle_range_m),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         if let Some((key, message)) = p.sfm.first_invalid() {

@@ -121,6 +121,8 @@ pub const MAX_SIM_STEPS: usize = 400;
 /// Longest `ped_horizon_s`, s: the people check's cost grows with it, and forecasts (at most
 /// 32 points) end long before.
 pub const MAX_PED_HORIZON_S: f64 = 20.0;
+/// Longest `sim_time` (a trajectory's length), s.
+pub const MAX_SIM_TIME_S: f64 = 10.0;
 /// Fastest `max_vel_x` / `-min_vel_x` / `max_vel_y`, m/s, and `max_vel_theta`, rad/s, a
 /// configuration may ask for (a mobile robot, not a typo of units).
 pub const MAX_SPEED: f64 = 20.0;
@@ -145,13 +147,24 @@ impl DwaParams {
         ];
         for (key, v) in positive {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
+        }
+        if p.sim_time > MAX_SIM_TIME_S {
+            return Err(cfg.invalid(
+                "sim_time",
+                format!("must be ≤ {MAX_SIM_TIME_S} s, got {}", socnav_core::config::show_value(p.sim_time)),
+            ));
         }
         if p.ped_horizon_s > MAX_PED_HORIZON_S {
             return Err(cfg.invalid(
                 "ped_horizon_s",
-                format!("must be ≤ {MAX_PED_HORIZON_S} s, got {}", p.ped_horizon_s),
+                format!(
+                    "must be ≤ {MAX_PED_HORIZON_S} s, got {}",
+                    socnav_core::config::show_value(p.ped_horizon_s)
+                ),
             ));
         }
         for (key, v) in [
@@ -162,7 +175,10 @@ impl DwaParams {
             ("max_vel_theta", p.max_vel_theta),
         ] {
             if v > MAX_SPEED {
-                return Err(cfg.invalid(key, format!("magnitude must be ≤ {MAX_SPEED}, got {v}")));
+                return Err(cfg.invalid(
+                    key,
+                    format!("magnitude must be ≤ {MAX_SPEED}, got {}", socnav_core::config::show_value(v)),
+                ));
             }
         }
         let non_negative = [
@@ -183,7 +199,9 @@ impl DwaParams {
         ];
         for (key, v) in non_negative {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         if !(p.min_vel_x <= p.max_vel_x && p.min_vel_x.is_finite()) {
@@ -211,7 +229,8 @@ impl DwaParams {
             return Err(cfg.invalid(
                 "sim_granularity",
                 format!(
-                    "sim_time / granularity needs {steps:.0} points per trajectory; at most {MAX_SIM_STEPS}"
+                    "sim_time / granularity needs {} points per trajectory; at most {MAX_SIM_STEPS}",
+                    socnav_core::config::show_value(steps.ceil())
                 ),
             ));
         }
@@ -237,6 +256,8 @@ mod tests {
         assert!(err.contains("`kinematic.ped_horizon_s`") && err.contains("≤ 20"), "{err}");
         let err = parse("max_vel_x = 1e300").unwrap_err().to_string();
         assert!(err.contains("`kinematic.max_vel_x`"), "{err}");
+        let err = parse("sim_time = 1e300").unwrap_err().to_string();
+        assert!(err.contains("`kinematic.sim_time`") && err.contains("got 1e300"), "{err}");
         assert!(parse("ped_horizon_s = 4.0").is_ok());
     }
 }

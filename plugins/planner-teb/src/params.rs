@@ -119,7 +119,9 @@ impl TebParams {
             ("max_global_plan_lookahead_dist", p.max_global_plan_lookahead_dist),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         for (key, v) in [
@@ -143,7 +145,9 @@ impl TebParams {
             ("feasibility_check_sigma_scale", p.feasibility_check_sigma_scale),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         if p.dt_hysteresis >= p.dt_ref {

@@ -152,7 +152,9 @@ impl CnpPlanner {
             ("fallback_hold_s", p.fallback_hold_s),
         ] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         if !(p.min_progress_m.is_finite() && p.min_progress_m.abs() <= p.lookahead_m) {

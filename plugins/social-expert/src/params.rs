@@ -99,7 +99,7 @@ fn in_range(cfg: &StageConfig, key: &str, v: f64, lo: f64, hi: f64) -> Result<()
     if v.is_finite() && (lo..=hi).contains(&v) {
         Ok(())
     } else {
-        Err(cfg.invalid(key, format!("must be in {lo}..={hi}, got {v}")))
+        Err(cfg.invalid(key, format!("must be in {lo}..={hi}, got {}", socnav_core::config::show_value(v))))
     }
 }
 

@@ -47,7 +47,10 @@ impl PlanTracker {
             ("max_omega_rad_s", p.max_omega_rad_s, 0.01, 10.0),
         ] {
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err(cfg.invalid(key, format!("must be in {lo}..={hi}, got {v}")));
+                return Err(cfg.invalid(
+                    key,
+                    format!("must be in {lo}..={hi}, got {}", socnav_core::config::show_value(v)),
+                ));
             }
         }
         let law = TrackingLaw {

@@ -64,12 +64,16 @@ impl GoalPlanner {
         let p: GoalParams = cfg.parse()?;
         for (key, v) in [("horizon_s", p.horizon_s), ("dt_s", p.dt_s), ("speed_mps", p.speed_mps)] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         for (key, v) in [("sigma_m", p.sigma_m), ("obstacle_margin_m", p.obstacle_margin_m)] {
             if !(v >= 0.0 && v.is_finite()) {
-                return Err(cfg.invalid(key, format!("must be ≥ 0, got {v}")));
+                return Err(
+                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
+                );
             }
         }
         let points = (p.horizon_s / p.dt_s).round() as usize;

@@ -55,7 +55,7 @@ impl OrcaParams {
             ("max_speed_factor", self.max_speed_factor),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Some((key, format!("must be > 0, got {v}")));
+                return Some((key, format!("must be > 0, got {}", socnav_core::config::show_value(v))));
             }
         }
         if !(self.radius_padding_m.is_finite() && (0.0..=1.0).contains(&self.radius_padding_m)) {

@@ -57,7 +57,7 @@ impl SfmParams {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Some((key, format!("must be > 0, got {v}")));
+                return Some((key, format!("must be > 0, got {}", socnav_core::config::show_value(v))));
             }
         }
         for (key, v) in [
@@ -66,7 +66,7 @@ impl SfmParams {
             ("outside_view_weight", self.outside_view_weight),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Some((key, format!("must be ≥ 0, got {v}")));
+                return Some((key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v))));
             }
         }
         if !(self.field_of_view_deg > 0.0 && self.field_of_view_deg <= 360.0) {
