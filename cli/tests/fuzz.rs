@@ -262,6 +262,9 @@ fn mutated_inputs_never_crash_panic_or_hang() {
         }
     }
     eprintln!("{cases} cases in {:.1} s", started.elapsed().as_secs_f64());
+    if findings.is_empty() {
+        std::fs::remove_dir_all(&dir).ok();
+    }
     assert!(
         findings.is_empty(),
         "{} finding(s) (inputs kept in {}):\n{}",
