@@ -362,10 +362,7 @@ fn contain(stage: StageKind, f: impl FnOnce()) -> Option<StageFault> {
 }
 
 fn check(stage: StageKind, output: &impl CheckMessage) -> Result<(), StageFault> {
-    match output.first_fault() {
-        None => Ok(()),
-        Some(fault) => Err(StageFault { stage, kind: FaultKind::InvalidOutput(fault.to_string()) }),
-    }
+    output.check().map_err(|fault| StageFault { stage, kind: FaultKind::InvalidOutput(fault.to_string()) })
 }
 
 /// The text of a panic payload (`&str` or `String`), or a generic description.

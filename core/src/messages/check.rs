@@ -47,8 +47,14 @@ impl std::fmt::Display for MessageFault {
 
 /// Reports the first fault a message holds.
 pub trait CheckMessage {
-    /// `None` when every count is within capacity and every meaningful value is valid.
-    fn first_fault(&self) -> Option<MessageFault>;
+    /// `Ok` when every count is within capacity and every meaningful value is valid, else the
+    /// first fault found.
+    fn check(&self) -> Result<(), MessageFault>;
+
+    /// The first fault, if any.
+    fn first_fault(&self) -> Option<MessageFault> {
+        self.check().err()
+    }
 }
 
 /// `Err(OverCapacity)` when `count` exceeds `capacity`.

@@ -162,12 +162,6 @@ impl AgentForecast {
 }
 
 impl CheckMessage for Forecast {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.check().err()
-    }
-}
-
-impl Forecast {
     fn check(&self) -> Result<(), MessageFault> {
         within_capacity("forecast.count", self.count, MAX_AGENTS)?;
         all_finite("forecast.time_s", &[self.time_s])?;

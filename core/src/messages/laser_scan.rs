@@ -68,15 +68,12 @@ impl LaserScan {
 impl CheckMessage for LaserScan {
     /// Ranges may be `+inf` (no return) or NaN (invalid reading), as REP 117 says; the
     /// count and the beam geometry must be valid.
-    fn first_fault(&self) -> Option<MessageFault> {
-        within_capacity("scan.count", self.count, MAX_BEAMS)
-            .and_then(|()| {
-                all_finite(
-                    "scan.geometry",
-                    &[self.time_s, self.angle_min_rad, self.angle_increment_rad, self.range_min_m],
-                )
-            })
-            .err()
+    fn check(&self) -> Result<(), MessageFault> {
+        within_capacity("scan.count", self.count, MAX_BEAMS)?;
+        all_finite(
+            "scan.geometry",
+            &[self.time_s, self.angle_min_rad, self.angle_increment_rad, self.range_min_m],
+        )
     }
 }
 

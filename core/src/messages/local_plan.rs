@@ -76,12 +76,6 @@ impl LocalPlan {
 }
 
 impl CheckMessage for LocalPlan {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.check().err()
-    }
-}
-
-impl LocalPlan {
     fn check(&self) -> Result<(), MessageFault> {
         within_capacity("plan.count", self.count, MAX_PLAN_POINTS)?;
         all_finite("plan.time_s", &[self.time_s])?;

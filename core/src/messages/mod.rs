@@ -6,7 +6,7 @@
 //! error instead of a silent truncation. Times are seconds, distances metres, angles radians.
 //!
 //! Each message reports the first fault it holds — a count past its capacity, a NaN, a zero
-//! time step ([`CheckMessage::first_fault`]); the executor refuses such outputs.
+//! time step ([`CheckMessage::check`]); the executor refuses such outputs.
 
 mod check;
 mod forecast;

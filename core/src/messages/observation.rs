@@ -30,17 +30,17 @@ pub struct Perceived {
 }
 
 impl CheckMessage for Observation {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.robot
-            .first_fault()
-            .or_else(|| self.scan.first_fault())
-            .or_else(|| self.ground_truth_agents.first_fault())
-            .or_else(|| self.static_map.first_fault())
+    fn check(&self) -> Result<(), MessageFault> {
+        self.robot.check()?;
+        self.scan.check()?;
+        self.ground_truth_agents.check()?;
+        self.static_map.check()
     }
 }
 
 impl CheckMessage for Perceived {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.tracks.first_fault().or_else(|| self.image.first_fault())
+    fn check(&self) -> Result<(), MessageFault> {
+        self.tracks.check()?;
+        self.image.check()
     }
 }

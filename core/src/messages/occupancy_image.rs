@@ -124,12 +124,6 @@ impl OccupancyImage {
 }
 
 impl CheckMessage for OccupancyImage {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.check().err()
-    }
-}
-
-impl OccupancyImage {
     fn check(&self) -> Result<(), MessageFault> {
         within_capacity("image.width", self.width, MAX_IMAGE_SIDE)?;
         within_capacity("image.height", self.height, MAX_IMAGE_SIDE)?;

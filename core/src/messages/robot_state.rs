@@ -48,7 +48,7 @@ impl RobotState {
 }
 
 impl CheckMessage for RobotState {
-    fn first_fault(&self) -> Option<MessageFault> {
+    fn check(&self) -> Result<(), MessageFault> {
         let field = if !self.time_s.is_finite() {
             "robot.time_s"
         } else if !self.pose.is_finite() {
@@ -60,8 +60,8 @@ impl CheckMessage for RobotState {
         } else if !self.radius_m.is_finite() {
             "robot.radius_m"
         } else {
-            return None;
+            return Ok(());
         };
-        Some(MessageFault::NonFinite(field))
+        Err(MessageFault::NonFinite(field))
     }
 }

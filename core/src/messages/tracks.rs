@@ -91,12 +91,6 @@ impl Tracks {
 }
 
 impl CheckMessage for Tracks {
-    fn first_fault(&self) -> Option<MessageFault> {
-        self.check().err()
-    }
-}
-
-impl Tracks {
     fn check(&self) -> Result<(), MessageFault> {
         within_capacity("tracks.count", self.count, MAX_AGENTS)?;
         all_finite("tracks.time_s", &[self.time_s])?;

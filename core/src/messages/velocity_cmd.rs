@@ -29,7 +29,7 @@ impl VelocityCmd {
 }
 
 impl CheckMessage for VelocityCmd {
-    fn first_fault(&self) -> Option<MessageFault> {
-        all_finite("cmd", &[self.vx_mps, self.vy_mps, self.omega_rad_s]).err()
+    fn check(&self) -> Result<(), MessageFault> {
+        all_finite("cmd", &[self.vx_mps, self.vy_mps, self.omega_rad_s])
     }
 }
