@@ -28,6 +28,8 @@ pub struct RemoteController<S: Service> {
     episode: u64,
     tick: u64,
     next_deadline: Option<Instant>,
+    /// `[transport] watchdog_ms` in ticks at the pipeline's rate.
+    watchdog_ticks: u64,
 }
 
 impl<S: Service> RemoteController<S> {
@@ -63,6 +65,7 @@ impl<S: Service> RemoteController<S> {
             episode: 0,
             tick: 0,
             next_deadline: None,
+            watchdog_ticks: cfg.transport.watchdog_ticks(cfg.pipeline.rate_hz),
         })
     }
 
@@ -101,10 +104,7 @@ impl<S: Service> RemoteController<S> {
     fn stalled_stage(&self) -> StageKind {
         let threshold = match self.transport.mode {
             TransportMode::Lockstep => 1,
-            TransportMode::Realtime => {
-                (((self.transport.watchdog_ms as f64 / 1000.0) * self.info.rate_hz / 2.0).ceil() as u64)
-                    .max(1)
-            }
+            TransportMode::Realtime => self.watchdog_ticks.div_ceil(2),
         };
         let _ = (self.perceived.drain(), self.forecast.drain(), self.plan.drain());
         let mut upstream = (self.episode, self.tick);
@@ -162,9 +162,8 @@ impl<S: Service> RemoteController<S> {
         // A command is applied only if it was computed from a recent observation: its stamp,
         // not its arrival, must be within the watchdog's time of this tick (a stage that
         // stalled and then caught up must not send what it decided seconds ago).
-        let max_age_ticks = ((self.transport.watchdog_ms as f64 / 1000.0) * self.info.rate_hz).floor() as u64;
         let fresh = self.cmd.stamp().is_some_and(|(episode, tick)| {
-            episode == self.episode && self.tick.saturating_sub(tick) <= max_age_ticks
+            episode == self.episode && self.tick.saturating_sub(tick) <= self.watchdog_ticks
         });
         Ok(if fresh { self.report_of_latest().unwrap_or_else(|| self.watchdog()) } else { self.watchdog() })
     }

@@ -146,8 +146,7 @@ impl StageNode<Ipc> {
             _node: node,
             kind,
             mode: cfg.transport.mode,
-            max_lag: ((cfg.transport.watchdog_ms as f64 / 1000.0) * cfg.pipeline.rate_hz).ceil().max(1.0)
-                as u64,
+            max_lag: cfg.transport.watchdog_ticks(cfg.pipeline.rate_hz),
             stage,
             inputs,
             timing: StageTiming::default(),

@@ -103,6 +103,14 @@ impl Default for TransportSection {
     }
 }
 
+impl TransportSection {
+    /// The watchdog's time in pipeline ticks at `rate_hz`, rounded up, at least one: how far
+    /// behind a real-time input or command may be before it counts as stale.
+    pub fn watchdog_ticks(&self, rate_hz: f64) -> u64 {
+        ((self.watchdog_ms as f64 / 1000.0) * rate_hz).ceil().max(1.0) as u64
+    }
+}
+
 /// What every stage may know about the pipeline it runs in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PipelineInfo {
