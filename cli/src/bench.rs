@@ -65,7 +65,7 @@ pub fn run(pedestrian_counts: &[usize], ticks: usize) -> Result<Vec<BenchRow>, R
     for &n in pedestrian_counts {
         let scenario = circle_crossing_with(&base, n);
         let mut exec = Executor::from_config(&cfg, &registry)?;
-        let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
+        let every = steps_per_tick(cfg.pipeline.rate_hz, &scenario)?;
         let mut obs = Box::<Observation>::default();
         let mut tick_us = Vec::with_capacity(ticks);
         let (mut sim_steps, mut sim_s) = (0usize, 0.0f64);

@@ -53,7 +53,7 @@ pub fn run(
     for &n in obstacle_counts {
         let scenario = circle_crossing_with(&base, n);
         let mut exec = Executor::from_config(&cfg, &registry)?;
-        let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
+        let every = steps_per_tick(cfg.pipeline.rate_hz, &scenario)?;
         let mut obs = Box::<Observation>::default();
         let (mut dwa_us, mut teb_us) = (Vec::with_capacity(ticks), Vec::with_capacity(ticks));
         let mut seed = 0u64;

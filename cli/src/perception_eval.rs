@@ -95,7 +95,7 @@ pub fn evaluate(
     )?;
     let mut lidar = LidarPerception::from_config(&lidar_cfg)?;
     let mut exec = Executor::from_config(&cfg, &registry)?;
-    let every = steps_per_tick(cfg.pipeline.rate_hz, scenario.scenario.dt_s);
+    let every = steps_per_tick(cfg.pipeline.rate_hz, &scenario)?;
     let mut obs = Box::<Observation>::default();
     let mut out = Box::<Perceived>::default();
     let (mut ticks, mut people_ticks, mut tp, mut fp, mut misses, mut switches) = (0, 0, 0, 0, 0, 0);

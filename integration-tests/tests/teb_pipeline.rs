@@ -15,7 +15,7 @@ fn teb_solves_seed_one_of_every_scenario_dwa_solves() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .filter(|p| {
             let s = socnav_sim::Scenario::load(p).unwrap();
-            socnav_sim::episode::checked_steps_per_tick(10.0, &s).is_ok()
+            socnav_sim::episode::steps_per_tick(10.0, &s).is_ok()
         })
         .collect();
     scenarios.sort();

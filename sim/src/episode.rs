@@ -43,15 +43,11 @@ pub struct EpisodeOutcome {
     pub ticks: u64,
 }
 
-/// Simulation steps per pipeline tick for a pipeline rate and a scenario step (at least one).
-pub fn steps_per_tick(rate_hz: f64, dt_s: f64) -> usize {
-    ((1.0 / rate_hz) / dt_s).round().max(1.0) as usize
-}
-
-/// [`steps_per_tick`], refusing a rate that does not fit the scenario: faster than its step
-/// (the stages would assume a shorter period than they get), a period that is not a whole
-/// number of steps, or one longer than the episode (one tick, then the robot coasts).
-pub fn checked_steps_per_tick(rate_hz: f64, scenario: &Scenario) -> Result<usize, SpawnError> {
+/// Simulation steps per pipeline tick, refusing a rate that does not fit the scenario: faster
+/// than its step (the stages would assume a shorter period than they get), a period that is
+/// not a whole number of steps, or one longer than the episode (one tick, then the robot
+/// coasts).
+pub fn steps_per_tick(rate_hz: f64, scenario: &Scenario) -> Result<usize, SpawnError> {
     let dt_s = scenario.scenario.dt_s;
     let steps = (1.0 / rate_hz) / dt_s;
     let whole = steps.round();
@@ -123,7 +119,7 @@ pub fn run_episode_with(
     executor: &mut impl Controller,
     options: EpisodeOptions,
 ) -> Result<EpisodeOutcome, SpawnError> {
-    let every = checked_steps_per_tick(executor.info().rate_hz, scenario)?;
+    let every = steps_per_tick(executor.info().rate_hz, scenario)?;
     let mut world = World::new(scenario, options.seed)?;
     executor.reset();
     let dt = scenario.scenario.dt_s;
@@ -181,14 +177,14 @@ mod tests {
     #[test]
     fn a_pipeline_rate_that_does_not_fit_the_scenario_is_refused() {
         let s = scenario();
-        assert_eq!(checked_steps_per_tick(10.0, &s).unwrap(), 1);
-        assert_eq!(checked_steps_per_tick(5.0, &s).unwrap(), 2);
+        assert_eq!(steps_per_tick(10.0, &s).unwrap(), 1);
+        assert_eq!(steps_per_tick(5.0, &s).unwrap(), 2);
         for (rate_hz, words) in [
             (1000.0, "faster than the simulator steps"),
             (4.0, "not a whole number of steps"),
             (0.01, "longer than the episode"),
         ] {
-            let err = checked_steps_per_tick(rate_hz, &s).unwrap_err().to_string();
+            let err = steps_per_tick(rate_hz, &s).unwrap_err().to_string();
             assert!(err.contains(words), "{rate_hz}: {err}");
         }
     }
