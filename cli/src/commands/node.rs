@@ -37,12 +37,8 @@ impl ProcessArgs {
     /// Applies `--namespace` to the loaded pipeline, checked like the file's value.
     pub fn apply(&self, cfg: &mut PipelineConfig) -> anyhow::Result<()> {
         if let Some(ns) = &self.namespace {
-            let max = socnav_core::config::MAX_NAMESPACE_LEN;
-            if !socnav_core::config::is_service_word(ns, max) {
-                anyhow::bail!(
-                    "--namespace must be at most {max} ASCII letters, digits, '-' or '_', got {ns:?}"
-                );
-            }
+            socnav_core::config::TransportSection::check_namespace(ns)
+                .map_err(|m| anyhow::anyhow!("--namespace {m}"))?;
             cfg.transport.namespace = ns.clone();
         }
         Ok(())

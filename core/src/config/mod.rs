@@ -12,6 +12,6 @@ mod pipeline;
 pub use document::{Document, Section};
 pub use error::{show_value, ConfigError, Location, UnknownPlugin};
 pub use pipeline::{
-    is_service_word, PipelineConfig, PipelineInfo, PipelineSection, RestartPolicy, StageConfig,
-    TransportMode, TransportSection, MAX_NAMESPACE_LEN, MAX_PIPELINE_NAME_LEN,
+    PipelineConfig, PipelineInfo, PipelineSection, RestartPolicy, StageConfig, TransportMode,
+    TransportSection, MAX_NAMESPACE_LEN, MAX_PIPELINE_NAME_LEN,
 };

@@ -104,6 +104,15 @@ impl Default for TransportSection {
 }
 
 impl TransportSection {
+    /// `Err(what is wrong)` unless `ns` can be a namespace (part of the service names).
+    pub fn check_namespace(ns: &str) -> Result<(), String> {
+        if is_service_word(ns, MAX_NAMESPACE_LEN) {
+            Ok(())
+        } else {
+            Err(format!("must be at most {MAX_NAMESPACE_LEN} ASCII letters, digits, '-' or '_', got {ns:?}"))
+        }
+    }
+
     /// The watchdog's time in pipeline ticks at `rate_hz`, rounded up, at least one: how far
     /// behind a real-time input or command may be before it counts as stale.
     pub fn watchdog_ticks(&self, rate_hz: f64) -> u64 {
@@ -320,7 +329,7 @@ pub const MAX_PIPELINE_NAME_LEN: usize = 64;
 pub const MAX_NAMESPACE_LEN: usize = 32;
 
 /// At most `max` ASCII letters, digits, '-' or '_' (empty allowed).
-pub fn is_service_word(s: &str, max: usize) -> bool {
+fn is_service_word(s: &str, max: usize) -> bool {
     s.len() <= max && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
@@ -361,15 +370,7 @@ impl PipelineConfig {
                 if parsed.watchdog_ms == 0 {
                     return Err(t.error("watchdog_ms", "must be > 0"));
                 }
-                if !is_service_word(&parsed.namespace, MAX_NAMESPACE_LEN) {
-                    return Err(t.error(
-                        "namespace",
-                        format!(
-                            "must be at most {MAX_NAMESPACE_LEN} ASCII letters, digits, '-' or '_', got {:?}",
-                            parsed.namespace
-                        ),
-                    ));
-                }
+                TransportSection::check_namespace(&parsed.namespace).map_err(|m| t.error("namespace", m))?;
                 if !(parsed.startup_timeout_s > 0.0 && parsed.startup_timeout_s.is_finite()) {
                     return Err(t.error(
                         "startup_timeout_s",
