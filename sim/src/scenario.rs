@@ -389,6 +389,16 @@ impl Scenario {
                 Err(root.error(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v))))
             }
         };
+        // Distances also stay within [`MAX_COORDINATE_M`] (the map raster's indices).
+        let bounded = |key: &str, v: f64| {
+            if v <= MAX_COORDINATE_M {
+                Ok(())
+            } else {
+                Err(root.error(key, format!("must be ≤ {MAX_COORDINATE_M} m, got {v:e}")))
+            }
+        };
+        let positive_length = |key: &str, v: f64| positive(key, v).and_then(|()| bounded(key, v));
+        let length = |key: &str, v: f64| non_negative(key, v).and_then(|()| bounded(key, v));
         positive("scenario.duration_s", self.scenario.duration_s)?;
         if self.scenario.duration_s > MAX_DURATION_S {
             return Err(root.error(
@@ -410,15 +420,15 @@ impl Scenario {
             ));
         }
         let r = &self.robot;
-        positive("robot.radius_m", r.radius_m)?;
+        positive_length("robot.radius_m", r.radius_m)?;
         positive("robot.max_speed_mps", r.max_speed_mps)?;
         positive("robot.max_omega_rad_s", r.max_omega_rad_s)?;
         positive("robot.max_accel_mps2", r.max_accel_mps2)?;
         positive("robot.max_alpha_rad_s2", r.max_alpha_rad_s2)?;
         positive("robot.goal_tolerance_m", r.goal_tolerance_m)?;
         non_negative("robot.max_reverse_mps", r.max_reverse_mps)?;
-        non_negative("robot.start_jitter_m", r.start_jitter_m)?;
-        non_negative("robot.goal_jitter_m", r.goal_jitter_m)?;
+        length("robot.start_jitter_m", r.start_jitter_m)?;
+        length("robot.goal_jitter_m", r.goal_jitter_m)?;
         let l = &self.lidar;
         if l.beams == 0 || l.beams > socnav_core::MAX_BEAMS {
             return Err(root.error(
@@ -426,7 +436,7 @@ impl Scenario {
                 format!("must be in 1..={}, got {}", socnav_core::MAX_BEAMS, l.beams),
             ));
         }
-        positive("lidar.range_max_m", l.range_max_m)?;
+        positive_length("lidar.range_max_m", l.range_max_m)?;
         non_negative("lidar.range_min_m", l.range_min_m)?;
         non_negative("lidar.noise_std_m", l.noise_std_m)?;
         if !(0.0..=1.0).contains(&l.dropout_probability) {
@@ -439,7 +449,7 @@ impl Scenario {
         if let Some((key, message)) = p.orca.first_invalid() {
             return Err(root.error(&format!("pedestrians.orca.{key}"), message));
         }
-        positive("pedestrians.radius_m", p.radius_m)?;
+        positive_length("pedestrians.radius_m", p.radius_m)?;
         positive("pedestrians.preferred_speed_mps", p.preferred_speed_mps)?;
         non_negative("pedestrians.speed_jitter_mps", p.speed_jitter_mps)?;
         if p.speed_jitter_mps >= p.preferred_speed_mps {
@@ -448,8 +458,8 @@ impl Scenario {
             );
         }
         if let Some(c) = &p.circle {
-            positive("pedestrians.circle.radius_m", c.radius_m)?;
-            non_negative("pedestrians.circle.jitter_m", c.jitter_m)?;
+            positive_length("pedestrians.circle.radius_m", c.radius_m)?;
+            length("pedestrians.circle.jitter_m", c.jitter_m)?;
             non_negative("pedestrians.circle.discomfort_m", c.discomfort_m)?;
         }
         if let Some(c) = &p.square {
@@ -459,13 +469,13 @@ impl Scenario {
             non_negative("pedestrians.random.discomfort_m", c.discomfort_m)?;
         }
         if let Some(g) = &p.group {
-            non_negative("pedestrians.group.jitter_m", g.jitter_m)?;
+            length("pedestrians.group.jitter_m", g.jitter_m)?;
             if let Some(v) = g.speed_mps {
                 positive("pedestrians.group.speed_mps", v)?;
             }
         }
         if let Some(c) = &p.square {
-            positive("pedestrians.square.width_m", c.width_m)?;
+            positive_length("pedestrians.square.width_m", c.width_m)?;
         }
         if let Some(c) = &p.random {
             if c.count_min > c.count_max {
@@ -479,15 +489,15 @@ impl Scenario {
             if g.count_min == 0 || g.count_min > g.count_max {
                 return Err(root.error("pedestrians.group.count_min", "must be in 1..=count_max"));
             }
-            positive("pedestrians.group.spacing_m", g.spacing_m)?;
+            positive_length("pedestrians.group.spacing_m", g.spacing_m)?;
         }
         for (i, a) in p.agent.iter().enumerate() {
             if let Some(v) = a.speed_mps {
                 positive(&format!("pedestrians.agent.{i}.speed_mps"), v)?;
             }
             non_negative(&format!("pedestrians.agent.{i}.start_delay_s"), a.start_delay_s)?;
-            non_negative(&format!("pedestrians.agent.{i}.start_jitter_m"), a.start_jitter_m)?;
-            non_negative(&format!("pedestrians.agent.{i}.goal_jitter_m"), a.goal_jitter_m)?;
+            length(&format!("pedestrians.agent.{i}.start_jitter_m"), a.start_jitter_m)?;
+            length(&format!("pedestrians.agent.{i}.goal_jitter_m"), a.goal_jitter_m)?;
         }
         if self.pedestrian_count() > socnav_core::MAX_AGENTS {
             return Err(root.error(
@@ -507,7 +517,9 @@ impl Scenario {
                         return Err(root.error(&key, "polygon must have ≥ 3 vertices and be convex (split concave shapes into several polygons)"));
                     }
                 }
-                ObstacleSpec::Circle { radius_m, .. } => positive(&format!("{key}.radius_m"), *radius_m)?,
+                ObstacleSpec::Circle { radius_m, .. } => {
+                    positive_length(&format!("{key}.radius_m"), *radius_m)?
+                }
                 ObstacleSpec::Segment { a, b } => {
                     if a == b {
                         return Err(root.error(&key, "segment ends must differ"));
@@ -525,8 +537,7 @@ impl Scenario {
         self.validate_robot_clear_of_walls(root)
     }
 
-    /// Every position in the file is finite and within [`MAX_COORDINATE_M`] of the origin;
-    /// every distance (jitter, radius) at most that too.
+    /// Every position in the file is finite and within [`MAX_COORDINATE_M`] of the origin.
     fn validate_points(&self, root: &Section) -> Result<(), ConfigError> {
         let finite = |key: String, p: &[f64; 2]| {
             if p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_M) {
@@ -539,43 +550,6 @@ impl Scenario {
             }
         };
         let p = &self.pedestrians;
-        let r = &self.robot;
-        let mut lengths = vec![
-            ("robot.radius_m".to_owned(), r.radius_m),
-            ("robot.start_jitter_m".to_owned(), r.start_jitter_m),
-            ("robot.goal_jitter_m".to_owned(), r.goal_jitter_m),
-            ("pedestrians.radius_m".to_owned(), p.radius_m),
-            ("lidar.range_max_m".to_owned(), self.lidar.range_max_m),
-        ];
-        if let Some(c) = &p.circle {
-            lengths.extend([
-                ("pedestrians.circle.radius_m".to_owned(), c.radius_m),
-                ("pedestrians.circle.jitter_m".to_owned(), c.jitter_m),
-            ]);
-        }
-        if let Some(c) = &p.square {
-            lengths.push(("pedestrians.square.width_m".to_owned(), c.width_m));
-        }
-        if let Some(g) = &p.group {
-            lengths.extend([
-                ("pedestrians.group.spacing_m".to_owned(), g.spacing_m),
-                ("pedestrians.group.jitter_m".to_owned(), g.jitter_m),
-            ]);
-        }
-        for (i, a) in p.agent.iter().enumerate() {
-            lengths.push((format!("pedestrians.agent.{i}.start_jitter_m"), a.start_jitter_m));
-            lengths.push((format!("pedestrians.agent.{i}.goal_jitter_m"), a.goal_jitter_m));
-        }
-        for (i, o) in self.obstacles.iter().enumerate() {
-            if let ObstacleSpec::Circle { radius_m, .. } = o {
-                lengths.push((format!("obstacles.{i}.radius_m"), *radius_m));
-            }
-        }
-        for (key, v) in lengths {
-            if v > MAX_COORDINATE_M {
-                return Err(root.error(&key, format!("must be ≤ {MAX_COORDINATE_M} m, got {v:e}")));
-            }
-        }
         finite("robot.start".into(), &self.robot.start)?;
         finite("robot.goal".into(), &self.robot.goal)?;
         if let Some(c) = &p.circle {
