@@ -153,25 +153,11 @@ fn lockstep_launch_records_exactly_what_run_records() {
     let _one = serial();
     let dir = temp_dir("lockstep");
     let p = pipeline(&dir, "mp_lockstep", "mode = \"lockstep\"");
-    let (a, b) = (dir.join("A.jsonl"), dir.join("B.jsonl"));
+    let a = dir.join("A.jsonl");
     let scenario = repo().join("configs/scenarios/circle_crossing.toml");
     let (child, rx) = launch(&["--seed", "1", "--scenario"], &[&scenario, Path::new("--record"), &a, &p]);
-    let seen = finish(child, rx, Vec::new());
-    let out = socnav()
-        .arg("run")
-        .arg(&p)
-        .arg("--scenario")
-        .arg(&scenario)
-        .args(["--seed", "1", "--record"])
-        .arg(&b)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    assert!(
-        std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
-        "recordings differ\n{}",
-        seen.join("\n")
-    );
+    let _ = finish(child, rx, Vec::new());
+    assert_same_as_run(&p, &scenario, "1", &a, &dir);
 }
 
 #[test]

@@ -18,6 +18,17 @@ fn pipeline_with_forecaster(dir: &Path, name: &str, table: &str) -> std::path::P
     path
 }
 
+/// The default pipeline with the `panicking_forecaster` fixture library, configured by `params`
+/// (TOML lines), and the frontal approach to run it on.
+fn with_fixture_forecaster(dir_name: &str, params: &str) -> (socnav_core::Executor, socnav_sim::Scenario) {
+    let dir = temp_dir(dir_name);
+    let table = format!("{}\n{params}", library_line(&example_library("panicking_forecaster")));
+    let p = pipeline_with_forecaster(&dir, "p.toml", &table);
+    let (_, exec) = socnav_cli::load_executor(&p).unwrap();
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    (exec, scenario)
+}
+
 fn load_error(path: &Path) -> String {
     match socnav_cli::load_executor(path) {
         Ok(_) => panic!("{} should not load", path.display()),
@@ -139,11 +150,7 @@ fn create_failure_shows_the_plugins_message_with_the_files_line() {
 
 #[test]
 fn panic_inside_a_library_stops_the_robot_and_is_reported() {
-    let dir = temp_dir("lib-panic");
-    let lib = example_library("panicking_forecaster");
-    let p = pipeline_with_forecaster(&dir, "p.toml", &format!("{}\npanic_on_call = 3", library_line(&lib)));
-    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
-    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let (mut exec, scenario) = with_fixture_forecaster("lib-panic", "panic_on_call = 3");
     let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
     assert_eq!(o.faults.len(), 1, "{:?}", o.faults);
     assert_eq!(o.faults[0].message, "forecaster stage panicked: fixture plugin panicked on call 3");
@@ -156,12 +163,8 @@ fn panic_inside_a_library_stops_the_robot_and_is_reported() {
 
 #[test]
 fn panic_in_a_library_reset_is_reported_on_every_tick() {
-    let dir = temp_dir("lib-reset-panic");
-    let lib = example_library("panicking_forecaster");
-    let table = format!("{}\npanic_on_call = 1000000\npanic_in_reset = true", library_line(&lib));
-    let p = pipeline_with_forecaster(&dir, "p.toml", &table);
-    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
-    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let (mut exec, scenario) =
+        with_fixture_forecaster("lib-reset-panic", "panic_on_call = 1000000\npanic_in_reset = true");
     let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
     assert_eq!(o.faults.len() as u64, o.ticks, "the stage's state is unknown after a failed reset");
     assert_eq!(o.faults[0].message, "forecaster stage panicked: in reset: fixture plugin panicked in reset");
@@ -170,12 +173,8 @@ fn panic_in_a_library_reset_is_reported_on_every_tick() {
 
 #[test]
 fn a_library_writing_a_count_past_capacity_is_a_fault_not_a_crash() {
-    let dir = temp_dir("lib-overfill");
-    let lib = example_library("panicking_forecaster");
-    let table = format!("{}\npanic_on_call = 1000000\noverfill = true", library_line(&lib));
-    let p = pipeline_with_forecaster(&dir, "p.toml", &table);
-    let (_, mut exec) = socnav_cli::load_executor(&p).unwrap();
-    let scenario = socnav_sim::Scenario::load(&config("scenarios/frontal_approach.toml")).unwrap();
+    let (mut exec, scenario) =
+        with_fixture_forecaster("lib-overfill", "panic_on_call = 1000000\noverfill = true");
     let o = run_episode(&scenario, &mut exec, EpisodeOptions { seed: 1 }).unwrap();
     assert_eq!(o.faults.len() as u64, o.ticks);
     assert_eq!(

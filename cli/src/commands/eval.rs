@@ -35,7 +35,6 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let suite = Suite::load(&a.suite)?;
     socnav_cli::interrupt::install();
-    let planned = socnav_cli::eval::episode_jobs(&suite, a.episodes, a.seed)?.len();
     let rows = evaluate(&cfg, &suite, a.episodes, a.seed, !a.json && std::io::stderr().is_terminal())?;
     if rows.is_empty() {
         anyhow::bail!("interrupted before any episode finished; nothing written");
@@ -50,6 +49,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if socnav_cli::interrupt::requested() {
+        let planned: usize = suite.scenarios.iter().map(|(_, n)| a.episodes.unwrap_or(*n)).sum();
         eprintln!("interrupted: {} of {planned} episodes done and written", rows.len());
         return Ok(ExitCode::from(socnav_cli::interrupt::EXIT_CODE));
     }
