@@ -2,14 +2,18 @@
 //! is reached or time runs out, recording every step.
 //!
 //! The pipeline ticks every `round(period / dt)` simulation steps (at least every step); a
-//! stage fault stops the robot for that tick and is recorded, the episode goes on.
+//! stage fault stops the robot for that tick and is recorded, the episode goes on. It ends at
+//! the goal, at the time limit, or — with `[scoring] terminate_on_collision` — at the first
+//! collision.
 
 use socnav_core::executor::{Controller, StageTiming};
 use socnav_core::{Executor, Observation, VelocityCmd};
 
+use crate::map::StaticMap;
 use crate::metrics::EpisodeMetrics;
 use crate::recording::{Frame, PedestrianFrame, Recording, RecordingHeader, RobotFrame, FORMAT};
 use crate::scenario::Scenario;
+use crate::scoring::contacts;
 use crate::world::{SpawnError, World};
 
 /// What to run.
@@ -135,12 +139,22 @@ pub fn run_episode_with(
         goal: [world.goal.x, world.goal.y],
         goal_tolerance_m: scenario.robot.goal_tolerance_m,
         obstacles: scenario.obstacles.clone(),
+        scoring: scenario.scoring,
     };
     let mut frames = vec![frame_of(&world, &VelocityCmd::ZERO, None)];
     let mut faults = Vec::new();
     let mut obs = Box::<Observation>::default();
     let mut cmd = VelocityCmd::ZERO;
     let mut ticks = 0;
+    let terminate_on_collision = scenario.scoring.terminate_on_collision;
+    let (check, robot_radius_m) = (scenario.scoring.collision, world.robot.radius_m);
+    let mut touched = Vec::new();
+    // Whether the step that ended at the last frame made a contact (`crate::scoring`).
+    let mut collided = |frames: &[Frame], map: &StaticMap| {
+        let (last, previous) = (&frames[frames.len() - 1], frames.len().checked_sub(2).map(|k| &frames[k]));
+        let wall = contacts(check, map, robot_radius_m, previous, last, &mut touched);
+        wall || !touched.is_empty()
+    };
     for step in 0..scenario.max_steps() {
         let mut fault = None;
         if step % every == 0 {
@@ -156,7 +170,7 @@ pub fn run_episode_with(
         }
         world.step(&cmd);
         frames.push(frame_of(&world, &cmd, fault));
-        if world.robot_at_goal() {
+        if world.robot_at_goal() || (terminate_on_collision && collided(&frames, &world.map)) {
             break;
         }
     }
@@ -172,6 +186,45 @@ mod tests {
     fn scenario() -> Scenario {
         let text = "[scenario]\nname = \"t\"\nduration_s = 10.0\ndt_s = 0.1\n\n[robot]\nstart = [0.0, 0.0]\ngoal = [5.0, 0.0]\n\n[pedestrians]\nmodel = \"sfm\"\n";
         Scenario::parse(std::path::Path::new("t.toml"), text).unwrap()
+    }
+
+    /// Drives straight ahead at 1 m/s.
+    struct Straight(socnav_core::config::PipelineInfo);
+
+    impl Controller for Straight {
+        fn info(&self) -> &socnav_core::config::PipelineInfo {
+            &self.0
+        }
+        fn reset(&mut self) {}
+        fn tick(&mut self, _obs: &Observation) -> socnav_core::executor::TickReport {
+            socnav_core::executor::TickReport { cmd: VelocityCmd::unicycle(1.0, 0.0), fault: None }
+        }
+    }
+
+    #[test]
+    fn terminate_on_collision_ends_the_episode_at_the_first_contact() {
+        // A person stands on the robot's line, 3 m ahead: contact after about 2.4 s.
+        let text = |scoring: &str| {
+            format!(
+                "[scenario]\nname = \"t\"\nduration_s = 10.0\ndt_s = 0.1\n\n[robot]\nstart = [0.0, 0.0]\ngoal = [8.0, 0.0]\n\
+                 max_accel_mps2 = 100.0\n\n[pedestrians]\nmodel = \"sfm\"\n\n[[pedestrians.agent]]\nstart = [3.0, 0.0]\ngoal = [3.0, 0.0]\n\n{scoring}"
+            )
+        };
+        let run = |scoring: &str| {
+            let s = Scenario::parse(std::path::Path::new("t.toml"), &text(scoring)).unwrap();
+            let mut c =
+                Straight(socnav_core::config::PipelineInfo { name: "straight".into(), rate_hz: 10.0 });
+            run_episode_with(&s, &mut c, EpisodeOptions { seed: 1 }).unwrap()
+        };
+        let goes_on = run("");
+        assert!(goes_on.metrics.human_collisions >= 1);
+        assert!(goes_on.recording.frames.len() > 40, "{}", goes_on.recording.frames.len());
+        let ends = run("[scoring]\ncollision = \"swept\"\nterminate_on_collision = true\n");
+        assert_eq!(ends.metrics.human_collisions, 1);
+        assert!(!ends.metrics.success && !ends.metrics.timeout, "ended by the collision, not by time");
+        let last = ends.recording.frames.last().unwrap();
+        assert!((2.0..3.0).contains(&last.t_s), "ended at {} s", last.t_s);
+        assert_eq!(ends.recording.header.scoring.collision, crate::scoring::CollisionCheck::Swept);
     }
 
     #[test]

@@ -29,6 +29,7 @@ pub mod recording;
 pub mod replay;
 pub mod robot;
 pub mod scenario;
+pub mod scoring;
 pub mod spawn;
 pub mod suite;
 pub mod world;

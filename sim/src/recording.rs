@@ -37,6 +37,9 @@ pub struct RecordingHeader {
     pub goal_tolerance_m: f64,
     /// Static obstacles.
     pub obstacles: Vec<ObstacleSpec>,
+    /// How the episode's collisions are scored (recordings without it: end of step).
+    #[serde(default)]
+    pub scoring: crate::scoring::ScoringSpec,
 }
 
 /// The robot in one frame.
@@ -221,6 +224,7 @@ mod tests {
             goal: [5.0, 0.0],
             goal_tolerance_m: 0.3,
             obstacles: Vec::new(),
+            scoring: Default::default(),
         };
         let robot = RobotFrame { x: 0.0, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 };
         let frames = (0..frames)

@@ -1,5 +1,8 @@
 //! The robot base: a unicycle (differential drive) or holonomic body that follows velocity
-//! commands within speed and acceleration limits, integrated exactly along arcs.
+//! commands within speed and acceleration limits. A unicycle is integrated exactly along arcs;
+//! a holonomic base moves straight along its commanded (world-frame) velocity while its heading
+//! turns independently, and may move in any direction within its speed disc (CrowdNav's
+//! holonomic robot: `px += vx·dt`), so `max_reverse_mps` limits unicycles only.
 
 use socnav_core::{Kinematics, Pose2, RobotState, Vec2, VelocityCmd};
 
@@ -65,10 +68,12 @@ impl RobotBody {
         let l = self.limits;
         let finite = cmd.vx_mps.is_finite() && cmd.vy_mps.is_finite() && cmd.omega_rad_s.is_finite();
         let cmd = if finite { *cmd } else { VelocityCmd::ZERO };
-        let mut target_vx = cmd.vx_mps.clamp(-l.max_reverse_mps, l.max_speed_mps);
-        let mut target_vy = match self.kinematics {
-            Kinematics::Unicycle => 0.0,
-            Kinematics::Holonomic => cmd.vy_mps.clamp(-l.max_speed_mps, l.max_speed_mps),
+        let (mut target_vx, mut target_vy) = match self.kinematics {
+            Kinematics::Unicycle => (cmd.vx_mps.clamp(-l.max_reverse_mps, l.max_speed_mps), 0.0),
+            Kinematics::Holonomic => (
+                cmd.vx_mps.clamp(-l.max_speed_mps, l.max_speed_mps),
+                cmd.vy_mps.clamp(-l.max_speed_mps, l.max_speed_mps),
+            ),
         };
         let target_speed = target_vx.hypot(target_vy);
         if target_speed > l.max_speed_mps {
@@ -83,9 +88,22 @@ impl RobotBody {
         let delta = (Vec2::new(target_vx, target_vy) - current).clamp_norm(l.max_accel_mps2 * dt_s);
         let Vec2 { x: vx, y: vy } = current + delta;
         let w = approach(self.omega_rad_s, target_w, l.max_alpha_rad_s2 * dt_s);
-        self.body_velocity = Vec2::new(vx, vy);
         self.omega_rad_s = w;
-        self.pose = integrate(self.pose, self.body_velocity, w, dt_s);
+        match self.kinematics {
+            Kinematics::Unicycle => {
+                self.body_velocity = Vec2::new(vx, vy);
+                self.pose = integrate(self.pose, self.body_velocity, w, dt_s);
+            }
+            Kinematics::Holonomic => {
+                // Straight along the world velocity of the command (taken in the heading at the
+                // start of the step); the body turns under it, the velocity stays.
+                let world = Vec2::new(vx, vy).rotated(self.pose.theta_rad);
+                let theta = socnav_core::normalize_angle(self.pose.theta_rad + w * dt_s);
+                let position = self.pose.position + world * dt_s;
+                self.pose = Pose2::new(position.x, position.y, theta);
+                self.body_velocity = world.rotated(-theta);
+            }
+        }
     }
 
     /// The core message for this body.
@@ -150,6 +168,24 @@ mod tests {
     }
 
     #[test]
+    fn a_holonomic_base_moves_along_its_command_while_turning_and_backwards() {
+        let mut b = body(Kinematics::Holonomic);
+        b.limits.max_accel_mps2 = 100.0;
+        b.limits.max_alpha_rad_s2 = 100.0;
+        // Facing +x, commanded (0, 1) m/s in its frame while turning at 2 rad/s: it moves
+        // straight along +y (an arc-integrated body would curve).
+        b.step(&VelocityCmd { vx_mps: 0.0, vy_mps: 1.0, omega_rad_s: 2.0 }, 0.25);
+        assert!(b.pose.position.x.abs() < 1e-12 && (b.pose.position.y - 0.25).abs() < 1e-12, "{:?}", b.pose);
+        assert!((b.pose.theta_rad - 0.5).abs() < 1e-12);
+        assert!((b.world_velocity() - Vec2::new(0.0, 1.0)).norm() < 1e-12);
+        // Backwards relative to its heading, with max_reverse_mps = 0.
+        let mut b = body(Kinematics::Holonomic);
+        b.limits.max_accel_mps2 = 100.0;
+        b.step(&VelocityCmd { vx_mps: -0.8, vy_mps: 0.0, omega_rad_s: 0.0 }, 0.5);
+        assert!((b.pose.position.x + 0.4).abs() < 1e-12, "{:?}", b.pose);
+    }
+
+    #[test]
     fn nan_command_stops() {
         let mut b = body(Kinematics::Holonomic);
         b.body_velocity = Vec2::new(0.05, 0.0);
@@ -182,12 +218,15 @@ mod tests {
                                      holonomic in any::<bool>()) {
             let mut b = body(if holonomic { Kinematics::Holonomic } else { Kinematics::Unicycle });
             for (vx, vy, w) in cmds {
-                let before = b.body_velocity;
+                // The acceleration limit holds in the body frame of a unicycle, in the world frame
+                // of a holonomic base (its body turns under its velocity).
+                let velocity = |b: &RobotBody| if holonomic { b.world_velocity() } else { b.body_velocity };
+                let before = velocity(&b);
                 b.step(&VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }, 0.1);
                 prop_assert!(b.body_velocity.norm() <= b.limits.max_speed_mps + 1e-9);
-                prop_assert!(b.body_velocity.x >= -1e-12);
+                prop_assert!(holonomic || b.body_velocity.x >= -1e-12);
                 prop_assert!(b.omega_rad_s.abs() <= 2.0 + 1e-9);
-                prop_assert!((b.body_velocity - before).norm() <= 0.1 + 1e-12);
+                prop_assert!((velocity(&b) - before).norm() <= 0.1 + 1e-12);
             }
         }
     }

@@ -147,6 +147,8 @@ pub enum OnGoal {
     Stop,
     /// Walk the route back, forever.
     Return,
+    /// Never done: keep closing in on the goal, slowing down (CrowdNav's humans).
+    KeepWalking,
 }
 
 /// `[pedestrians]`: the model, its parameters, and who walks where.
@@ -168,6 +170,9 @@ pub struct PedestrianSpec {
     /// Behaviour at the last waypoint.
     #[serde(default)]
     pub on_goal: OnGoal,
+    /// People slow down within this distance of their last waypoint, m (CrowdNav: 1).
+    #[serde(default = "d_goal_slowdown")]
+    pub goal_slowdown_m: f64,
     /// CrowdNav circle crossing: people on a circle walking to the opposite point.
     #[serde(default)]
     pub circle: Option<CircleSpec>,
@@ -354,6 +359,9 @@ pub struct Scenario {
     /// `[map]`.
     #[serde(default)]
     pub map: MapSpec,
+    /// `[scoring]`: how collisions are detected, and whether one ends the episode.
+    #[serde(default)]
+    pub scoring: crate::scoring::ScoringSpec,
 }
 
 impl Scenario {
@@ -452,6 +460,7 @@ impl Scenario {
         positive_length("pedestrians.radius_m", p.radius_m)?;
         positive("pedestrians.preferred_speed_mps", p.preferred_speed_mps)?;
         non_negative("pedestrians.speed_jitter_mps", p.speed_jitter_mps)?;
+        length("pedestrians.goal_slowdown_m", p.goal_slowdown_m)?;
         if p.speed_jitter_mps >= p.preferred_speed_mps {
             return Err(
                 root.error("pedestrians.speed_jitter_mps", "must be smaller than preferred_speed_mps")
@@ -627,6 +636,10 @@ impl Scenario {
     pub fn max_steps(&self) -> usize {
         (self.scenario.duration_s / self.scenario.dt_s).round() as usize
     }
+}
+
+fn d_goal_slowdown() -> f64 {
+    0.5
 }
 
 /// Longest episode a scenario may ask for, s.

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use socnav_core::{Observation, Pose2, TrackedAgent, Tracks, Vec2, VelocityCmd};
 
 use crate::map::{MapRaster, StaticMap};
-use crate::pedestrians::{Crowd, Neighbour, Pedestrian};
+use crate::pedestrians::{Arrival, Crowd, Neighbour, Pedestrian};
 use crate::robot::{BaseLimits, RobotBody};
 use crate::scenario::Scenario;
 use crate::spawn::Placer;
@@ -129,7 +129,8 @@ impl World {
 
         let map = StaticMap::new(&scenario.obstacles);
         let raster = MapRaster::new(&map, scenario.map.image_resolution_m, 8.0);
-        let crowd = Crowd::new(peds, p.model, p.orca.clone(), p.sfm.clone(), p.on_goal);
+        let arrival = Arrival { on_goal: p.on_goal, goal_slowdown_m: p.goal_slowdown_m };
+        let crowd = Crowd::new(peds, p.model, p.orca.clone(), p.sfm.clone(), arrival);
         Ok(Self {
             scenario: scenario.clone(),
             seed,

@@ -28,6 +28,9 @@ pub struct CrowdRobotParams {
     pub heading_gain: f64,
     /// Within this distance of the goal the robot stops, m.
     pub xy_goal_tolerance: f64,
+    /// Within this distance of the goal the preferred speed falls in proportion to the distance
+    /// (CrowdNav's ORCA policy: 1 m); 0 keeps full speed until one tick from the goal, m.
+    pub goal_slowdown_m: f64,
     /// Occupied image cells within this distance are obstacles to the model, m.
     pub obstacle_range_m: f64,
     /// ORCA parameters (`orca-robot`).
@@ -43,6 +46,7 @@ impl Default for CrowdRobotParams {
             max_vel_theta: 2.0,
             heading_gain: 2.0,
             xy_goal_tolerance: 0.2,
+            goal_slowdown_m: 0.0,
             obstacle_range_m: 2.0,
             orca: OrcaParams::default(),
             sfm: SfmParams::default(),
@@ -88,6 +92,12 @@ impl CrowdModelRobot {
                     cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
                 );
             }
+        }
+        if !(p.goal_slowdown_m.is_finite() && (0.0..=100.0).contains(&p.goal_slowdown_m)) {
+            return Err(cfg.invalid(
+                "goal_slowdown_m",
+                format!("must be in 0..=100, got {}", socnav_core::config::show_value(p.goal_slowdown_m)),
+            ));
         }
         if let Some((key, message)) = p.sfm.first_invalid() {
             return Err(cfg.invalid(&format!("sfm.{key}"), message));
@@ -142,8 +152,13 @@ impl KinematicPlanner for CrowdModelRobot {
             *out = VelocityCmd::ZERO;
             return Ok(());
         }
-        let preferred = to_goal.normalized_or_zero()
-            * p.preferred_speed_mps.min(to_goal.norm() / self.period_s.max(1e-3));
+        let d = to_goal.norm();
+        let speed = if p.goal_slowdown_m > 0.0 {
+            p.preferred_speed_mps * (d / p.goal_slowdown_m).min(1.0)
+        } else {
+            p.preferred_speed_mps.min(d / self.period_s.max(1e-3))
+        };
+        let preferred = to_goal.normalized_or_zero() * speed;
         self.neighbours.clear();
         self.neighbours.extend(input.tracks.as_slice().iter().map(|a| Neighbour {
             position: a.position,

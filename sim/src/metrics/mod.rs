@@ -22,6 +22,7 @@ use socnav_core::Vec2;
 
 use crate::map::StaticMap;
 use crate::recording::Recording;
+use crate::scoring::contacts;
 
 /// The headline metrics of one episode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,25 +60,23 @@ impl EpisodeMetrics {
         let mut min_ped: Option<f64> = None;
         let mut time_to_goal_s = None;
         let mut prev: Option<Vec2> = None;
+        let mut previous_frame = None;
+        let mut now_touching = Vec::new();
         for f in &rec.frames {
             let p = Vec2::new(f.robot.x, f.robot.y);
             if let Some(q) = prev {
                 path_length_m += p.distance(q);
             }
             prev = Some(p);
-            let mut now_touching = Vec::new();
             for ped in &f.pedestrians {
                 let gap = p.distance(Vec2::new(ped.x, ped.y)) - r - ped.radius_m;
                 min_ped = Some(min_ped.map_or(gap, |m: f64| m.min(gap)));
-                if gap < 0.0 {
-                    now_touching.push(ped.id);
-                    if !touching_humans.contains(&ped.id) {
-                        human_collisions += 1;
-                    }
-                }
             }
-            touching_humans = now_touching;
-            let hit_obstacle = map.distance(p) < r;
+            // A contact counts once, when it begins (see `crate::scoring` for the rule).
+            let hit_obstacle = contacts(h.scoring.collision, &map, r, previous_frame, f, &mut now_touching);
+            human_collisions += now_touching.iter().filter(|id| !touching_humans.contains(id)).count() as u32;
+            std::mem::swap(&mut touching_humans, &mut now_touching);
+            previous_frame = Some(f);
             if hit_obstacle && !touching_obstacle {
                 obstacle_collisions += 1;
             }
@@ -92,7 +91,8 @@ impl EpisodeMetrics {
             collisions,
             human_collisions,
             obstacle_collisions,
-            timeout: time_to_goal_s.is_none(),
+            // An episode ended by its first collision did not run out of time.
+            timeout: time_to_goal_s.is_none() && !(h.scoring.terminate_on_collision && collisions > 0),
             time_to_goal_s,
             path_length_m,
             min_ped_dist_m: min_ped,
@@ -132,6 +132,7 @@ mod tests {
             goal: [3.0, 0.0],
             goal_tolerance_m: 0.25,
             obstacles,
+            scoring: Default::default(),
         }
     }
 

@@ -8,8 +8,8 @@
 //! |---|---|
 //! | `success` | 1 if the goal was reached before the limit with no collision |
 //! | `human_collision`, `obstacle_collision` | 1 if any edge distance to a person < 0 / the robot's centre came within `r` of an obstacle |
-//! | `timeout` | 1 if the goal was not reached |
-//! | `time_to_goal_s` | first `t_k` at the goal (NaN if never) |
+//! | `timeout` | 1 if the goal was not reached (and, with `[scoring] terminate_on_collision`, no collision ended the episode first) |
+//! | `time_to_goal_s` | first `t_k` at the goal in a successful episode (NaN otherwise: averaged over successes, as CrowdNav's navigation time) |
 //! | `path_length_m` | Σ ‖p_{k+1} − p_k‖ |
 //! | `path_length_ratio` | path length / ℓ*, with ℓ* = ‖g − s‖ − goal tolerance (the straight-line optimum: an episode ends at the tolerance) |
 //! | `spl` | success · ℓ* / max(path length, ℓ*) (Anderson et al. 2018) |
@@ -150,7 +150,7 @@ impl SocialMetrics {
             ALL,
             ALL,
             ALL,
-            "episodes that reached the goal",
+            "successful episodes",
             ALL,
             ALL,
             ALL,
@@ -274,7 +274,9 @@ impl SocialMetrics {
             human_collision: (head.human_collisions > 0) as u8 as f64,
             obstacle_collision: (head.obstacle_collisions > 0) as u8 as f64,
             timeout: head.timeout as u8 as f64,
-            time_to_goal_s: nan_if_none(head.time_to_goal_s),
+            // CrowdNav's navigation time: successes only (a collided run that went on to the
+            // goal would otherwise pull the mean down).
+            time_to_goal_s: if head.success { nan_if_none(head.time_to_goal_s) } else { f64::NAN },
             path_length_m: head.path_length_m,
             path_length_ratio: if straight > 0.0 { head.path_length_m / straight } else { f64::NAN },
             spl: if head.success { straight / head.path_length_m.max(straight).max(1e-12) } else { 0.0 },

@@ -17,6 +17,7 @@ fn header(goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> RecordingHeader {
         goal,
         goal_tolerance_m: 0.25,
         obstacles,
+        scoring: Default::default(),
     }
 }
 
@@ -163,6 +164,8 @@ fn collisions_and_path_ratio() {
     assert_eq!(m.path_length_m, 10.0);
     assert!((m.path_length_ratio - 10.0 / 3.75).abs() < 1e-12);
     assert_eq!(m.spl, 0.0, "no success, no SPL");
+    // It reached the goal at t = 3, but collided: navigation time counts successes only.
+    assert!(m.time_to_goal_s.is_nan(), "{}", m.time_to_goal_s);
     assert_eq!(SocialMetrics::NAMES.len(), m.values().len());
 }
 

@@ -58,15 +58,20 @@ impl Pedestrian {
         self.route[self.next_waypoint.min(self.route.len() - 1)]
     }
 
-    fn preferred_velocity(&self) -> Vec2 {
+    /// Towards the current waypoint at the preferred speed, slowing down within
+    /// `goal_slowdown_m` of the last one so the pedestrian settles on its goal.
+    fn preferred_velocity(&self, goal_slowdown_m: f64) -> Vec2 {
         if self.arrived {
             return Vec2::ZERO;
         }
         let to = self.current_target() - self.position;
         let d = to.norm();
         let last = self.next_waypoint + 1 >= self.route.len();
-        // Slow down over the last half metre so pedestrians settle on their goal.
-        let speed = if last { self.preferred_speed_mps.min(d / 0.5) } else { self.preferred_speed_mps };
+        let speed = if last && goal_slowdown_m > 0.0 {
+            self.preferred_speed_mps.min(d / goal_slowdown_m)
+        } else {
+            self.preferred_speed_mps
+        };
         to.normalized_or_zero() * speed
     }
 
@@ -86,6 +91,8 @@ impl Pedestrian {
         }
         match on_goal {
             OnGoal::Stop => self.arrived = true,
+            // Never done: it keeps closing in on its goal (CrowdNav's humans).
+            OnGoal::KeepWalking => {}
             OnGoal::Return => {
                 // Walk the same route back.
                 self.route.reverse();
@@ -93,6 +100,15 @@ impl Pedestrian {
             }
         }
     }
+}
+
+/// How pedestrians arrive at their last waypoint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arrival {
+    /// What they do there.
+    pub on_goal: OnGoal,
+    /// They slow down within this distance of it (0: not at all), m.
+    pub goal_slowdown_m: f64,
 }
 
 /// The crowd and the model that moves it.
@@ -103,7 +119,7 @@ pub struct Crowd {
     model: PedestrianModelKind,
     orca: OrcaParams,
     sfm: SfmParams,
-    on_goal: OnGoal,
+    arrival: Arrival,
     next_velocity: Vec<Vec2>,
     neighbours: Vec<Neighbour>,
     obstacle_points: Vec<Vec2>,
@@ -117,14 +133,14 @@ impl Crowd {
         model: PedestrianModelKind,
         orca: OrcaParams,
         sfm: SfmParams,
-        on_goal: OnGoal,
+        arrival: Arrival,
     ) -> Self {
         Self {
             pedestrians,
             model,
             orca,
             sfm,
-            on_goal,
+            arrival,
             next_velocity: Vec::new(),
             neighbours: Vec::new(),
             obstacle_points: Vec::new(),
@@ -164,7 +180,7 @@ impl Crowd {
                 self.neighbours.push(r);
             }
             map.nearby_points(me.position, obstacle_range, &mut self.obstacle_points);
-            let preferred = me.preferred_velocity();
+            let preferred = me.preferred_velocity(self.arrival.goal_slowdown_m);
             let v = match self.model {
                 PedestrianModelKind::Orca => orca::orca_velocity(
                     &self.orca,
@@ -196,7 +212,7 @@ impl Crowd {
             }
             p.velocity = *v;
             p.position += *v * dt_s;
-            p.advance_route(self.on_goal);
+            p.advance_route(self.arrival.on_goal);
         }
     }
 }
