@@ -6,12 +6,14 @@
 pub mod ablate;
 pub mod bench;
 pub mod bench_forecast;
+pub mod bench_pipeline;
 pub mod bench_planners;
 pub mod eval;
 pub mod forecast_eval;
 pub mod interrupt;
 pub mod perception_eval;
 pub mod report;
+pub mod threads;
 
 use std::path::Path;
 

@@ -15,10 +15,15 @@ pub struct AblateArgs {
     /// Output folder.
     #[arg(long, default_value = "out/ablate")]
     pub out: PathBuf,
+    /// Worker threads the episodes run on (default: one per core); the figures do not depend
+    /// on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// Runs `socnav ablate`.
 pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
+    socnav_cli::threads::set_worker_threads(a.threads)?;
     let exp = Experiment::load(&a.experiment)?;
     eprintln!(
         "{}: {} variants × {} scenarios on suite {}",

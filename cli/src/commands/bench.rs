@@ -7,6 +7,9 @@ use clap::Args;
 /// Arguments of `socnav bench`.
 #[derive(Args)]
 pub struct BenchArgs {
+    /// A pipeline file: time it stage by stage (p50 / p99 / max), interleaved with the default
+    /// pipeline in the same run. Without it, the default pipeline and the simulator.
+    pub pipeline: Option<std::path::PathBuf>,
     /// Crowd sizes to measure.
     #[arg(long, value_delimiter = ',', default_values_t = [5usize, 20, 50])]
     pub pedestrians: Vec<usize>,
@@ -76,6 +79,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
             print!("{}", socnav_cli::bench::abi_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(pipeline) = &a.pipeline {
+        let rows = socnav_cli::bench_pipeline::run(pipeline, &a.pedestrians, a.ticks)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench_pipeline::to_text(&rows));
         }
         return Ok(ExitCode::SUCCESS);
     }

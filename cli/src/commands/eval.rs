@@ -28,10 +28,15 @@ pub struct EvalArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Worker threads the episodes run on (default: one per core); the figures do not depend
+    /// on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// Runs `socnav eval`.
 pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
+    socnav_cli::threads::set_worker_threads(a.threads)?;
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let suite = Suite::load(&a.suite)?;
     socnav_cli::interrupt::install();
