@@ -12,7 +12,8 @@
 //! called on the very same input each tick, labels the state with its own plan.
 //!
 //! Splits: `train` and `val` are every family but `held_out`, on disjoint seed ranges; `test`
-//! is the held-out family alone, never used in training or model selection.
+//! is the held-out family alone — or, with no `held_out`, every family on its own seed range —
+//! never used in training or model selection.
 
 use std::sync::{Arc, Mutex};
 
@@ -205,7 +206,9 @@ pub fn episode_demos(
         .collect())
 }
 
-/// Every demonstration of `jobs` (scenario index, seed), in job order, on all cores.
+/// Every demonstration of `jobs` (scenario index, seed), in job order, on all cores; with
+/// `randomise`, each episode's family is first randomised by the spec's `[demos.randomise]`.
+#[allow(clippy::too_many_arguments)]
 pub fn demos_of(
     spec: &ExpertSpec,
     pipeline: &PipelineConfig,
@@ -213,12 +216,21 @@ pub fn demos_of(
     registry: &Registry,
     scenarios: &[Scenario],
     jobs: &[(usize, u64)],
+    randomise: bool,
     done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SocialDemo>, ExpertDemoError> {
     let per_episode: Result<Vec<Vec<SocialDemo>>, ExpertDemoError> = jobs
         .par_iter()
         .map(|&(i, seed)| {
-            let d = episode_demos(spec, pipeline, learner, registry, &scenarios[i], seed);
+            let family = &scenarios[i];
+            let randomised;
+            let scenario = if randomise {
+                randomised = spec.randomise.apply(family, seed);
+                &randomised
+            } else {
+                family
+            };
+            let d = episode_demos(spec, pipeline, learner, registry, scenario, seed);
             done();
             d
         })

@@ -172,24 +172,22 @@ fn expert_demos(
     };
     let suite = Suite::load(&spec.suite_file).map_err(|e| failed(&e))?;
     let scenarios: Vec<_> = suite.scenarios.into_iter().map(|(s, _)| s).collect();
-    let Some(held_out) = scenarios.iter().position(|s| s.scenario.name == spec.held_out) else {
-        let names: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
-        return Err(DemoError::Expert(format!(
-            "held_out = `{}` is not a scenario of {} ({})",
-            spec.held_out,
-            spec.suite_file.display(),
-            names.join(", ")
-        )));
+    let held_out = match &spec.held_out {
+        None => None,
+        Some(name) => match scenarios.iter().position(|s| &s.scenario.name == name) {
+            Some(i) => Some(i),
+            None => {
+                let names: Vec<&str> = scenarios.iter().map(|s| s.scenario.name.as_str()).collect();
+                return Err(DemoError::Expert(format!(
+                    "held_out = `{name}` is not a scenario of {} ({})",
+                    spec.suite_file.display(),
+                    names.join(", ")
+                )));
+            }
+        },
     };
-    let seeds = |[first, count]: [u64; 2]| first..first + count;
-    let families = |keep: &dyn Fn(usize) -> bool, range: [u64; 2]| -> Vec<(usize, u64)> {
-        (0..scenarios.len()).filter(|i| keep(*i)).flat_map(|i| seeds(range).map(move |s| (i, s))).collect()
-    };
-    let splits = [
-        ("train", families(&|i| i != held_out, spec.train_seeds)),
-        ("val", families(&|i| i != held_out, spec.validation_seeds)),
-        ("test", families(&|i| i == held_out, spec.test_seeds)),
-    ];
+    let splits =
+        expert_splits(scenarios.len(), held_out, [spec.train_seeds, spec.validation_seeds, spec.test_seeds]);
     let total: usize = splits.iter().map(|(_, jobs)| jobs.len()).sum();
     let bar =
         if progress { indicatif::ProgressBar::new(total as u64) } else { indicatif::ProgressBar::hidden() };
@@ -204,11 +202,17 @@ fn expert_demos(
     let mut counts = Vec::new();
     let mut shown: Vec<social::SocialDemo> = Vec::new();
     for (split, jobs) in &splits {
-        let demos =
-            crate::expert::demos_of(spec, &pipeline, learner.as_ref(), registry, &scenarios, jobs, &|| {
-                bar.inc(1)
-            })
-            .map_err(|e| failed(&e))?;
+        let demos = crate::expert::demos_of(
+            spec,
+            &pipeline,
+            learner.as_ref(),
+            registry,
+            &scenarios,
+            jobs,
+            *split != "test",
+            &|| bar.inc(1),
+        )
+        .map_err(|e| failed(&e))?;
         let mut w = SplitWriter::create(out, split, image_len, social::POINTS, true).map_err(io)?;
         for (k, demo) in demos.into_iter().enumerate() {
             w.push(&demo.image, &demo.path, demo.goal, Some((&demo.cv_path, demo.previous, &demo.people)))
@@ -230,11 +234,31 @@ fn expert_demos(
         "train_seeds": spec.train_seeds, "validation_seeds": spec.validation_seeds, "test_seeds": spec.test_seeds,
         "stride": spec.stride, "min_goal_m": spec.min_goal_m, "forecasts": spec.forecasts,
         "lookahead_m": spec.lookahead_m, "obstacle_margin_m": spec.obstacle_margin_m,
+        "randomise": {
+            "share": spec.randomise.share, "crowd_models": spec.randomise.crowd_models,
+            "speed_scale": spec.randomise.speed_scale, "extra_people": spec.randomise.extra_people,
+            "group_size": spec.randomise.group_size, "lateral_scale": spec.randomise.lateral_scale,
+        },
     });
     let units = "metres in the robot's frame (origin at the robot now, +x along its heading)";
     let title = "expert demonstrations: the expert's path (black), constant velocity (blue)";
     write_social_folder(out, "expert", units, &counts, spec_json, &shown, title)?;
     Ok(counts)
+}
+
+/// The (family, seed) episodes of each split: `train` and `val` every family but the held-out
+/// one; `test` the held-out family alone, or every family without one — each on its seeds.
+fn expert_splits(
+    families: usize,
+    held_out: Option<usize>,
+    [train, val, test]: [[u64; 2]; 3],
+) -> [(&'static str, Vec<(usize, u64)>); 3] {
+    let jobs = |keep: &dyn Fn(usize) -> bool, [first, count]: [u64; 2]| -> Vec<(usize, u64)> {
+        (0..families).filter(|i| keep(*i)).flat_map(|i| (first..first + count).map(move |s| (i, s))).collect()
+    };
+    let trained = |i: usize| held_out != Some(i);
+    let tested = |i: usize| held_out.is_none_or(|h| h == i);
+    [("train", jobs(&trained, train)), ("val", jobs(&trained, val)), ("test", jobs(&tested, test))]
 }
 
 /// `manifest.json` and `samples.svg`/`.png` of a folder of social demonstrations (walkers or
@@ -285,4 +309,21 @@ fn write_social_folder(
             .map_err(|message| DemoError::Picture { path: file.display().to_string(), message })?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::expert_splits;
+
+    #[test]
+    fn a_held_out_family_is_the_whole_test_split_and_without_one_every_family_is_tested() {
+        let seeds = [[100, 2], [200, 1], [300, 1]];
+        let [(_, train), (_, val), (_, test)] = expert_splits(3, Some(1), seeds);
+        assert_eq!(train, vec![(0, 100), (0, 101), (2, 100), (2, 101)]);
+        assert_eq!(val, vec![(0, 200), (2, 200)]);
+        assert_eq!(test, vec![(1, 300)]);
+        let [(_, train), _, (_, test)] = expert_splits(3, None, seeds);
+        assert_eq!(train.len(), 6);
+        assert_eq!(test, vec![(0, 300), (1, 300), (2, 300)]);
+    }
 }

@@ -13,6 +13,7 @@
 pub mod expert;
 mod generate;
 pub mod picture;
+pub mod randomise;
 pub mod smoothing;
 pub mod social;
 pub mod spec;

@@ -46,13 +46,16 @@ pub struct ExpertSpec {
     pub learner_model: Option<String>,
     /// The suite whose scenarios are the families, relative to the spec file.
     pub suite: String,
-    /// The family (scenario name) kept out of training and validation: the test split.
-    pub held_out: String,
+    /// The family (scenario name) kept out of training and validation: then the test split
+    /// is that family alone. Without it every family is trained on, and the test split is
+    /// every family on `test_seeds` (never used for training or model selection either).
+    #[serde(default)]
+    pub held_out: Option<String>,
     /// `[first, count]`: training seeds per family.
     pub train_seeds: [u64; 2],
     /// `[first, count]`: validation seeds per family (model selection).
     pub validation_seeds: [u64; 2],
-    /// `[first, count]`: test seeds of the held-out family.
+    /// `[first, count]`: test seeds of the held-out family, or of every family without one.
     pub test_seeds: [u64; 2],
     /// Keep every `stride`-th tick of an episode.
     #[serde(default = "one_usize")]
@@ -69,6 +72,10 @@ pub struct ExpertSpec {
     /// Clearance from walls when routing to the local goal (the planner's `obstacle_margin_m`), m.
     #[serde(default = "route_margin")]
     pub obstacle_margin_m: f64,
+    /// `[demos.randomise]`: per-episode randomisation of the training and validation
+    /// episodes (none by default).
+    #[serde(default)]
+    pub randomise: crate::randomise::RandomiseSpec,
     /// Resolved `pipeline` (not a TOML key).
     #[serde(skip)]
     pub pipeline_file: PathBuf,
@@ -208,6 +215,9 @@ impl DemoSpec {
                 let mut spec: ExpertSpec = section.parse()?;
                 if spec.stride == 0 {
                     return Err(section.error("stride", "must be ≥ 1"));
+                }
+                if let Some((key, message)) = spec.randomise.first_invalid() {
+                    return Err(section.error(key, message));
                 }
                 for (key, [first, count]) in [
                     ("train_seeds", spec.train_seeds),

@@ -137,7 +137,7 @@ fn train_lstm(extra: &[String]) -> Result<()> {
 
 /// `(demo specs, model name, extra trainer arguments)` of the shipped CNPs; a model on several
 /// specs trains on all of them (the first's test split is the one reported).
-const CNP_MODELS: [(&[&str], &str, &[&str]); 6] = [
+const CNP_MODELS: [(&[&str], &str, &[&str]); 7] = [
     (&["synthetic_bars"], "bars", &["--epochs", "300", "--lr", "5e-4", "--max-minutes", "12"]),
     (&["eth_ucy"], "eth_ucy_forecast", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
     (&["eth_ucy_plain"], "eth_ucy_plain", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"]),
@@ -147,7 +147,12 @@ const CNP_MODELS: [(&[&str], &str, &[&str]); 6] = [
         &["--surroundings", "people", "--epochs", "30", "--lr", "5e-4", "--max-minutes", "12"],
     ),
     (&["expert"], "expert", &["--epochs", "40", "--lr", "5e-4", "--max-minutes", "15"]),
-    (&["expert", "eth_ucy"], "expert_eth_ucy", &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "15"]),
+    (&["expert_held_out"], "expert_held_out", &["--epochs", "40", "--lr", "5e-4", "--max-minutes", "15"]),
+    (
+        &["expert_held_out", "eth_ucy"],
+        "expert_eth_ucy",
+        &["--epochs", "30", "--lr", "5e-4", "--max-minutes", "15"],
+    ),
 ];
 
 /// Modification time of `path`, if it exists.
@@ -161,7 +166,8 @@ fn modified(path: &str) -> Option<std::time::SystemTime> {
 fn train_cnp(extra: &[String]) -> Result<()> {
     venv::ensure()?;
     let force = extra.iter().any(|a| a == "--force");
-    // `--only a,b`: just these models (`expert_dagger` for the DAgger rounds).
+    // `--only a,b`: just these models (`expert_dagger`, `expert_dagger_held_out` for the
+    // DAgger rounds).
     let only: Option<Vec<String>> = match extra.iter().position(|a| a == "--only") {
         Some(i) => Some(
             extra
@@ -203,8 +209,8 @@ fn train_cnp(extra: &[String]) -> Result<()> {
         let folders: Vec<String> = specs.iter().map(|s| format!("../out/demos/{s}")).collect();
         train_one_cnp(name, &folders, "../models/cnp", args)?;
     }
-    if wanted("expert_dagger") {
-        dagger(&exe, force)?;
+    for chain in DAGGER_CHAINS.iter().filter(|c| wanted(c.name)) {
+        dagger(&exe, chain, force)?;
     }
     Ok(())
 }
@@ -224,45 +230,70 @@ fn train_one_cnp(name: &str, folders: &[String], out: &str, args: &[&str]) -> Re
 
 /// DAgger rounds after the expert's demonstrations: the CNP of the previous round drives
 /// (`configs/pipelines/cnp_dwa.toml`), the expert labels the states it visits, and the
-/// next CNP trains on everything so far. The last round is `models/cnp/expert_dagger.onnx`.
+/// next CNP trains on everything so far. The last round is `models/cnp/<chain>.onnx`.
 const DAGGER_ROUNDS: usize = 3;
 
-fn dagger(exe: &std::path::Path, force: bool) -> Result<()> {
+/// One DAgger chain: its expert demonstrations and round-0 model, and the family it holds out.
+struct DaggerChain {
+    /// The last round's model, `models/cnp/<name>.onnx`.
+    name: &'static str,
+    /// The expert's demonstrations (`out/demos/<demos>`) and round-0 model (`models/cnp/<demos>.onnx`).
+    demos: &'static str,
+    /// The family never trained on (`held_out` in the rounds' specs).
+    held_out: Option<&'static str>,
+}
+
+/// The shipped chain trains on every family; the second holds walking_group out, to show how
+/// the learner carries to a family it has never seen.
+const DAGGER_CHAINS: [DaggerChain; 2] = [
+    DaggerChain { name: "expert_dagger", demos: "expert", held_out: None },
+    DaggerChain { name: "expert_dagger_held_out", demos: "expert_held_out", held_out: Some("walking_group") },
+];
+
+fn dagger(exe: &std::path::Path, chain: &DaggerChain, force: bool) -> Result<()> {
     std::fs::create_dir_all("out/dagger/models")?;
-    let mut folders = vec!["../out/demos/expert".to_owned()];
-    let mut previous = "models/cnp/expert.onnx".to_owned();
+    let mut folders = vec![format!("../out/demos/{}", chain.demos)];
+    let mut previous = format!("models/cnp/{}.onnx", chain.demos);
+    // The rounds of the held-out chain keep their first names (`round1`, `dagger1`).
+    let tag = chain.held_out.map_or("_all", |_| "");
+    let held_out = chain.held_out.map(|f| format!("held_out = \"{f}\"\n")).unwrap_or_default();
     for round in 1..=DAGGER_ROUNDS {
-        let spec = format!("out/dagger/round{round}.toml");
+        let spec = format!("out/dagger/round{round}{tag}.toml");
         // New seeds each round: 20 training and 2 validation/test episodes per family.
         let seeds = |first: u64, count: u64| format!("[{}, {count}]", first + 10_000 * round as u64);
         let text = format!(
-            "# DAgger round {round}, written by `cargo xtask train-cnp`.\n[demos]\nkind = \"expert\"\n\
+            "# DAgger round {round} of {}, written by `cargo xtask train-cnp`.\n[demos]\nkind = \"expert\"\n\
              pipeline = \"../../configs/pipelines/expert.toml\"\nlearner = \"../../configs/pipelines/cnp_dwa.toml\"\n\
-             learner_model = \"../../{previous}\"\nsuite = \"../../configs/suites/francis2023.toml\"\nheld_out = \"walking_group\"\n\
+             learner_model = \"../../{previous}\"\nsuite = \"../../configs/suites/francis2023.toml\"\n{held_out}\
              train_seeds = {}\nvalidation_seeds = {}\ntest_seeds = {}\nstride = 2\n",
+            chain.name,
             seeds(100_001, 20),
             seeds(200_001, 2),
             seeds(300_001, 2)
         );
-        let demos = format!("out/demos/dagger{round}");
+        let demos = format!("out/demos/dagger{round}{tag}");
         let manifest = format!("{demos}/manifest.json");
         // The last round is the shipped model.
         let (name, out_dir) = if round == DAGGER_ROUNDS {
-            ("expert_dagger".to_owned(), "models/cnp".to_owned())
+            (chain.name.to_owned(), "models/cnp".to_owned())
         } else {
-            (format!("round{round}"), "out/dagger/models".to_owned())
+            (format!("round{round}{tag}"), "out/dagger/models".to_owned())
         };
         let model = format!("{out_dir}/{name}.onnx");
         let fresh =
             !force && modified(&manifest) > modified(&previous) && modified(&model) > modified(&manifest);
         folders.push(format!("../{demos}"));
         if fresh {
-            eprintln!("==> DAgger round {round}: {model} is newer than its demonstrations: kept");
+            eprintln!(
+                "==> DAgger round {round} of {}: {model} is newer than its demonstrations: kept",
+                chain.name
+            );
         } else {
             std::fs::write(&spec, text)?;
             step(
                 &format!(
-                    "DAgger round {round}: the CNP of round {} drives, the expert labels ({demos})",
+                    "DAgger round {round} of {}: the CNP of round {} drives, the expert labels ({demos})",
+                    chain.name,
                     round - 1
                 ),
                 Command::new(exe).args(["demos", &spec, "--out", &demos]),

@@ -18,15 +18,14 @@ fn tensor(doc: &serde_json::Value, key: &str) -> (Vec<usize>, Vec<f32>) {
 
 #[test]
 fn ort_matches_pytorch_on_every_shipped_cnp() {
-    for name in [
-        "bars",
-        "eth_ucy_forecast",
-        "eth_ucy_plain",
-        "eth_ucy_people",
-        "expert",
-        "expert_dagger",
-        "expert_eth_ucy",
-    ] {
+    // Every model in models/cnp/ with its parity file: a new one is covered without a list.
+    let mut names: Vec<String> = std::fs::read_dir(models_dir())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".parity.json").map(str::to_owned))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 7, "parity files found: {names:?}");
+    for name in names {
         let doc: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(models_dir().join(format!("{name}.parity.json"))).unwrap(),
         )
