@@ -1,5 +1,6 @@
 //! `configs/pipelines/teb.toml` (the default pipeline with the Timed Elastic Band instead of
-//! DWA) on the shipped scenarios its 10 Hz can tick (CrowdNav's circle crossing steps at 4 Hz):
+//! DWA) on the shipped scenarios its 10 Hz can tick (CrowdNav's circle crossing steps at 4 Hz),
+//! the simulated crowds (not the replayed people of `replay_*.toml`):
 //! on seed 1 it reaches the goal without collision wherever DWA does.
 
 mod common;
@@ -15,7 +16,8 @@ fn teb_solves_seed_one_of_every_scenario_dwa_solves() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .filter(|p| {
             let s = socnav_sim::Scenario::load(p).unwrap();
-            socnav_sim::episode::steps_per_tick(10.0, &s).is_ok()
+            // Replayed people (replay_*.toml) walk into a robot that waits, whatever plans it.
+            socnav_sim::episode::steps_per_tick(10.0, &s).is_ok() && s.pedestrians.replay.is_none()
         })
         .collect();
     scenarios.sort();

@@ -84,6 +84,7 @@ mod tests {
     fn scan_sees_wall_and_person() {
         let map = StaticMap::new(&[ObstacleSpec::Segment { a: [2.0, -5.0], b: [2.0, 5.0] }]);
         let ped = Pedestrian {
+            replay: None,
             id: 0,
             position: Vec2::new(0.0, 3.0),
             velocity: Vec2::ZERO,

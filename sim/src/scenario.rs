@@ -188,6 +188,9 @@ pub struct PedestrianSpec {
     /// Explicit pedestrians.
     #[serde(default)]
     pub agent: Vec<AgentSpec>,
+    /// People replayed from a recorded ETH/UCY file.
+    #[serde(default)]
+    pub replay: Option<crate::pedestrians::replay::ReplaySpec>,
     /// ORCA parameters.
     #[serde(default)]
     pub orca: OrcaParams,
@@ -377,8 +380,25 @@ impl Scenario {
 
     fn from_document(doc: &std::sync::Arc<Document>) -> Result<Self, ConfigError> {
         let root = doc.root();
-        let s: Scenario = root.parse()?;
+        let mut s: Scenario = root.parse()?;
         s.validate(&root)?;
+        if let Some(replay) = &mut s.pedestrians.replay {
+            let file = doc.path().parent().unwrap_or(Path::new(".")).join(&replay.data);
+            let tracks = crate::pedestrians::replay::ReplayTracks::read(&file)
+                .map_err(|e| root.error("pedestrians.replay.data", e))?;
+            if tracks.most_at_once > socnav_core::MAX_AGENTS {
+                return Err(root.error(
+                    "pedestrians.replay.data",
+                    format!(
+                        "{} people at once in {} exceed the {} a Tracks message holds",
+                        tracks.most_at_once,
+                        file.display(),
+                        socnav_core::MAX_AGENTS
+                    ),
+                ));
+            }
+            replay.tracks = crate::pedestrians::replay::LoadedTracks(Some(std::sync::Arc::new(tracks)));
+        }
         Ok(s)
     }
 
@@ -499,6 +519,9 @@ impl Scenario {
                 return Err(root.error("pedestrians.group.count_min", "must be in 1..=count_max"));
             }
             positive_length("pedestrians.group.spacing_m", g.spacing_m)?;
+        }
+        if let Some(r) = &p.replay {
+            length("pedestrians.replay.reactive_within_m", r.reactive_within_m)?;
         }
         for (i, a) in p.agent.iter().enumerate() {
             if let Some(v) = a.speed_mps {
@@ -641,6 +664,9 @@ impl Scenario {
 fn d_goal_slowdown() -> f64 {
     0.5
 }
+
+/// Most people one replayed episode holds (all who pass in it, not only at once).
+pub const MAX_REPLAYED: usize = 4096;
 
 /// Longest episode a scenario may ask for, s.
 pub const MAX_DURATION_S: f64 = 3600.0;

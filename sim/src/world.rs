@@ -82,8 +82,15 @@ impl World {
         sensor_rng.set_stream(1);
 
         let r = &scenario.robot;
-        let start = jitter(&mut rng, r.start, r.start_jitter_m);
-        let goal = jitter(&mut rng, r.goal, r.goal_jitter_m);
+        let replay =
+            scenario.pedestrians.replay.as_ref().and_then(|spec| Some((spec, spec.tracks.0.clone()?)));
+        // Replay: the recording's time at the episode's start; the robot across the scene.
+        let replay_start_s =
+            replay.as_ref().map(|(_, t)| t.episode_start_s(scenario.scenario.duration_s, &mut rng));
+        let (start, goal) = match &replay {
+            Some((spec, tracks)) if spec.robot_across => tracks.robot_route(&mut rng),
+            _ => (jitter(&mut rng, r.start, r.start_jitter_m), jitter(&mut rng, r.goal, r.goal_jitter_m)),
+        };
         let yaw = r.start_yaw_rad.unwrap_or_else(|| (goal - start).angle());
         let robot = RobotBody {
             pose: Pose2::new(start.x, start.y, yaw),
@@ -126,11 +133,15 @@ impl World {
         if let Some(g) = &p.group {
             placer.group(g, &mut rng, &mut peds, &mut speed);
         }
+        if let (Some((_, tracks)), Some(start_s)) = (&replay, replay_start_s) {
+            replayed_people(tracks, start_s, scenario.scenario.duration_s, p.radius_m, &mut peds);
+        }
 
         let map = StaticMap::new(&scenario.obstacles);
         let raster = MapRaster::new(&map, scenario.map.image_resolution_m, 8.0);
         let arrival = Arrival { on_goal: p.on_goal, goal_slowdown_m: p.goal_slowdown_m };
-        let crowd = Crowd::new(peds, p.model, p.orca.clone(), p.sfm.clone(), arrival);
+        let crowd = Crowd::new(peds, p.model, p.orca.clone(), p.sfm.clone(), arrival)
+            .with_reactive_replay(p.replay.as_ref().map_or(0.0, |r| r.reactive_within_m));
         Ok(Self {
             scenario: scenario.clone(),
             seed,
@@ -216,6 +227,37 @@ pub(crate) fn step_bodies(
     robot.step(cmd, dt_s);
 }
 
+/// Everyone whose track overlaps the episode (`start_s` to `start_s + duration_s` of the
+/// recording), appearing where and when their track begins.
+fn replayed_people(
+    tracks: &std::sync::Arc<crate::pedestrians::replay::ReplayTracks>,
+    start_s: f64,
+    duration_s: f64,
+    radius_m: f64,
+    peds: &mut Vec<Pedestrian>,
+) {
+    for (index, track) in tracks.tracks.iter().enumerate() {
+        let (first, last) = track.span_s();
+        if last <= start_s || first >= start_s + duration_s || peds.len() >= crate::scenario::MAX_REPLAYED {
+            continue;
+        }
+        let follow = crate::pedestrians::replay::Follow { tracks: tracks.clone(), index, start_s };
+        let appear_s = (first - start_s).max(0.0);
+        let here = follow.position_at(appear_s);
+        let speed = track.mean_speed_mps();
+        let mut p = new_pedestrian(
+            peds.len(),
+            vec![here, track.points[track.points.len() - 1].1],
+            radius_m,
+            speed,
+            appear_s,
+        );
+        p.velocity = (follow.position_at(appear_s + 0.1) - here) / 0.1;
+        p.replay = Some(follow);
+        peds.push(p);
+    }
+}
+
 pub(crate) fn new_pedestrian(
     index: usize,
     route: Vec<Vec2>,
@@ -234,5 +276,6 @@ pub(crate) fn new_pedestrian(
         appear_s,
         active: appear_s <= 0.0,
         arrived: false,
+        replay: None,
     }
 }

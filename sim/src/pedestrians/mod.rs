@@ -6,6 +6,7 @@
 
 pub mod linear_program;
 pub mod orca;
+pub mod replay;
 pub mod sfm;
 
 pub use orca::OrcaParams;
@@ -50,6 +51,8 @@ pub struct Pedestrian {
     pub active: bool,
     /// At its final goal (and staying there).
     pub arrived: bool,
+    /// Following a recorded track instead of the model (`None`: the model moves it).
+    pub replay: Option<replay::Follow>,
 }
 
 impl Pedestrian {
@@ -120,6 +123,8 @@ pub struct Crowd {
     orca: OrcaParams,
     sfm: SfmParams,
     arrival: Arrival,
+    /// Replayed people within this distance of a visible robot hand over to the model (0: never), m.
+    reactive_within_m: f64,
     next_velocity: Vec<Vec2>,
     neighbours: Vec<Neighbour>,
     obstacle_points: Vec<Vec2>,
@@ -141,6 +146,7 @@ impl Crowd {
             orca,
             sfm,
             arrival,
+            reactive_within_m: 0.0,
             next_velocity: Vec::new(),
             neighbours: Vec::new(),
             obstacle_points: Vec::new(),
@@ -148,11 +154,28 @@ impl Crowd {
         }
     }
 
+    /// Replayed people within `m` of a visible robot hand over to the model (reactive replay).
+    pub fn with_reactive_replay(mut self, m: f64) -> Self {
+        self.reactive_within_m = m;
+        self
+    }
+
     /// Advances every pedestrian by `dt_s`; `robot` is `Some` when pedestrians can see it.
     pub fn step(&mut self, robot: Option<Neighbour>, map: &StaticMap, time_s: f64, dt_s: f64) {
         for p in &mut self.pedestrians {
             if !p.active && time_s + 1e-9 >= p.appear_s {
                 p.active = true;
+            }
+            // Reactive replay: close to the robot, the model takes over towards the track's end.
+            if let (Some(r), Some(follow)) = (robot, &p.replay) {
+                if p.active && p.position.distance(r.position) < self.reactive_within_m {
+                    let track = follow.track();
+                    let end = track.points[track.points.len() - 1].1;
+                    p.preferred_speed_mps = track.mean_speed_mps().clamp(0.3, 2.0);
+                    p.route = vec![p.position, end];
+                    p.next_waypoint = 1;
+                    p.replay = None;
+                }
             }
         }
         self.next_velocity.clear();
@@ -164,6 +187,11 @@ impl Crowd {
             let me = &self.pedestrians[i];
             if !me.active {
                 self.next_velocity.push(Vec2::ZERO);
+                continue;
+            }
+            if let Some(follow) = &me.replay {
+                // Exactly where the recording has them at the end of the step.
+                self.next_velocity.push((follow.position_at(time_s + dt_s) - me.position) / dt_s);
                 continue;
             }
             self.neighbours.clear();
@@ -212,6 +240,14 @@ impl Crowd {
             }
             p.velocity = *v;
             p.position += *v * dt_s;
+            if let Some(follow) = &p.replay {
+                if follow.ended(time_s + dt_s) {
+                    // Their track ends: they leave the scene for good.
+                    p.active = false;
+                    p.appear_s = f64::INFINITY;
+                }
+                continue;
+            }
             p.advance_route(self.arrival.on_goal);
         }
     }
