@@ -8,6 +8,7 @@ pub mod bench;
 pub mod bench_forecast;
 pub mod bench_pipeline;
 pub mod bench_planners;
+pub mod bench_sim;
 pub mod eval;
 pub mod forecast_eval;
 pub mod interrupt;

@@ -39,6 +39,10 @@ pub struct BenchArgs {
     /// with 5 and 20 people as obstacles (teb's parameters from `--teb-pipeline`).
     #[arg(long)]
     pub planners: bool,
+    /// Instead: the simulator alone — the crowd step (ORCA and SFM, in a room of four walls)
+    /// and the whole step with an observation, at each `--pedestrians` size (`--ticks` steps).
+    #[arg(long)]
+    pub sim: bool,
     /// Pipeline whose kinematic table configures teb for `--planners`.
     #[arg(long, default_value = "configs/pipelines/teb.toml")]
     pub teb_pipeline: std::path::PathBuf,
@@ -52,6 +56,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
             print!("{}", socnav_cli::bench::hops_to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if a.sim {
+        let rows = socnav_cli::bench_sim::run(&a.pedestrians, a.ticks)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&rows)?);
+        } else {
+            print!("{}", socnav_cli::bench_sim::to_text(&rows));
         }
         return Ok(ExitCode::SUCCESS);
     }
