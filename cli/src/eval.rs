@@ -107,9 +107,19 @@ pub fn evaluate(
     seed: u64,
     progress: bool,
 ) -> Result<Vec<EpisodeRow>, RunError> {
+    let jobs = episode_jobs(suite, episodes, seed)?;
+    evaluate_jobs(pipeline, suite, &jobs, progress)
+}
+
+/// Runs `pipeline` on the episodes `jobs` (scenario index into `suite`, seed), in that order.
+pub fn evaluate_jobs(
+    pipeline: &PipelineConfig,
+    suite: &Suite,
+    jobs: &[(usize, u64)],
+    progress: bool,
+) -> Result<Vec<EpisodeRow>, RunError> {
     let registry = builtin_registry();
     Executor::from_config(pipeline, &registry)?; // report configuration errors before forking work
-    let jobs = episode_jobs(suite, episodes, seed)?;
     let bar = if progress {
         indicatif::ProgressBar::new(jobs.len() as u64)
     } else {

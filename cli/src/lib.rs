@@ -14,6 +14,8 @@ pub mod forecast_eval;
 pub mod interrupt;
 pub mod perception_eval;
 pub mod report;
+pub mod shard;
+pub mod sharded_runs;
 pub mod threads;
 
 use std::path::Path;

@@ -54,6 +54,8 @@ enum Command {
     ForecastEval(commands::forecast_eval::ForecastEvalArgs),
     /// Write demonstrations for the CNP trainer: the synthetic bars task or ETH/UCY walkers.
     Demos(commands::demos::DemosArgs),
+    /// Join the shards of a sharded eval or ablate run into the unsharded run's files.
+    Merge(commands::merge::MergeArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -79,6 +81,7 @@ fn main() -> std::process::ExitCode {
         Command::PerceptionEval(a) => commands::perception_eval::run(a),
         Command::ForecastEval(a) => commands::forecast_eval::run(a),
         Command::Demos(a) => commands::demos::run(a),
+        Command::Merge(a) => commands::merge::run(a),
     };
     match result {
         Ok(code) => code,

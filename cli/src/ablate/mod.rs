@@ -32,7 +32,7 @@ mod chart;
 mod experiment;
 mod outputs;
 
-pub use experiment::{Experiment, Variant};
+pub use experiment::{fnv1a64, Experiment, Variant};
 pub use outputs::{write_all, VariantResult};
 
 use crate::eval::{evaluate, summarize};

@@ -19,11 +19,28 @@ pub struct AblateArgs {
     /// on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only the I-th of N balanced slices of the episodes (`--shard 0/8`), writing
+    /// `OUT/shards/I.csv` and `I.json`; `socnav merge OUT` joins them.
+    #[arg(long)]
+    pub shard: Option<socnav_cli::shard::Shard>,
 }
 
 /// Runs `socnav ablate`.
 pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
     socnav_cli::threads::set_worker_threads(a.threads)?;
+    if let Some(shard) = a.shard {
+        socnav_cli::interrupt::install();
+        let files = socnav_cli::sharded_runs::ablate_shard(
+            &a.experiment,
+            shard,
+            &a.out,
+            std::io::stderr().is_terminal(),
+        )?;
+        for p in &files {
+            println!("wrote {}", p.display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let exp = Experiment::load(&a.experiment)?;
     eprintln!(
         "{}: {} variants × {} scenarios on suite {}",

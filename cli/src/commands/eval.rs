@@ -32,11 +32,32 @@ pub struct EvalArgs {
     /// on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only the I-th of N balanced slices of the episodes (`--shard 0/8`), writing
+    /// `OUT/shards/I.csv` and `I.json`; `socnav merge OUT` joins them.
+    #[arg(long)]
+    pub shard: Option<socnav_cli::shard::Shard>,
 }
 
 /// Runs `socnav eval`.
 pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     socnav_cli::threads::set_worker_threads(a.threads)?;
+    if let Some(shard) = a.shard {
+        socnav_cli::interrupt::install();
+        let progress = !a.json && std::io::stderr().is_terminal();
+        let files = socnav_cli::sharded_runs::eval_shard(
+            &a.pipeline,
+            &a.suite,
+            a.episodes,
+            a.seed,
+            shard,
+            &a.out,
+            progress,
+        )?;
+        for p in &files {
+            println!("wrote {}", p.display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let suite = Suite::load(&a.suite)?;
     socnav_cli::interrupt::install();

@@ -7,6 +7,7 @@ pub mod demos;
 pub mod eval;
 pub mod forecast_eval;
 pub mod launch;
+pub mod merge;
 pub mod node;
 pub mod perception_eval;
 pub mod plugins;

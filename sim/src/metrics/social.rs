@@ -205,6 +205,38 @@ impl SocialMetrics {
         ]
     }
 
+    /// The metrics from their values in [`Self::NAMES`] order (the inverse of [`Self::values`]:
+    /// a saved row read back).
+    pub fn from_values(v: [f64; 25]) -> Self {
+        Self {
+            success: v[0],
+            human_collision: v[1],
+            obstacle_collision: v[2],
+            timeout: v[3],
+            time_to_goal_s: v[4],
+            path_length_m: v[5],
+            path_length_ratio: v[6],
+            spl: v[7],
+            mean_speed_mps: v[8],
+            max_speed_mps: v[9],
+            mean_accel_mps2: v[10],
+            max_accel_mps2: v[11],
+            mean_jerk_mps3: v[12],
+            max_jerk_mps3: v[13],
+            min_dist_to_human_m: v[14],
+            intimate_space_pct: v[15],
+            personal_space_pct: v[16],
+            min_ttc_s: v[17],
+            path_irregularity_rad: v[18],
+            stalled_time_s: v[19],
+            social_work: v[20],
+            ped_deceleration_mps2: v[21],
+            angular_jerk_rad_s3: v[22],
+            early_deviation_m: v[23],
+            maneuver_lead_s: v[24],
+        }
+    }
+
     /// Computes every metric of `rec`.
     pub fn compute(rec: &Recording) -> Self {
         let h = &rec.header;

@@ -167,6 +167,10 @@ fn collisions_and_path_ratio() {
     // It reached the goal at t = 3, but collided: navigation time counts successes only.
     assert!(m.time_to_goal_s.is_nan(), "{}", m.time_to_goal_s);
     assert_eq!(SocialMetrics::NAMES.len(), m.values().len());
+    assert_eq!(
+        SocialMetrics::from_values(m.values()).values().map(f64::to_bits),
+        m.values().map(f64::to_bits)
+    );
 }
 
 /// Robot from (0,0) to (8,0) at 1 m/s; a person walks at it from (8, 0) at 1 m/s, so the time
