@@ -16,6 +16,7 @@ pub mod perception_eval;
 pub mod report;
 pub mod shard;
 pub mod sharded_runs;
+pub mod slurm;
 pub mod threads;
 
 use std::path::Path;

@@ -56,6 +56,8 @@ enum Command {
     Demos(commands::demos::DemosArgs),
     /// Join the shards of a sharded eval or ablate run into the unsharded run's files.
     Merge(commands::merge::MergeArgs),
+    /// An ablation as a SLURM job array (one task per shard) and a merge job after it.
+    Slurm(commands::slurm::SlurmArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -82,6 +84,7 @@ fn main() -> std::process::ExitCode {
         Command::ForecastEval(a) => commands::forecast_eval::run(a),
         Command::Demos(a) => commands::demos::run(a),
         Command::Merge(a) => commands::merge::run(a),
+        Command::Slurm(a) => commands::slurm::run(a),
     };
     match result {
         Ok(code) => code,

@@ -4,7 +4,9 @@
 //!   circle crossing: prints the metrics, writes `out/demo/circle_crossing.{svg,png,jsonl}`.
 //! - `cargo xtask test`: every check CI runs — `cargo fmt --check`, `cargo clippy
 //!   --workspace --all-targets -D warnings` (and both on the standalone third-party plugin
-//!   example), then every test of the workspace (which builds and loads plugin libraries).
+//!   example), then every test of the workspace (which builds and loads plugin libraries), with
+//!   a one-node SLURM cluster (`scripts/slurm-local.sh up`, installed when missing) running for
+//!   the sweep test and stopped after.
 //!
 //! - `cargo xtask venv`: the Python venv `.venv` (training requirements, and the ONNX Runtime
 //!   library the learned plugins load); `test` does this first.
@@ -362,7 +364,24 @@ fn test(extra: &[String]) -> Result<()> {
             .current_dir("training")
             .args(["-m", "unittest", "discover", "-s", "tests", "-t", "."]),
     )?;
-    step("cargo test --workspace", cargo().args(["test", "--workspace"]).args(extra))?;
+    // The SLURM sweep test runs on a real one-node cluster, started here and stopped after.
+    step(
+        "scripts/slurm-local.sh up (a one-node SLURM cluster for the sweep test)",
+        Command::new("scripts/slurm-local.sh").arg("up"),
+    )?;
+    let slurm_conf =
+        std::env::var("SOCNAV_SLURM_DIR").unwrap_or_else(|_| "/tmp/socnav-slurm".into()) + "/slurm.conf";
+    let tests = step(
+        "cargo test --workspace",
+        cargo()
+            .args(["test", "--workspace"])
+            .args(extra)
+            .env("SLURM_CONF", &slurm_conf)
+            .env("SOCNAV_REQUIRE_SLURM", "1"),
+    );
+    let stopped = step("scripts/slurm-local.sh down", Command::new("scripts/slurm-local.sh").arg("down"));
+    tests?;
+    stopped?;
     eprintln!("==> all checks passed");
     Ok(())
 }

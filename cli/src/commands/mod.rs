@@ -14,3 +14,4 @@ pub mod plugins;
 pub mod render;
 pub mod run;
 pub mod sim_node;
+pub mod slurm;
