@@ -194,7 +194,22 @@ impl Recording {
         let last = frames.last().ok_or_else(|| err(2, "no frames after the header".into()))?;
         let to_goal_m = (last.robot.x - header.goal[0]).hypot(last.robot.y - header.goal[1]);
         let ran_to_the_end = last.t_s >= header.duration_s - header.dt_s / 2.0;
-        if !ran_to_the_end && to_goal_m > header.goal_tolerance_m {
+        // With `terminate_on_collision` an episode also ends at its first collision.
+        let ended_by_collision = header.scoring.terminate_on_collision && {
+            let map = crate::map::StaticMap::new(&header.obstacles);
+            let previous = frames.len().checked_sub(2).map(|k| &frames[k]);
+            let mut people = Vec::new();
+            let wall = crate::scoring::contacts(
+                header.scoring.collision,
+                &map,
+                header.robot_radius_m,
+                previous,
+                last,
+                &mut people,
+            );
+            wall || !people.is_empty()
+        };
+        if !ran_to_the_end && !ended_by_collision && to_goal_m > header.goal_tolerance_m {
             return Err(err(
                 last_line,
                 format!(
