@@ -12,6 +12,7 @@ pub mod bench_sim;
 pub mod eval;
 pub mod forecast_eval;
 pub mod interrupt;
+pub mod mcap_recording;
 pub mod perception_eval;
 pub mod report;
 pub mod shard;

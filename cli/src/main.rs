@@ -56,6 +56,8 @@ enum Command {
     Demos(commands::demos::DemosArgs),
     /// Join the shards of a sharded eval or ablate run into the unsharded run's files.
     Merge(commands::merge::MergeArgs),
+    /// Convert a recording between MCAP and JSON Lines (by extension).
+    Convert(commands::convert::ConvertArgs),
     /// An ablation as a SLURM job array (one task per shard) and a merge job after it.
     Slurm(commands::slurm::SlurmArgs),
 }
@@ -85,6 +87,7 @@ fn main() -> std::process::ExitCode {
         Command::Demos(a) => commands::demos::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::Slurm(a) => commands::slurm::run(a),
+        Command::Convert(a) => commands::convert::run(a),
     };
     match result {
         Ok(code) => code,

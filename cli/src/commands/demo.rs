@@ -24,6 +24,6 @@ pub struct DemoArgs {
 pub fn run(a: DemoArgs) -> anyhow::Result<ExitCode> {
     let outcome = socnav_cli::run_default(a.seed)?;
     let pictures = [a.out.join("circle_crossing.svg"), a.out.join("circle_crossing.png")];
-    super::run::finish(&outcome, Some(&a.out.join("circle_crossing.jsonl")), &pictures, a.json)?;
+    super::run::finish(&outcome, Some(&a.out.join("circle_crossing.jsonl")), &[], &pictures, a.json)?;
     Ok(ExitCode::SUCCESS)
 }

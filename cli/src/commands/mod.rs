@@ -2,6 +2,7 @@
 
 pub mod ablate;
 pub mod bench;
+pub mod convert;
 pub mod demo;
 pub mod demos;
 pub mod eval;

@@ -7,12 +7,11 @@ use std::process::ExitCode;
 use clap::Args;
 use socnav_sim::picture::write_picture;
 use socnav_sim::replay::write_gif;
-use socnav_sim::Recording;
 
 /// Arguments of `socnav render`.
 #[derive(Args)]
 pub struct RenderArgs {
-    /// A recording written by `--record` (JSON Lines).
+    /// A recording written by `--record` (`.mcap`, or JSON Lines).
     pub recording: PathBuf,
     /// Output: `.svg` or `.png` for a picture, `.gif` for an animated replay.
     #[arg(long)]
@@ -30,7 +29,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<ExitCode> {
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= MAX_FPS) {
         anyhow::bail!("--fps must be in (0, {MAX_FPS}], got {}", a.fps);
     }
-    let rec = Recording::read_jsonl(&a.recording)?;
+    let rec = socnav_cli::mcap_recording::read_any(&a.recording)?;
     let ext = a.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if ext.as_deref() == Some("gif") {
         let frames = write_gif(&rec, &a.out, a.fps)?;

@@ -20,7 +20,8 @@ pub struct RunArgs {
     /// Seed of the scenario's randomisation.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Write the episode recording (JSON Lines) here.
+    /// Write the episode recording here: `.mcap` for MCAP (Foxglove's schemas; see
+    /// docs/RECORDINGS.md), anything else for socnav's JSON Lines.
     #[arg(long)]
     pub record: Option<PathBuf>,
     /// Write a top-down picture here (.svg or .png).
@@ -32,16 +33,22 @@ pub struct RunArgs {
 }
 
 /// Writes the optional outputs and prints the report.
+/// `sources` (the pipeline and scenario files) are attached to an MCAP recording.
 pub fn finish(
     outcome: &EpisodeOutcome,
     record: Option<&PathBuf>,
+    sources: &[&std::path::Path],
     pictures: &[PathBuf],
     json: bool,
 ) -> anyhow::Result<()> {
     if let Some(path) = record {
-        outcome
-            .recording
-            .write_jsonl(path)
+        let attachments: Vec<(String, String)> = sources
+            .iter()
+            .filter_map(|p| {
+                Some((p.file_name()?.to_string_lossy().into_owned(), std::fs::read_to_string(p).ok()?))
+            })
+            .collect();
+        socnav_cli::mcap_recording::write_any(&outcome.recording, &attachments, path)
             .with_context(|| format!("writing the recording {}", path.display()))?;
     }
     let report = RunReport::new(outcome);
@@ -67,6 +74,6 @@ pub fn finish(
 pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let outcome = socnav_cli::run_files(&a.pipeline, &a.scenario, a.seed)?;
     let pictures: Vec<PathBuf> = a.picture.into_iter().collect();
-    finish(&outcome, a.record.as_ref(), &pictures, a.json)?;
+    finish(&outcome, a.record.as_ref(), &[&a.pipeline, &a.scenario], &pictures, a.json)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -76,6 +76,6 @@ pub fn run(args: SimNodeArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let pictures: Vec<_> = a.picture.iter().cloned().collect();
-    super::run::finish(&outcome, a.record.as_ref(), &pictures, a.json)?;
+    super::run::finish(&outcome, a.record.as_ref(), &[&a.pipeline, &a.scenario], &pictures, a.json)?;
     Ok(ExitCode::SUCCESS)
 }

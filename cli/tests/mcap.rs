@@ -1,0 +1,77 @@
+//! `--record episode.mcap`: an MCAP file with Foxglove's schema names, read back with the `mcap`
+//! crate; `socnav convert` both ways gives the JSON Lines recording byte for byte; `socnav
+//! render` reads MCAP; a file that is not MCAP is a clear error.
+
+mod common;
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use common::{socnav, temp_dir};
+
+fn ok(args: &[&str]) {
+    let out = socnav().args(args).output().unwrap();
+    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly() {
+    let dir = temp_dir("mcap", "record");
+    let (mcap, jsonl) = (dir.join("doorway.mcap"), dir.join("doorway.jsonl"));
+    let run = |record: &std::path::Path| {
+        ok(&[
+            "run",
+            "configs/pipelines/default.toml",
+            "--scenario",
+            "configs/scenarios/doorway.toml",
+            "--seed",
+            "2",
+            "--record",
+            record.to_str().unwrap(),
+        ])
+    };
+    run(&mcap);
+    run(&jsonl);
+    let bytes = std::fs::read(&mcap).unwrap();
+    let mut per_topic: BTreeMap<String, (String, usize)> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+        assert_eq!(m.channel.message_encoding, "json");
+        serde_json::from_slice::<serde_json::Value>(&m.data).expect("every message is JSON");
+        per_topic.entry(m.channel.topic.clone()).or_insert((schema, 0)).1 += 1;
+    }
+    let frames = std::fs::read_to_string(&jsonl).unwrap().lines().count() - 1;
+    assert_eq!(per_topic["/scene"], ("foxglove.SceneUpdate".into(), frames));
+    assert_eq!(per_topic["/tf"], ("foxglove.FrameTransforms".into(), frames));
+    assert_eq!(per_topic["/robot/path"].0, "foxglove.PosesInFrame");
+    assert_eq!(per_topic["/socnav/frame"].1, frames);
+    assert_eq!(per_topic["/metrics"].1, frames + 1, "a tick row per frame and the episode's at the end");
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    let names: BTreeSet<String> = summary.attachment_indexes.iter().map(|a| a.name.clone()).collect();
+    assert_eq!(names, ["default.toml", "doorway.toml"].map(String::from).into());
+    let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
+    assert_eq!(meta.metadata["seed"], "2");
+    assert_eq!(meta.metadata["scenario"], "doorway");
+
+    // MCAP → JSON Lines is the JSON Lines recording, byte for byte; and back again.
+    let (back, again) = (dir.join("back.jsonl"), dir.join("again.mcap"));
+    ok(&["convert", mcap.to_str().unwrap(), back.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&back).unwrap(), std::fs::read(&jsonl).unwrap());
+    ok(&["convert", back.to_str().unwrap(), again.to_str().unwrap()]);
+    let twice = dir.join("twice.jsonl");
+    ok(&["convert", again.to_str().unwrap(), twice.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&twice).unwrap(), std::fs::read(&jsonl).unwrap());
+
+    let png = dir.join("doorway.png");
+    ok(&["render", mcap.to_str().unwrap(), "--out", png.to_str().unwrap()]);
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+
+    // Not an MCAP file: an error naming it, no panic.
+    let fake = dir.join("fake.mcap");
+    std::fs::copy(&jsonl, &fake).unwrap();
+    let out =
+        socnav().args(["render", fake.to_str().unwrap(), "--out", png.to_str().unwrap()]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("fake.mcap") && err.contains("not an MCAP file"), "{err}");
+}
