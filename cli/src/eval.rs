@@ -118,6 +118,21 @@ pub fn evaluate_jobs(
     jobs: &[(usize, u64)],
     progress: bool,
 ) -> Result<Vec<EpisodeRow>, RunError> {
+    evaluate_recorded(pipeline, suite, jobs, progress, None)
+}
+
+/// [`evaluate_jobs`], writing each episode's recording as `record_dir/<scenario>_seed<seed>.mcap`
+/// when `record_dir` is given.
+pub fn evaluate_recorded(
+    pipeline: &PipelineConfig,
+    suite: &Suite,
+    jobs: &[(usize, u64)],
+    progress: bool,
+    record_dir: Option<&Path>,
+) -> Result<Vec<EpisodeRow>, RunError> {
+    if let Some(dir) = record_dir {
+        std::fs::create_dir_all(dir).map_err(|e| RunError::Arguments(format!("{}: {e}", dir.display())))?;
+    }
     let registry = builtin_registry();
     Executor::from_config(pipeline, &registry)?; // report configuration errors before forking work
     let bar = if progress {
@@ -143,6 +158,11 @@ pub fn evaluate_jobs(
                 }
                 let scenario = &suite.scenarios[i].0;
                 let o = run_episode(scenario, exec, EpisodeOptions { seed: s })?;
+                if let Some(dir) = record_dir {
+                    let file = dir.join(format!("{}_seed{s}.mcap", scenario.scenario.name));
+                    crate::mcap_recording::write_mcap(&o.recording, &[], &file)
+                        .map_err(|e| RunError::Arguments(e.to_string()))?;
+                }
                 bar.inc(1);
                 Ok(Some(EpisodeRow {
                     scenario: scenario.scenario.name.clone(),

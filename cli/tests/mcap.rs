@@ -75,3 +75,33 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("fake.mcap") && err.contains("not an MCAP file"), "{err}");
 }
+
+#[test]
+fn eval_record_dir_writes_one_mcap_per_episode_named_by_scenario_and_seed() {
+    let dir = temp_dir("mcap", "eval");
+    let records = dir.join("records");
+    ok(&[
+        "eval",
+        "configs/pipelines/default.toml",
+        "--suite",
+        "configs/suites/default.toml",
+        "--episodes",
+        "2",
+        "--seed",
+        "7",
+        "--out",
+        dir.join("eval").to_str().unwrap(),
+        "--record-dir",
+        records.to_str().unwrap(),
+        "--json",
+    ]);
+    let mut names: Vec<String> = std::fs::read_dir(&records)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 8, "{names:?}");
+    assert!(names.contains(&"doorway_seed8.mcap".to_owned()), "{names:?}");
+    let png = dir.join("d.png");
+    ok(&["render", records.join("doorway_seed8.mcap").to_str().unwrap(), "--out", png.to_str().unwrap()]);
+}

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use socnav_cli::eval::{evaluate, summarize, write_outputs, Suite};
+use socnav_cli::eval::{evaluate_recorded, summarize, write_outputs, Suite};
 use socnav_core::PipelineConfig;
 
 /// Arguments of `socnav eval`.
@@ -36,6 +36,9 @@ pub struct EvalArgs {
     /// `OUT/shards/I.csv` and `I.json`; `socnav merge OUT` joins them.
     #[arg(long)]
     pub shard: Option<socnav_cli::shard::Shard>,
+    /// Write every episode's recording as MCAP into this folder (`<scenario>_seed<seed>.mcap`).
+    #[arg(long)]
+    pub record_dir: Option<PathBuf>,
 }
 
 /// Runs `socnav eval`.
@@ -61,7 +64,9 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let suite = Suite::load(&a.suite)?;
     socnav_cli::interrupt::install();
-    let rows = evaluate(&cfg, &suite, a.episodes, a.seed, !a.json && std::io::stderr().is_terminal())?;
+    let jobs = socnav_cli::eval::episode_jobs(&suite, a.episodes, a.seed)?;
+    let progress = !a.json && std::io::stderr().is_terminal();
+    let rows = evaluate_recorded(&cfg, &suite, &jobs, progress, a.record_dir.as_deref())?;
     if rows.is_empty() {
         anyhow::bail!("interrupted before any episode finished; nothing written");
     }
