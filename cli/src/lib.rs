@@ -11,6 +11,7 @@ pub mod bench_planners;
 pub mod bench_sim;
 pub mod eval;
 pub mod forecast_eval;
+pub mod git;
 pub mod interrupt;
 pub mod mcap_recording;
 pub mod perception_eval;

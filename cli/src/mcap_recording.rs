@@ -82,7 +82,7 @@ fn schema(name: &str) -> Value {
 }
 
 fn stamp(t_s: f64) -> Value {
-    let ns = (t_s.max(0.0) * 1e9).round() as u64;
+    let ns = ns(t_s);
     json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
 }
 
@@ -279,7 +279,7 @@ pub fn write_mcap(rec: &Recording, attachments: &[(String, String)], path: &Path
         ("seed".to_owned(), h.seed.to_string()),
         ("scenario".to_owned(), h.scenario.clone()),
         ("pipeline".to_owned(), h.pipeline.clone()),
-        ("git_commit".to_owned(), crate::shard::git_commit()),
+        ("git_commit".to_owned(), crate::git::commit()),
         ("format".to_owned(), h.format.clone()),
     ]);
     w.write_metadata(&mcap::records::Metadata { name: "socnav".into(), metadata })

@@ -155,16 +155,6 @@ pub fn host_name() -> String {
         .unwrap_or_else(|_| "unknown".into())
 }
 
-/// The current commit, or `unknown`.
-pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map_or_else(|| "unknown".into(), |o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
-}
-
 /// One saved episode and the variant it belongs to (`None` in an `eval` run).
 pub type SavedEpisode = (Option<String>, EpisodeRow);
 

@@ -10,7 +10,7 @@ use socnav_core::PipelineConfig;
 use crate::ablate::{write_all, Experiment, VariantResult};
 use crate::eval::{episode_jobs, episodes_csv, evaluate_jobs, summarize, write_outputs, EpisodeRow, Suite};
 use crate::shard::{
-    assign, episode_cost, files_hash, git_commit, host_name, read_shards, write_shard, Shard, ShardManifest,
+    assign, episode_cost, files_hash, host_name, read_shards, write_shard, SavedEpisode, Shard, ShardManifest,
 };
 use crate::RunError;
 
@@ -72,7 +72,7 @@ pub fn eval_shard(
         jobs: rows.len(),
         total_jobs: jobs.len(),
         out: out.to_owned(),
-        git_commit: git_commit(),
+        git_commit: crate::git::commit(),
         host: host_name(),
         unix_time_s: now_s(),
     };
@@ -128,13 +128,41 @@ pub fn ablate_shard(
         jobs: done,
         total_jobs: jobs.len(),
         out: out.to_owned(),
-        git_commit: git_commit(),
+        git_commit: crate::git::commit(),
         host: host_name(),
         unix_time_s: now_s(),
     };
     let refs: Vec<(Option<&str>, &[EpisodeRow])> =
         groups.iter().map(|(n, rows)| (Some(n.as_str()), rows.as_slice())).collect();
     write_shard(out, &manifest, &episodes_csv(&refs)).map_err(output_error(out))
+}
+
+/// `rows` sorted into the unsharded run's order, given each of its episodes' (variant,
+/// scenario, seed) in that order; a row that is not one of them is an error.
+fn in_run_order(
+    out: &Path,
+    rows: Vec<SavedEpisode>,
+    run: impl Iterator<Item = (Option<String>, String, u64)>,
+) -> Result<Vec<SavedEpisode>, RunError> {
+    let position: HashMap<_, usize> = run.enumerate().map(|(k, key)| (key, k)).collect();
+    let mut placed = rows
+        .into_iter()
+        .map(|row| {
+            let key = (row.0.clone(), row.1.scenario.clone(), row.1.seed);
+            let k = position.get(&key).copied().ok_or_else(|| {
+                RunError::Arguments(format!(
+                    "{}: episode {:?} {} seed {} is not one of this run's",
+                    out.display(),
+                    key.0,
+                    key.1,
+                    key.2
+                ))
+            })?;
+            Ok((k, row))
+        })
+        .collect::<Result<Vec<_>, RunError>>()?;
+    placed.sort_by_key(|(k, _)| *k);
+    Ok(placed.into_iter().map(|(_, row)| row).collect())
 }
 
 /// `socnav merge DIR`: checks the shards and writes the unsharded run's files; returns them.
@@ -146,18 +174,6 @@ pub fn merge(out: &Path) -> Result<Vec<PathBuf>, RunError> {
             what.display()
         ))
     };
-    // Positions in the unsharded run, to put the episodes back in its order.
-    let position = |key: &HashMap<(Option<String>, String, u64), usize>, row: &crate::shard::SavedEpisode| {
-        key.get(&(row.0.clone(), row.1.scenario.clone(), row.1.seed)).copied().ok_or_else(|| {
-            RunError::Arguments(format!(
-                "{}: episode {:?} {} seed {} is not one of this run's",
-                out.display(),
-                row.0,
-                row.1.scenario,
-                row.1.seed
-            ))
-        })
-    };
     match m.kind.as_str() {
         "eval" => {
             let suite_file = m.suite_file.clone().unwrap_or_default();
@@ -167,17 +183,8 @@ pub fn merge(out: &Path) -> Result<Vec<PathBuf>, RunError> {
             let cfg = PipelineConfig::load(&m.source_file)?;
             let suite = Suite::load(&suite_file)?;
             let jobs = episode_jobs(&suite, m.episodes, m.seed)?;
-            let key: HashMap<_, _> = jobs
-                .iter()
-                .enumerate()
-                .map(|(k, (i, s))| ((None, suite.scenarios[*i].0.scenario.name.clone(), *s), k))
-                .collect();
-            let mut placed = rows
-                .iter()
-                .map(|r| Ok((position(&key, r)?, r.1.clone())))
-                .collect::<Result<Vec<_>, RunError>>()?;
-            placed.sort_by_key(|(k, _)| *k);
-            let rows: Vec<EpisodeRow> = placed.into_iter().map(|(_, r)| r).collect();
+            let keys = jobs.iter().map(|(i, s)| (None, suite.scenarios[*i].0.scenario.name.clone(), *s));
+            let rows: Vec<EpisodeRow> = in_run_order(out, rows, keys)?.into_iter().map(|(_, r)| r).collect();
             write_outputs(out, &cfg.pipeline.name, &suite.name, &rows).map_err(output_error(out))
         }
         "ablate" => {
@@ -186,33 +193,18 @@ pub fn merge(out: &Path) -> Result<Vec<PathBuf>, RunError> {
                 return Err(changed(&m.source_file));
             }
             let jobs = ablation_jobs(&exp)?;
-            let key: HashMap<_, _> = jobs
-                .iter()
-                .enumerate()
-                .map(|(k, (v, i, s))| {
-                    (
-                        (
-                            Some(exp.variants[*v].name.clone()),
-                            exp.suite.scenarios[*i].0.scenario.name.clone(),
-                            *s,
-                        ),
-                        k,
-                    )
-                })
-                .collect();
-            let mut placed = rows
-                .iter()
-                .map(|r| Ok((position(&key, r)?, r.clone())))
-                .collect::<Result<Vec<_>, RunError>>()?;
-            placed.sort_by_key(|(k, _)| *k);
+            let keys = jobs.iter().map(|(v, i, s)| {
+                (Some(exp.variants[*v].name.clone()), exp.suite.scenarios[*i].0.scenario.name.clone(), *s)
+            });
+            let placed = in_run_order(out, rows, keys)?;
             let results: Vec<VariantResult> = exp
                 .variants
                 .iter()
                 .map(|v| {
                     let rows: Vec<EpisodeRow> = placed
                         .iter()
-                        .filter(|(_, r)| r.0.as_deref() == Some(v.name.as_str()))
-                        .map(|(_, r)| r.1.clone())
+                        .filter(|(variant, _)| variant.as_deref() == Some(v.name.as_str()))
+                        .map(|(_, r)| r.clone())
                         .collect();
                     let summary = summarize(&rows);
                     VariantResult { name: v.name.clone(), config_hash: v.config_hash(), rows, summary }

@@ -81,11 +81,6 @@ fn table(exp: &Experiment, results: &[VariantResult]) -> String {
     md
 }
 
-fn git(args: &[&str]) -> Option<String> {
-    let out = std::process::Command::new("git").args(args).output().ok()?;
-    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_owned())
-}
-
 /// Writes everything into `dir`; returns the files written.
 pub fn write_all(dir: &Path, exp: &Experiment, results: &[VariantResult]) -> std::io::Result<Vec<PathBuf>> {
     let charts = dir.join("charts");
@@ -121,8 +116,8 @@ pub fn write_all(dir: &Path, exp: &Experiment, results: &[VariantResult]) -> std
             "config_hash": v.config_hash(),
             "config": v.config_text(),
         })).collect::<Vec<_>>(),
-        "git_commit": git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into()),
-        "git_dirty": git(&["status", "--porcelain"]).map(|s| !s.is_empty()),
+        "git_commit": crate::git::commit(),
+        "git_dirty": crate::git::git(&["status", "--porcelain"]).map(|s| !s.is_empty()),
         "socnav_version": env!("CARGO_PKG_VERSION"),
         "rerun": format!("socnav ablate {} --out {}", exp.path.display(), dir.display()),
         "hash": "FNV-1a 64 of the text",

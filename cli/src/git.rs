@@ -1,0 +1,12 @@
+//! The repository's state for manifests: `git` run where socnav runs.
+
+/// `git ARGS`' trimmed output, or `None` when git is missing or fails.
+pub fn git(args: &[&str]) -> Option<String> {
+    let out = std::process::Command::new("git").args(args).output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_owned())
+}
+
+/// The current commit, or `unknown`.
+pub fn commit() -> String {
+    git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into())
+}
