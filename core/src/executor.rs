@@ -46,6 +46,20 @@ impl Pipeline {
     }
 }
 
+impl Pipeline {
+    /// Resets every stage for a new episode, containing panics: the first stage that
+    /// panicked, if any (its state is then unknown).
+    pub fn reset(&mut self) -> Option<StageFault> {
+        let faults = [
+            contain(StageKind::Perception, || self.perception.reset()),
+            contain(StageKind::Forecaster, || self.forecaster.reset()),
+            contain(StageKind::Social, || self.social.reset()),
+            contain(StageKind::Kinematic, || self.kinematic.reset()),
+        ];
+        faults.into_iter().flatten().next()
+    }
+}
+
 /// Executor-owned outputs of each stage, reused every tick.
 #[derive(Clone, Debug, Default)]
 pub struct Slots {
@@ -175,14 +189,7 @@ impl Executor {
     /// panics in `reset` is contained like a panic in a tick: the first such fault is kept and
     /// every tick reports it (zero velocity) until a later reset succeeds.
     pub fn reset(&mut self) {
-        let p = &mut self.pipeline;
-        let faults = [
-            contain(StageKind::Perception, || p.perception.reset()),
-            contain(StageKind::Forecaster, || p.forecaster.reset()),
-            contain(StageKind::Social, || p.social.reset()),
-            contain(StageKind::Kinematic, || p.kinematic.reset()),
-        ];
-        self.reset_fault = faults.into_iter().flatten().next();
+        self.reset_fault = self.pipeline.reset();
         *self.slots = Slots::default();
         self.timings = [StageTiming::default(); 4];
     }

@@ -1,5 +1,5 @@
-//! Runs one episode: a pipeline [`Executor`] driving the robot of a [`World`] until the goal
-//! is reached or time runs out, recording every step.
+//! Runs one episode: a pipeline [`Executor`] driving the robot of an [`EpisodeStepper`] until
+//! the goal is reached or time runs out, recording every step.
 //!
 //! The pipeline ticks every `round(period / dt)` simulation steps (at least every step); a
 //! stage fault stops the robot for that tick and is recorded, the episode goes on. It ends at
@@ -9,12 +9,11 @@
 use socnav_core::executor::{Controller, StageTiming};
 use socnav_core::{Executor, Observation, VelocityCmd};
 
-use crate::map::StaticMap;
 use crate::metrics::EpisodeMetrics;
-use crate::recording::{Frame, PedestrianFrame, Recording, RecordingHeader, RobotFrame, FORMAT};
+use crate::recording::Recording;
 use crate::scenario::Scenario;
-use crate::scoring::contacts;
-use crate::world::{SpawnError, World};
+use crate::stepper::EpisodeStepper;
+use crate::world::SpawnError;
 
 /// What to run.
 #[derive(Clone, Copy, Debug, Default)]
@@ -76,38 +75,6 @@ pub fn steps_per_tick(rate_hz: f64, scenario: &Scenario) -> Result<usize, SpawnE
     }
 }
 
-fn frame_of(world: &World, cmd: &VelocityCmd, fault: Option<String>) -> Frame {
-    let r = &world.robot;
-    let v = r.world_velocity();
-    Frame {
-        t_s: world.time_s,
-        robot: RobotFrame {
-            x: r.pose.position.x,
-            y: r.pose.position.y,
-            theta: r.pose.theta_rad,
-            vx: v.x,
-            vy: v.y,
-            omega: r.omega_rad_s,
-        },
-        cmd: [cmd.vx_mps, cmd.vy_mps, cmd.omega_rad_s],
-        pedestrians: world
-            .crowd
-            .pedestrians
-            .iter()
-            .filter(|p| p.active)
-            .map(|p| PedestrianFrame {
-                id: p.id,
-                x: p.position.x,
-                y: p.position.y,
-                vx: p.velocity.x,
-                vy: p.velocity.y,
-                radius_m: p.radius_m,
-            })
-            .collect(),
-        fault,
-    }
-}
-
 /// Runs one episode of `scenario` with `executor`.
 pub fn run_episode(
     scenario: &Scenario,
@@ -124,57 +91,32 @@ pub fn run_episode_with(
     options: EpisodeOptions,
 ) -> Result<EpisodeOutcome, SpawnError> {
     let every = steps_per_tick(executor.info().rate_hz, scenario)?;
-    let mut world = World::new(scenario, options.seed)?;
+    let mut stepper = EpisodeStepper::new(scenario, options.seed, &executor.info().name)?;
     executor.reset();
-    let dt = scenario.scenario.dt_s;
-    let header = RecordingHeader {
-        format: FORMAT.into(),
-        scenario: scenario.scenario.name.clone(),
-        pipeline: executor.info().name.clone(),
-        seed: options.seed,
-        dt_s: dt,
-        duration_s: scenario.scenario.duration_s,
-        robot_radius_m: world.robot.radius_m,
-        robot_start: [world.robot.pose.position.x, world.robot.pose.position.y],
-        goal: [world.goal.x, world.goal.y],
-        goal_tolerance_m: scenario.robot.goal_tolerance_m,
-        obstacles: scenario.obstacles.clone(),
-        scoring: scenario.scoring,
-    };
-    let mut frames = vec![frame_of(&world, &VelocityCmd::ZERO, None)];
     let mut faults = Vec::new();
     let mut obs = Box::<Observation>::default();
     let mut cmd = VelocityCmd::ZERO;
     let mut ticks = 0;
     let terminate_on_collision = scenario.scoring.terminate_on_collision;
-    let (check, robot_radius_m) = (scenario.scoring.collision, world.robot.radius_m);
-    let mut touched = Vec::new();
-    // Whether the step that ended at the last frame made a contact (`crate::scoring`).
-    let mut collided = |frames: &[Frame], map: &StaticMap| {
-        let (last, previous) = (&frames[frames.len() - 1], frames.len().checked_sub(2).map(|k| &frames[k]));
-        let wall = contacts(check, map, robot_radius_m, previous, last, &mut touched);
-        wall || !touched.is_empty()
-    };
-    for step in 0..scenario.max_steps() {
+    for step in 0..stepper.max_steps() {
         let mut fault = None;
         if step % every == 0 {
-            world.observe(&mut obs);
-            let report = executor.tick_in_simulation(&obs, &world);
+            stepper.observe(&mut obs);
+            let report = executor.tick_in_simulation(&obs, stepper.world());
             ticks += 1;
             cmd = report.cmd;
             if let Some(f) = report.fault {
                 let message = f.to_string();
-                faults.push(FaultRecord { t_s: world.time_s, message: message.clone() });
+                faults.push(FaultRecord { t_s: stepper.world().time_s, message: message.clone() });
                 fault = Some(message);
             }
         }
-        world.step(&cmd);
-        frames.push(frame_of(&world, &cmd, fault));
-        if world.robot_at_goal() || (terminate_on_collision && collided(&frames, &world.map)) {
+        let report = stepper.step(&cmd, fault);
+        if report.at_goal || (terminate_on_collision && stepper.in_contact()) {
             break;
         }
     }
-    let recording = Recording { header, frames };
+    let recording = stepper.into_recording();
     let metrics = EpisodeMetrics::compute(&recording);
     Ok(EpisodeOutcome { recording, metrics, faults, timings: executor.timings(), ticks })
 }

@@ -9,6 +9,7 @@
 //! - [`fork`]: privileged access — a copy of the world a stage may roll forward.
 //! - [`suite`]: scenario suites (the families an evaluation runs).
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
+//! - [`stepper`]: one episode advanced a step at a time by any driver (a pipeline, an agent).
 //! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
 //!   top-down picture and an animated replay.
 //!
@@ -31,6 +32,7 @@ pub mod robot;
 pub mod scenario;
 pub mod scoring;
 pub mod spawn;
+pub mod stepper;
 pub mod suite;
 pub mod world;
 
@@ -39,4 +41,5 @@ pub use metrics::EpisodeMetrics;
 pub use recording::{Frame, Recording};
 pub use scenario::Scenario;
 pub use socnav_core::executor::Controller;
+pub use stepper::{EpisodeStepper, StepReport};
 pub use world::World;
