@@ -8,8 +8,9 @@
 //!   a one-node SLURM cluster (`scripts/slurm-local.sh up`, installed when missing) running for
 //!   the sweep test and stopped after.
 //!
-//! - `cargo xtask venv`: the Python venv `.venv` (training requirements, and the ONNX Runtime
-//!   library the learned plugins load); `test` does this first.
+//! - `cargo xtask venv`: the Python venv `.venv` (training requirements, the ONNX Runtime
+//!   library the learned plugins load, and the Python package `socnav` from `python/`);
+//!   `test` does this first.
 //! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
 //!   forecasters into `models/lstm/`.
 //! - `cargo xtask train-cnp [--force] [--only a,b]`: writes the demonstrations (`socnav demos
@@ -43,7 +44,7 @@ fn main() -> ExitCode {
                 "usage: cargo xtask <demo|test|venv|train-lstm>\n  \
                  demo        run the default pipeline on the circle crossing, print metrics, write a picture\n  \
                  test        Python venv, fmt check, clippy -D warnings, Python and Rust tests\n  \
-                 venv        create .venv with training/requirements.txt (ONNX Runtime for the learned plugins)\n  \
+                 venv        create .venv: training/requirements.txt (ONNX Runtime), python/requirements.txt, pip install ./python\n  \
                  train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/\n  \
                  train-cnp   write demonstrations and train the CNN-CNPs into models/cnp/\n  \
                  fuzz        [--cases N] [--seed S] mutated inputs to every command: no panic, signal or hang"
@@ -363,6 +364,10 @@ fn test(extra: &[String]) -> Result<()> {
         Command::new(venv::python_absolute()?)
             .current_dir("training")
             .args(["-m", "unittest", "discover", "-s", "tests", "-t", "."]),
+    )?;
+    step(
+        "Python package tests (python/tests: gymnasium's env checker, same episode as socnav run, VecEnv, PPO smoke run)",
+        Command::new(venv::python_absolute()?).args(["-m", "pytest", "-q", "python/tests"]),
     )?;
     // The SLURM sweep test runs on a real one-node cluster, started here and stopped after.
     step(
