@@ -19,6 +19,7 @@ use socnav_core::executor::{
 };
 use socnav_core::{KinematicInput, Observation, PipelineConfig, SocialInput, StageFault, VelocityCmd};
 use socnav_sim::metrics::SocialMetrics;
+use socnav_sim::world::Sensors;
 use socnav_sim::{EpisodeStepper, Recording, Scenario};
 
 use crate::action::{subgoal_plan, velocity_command, ActionSpace};
@@ -248,7 +249,15 @@ impl GymEnv {
     /// Reads the sensors, runs the stages before the agent and fills the observation.
     fn observe(&mut self) {
         let Some(episode) = self.episode.as_mut() else { return };
-        episode.stepper.observe(&mut self.obs);
+        // A pipeline's stages may read every sensor; the agent alone, only what it observes.
+        let sensors = match self.pipeline {
+            Some(_) => Sensors::ALL,
+            None => Sensors {
+                scan: self.spec.observation == ObservationKind::Scan,
+                image: self.spec.observation == ObservationKind::Image,
+            },
+        };
+        episode.stepper.observe_selected(&mut self.obs, sensors);
         let obs = &*self.obs;
         let slots = &mut *self.slots;
         if let Some(p) = &mut self.pipeline {

@@ -64,6 +64,11 @@ impl EpisodeStepper {
         self.world.observe(obs);
     }
 
+    /// [`Self::observe`] with only the sensors `sensors` names (see [`World::observe_selected`]).
+    pub fn observe_selected(&mut self, obs: &mut Observation, sensors: crate::world::Sensors) {
+        self.world.observe_selected(obs, sensors);
+    }
+
     /// Steps taken so far.
     pub fn steps(&self) -> usize {
         self.frames.len() - 1

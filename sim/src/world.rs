@@ -41,6 +41,21 @@ pub enum SpawnError {
     },
 }
 
+/// Which sensors [`World::observe_selected`] reads (the robot's state and the oracle's people
+/// always).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sensors {
+    /// The lidar scan.
+    pub scan: bool,
+    /// The ego image of the static map.
+    pub image: bool,
+}
+
+impl Sensors {
+    /// Every sensor.
+    pub const ALL: Sensors = Sensors { scan: true, image: true };
+}
+
 /// One running episode.
 #[derive(Debug)]
 pub struct World {
@@ -167,19 +182,31 @@ impl World {
 
     /// Fills `obs` with what the robot's sensors and the oracle report now.
     pub fn observe(&mut self, obs: &mut Observation) {
+        self.observe_selected(obs, Sensors::ALL);
+    }
+
+    /// [`Self::observe`], skipping the sensors `sensors` leaves out (their parts of `obs` are
+    /// left as they were): a consumer that reads only the robot and the people saves the
+    /// lidar's ray casting and the image's copy. The lidar's noise stream advances only with
+    /// the scans taken.
+    pub fn observe_selected(&mut self, obs: &mut Observation, sensors: Sensors) {
         obs.robot = self.robot.state(self.time_s, self.goal);
-        crate::lidar::scan(
-            &self.scenario.lidar,
-            self.robot.pose,
-            self.time_s,
-            &self.map,
-            &self.crowd.pedestrians,
-            &mut self.sensor_rng,
-            &mut obs.scan,
-        );
+        if sensors.scan {
+            crate::lidar::scan(
+                &self.scenario.lidar,
+                self.robot.pose,
+                self.time_s,
+                &self.map,
+                &self.crowd.pedestrians,
+                &mut self.sensor_rng,
+                &mut obs.scan,
+            );
+        }
         true_people(&self.crowd.pedestrians, self.time_s, &mut obs.ground_truth_agents);
-        self.raster.window(self.robot.pose.position, self.scenario.map.image_cells, &mut obs.static_map);
-        obs.static_map.time_s = self.time_s;
+        if sensors.image {
+            self.raster.window(self.robot.pose.position, self.scenario.map.image_cells, &mut obs.static_map);
+            obs.static_map.time_s = self.time_s;
+        }
     }
 
     /// The robot is within the goal tolerance.
