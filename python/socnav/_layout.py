@@ -1,13 +1,31 @@
-"""The observation's parts as the Rust side describes them, their gymnasium spaces, and the
-split of its two flat arrays (floats, bytes) into those parts as numpy views."""
+"""What `SocNavEnv` and `VecEnv` share: the native description of an environment, the
+observation's parts as the Rust side describes them, their gymnasium spaces, the split of its
+two flat arrays (floats, bytes) into those parts as numpy views, and episode seeds."""
 
 from __future__ import annotations
+
+import os
 
 import numpy as np
 from gymnasium import spaces
 
+from . import _native
+
 # Episode seeds drawn from an environment's generator lie in [0, 2**63 - 1).
 SEED_LIMIT = 2**63 - 1
+
+
+def make_spec(scenario, pipeline, agent, observation, reward, max_people, terminate_on_collision):
+    """The native description of an environment (checked: a bad name is a ValueError)."""
+    return _native.Spec(
+        os.fspath(scenario),
+        None if pipeline is None else os.fspath(pipeline),
+        agent,
+        observation,
+        reward,
+        max_people,
+        terminate_on_collision,
+    )
 
 
 def draw_seed(rng: np.random.Generator) -> int:

@@ -10,14 +10,12 @@ also sees the pipeline's plan. See `gym/src/observation.rs` for every observatio
 
 from __future__ import annotations
 
-import os
-
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from . import _native
-from ._layout import Layout, draw_seed
+from ._layout import Layout, draw_seed, make_spec
 
 
 class SocNavEnv(gym.Env):
@@ -55,13 +53,7 @@ class SocNavEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode = {render_mode!r}: expected None or 'rgb_array'")
         self._native = _native.Env(
-            os.fspath(scenario),
-            None if pipeline is None else os.fspath(pipeline),
-            agent,
-            observation,
-            reward,
-            max_people,
-            terminate_on_collision,
+            make_spec(scenario, pipeline, agent, observation, reward, max_people, terminate_on_collision)
         )
         self._layout = Layout(self._native.layout(), self._native.single_array())
         self.observation_space = self._layout.space()
@@ -102,4 +94,4 @@ class SocNavEnv(gym.Env):
 
     def save_recording(self, path) -> None:
         """Writes the episode so far: `.jsonl` (`socnav render` reads it) or `.mcap`."""
-        self._native.save_recording(os.fspath(path))
+        self._native.save_recording(str(path))

@@ -4,8 +4,6 @@
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
@@ -13,7 +11,7 @@ from gymnasium.vector.utils import batch_space
 from gymnasium import spaces
 
 from . import _native
-from ._layout import Layout, draw_seed
+from ._layout import Layout, draw_seed, make_spec
 
 
 class VecEnv(VectorEnv):
@@ -38,17 +36,10 @@ class VecEnv(VectorEnv):
         terminate_on_collision: bool = True,
     ):
         self._native = _native.VecEnv(
-            int(n),
-            os.fspath(scenario),
-            None if pipeline is None else os.fspath(pipeline),
-            agent,
-            observation,
-            reward,
-            max_people,
-            terminate_on_collision,
+            int(n), make_spec(scenario, pipeline, agent, observation, reward, max_people, terminate_on_collision)
         )
         self.num_envs = int(n)
-        self._layout = Layout(self._native.layout(), observation == "crowdnav" and agent != "kinematic")
+        self._layout = Layout(self._native.layout(), self._native.single_array())
         self.single_observation_space = self._layout.space()
         low, high, _ = self._native.action_box()
         self.single_action_space = spaces.Box(np.array(low), np.array(high), dtype=np.float64)

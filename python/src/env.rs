@@ -7,9 +7,10 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use socnav_gym::observation::{Dtype, ObservationData};
-use socnav_gym::{AgentRole, EnvSpec, GymEnv, StepResult};
+use socnav_gym::{GymEnv, StepResult};
 
 use crate::errors;
+use crate::spec::Spec;
 
 /// One socnav environment.
 #[pyclass(module = "socnav._native", unsendable)]
@@ -49,30 +50,6 @@ pub fn metrics_dict<'py>(
     Ok(d)
 }
 
-/// The spec from Python's arguments.
-pub fn spec_of(
-    scenario: PathBuf,
-    pipeline: Option<PathBuf>,
-    agent: Option<&str>,
-    observation: &str,
-    reward: &str,
-    max_people: usize,
-    terminate_on_collision: bool,
-) -> PyResult<EnvSpec> {
-    let mut spec = EnvSpec::new(scenario);
-    spec.agent = match agent {
-        Some(a) => a.parse().map_err(errors::gym)?,
-        None if pipeline.is_some() => AgentRole::Social,
-        None => AgentRole::Base,
-    };
-    spec.pipeline = pipeline;
-    spec.observation = observation.parse().map_err(errors::gym)?;
-    spec.reward = reward.parse().map_err(errors::gym)?;
-    spec.max_people = max_people;
-    spec.terminate_on_collision = terminate_on_collision;
-    Ok(spec)
-}
-
 /// The layout as `[(name, shape, dtype)]`, dtype `"float32"`, `"uint8"` or `"mask"`.
 pub fn layout_of(env: &GymEnv) -> Vec<(String, Vec<usize>, &'static str)> {
     env.layout()
@@ -92,19 +69,8 @@ pub fn layout_of(env: &GymEnv) -> Vec<(String, Vec<usize>, &'static str)> {
 #[pymethods]
 impl Env {
     #[new]
-    #[pyo3(signature = (scenario, pipeline=None, agent=None, observation="tracks", reward="crowdnav", max_people=10, terminate_on_collision=true))]
-    fn new(
-        scenario: PathBuf,
-        pipeline: Option<PathBuf>,
-        agent: Option<&str>,
-        observation: &str,
-        reward: &str,
-        max_people: usize,
-        terminate_on_collision: bool,
-    ) -> PyResult<Self> {
-        let spec =
-            spec_of(scenario, pipeline, agent, observation, reward, max_people, terminate_on_collision)?;
-        Ok(Self { inner: GymEnv::new(spec).map_err(errors::gym)? })
+    fn new(spec: &Spec) -> PyResult<Self> {
+        Ok(Self { inner: GymEnv::new(spec.inner.clone()).map_err(errors::gym)? })
     }
 
     /// `[(name, shape, dtype)]` of the observation's parts.

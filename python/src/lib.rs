@@ -1,5 +1,6 @@
 //! `socnav._native`: the Rust side of the Python package `socnav` (pyo3, abi3).
 //!
+//! - [`spec`]: `Spec`, an environment's description from Python's keyword arguments.
 //! - [`env`]: `Env`, one [`socnav_gym::GymEnv`]; the Python `SocNavEnv` wraps it.
 //! - [`vec_env`]: `VecEnv`, n environments stepped on all cores with the GIL released.
 //! - [`runs`]: `run` and `eval`, the CLI's episode and suite evaluation.
@@ -10,12 +11,14 @@
 mod env;
 mod errors;
 mod runs;
+mod spec;
 mod vec_env;
 
 use pyo3::prelude::*;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<spec::Spec>()?;
     m.add_class::<env::Env>()?;
     m.add_class::<vec_env::VecEnv>()?;
     m.add_function(wrap_pyfunction!(runs::run, m)?)?;

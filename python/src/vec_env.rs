@@ -1,16 +1,15 @@
 //! `VecEnv`: n environments stepped in one call on all cores, with the GIL released. Python's
 //! `socnav.VecEnv` keeps the seeds and the auto-reset bookkeeping and calls `run` once a step.
 
-use std::path::PathBuf;
-
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use socnav_gym::vec_env::Command;
 use socnav_gym::VecGymEnv;
 
-use crate::env::{layout_of, metrics_dict, spec_of};
+use crate::env::{layout_of, metrics_dict};
 use crate::errors;
+use crate::spec::Spec;
 
 /// n socnav environments of one description.
 #[pyclass(module = "socnav._native", unsendable)]
@@ -34,21 +33,8 @@ type Batch<'py> = (
 #[pymethods]
 impl VecEnv {
     #[new]
-    #[pyo3(signature = (n, scenario, pipeline=None, agent=None, observation="tracks", reward="crowdnav", max_people=10, terminate_on_collision=true))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        n: usize,
-        scenario: PathBuf,
-        pipeline: Option<PathBuf>,
-        agent: Option<&str>,
-        observation: &str,
-        reward: &str,
-        max_people: usize,
-        terminate_on_collision: bool,
-    ) -> PyResult<Self> {
-        let spec =
-            spec_of(scenario, pipeline, agent, observation, reward, max_people, terminate_on_collision)?;
-        Ok(Self { inner: VecGymEnv::new(&spec, n).map_err(errors::gym)? })
+    fn new(n: usize, spec: &Spec) -> PyResult<Self> {
+        Ok(Self { inner: VecGymEnv::new(&spec.inner, n).map_err(errors::gym)? })
     }
 
     /// Number of environments.
@@ -59,6 +45,11 @@ impl VecEnv {
     /// `[(name, shape, dtype)]` of one environment's observation.
     fn layout(&self) -> Vec<(String, Vec<usize>, &'static str)> {
         layout_of(&self.inner.envs()[0])
+    }
+
+    /// Whether an observation is its one part's array rather than a dictionary.
+    fn single_array(&self) -> bool {
+        self.inner.envs()[0].layout().single_array
     }
 
     /// `(low, high, names)` of one environment's action box.
