@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 use socnav_core::{Executor, PipelineConfig};
-use socnav_sim::episode::{run_episode, EpisodeOptions};
+use socnav_sim::episode::{run_episode_recorded, EpisodeOptions, RecordDetail};
 use socnav_sim::metrics::SocialMetrics;
 
 use crate::{builtin_registry, RunError};
@@ -157,7 +157,8 @@ pub fn evaluate_recorded(
                     return Ok(None);
                 }
                 let scenario = &suite.scenarios[i].0;
-                let o = run_episode(scenario, exec, EpisodeOptions { seed: s })?;
+                let detail = if record_dir.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
+                let o = run_episode_recorded(scenario, exec, EpisodeOptions { seed: s }, detail)?;
                 if let Some(dir) = record_dir {
                     let file = dir.join(format!("{}_seed{s}.mcap", scenario.scenario.name));
                     crate::mcap_recording::write_mcap(&o.recording, &[], &file)

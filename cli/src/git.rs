@@ -6,7 +6,9 @@ pub fn git(args: &[&str]) -> Option<String> {
     out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_owned())
 }
 
-/// The current commit, or `unknown`.
+/// The current commit, or `unknown`: asked of git once per process (an evaluation that writes
+/// an MCAP per episode would otherwise start git for each).
 pub fn commit() -> String {
-    git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into())
+    static COMMIT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    COMMIT.get_or_init(|| git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into())).clone()
 }

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod bench_forecast;
 pub mod bench_pipeline;
 pub mod bench_planners;
+pub mod bench_recording;
 pub mod bench_sim;
 pub mod eval;
 pub mod forecast_eval;
@@ -24,7 +25,7 @@ pub mod threads;
 use std::path::Path;
 
 use socnav_core::{ConfigError, Executor, PipelineConfig, Registry};
-use socnav_sim::episode::{run_episode, EpisodeOptions, EpisodeOutcome};
+use socnav_sim::episode::{run_episode, run_episode_recorded, EpisodeOptions, EpisodeOutcome, RecordDetail};
 use socnav_sim::world::SpawnError;
 use socnav_sim::Scenario;
 
@@ -80,9 +81,19 @@ pub fn load_executor(pipeline: &Path) -> Result<(PipelineConfig, Executor), Conf
 
 /// Runs one episode of `scenario` under `pipeline` with `seed`.
 pub fn run_files(pipeline: &Path, scenario: &Path, seed: u64) -> Result<EpisodeOutcome, RunError> {
+    run_files_recorded(pipeline, scenario, seed, RecordDetail::Motion)
+}
+
+/// [`run_files`], keeping `detail` in the recording (the stages' outputs for `--record`).
+pub fn run_files_recorded(
+    pipeline: &Path,
+    scenario: &Path,
+    seed: u64,
+    detail: RecordDetail,
+) -> Result<EpisodeOutcome, RunError> {
     let (_, mut exec) = load_executor(pipeline)?;
     let scenario = Scenario::load(scenario)?;
-    Ok(run_episode(&scenario, &mut exec, EpisodeOptions { seed })?)
+    Ok(run_episode_recorded(&scenario, &mut exec, EpisodeOptions { seed }, detail)?)
 }
 
 /// Runs the embedded default pipeline on the embedded circle crossing.

@@ -46,6 +46,15 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     assert_eq!(per_topic["/robot/path"].0, "foxglove.PosesInFrame");
     assert_eq!(per_topic["/socnav/frame"].1, frames);
     assert_eq!(per_topic["/metrics"].1, frames + 1, "a tick row per frame and the episode's at the end");
+    // The stages' outputs at every tick (the default pipeline ticks every step here).
+    let ticks = frames - 1;
+    assert_eq!(per_topic["/forecast"], ("foxglove.SceneUpdate".into(), ticks));
+    assert_eq!(per_topic["/plan"], ("foxglove.SceneUpdate".into(), ticks));
+    assert_eq!(per_topic["/scan"], ("foxglove.LaserScan".into(), ticks));
+    let person_paths: Vec<_> = per_topic.keys().filter(|t| t.starts_with("/person/")).collect();
+    assert!(
+        !person_paths.is_empty() && person_paths.iter().all(|t| per_topic[*t].0 == "foxglove.PosesInFrame")
+    );
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
     let names: BTreeSet<String> = summary.attachment_indexes.iter().map(|a| a.name.clone()).collect();
     assert_eq!(names, ["default.toml", "doorway.toml"].map(String::from).into());
@@ -74,6 +83,15 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("fake.mcap") && err.contains("not an MCAP file"), "{err}");
+
+    // A truncated MCAP (a run killed while writing): an error naming the file, no panic.
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let out =
+        socnav().args(["render", cut.to_str().unwrap(), "--out", png.to_str().unwrap()]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cut.mcap") && err.contains("damaged MCAP"), "{err}");
 }
 
 #[test]

@@ -324,6 +324,11 @@ pub trait Controller {
     fn timings(&self) -> [StageTiming; 4] {
         [StageTiming::default(); 4]
     }
+    /// The last tick's forecast and plan, where this controller holds them (the in-process
+    /// executor does; a client of stages running elsewhere sees only the command).
+    fn last_outputs(&self) -> Option<(&Forecast, &LocalPlan)> {
+        None
+    }
 }
 
 impl Controller for Executor {
@@ -341,6 +346,9 @@ impl Controller for Executor {
     }
     fn timings(&self) -> [StageTiming; 4] {
         self.timings
+    }
+    fn last_outputs(&self) -> Option<(&Forecast, &LocalPlan)> {
+        Some((&self.slots.forecast, &self.slots.plan))
     }
 }
 

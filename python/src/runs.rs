@@ -7,6 +7,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use socnav_core::PipelineConfig;
+use socnav_sim::episode::RecordDetail;
 use socnav_sim::metrics::SocialMetrics;
 
 use crate::env::metrics_dict;
@@ -24,7 +25,10 @@ pub fn run<'py>(
     seed: u64,
     record: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let outcome = py.detach(|| socnav_cli::run_files(&pipeline, &scenario, seed)).map_err(errors::run)?;
+    let detail = if record.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
+    let outcome = py
+        .detach(|| socnav_cli::run_files_recorded(&pipeline, &scenario, seed, detail))
+        .map_err(errors::run)?;
     if let Some(path) = &record {
         let attachments = [&pipeline, &scenario]
             .iter()

@@ -12,6 +12,7 @@ use socnav_core::{Executor, Observation, VelocityCmd};
 use crate::metrics::EpisodeMetrics;
 use crate::recording::Recording;
 use crate::scenario::Scenario;
+use crate::stage_frame::StageFrame;
 use crate::stepper::EpisodeStepper;
 use crate::world::SpawnError;
 
@@ -20,6 +21,17 @@ use crate::world::SpawnError;
 pub struct EpisodeOptions {
     /// Seed of the episode's randomisation.
     pub seed: u64,
+}
+
+/// How much of each tick a recording keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RecordDetail {
+    /// The motion: robot, people, command, faults (what the metrics need).
+    #[default]
+    Motion,
+    /// The motion and, at every tick, the stages' outputs (forecast and plan where the
+    /// controller holds them, and the scan): what `--record` writes for a viewer.
+    Stages,
 }
 
 /// A stage fault during the episode.
@@ -90,6 +102,16 @@ pub fn run_episode_with(
     executor: &mut impl Controller,
     options: EpisodeOptions,
 ) -> Result<EpisodeOutcome, SpawnError> {
+    run_episode_recorded(scenario, executor, options, RecordDetail::Motion)
+}
+
+/// [`run_episode_with`], keeping `detail` in the recording.
+pub fn run_episode_recorded(
+    scenario: &Scenario,
+    executor: &mut impl Controller,
+    options: EpisodeOptions,
+    detail: RecordDetail,
+) -> Result<EpisodeOutcome, SpawnError> {
     let every = steps_per_tick(executor.info().rate_hz, scenario)?;
     let mut stepper = EpisodeStepper::new(scenario, options.seed, &executor.info().name)?;
     executor.reset();
@@ -104,6 +126,9 @@ pub fn run_episode_with(
             stepper.observe(&mut obs);
             let report = executor.tick_in_simulation(&obs, stepper.world());
             ticks += 1;
+            if detail == RecordDetail::Stages {
+                stepper.attach_stages(StageFrame::capture(executor.last_outputs(), Some(&obs.scan)));
+            }
             cmd = report.cmd;
             if let Some(f) = report.fault {
                 let message = f.to_string();

@@ -9,6 +9,7 @@
 //! - [`fork`]: privileged access — a copy of the world a stage may roll forward.
 //! - [`suite`]: scenario suites (the families an evaluation runs).
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
+//! - [`stage_frame`]: the stages' outputs at a tick (forecast, plan, scan), kept for viewers.
 //! - [`stepper`]: one episode advanced a step at a time by any driver (a pipeline, an agent).
 //! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
 //!   top-down picture and an animated replay.
@@ -32,11 +33,14 @@ pub mod robot;
 pub mod scenario;
 pub mod scoring;
 pub mod spawn;
+pub mod stage_frame;
 pub mod stepper;
 pub mod suite;
 pub mod world;
 
-pub use episode::{run_episode, run_episode_with, EpisodeOptions, EpisodeOutcome};
+pub use episode::{
+    run_episode, run_episode_recorded, run_episode_with, EpisodeOptions, EpisodeOutcome, RecordDetail,
+};
 pub use metrics::EpisodeMetrics;
 pub use recording::{Frame, Recording};
 pub use scenario::Scenario;

@@ -90,6 +90,10 @@ pub struct Frame {
     /// A stage fault reported at this step, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fault: Option<String>,
+    /// What the pipeline's stages produced when it ticked at this frame's time, when the
+    /// episode was run with [`crate::episode::RecordDetail::Stages`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stages: Option<Box<crate::stage_frame::StageFrame>>,
 }
 
 /// A whole episode.
@@ -249,6 +253,7 @@ mod tests {
                 cmd: [0.0; 3],
                 pedestrians: Vec::new(),
                 fault: None,
+                stages: None,
             })
             .collect();
         Recording { header, frames }

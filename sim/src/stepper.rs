@@ -87,6 +87,13 @@ impl EpisodeStepper {
         StepReport { at_goal: self.world.robot_at_goal(), time_up: self.steps() >= self.max_steps }
     }
 
+    /// Attaches what the pipeline's stages produced at the last frame's time to that frame.
+    pub fn attach_stages(&mut self, stages: crate::stage_frame::StageFrame) {
+        if let Some(last) = self.frames.last_mut() {
+            last.stages = Some(Box::new(stages));
+        }
+    }
+
     /// Whether the step that ended at the last frame touched a person or a wall, by the
     /// scenario's `[scoring] collision` rule (never at the start).
     pub fn in_contact(&mut self) -> bool {
@@ -185,6 +192,7 @@ fn frame_of(world: &World, cmd: &VelocityCmd, fault: Option<String>) -> Frame {
             })
             .collect(),
         fault,
+        stages: None,
     }
 }
 

@@ -25,6 +25,9 @@ pub struct RemoteController<S: Service> {
     perceived: Input<S, socnav_core::Perceived>,
     forecast: Input<S, socnav_core::Forecast>,
     plan: Input<S, socnav_core::LocalPlan>,
+    /// Copies of the newest forecast and plan of the episode, taken after each tick, for
+    /// recordings ([`Controller::last_outputs`](socnav_core::executor::Controller::last_outputs)).
+    outputs: Box<(socnav_core::Forecast, socnav_core::LocalPlan)>,
     episode: u64,
     tick: u64,
     next_deadline: Option<Instant>,
@@ -59,6 +62,7 @@ impl<S: Service> RemoteController<S> {
             perceived: Input::open(&node, p, Topic::Perceived)?,
             forecast: Input::open(&node, p, Topic::Forecast)?,
             plan: Input::open(&node, p, Topic::Plan)?,
+            outputs: Box::default(),
             _node: node,
             info: cfg.info(),
             transport: cfg.transport.clone(),
@@ -168,6 +172,24 @@ impl<S: Service> RemoteController<S> {
         Ok(if fresh { self.report_of_latest().unwrap_or_else(|| self.watchdog()) } else { self.watchdog() })
     }
 
+    /// Copies the episode's newest forecast and plan (in lockstep, those of the tick just
+    /// answered: the stages publish them before the command).
+    fn keep_outputs(&mut self) {
+        let _ = (self.forecast.drain(), self.plan.drain());
+        let episode = self.episode;
+        let outputs = &mut *self.outputs;
+        self.forecast.with_latest(|e| {
+            if e.episode == episode {
+                outputs.0 = e.payload;
+            }
+        });
+        self.plan.with_latest(|e| {
+            if e.episode == episode {
+                outputs.1 = e.payload;
+            }
+        });
+    }
+
     /// Publishes `obs` and returns the command for it (or the watchdog's zero).
     pub fn try_tick(&mut self, obs: &Observation) -> Result<TickReport, TransportError> {
         let (episode, tick) = (self.episode, self.tick);
@@ -198,10 +220,17 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
         self.perceived.clear();
         self.forecast.clear();
         self.plan.clear();
+        *self.outputs = Default::default();
+    }
+
+    fn last_outputs(&self) -> Option<(&socnav_core::Forecast, &socnav_core::LocalPlan)> {
+        Some((&self.outputs.0, &self.outputs.1))
     }
 
     fn tick(&mut self, obs: &Observation) -> TickReport {
-        self.try_tick(obs).unwrap_or_else(|e| TickReport {
+        let report = self.try_tick(obs);
+        self.keep_outputs();
+        report.unwrap_or_else(|e| TickReport {
             cmd: VelocityCmd::ZERO,
             fault: Some(StageFault {
                 stage: StageKind::Kinematic,

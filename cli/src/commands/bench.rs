@@ -43,6 +43,11 @@ pub struct BenchArgs {
     /// and the whole step with an observation, at each `--pedestrians` size (`--ticks` steps).
     #[arg(long)]
     pub sim: bool,
+    /// Instead: what recording costs — a 10 000-frame episode with 20 people written as JSON
+    /// Lines, MCAP with zstd and MCAP uncompressed (size, write time), and the overhead of
+    /// `socnav eval --record-dir` on evaluation throughput. Files go to out/bench-recording/.
+    #[arg(long)]
+    pub recording: bool,
     /// Pipeline whose kinematic table configures teb for `--planners`.
     #[arg(long, default_value = "configs/pipelines/teb.toml")]
     pub teb_pipeline: std::path::PathBuf,
@@ -65,6 +70,15 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&rows)?);
         } else {
             print!("{}", socnav_cli::bench_sim::to_text(&rows));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if a.recording {
+        let bench = socnav_cli::bench_recording::run(3, std::path::Path::new("out/bench-recording"))?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&bench)?);
+        } else {
+            print!("{}", socnav_cli::bench_recording::to_text(&bench));
         }
         return Ok(ExitCode::SUCCESS);
     }

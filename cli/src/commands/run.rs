@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use socnav_cli::report::RunReport;
-use socnav_sim::episode::EpisodeOutcome;
+use socnav_sim::episode::{EpisodeOutcome, RecordDetail};
 use socnav_sim::picture::write_picture;
 
 /// Arguments of `socnav run`.
@@ -72,7 +72,9 @@ pub fn finish(
 
 /// Runs `socnav run`.
 pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
-    let outcome = socnav_cli::run_files(&a.pipeline, &a.scenario, a.seed)?;
+    // A recording for a viewer keeps what the stages produced each tick, too.
+    let detail = if a.record.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
+    let outcome = socnav_cli::run_files_recorded(&a.pipeline, &a.scenario, a.seed, detail)?;
     let pictures: Vec<PathBuf> = a.picture.into_iter().collect();
     finish(&outcome, a.record.as_ref(), &[&a.pipeline, &a.scenario], &pictures, a.json)?;
     Ok(ExitCode::SUCCESS)

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use socnav_core::PipelineConfig;
-use socnav_sim::episode::{run_episode_with, EpisodeOptions};
+use socnav_sim::episode::{run_episode_recorded, EpisodeOptions, RecordDetail};
 use socnav_sim::Controller;
 use socnav_sim::Scenario;
 use socnav_transport::{cleanup_dead_nodes, init_logging, Ipc, RemoteController};
@@ -49,6 +49,9 @@ impl<C: Controller> Controller for TimedController<C> {
         self.ticks_ns.push(t.elapsed().as_nanos() as u64);
         r
     }
+    fn last_outputs(&self) -> Option<(&socnav_core::Forecast, &socnav_core::LocalPlan)> {
+        self.inner.last_outputs()
+    }
 }
 
 /// Runs `socnav sim-node` (same arguments as `socnav run`).
@@ -62,7 +65,8 @@ pub fn run(args: SimNodeArgs) -> anyhow::Result<ExitCode> {
     let controller = RemoteController::<Ipc>::new(&cfg).context("opening the pipeline's services")?;
     controller.wait_for_stages()?;
     let mut timed = TimedController { inner: controller, ticks_ns: Vec::new(), process };
-    let outcome = run_episode_with(&scenario, &mut timed, EpisodeOptions { seed: a.seed })?;
+    let detail = if a.record.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
+    let outcome = run_episode_recorded(&scenario, &mut timed, EpisodeOptions { seed: a.seed }, detail)?;
     let mut ns = timed.ticks_ns;
     ns.sort_unstable();
     if !ns.is_empty() {

@@ -116,6 +116,7 @@ mod tests {
                 .map(|&(id, x, y)| PedestrianFrame { id, x, y, vx: 0.0, vy: 0.0, radius_m: 0.3 })
                 .collect(),
             fault: None,
+            stages: None,
         }
     }
 

@@ -30,7 +30,7 @@ fn ped(id: u32, x: f64, y: f64, vx: f64, vy: f64) -> PedestrianFrame {
 }
 
 fn frame(t: f64, r: RobotFrame, peds: Vec<PedestrianFrame>) -> Frame {
-    Frame { t_s: t, robot: r, cmd: [0.0; 3], pedestrians: peds, fault: None }
+    Frame { t_s: t, robot: r, cmd: [0.0; 3], pedestrians: peds, fault: None, stages: None }
 }
 
 /// Robot from (0,0) to (4,0): at rest at t=0, then 1 m/s; a person stands at (2, 1).

@@ -1,0 +1,152 @@
+//! `socnav bench --recording`: what recording costs — file size and write time of a 10 000-frame
+//! episode with 20 people as JSON Lines, MCAP with zstd chunks and MCAP uncompressed, and the
+//! overhead of `socnav eval --record-dir` on evaluation throughput (32 circle-crossing episodes
+//! a round, two rounds more than the writes). Figures, not assertions; rounds interleaved,
+//! medians printed.
+//!
+//! The long episode is the default pipeline's circle crossing with 20 people, recorded with the
+//! stages' outputs (forecasts, plan, scan at every tick, as `--record` keeps them), its frames
+//! repeated (times shifted) until there are 10 000: real content at the length asked for.
+
+use std::path::Path;
+use std::time::Instant;
+
+use serde::Serialize;
+use socnav_core::PipelineConfig;
+use socnav_sim::episode::{run_episode_recorded, EpisodeOptions, RecordDetail};
+use socnav_sim::{Recording, Scenario};
+
+use crate::bench::circle_crossing_with;
+use crate::eval::{evaluate_recorded, Suite};
+use crate::{builtin_registry, RunError, DEFAULT_PIPELINE_TOML, DEFAULT_SCENARIO_TOML};
+
+/// One way of writing the long recording.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct FormatRow {
+    /// `jsonl`, `mcap-zstd` or `mcap-none`.
+    pub format: String,
+    /// File size, MB.
+    pub size_mb: f64,
+    /// Write time, median over the rounds, ms.
+    pub write_ms: f64,
+}
+
+/// Everything `--recording` measures.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RecordingBench {
+    /// Frames of the long recording.
+    pub frames: usize,
+    /// People per frame.
+    pub pedestrians: usize,
+    /// One row per format.
+    pub formats: Vec<FormatRow>,
+    /// Episodes per evaluation round.
+    pub eval_episodes: usize,
+    /// `socnav eval` without recording, episodes per second (median).
+    pub eval_plain_eps: f64,
+    /// `socnav eval --record-dir` (an MCAP per episode), episodes per second (median).
+    pub eval_recorded_eps: f64,
+    /// How much slower recording makes the evaluation, %.
+    pub eval_overhead_pct: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The long recording: one episode with `people`, recorded with its stages, repeated to `frames`.
+fn long_recording(people: usize, frames: usize) -> Result<Recording, RunError> {
+    let base = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
+    let scenario = circle_crossing_with(&base, people);
+    let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
+    let mut exec = socnav_core::Executor::from_config(&cfg, &builtin_registry())?;
+    let episode =
+        run_episode_recorded(&scenario, &mut exec, EpisodeOptions { seed: 1 }, RecordDetail::Stages)?;
+    let source = episode.recording;
+    let span_s = source.frames.last().map_or(0.0, |f| f.t_s) + source.header.dt_s;
+    let mut rec = Recording { header: source.header.clone(), frames: Vec::with_capacity(frames) };
+    for k in 0..frames {
+        let lap = k / source.frames.len();
+        let mut f = source.frames[k % source.frames.len()].clone();
+        f.t_s += lap as f64 * span_s;
+        rec.frames.push(f);
+    }
+    Ok(rec)
+}
+
+/// Runs the benchmark with `rounds` interleaved rounds, writing its files under `dir`.
+pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
+    let io = |e: String| RunError::Arguments(e);
+    std::fs::create_dir_all(dir).map_err(|e| io(format!("{}: {e}", dir.display())))?;
+    let (people, frames) = (20, 10_000);
+    let rec = long_recording(people, frames)?;
+    let formats: [(&str, &str, Option<mcap::Compression>); 3] = [
+        ("jsonl", "long.jsonl", None),
+        ("mcap-zstd", "long.mcap", Some(mcap::Compression::Zstd)),
+        ("mcap-none", "long-raw.mcap", None),
+    ];
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); formats.len()];
+    for _ in 0..rounds.max(1) {
+        for (k, (name, file, compression)) in formats.iter().enumerate() {
+            let path = dir.join(file);
+            let t = Instant::now();
+            if *name == "jsonl" {
+                rec.write_jsonl(&path).map_err(|e| io(e.to_string()))?;
+            } else {
+                crate::mcap_recording::write_mcap_compressed(&rec, &[], &path, *compression)
+                    .map_err(|e| io(e.to_string()))?;
+            }
+            times[k].push(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    let formats = formats
+        .iter()
+        .zip(times)
+        .map(|((name, file, _), t)| {
+            let size = std::fs::metadata(dir.join(file)).map(|m| m.len()).unwrap_or(0);
+            FormatRow { format: (*name).into(), size_mb: size as f64 / 1e6, write_ms: median(t) }
+        })
+        .collect();
+
+    // Evaluation throughput with and without an MCAP per episode, interleaved.
+    let cfg = PipelineConfig::parse(Path::new("configs/pipelines/default.toml"), DEFAULT_PIPELINE_TOML)?;
+    let base = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
+    let episodes = 32;
+    let suite = Suite { name: "bench".into(), scenarios: vec![(base, episodes)] };
+    let jobs: Vec<(usize, u64)> = (1..=episodes as u64).map(|s| (0, s)).collect();
+    let (mut plain, mut recorded) = (Vec::new(), Vec::new());
+    let record_dir = dir.join("eval");
+    for _ in 0..(rounds + 2).max(1) {
+        let t = Instant::now();
+        evaluate_recorded(&cfg, &suite, &jobs, false, None)?;
+        plain.push(jobs.len() as f64 / t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        evaluate_recorded(&cfg, &suite, &jobs, false, Some(&record_dir))?;
+        recorded.push(jobs.len() as f64 / t.elapsed().as_secs_f64());
+    }
+    let (plain, recorded) = (median(plain), median(recorded));
+    Ok(RecordingBench {
+        frames,
+        pedestrians: people,
+        formats,
+        eval_episodes: jobs.len(),
+        eval_plain_eps: plain,
+        eval_recorded_eps: recorded,
+        eval_overhead_pct: (plain / recorded - 1.0) * 100.0,
+    })
+}
+
+/// The figures as text.
+pub fn to_text(b: &RecordingBench) -> String {
+    let mut s = format!("a {}-frame episode with {} people (stages recorded):\n", b.frames, b.pedestrians);
+    s += "format      size (MB)   write (ms, median)\n";
+    for r in &b.formats {
+        s += &format!("{:<11} {:>9.1}   {:>10.0}\n", r.format, r.size_mb, r.write_ms);
+    }
+    s += &format!(
+        "socnav eval, {} circle-crossing episodes: {:.1} episodes/s plain, {:.1} with --record-dir (an MCAP each): {:+.1} % time\n",
+        b.eval_episodes, b.eval_plain_eps, b.eval_recorded_eps, b.eval_overhead_pct
+    );
+    s
+}

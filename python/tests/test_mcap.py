@@ -1,0 +1,64 @@
+"""A recording written as MCAP reads back with Python's `mcap` reader (the one Foxglove users
+script with): Foxglove's schema names, message counts, monotonic timestamps, the stages'
+outputs at every tick, and a channel for every topic the layout file names."""
+
+import json
+from collections import Counter
+
+import pytest
+import socnav
+
+from conftest import CIRCLE, REPO
+
+reader = pytest.importorskip("mcap.reader")
+
+
+def read(path):
+    counts, schemas, times = Counter(), {}, {}
+    with open(path, "rb") as f:
+        for schema, channel, message in reader.make_reader(f).iter_messages():
+            counts[channel.topic] += 1
+            schemas[channel.topic] = schema.name
+            assert message.log_time >= times.get(channel.topic, 0), channel.topic
+            times[channel.topic] = message.log_time
+            json.loads(message.data)
+    return counts, schemas
+
+
+def test_a_lidar_pipelines_recording_reads_back_with_foxglove_schemas(tmp_path):
+    path = tmp_path / "x.mcap"
+    socnav.run(REPO / "configs/pipelines/lidar_dwa.toml", CIRCLE, seed=1, record=path)
+    counts, schemas = read(path)
+    frames = counts["/socnav/frame"]
+    assert frames > 10
+    for topic, schema in [
+        ("/scene", "foxglove.SceneUpdate"),
+        ("/tf", "foxglove.FrameTransforms"),
+        ("/forecast", "foxglove.SceneUpdate"),
+        ("/plan", "foxglove.SceneUpdate"),
+        ("/scan", "foxglove.LaserScan"),
+        ("/robot/path", "foxglove.PosesInFrame"),
+    ]:
+        assert schemas[topic] == schema, topic
+    assert counts["/scene"] == counts["/tf"] == frames
+    # The pipeline ticks every step of this scenario (10 Hz at 0.1 s), the last frame excepted.
+    assert counts["/forecast"] == counts["/plan"] == counts["/scan"] == frames - 1
+    assert any(t.startswith("/person/") for t in counts)
+
+
+def test_the_foxglove_layout_names_only_topics_a_recording_has(tmp_path):
+    path = tmp_path / "x.mcap"
+    socnav.run(REPO / "configs/pipelines/default.toml", CIRCLE, seed=2, record=path)
+    with open(path, "rb") as f:
+        channels = {c.topic for c in reader.make_reader(f).get_summary().channels.values()}
+    layout = json.loads((REPO / "docs/foxglove/socnav-layout.json").read_text())
+    topics = set()
+    for config in layout["configById"].values():
+        topics.update(config.get("topics", {}))
+        for series in config.get("paths", []):
+            topics.add(series["value"].split(".")[0])
+        if "topicPath" in config:
+            topics.add(config["topicPath"].split(".")[0])
+    assert topics, "the layout names topics"
+    missing = {t for t in topics if t not in channels}
+    assert not missing, missing
