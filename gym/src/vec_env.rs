@@ -4,7 +4,8 @@
 //! do with `autoreset_mode = NEXT_STEP`: an environment whose episode ended is reset by the
 //! next call (its action ignored, reward 0, neither terminated nor truncated). Results are
 //! laid out environment by environment, so a batch equals n single environments stepped in
-//! turn, whatever the thread count.
+//! turn, whatever the thread count. [`Command::Keep`] lets a caller reset some environments in
+//! the same step (Stable-Baselines3's auto-reset) and leave the others be.
 
 use rayon::prelude::*;
 
@@ -20,6 +21,8 @@ pub enum Command<'a> {
     Reset(u64),
     /// Apply this action.
     Step(&'a [f64]),
+    /// Leave the environment as it is (its observation is returned again, nothing else).
+    Keep,
 }
 
 /// One batched call's results, environment by environment.
@@ -80,6 +83,7 @@ impl VecGymEnv {
             .map(|(env, command)| match command {
                 Command::Reset(seed) => env.reset(*seed).map(|_| StepResult::default()),
                 Command::Step(action) => env.step(action),
+                Command::Keep => Ok(StepResult::default()),
             })
             .collect();
         let mut batch = BatchResult::default();

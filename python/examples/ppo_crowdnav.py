@@ -6,15 +6,16 @@
 import argparse
 
 import socnav
+from socnav.sb3 import SB3VecEnv
 from stable_baselines3 import PPO
-from stable_baselines3.common.env_util import make_vec_env
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--steps", type=int, default=20_000)
 args = parser.parse_args()
 
 scenario = "configs/scenarios/crowdnav_circle_crossing.toml"
-env = make_vec_env(lambda: socnav.SocNavEnv(scenario, observation="crowdnav"), n_envs=4, seed=0)
+env = SB3VecEnv(4, scenario, observation="crowdnav")
+env.seed(0)
 model = PPO("MlpPolicy", env, n_steps=256, batch_size=256, seed=0, device="cpu", verbose=0)
 model.learn(total_timesteps=args.steps, progress_bar=False)
 test = socnav.VecEnv(8, scenario, observation="crowdnav")

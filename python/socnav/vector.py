@@ -72,6 +72,19 @@ class VecEnv(VectorEnv):
         self._needs_reset[:] = False
         return self._layout.split(floats, bytes_, self.num_envs), {"seed": np.array(episode_seeds, dtype=np.uint64)}
 
+    def reset_done(self, done: np.ndarray):
+        """Resets now the environments `done` marks (each with the next seed of its generator),
+        leaving the others as they are: Stable-Baselines3's same-step auto-reset. Returns the
+        batch's observations and the seeds used (None where not reset)."""
+        resets = [draw_seed(self._rngs[i]) if d else None for i, d in enumerate(done)]
+        floats, bytes_, *_ = self._native.run(self._idle, resets, [False] * self.num_envs)
+        self._needs_reset[np.asarray(done, dtype=bool)] = False
+        return self._layout.split(floats, bytes_, self.num_envs), resets
+
+    def metrics(self, i: int) -> dict | None:
+        """Every metric of environment i's episode so far."""
+        return self._native.metrics(i)
+
     def step(self, actions):
         actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
         resets = [draw_seed(self._rngs[i]) if self._needs_reset[i] else None for i in range(self.num_envs)]

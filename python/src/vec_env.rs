@@ -64,17 +64,21 @@ impl VecEnv {
     }
 
     /// Runs one call: environment i is reset with `reset_seeds[i]` when that is not `None`,
-    /// else stepped with `actions[i]` (an (n, 2) float64 array).
+    /// else stepped with `actions[i]` (an (n, 2) float64 array) when `step[i]`, else left as it
+    /// is (`step=None`: every environment not reset is stepped).
+    #[pyo3(signature = (actions, reset_seeds, step=None))]
     fn run<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f64>,
         reset_seeds: Vec<Option<u64>>,
+        step: Option<Vec<bool>>,
     ) -> PyResult<Batch<'py>> {
         let n = self.inner.len();
         let view = actions.as_array();
         let (rows, width) = view.dim();
-        if rows != n || reset_seeds.len() != n {
+        let step = step.unwrap_or_else(|| vec![true; n]);
+        if rows != n || reset_seeds.len() != n || step.len() != n {
             return Err(pyo3::exceptions::PyValueError::new_err(format!(
                 "expected {n} actions and {n} reset seeds, got {} and {}",
                 rows,
@@ -90,7 +94,8 @@ impl VecEnv {
                     .enumerate()
                     .map(|(i, seed)| match seed {
                         Some(s) => Command::Reset(*s),
-                        None => Command::Step(&flat[i * width..(i + 1) * width]),
+                        None if step[i] => Command::Step(&flat[i * width..(i + 1) * width]),
+                        None => Command::Keep,
                     })
                     .collect();
                 inner.run(&commands)
