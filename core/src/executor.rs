@@ -324,10 +324,11 @@ pub trait Controller {
     fn timings(&self) -> [StageTiming; 4] {
         [StageTiming::default(); 4]
     }
-    /// The last tick's forecast and plan, where this controller holds them (the in-process
-    /// executor does; a client of stages running elsewhere sees only the command).
-    fn last_outputs(&self) -> Option<(&Forecast, &LocalPlan)> {
-        None
+    /// Copies the last tick's forecast and plan into `forecast` and `plan` where this
+    /// controller can see them, and says whether it did. Called only by a recording episode,
+    /// so a tick that is not recorded copies nothing.
+    fn copy_outputs(&self, _forecast: &mut Forecast, _plan: &mut LocalPlan) -> bool {
+        false
     }
 }
 
@@ -347,8 +348,10 @@ impl Controller for Executor {
     fn timings(&self) -> [StageTiming; 4] {
         self.timings
     }
-    fn last_outputs(&self) -> Option<(&Forecast, &LocalPlan)> {
-        Some((&self.slots.forecast, &self.slots.plan))
+    fn copy_outputs(&self, forecast: &mut Forecast, plan: &mut LocalPlan) -> bool {
+        *forecast = self.slots.forecast;
+        *plan = self.slots.plan;
+        true
     }
 }
 

@@ -223,13 +223,13 @@ impl GymEnv {
     }
 
     /// The episode so far as a recording (`None` before the first reset).
-    pub fn recording(&self) -> Option<Recording> {
+    pub fn recording(&self) -> Option<&Recording> {
         self.episode.as_ref().map(|e| e.stepper.recording())
     }
 
     /// Every metric of the episode so far, as `socnav eval` computes it.
     pub fn metrics(&self) -> Option<SocialMetrics> {
-        self.recording().map(|r| SocialMetrics::compute(&r))
+        self.recording().map(SocialMetrics::compute)
     }
 
     /// The episode has ended.
@@ -241,9 +241,8 @@ impl GymEnv {
     pub fn render_rgb(&self, side_px: u32) -> Result<Vec<u8>, GymError> {
         let episode =
             self.episode.as_ref().ok_or(GymError::State("render before reset: call reset first"))?;
-        let frames = episode.stepper.frames();
-        let rec = Recording { header: episode.stepper.header().clone(), frames: frames.to_vec() };
-        Ok(socnav_sim::replay::frame_rgb(&rec, frames.len() - 1, side_px)?)
+        let rec = episode.stepper.recording();
+        Ok(socnav_sim::replay::frame_rgb(rec, rec.frames.len() - 1, side_px)?)
     }
 
     /// Reads the sensors, runs the stages before the agent and fills the observation.

@@ -151,7 +151,7 @@ impl Env {
             .inner
             .recording()
             .ok_or_else(|| errors::gym(socnav_gym::GymError::State("nothing to save before reset")))?;
-        socnav_cli::mcap_recording::write_any(&rec, &[], &path).map_err(|e| {
+        socnav_cli::mcap_recording::write_any(rec, &[], &path).map_err(|e| {
             pyo3::exceptions::PyOSError::new_err(format!("cannot write {}: {e}", path.display()))
         })
     }

@@ -120,6 +120,8 @@ pub fn run_episode_recorded(
     let mut cmd = VelocityCmd::ZERO;
     let mut ticks = 0;
     let terminate_on_collision = scenario.scoring.terminate_on_collision;
+    // Where a recording episode copies each tick's forecast and plan.
+    let mut outputs = Box::<(socnav_core::Forecast, socnav_core::LocalPlan)>::default();
     for step in 0..stepper.max_steps() {
         let mut fault = None;
         if step % every == 0 {
@@ -127,7 +129,9 @@ pub fn run_episode_recorded(
             let report = executor.tick_in_simulation(&obs, stepper.world());
             ticks += 1;
             if detail == RecordDetail::Stages {
-                stepper.attach_stages(StageFrame::capture(executor.last_outputs(), Some(&obs.scan)));
+                let (forecast, plan) = &mut *outputs;
+                let outputs = executor.copy_outputs(forecast, plan).then_some((&*forecast, &*plan));
+                stepper.attach_stages(StageFrame::capture(outputs, Some(&obs.scan)));
             }
             cmd = report.cmd;
             if let Some(f) = report.fault {

@@ -25,8 +25,7 @@ pub struct StepReport {
 #[derive(Debug)]
 pub struct EpisodeStepper {
     world: World,
-    header: RecordingHeader,
-    frames: Vec<Frame>,
+    recording: Recording,
     max_steps: usize,
     touched: Vec<u32>,
 }
@@ -51,7 +50,12 @@ impl EpisodeStepper {
             scoring: scenario.scoring,
         };
         let frames = vec![frame_of(&world, &VelocityCmd::ZERO, None)];
-        Ok(Self { world, header, frames, max_steps: scenario.max_steps(), touched: Vec::new() })
+        Ok(Self {
+            world,
+            recording: Recording { header, frames },
+            max_steps: scenario.max_steps(),
+            touched: Vec::new(),
+        })
     }
 
     /// The simulation.
@@ -71,7 +75,7 @@ impl EpisodeStepper {
 
     /// Steps taken so far.
     pub fn steps(&self) -> usize {
-        self.frames.len() - 1
+        self.recording.frames.len() - 1
     }
 
     /// Steps the scenario's duration allows.
@@ -83,13 +87,13 @@ impl EpisodeStepper {
     /// if there was one).
     pub fn step(&mut self, cmd: &VelocityCmd, fault: Option<String>) -> StepReport {
         self.world.step(cmd);
-        self.frames.push(frame_of(&self.world, cmd, fault));
+        self.recording.frames.push(frame_of(&self.world, cmd, fault));
         StepReport { at_goal: self.world.robot_at_goal(), time_up: self.steps() >= self.max_steps }
     }
 
     /// Attaches what the pipeline's stages produced at the last frame's time to that frame.
     pub fn attach_stages(&mut self, stages: crate::stage_frame::StageFrame) {
-        if let Some(last) = self.frames.last_mut() {
+        if let Some(last) = self.recording.frames.last_mut() {
             last.stages = Some(Box::new(stages));
         }
     }
@@ -97,10 +101,11 @@ impl EpisodeStepper {
     /// Whether the step that ended at the last frame touched a person or a wall, by the
     /// scenario's `[scoring] collision` rule (never at the start).
     pub fn in_contact(&mut self) -> bool {
-        let n = self.frames.len();
-        let (last, previous) = (&self.frames[n - 1], n.checked_sub(2).map(|k| &self.frames[k]));
+        let n = self.recording.frames.len();
+        let (last, previous) =
+            (&self.recording.frames[n - 1], n.checked_sub(2).map(|k| &self.recording.frames[k]));
         let wall = contacts(
-            self.header.scoring.collision,
+            self.recording.header.scoring.collision,
             &self.world.map,
             self.world.robot.radius_m,
             previous,
@@ -114,10 +119,10 @@ impl EpisodeStepper {
     /// the scenario's collision rule: at its end, or over the whole step when swept); `None`
     /// with nobody in the scene. Negative while they overlap.
     pub fn min_gap_last_step_m(&self) -> Option<f64> {
-        let n = self.frames.len();
-        let last = &self.frames[n - 1];
-        let previous = match self.header.scoring.collision {
-            CollisionCheck::Swept => n.checked_sub(2).map(|k| &self.frames[k]),
+        let n = self.recording.frames.len();
+        let last = &self.recording.frames[n - 1];
+        let previous = match self.recording.header.scoring.collision {
+            CollisionCheck::Swept => n.checked_sub(2).map(|k| &self.recording.frames[k]),
             CollisionCheck::EndOfStep => None,
         };
         let r = self.world.robot.radius_m;
@@ -144,22 +149,17 @@ impl EpisodeStepper {
 
     /// The frames so far, the start included.
     pub fn frames(&self) -> &[Frame] {
-        &self.frames
+        &self.recording.frames
     }
 
-    /// The recording's header.
-    pub fn header(&self) -> &RecordingHeader {
-        &self.header
-    }
-
-    /// A copy of the episode so far as a [`Recording`].
-    pub fn recording(&self) -> Recording {
-        Recording { header: self.header.clone(), frames: self.frames.clone() }
+    /// The episode so far, as a [`Recording`] (borrowed: metrics and pictures read it in place).
+    pub fn recording(&self) -> &Recording {
+        &self.recording
     }
 
     /// The episode as a [`Recording`].
     pub fn into_recording(self) -> Recording {
-        Recording { header: self.header, frames: self.frames }
+        self.recording
     }
 }
 

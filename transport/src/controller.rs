@@ -25,9 +25,6 @@ pub struct RemoteController<S: Service> {
     perceived: Input<S, socnav_core::Perceived>,
     forecast: Input<S, socnav_core::Forecast>,
     plan: Input<S, socnav_core::LocalPlan>,
-    /// Copies of the newest forecast and plan of the episode, taken after each tick, for
-    /// recordings ([`Controller::last_outputs`](socnav_core::executor::Controller::last_outputs)).
-    outputs: Box<(socnav_core::Forecast, socnav_core::LocalPlan)>,
     episode: u64,
     tick: u64,
     next_deadline: Option<Instant>,
@@ -62,7 +59,6 @@ impl<S: Service> RemoteController<S> {
             perceived: Input::open(&node, p, Topic::Perceived)?,
             forecast: Input::open(&node, p, Topic::Forecast)?,
             plan: Input::open(&node, p, Topic::Plan)?,
-            outputs: Box::default(),
             _node: node,
             info: cfg.info(),
             transport: cfg.transport.clone(),
@@ -172,24 +168,6 @@ impl<S: Service> RemoteController<S> {
         Ok(if fresh { self.report_of_latest().unwrap_or_else(|| self.watchdog()) } else { self.watchdog() })
     }
 
-    /// Copies the episode's newest forecast and plan (in lockstep, those of the tick just
-    /// answered: the stages publish them before the command).
-    fn keep_outputs(&mut self) {
-        let _ = (self.forecast.drain(), self.plan.drain());
-        let episode = self.episode;
-        let outputs = &mut *self.outputs;
-        self.forecast.with_latest(|e| {
-            if e.episode == episode {
-                outputs.0 = e.payload;
-            }
-        });
-        self.plan.with_latest(|e| {
-            if e.episode == episode {
-                outputs.1 = e.payload;
-            }
-        });
-    }
-
     /// Publishes `obs` and returns the command for it (or the watchdog's zero).
     pub fn try_tick(&mut self, obs: &Observation) -> Result<TickReport, TransportError> {
         let (episode, tick) = (self.episode, self.tick);
@@ -220,17 +198,21 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
         self.perceived.clear();
         self.forecast.clear();
         self.plan.clear();
-        *self.outputs = Default::default();
     }
 
-    fn last_outputs(&self) -> Option<(&socnav_core::Forecast, &socnav_core::LocalPlan)> {
-        Some((&self.outputs.0, &self.outputs.1))
+    /// The episode's newest forecast and plan, read off their topics (in lockstep, those of
+    /// the tick just answered: the stages publish them before the command).
+    fn copy_outputs(&self, forecast: &mut socnav_core::Forecast, plan: &mut socnav_core::LocalPlan) -> bool {
+        let _ = (self.forecast.drain(), self.plan.drain());
+        let episode = self.episode;
+        let got_forecast =
+            self.forecast.with_latest(|e| (e.episode == episode).then(|| *forecast = e.payload));
+        let got_plan = self.plan.with_latest(|e| (e.episode == episode).then(|| *plan = e.payload));
+        matches!((got_forecast, got_plan), (Some(Some(())), Some(Some(()))))
     }
 
     fn tick(&mut self, obs: &Observation) -> TickReport {
-        let report = self.try_tick(obs);
-        self.keep_outputs();
-        report.unwrap_or_else(|e| TickReport {
+        self.try_tick(obs).unwrap_or_else(|e| TickReport {
             cmd: VelocityCmd::ZERO,
             fault: Some(StageFault {
                 stage: StageKind::Kinematic,

@@ -49,8 +49,8 @@ impl<C: Controller> Controller for TimedController<C> {
         self.ticks_ns.push(t.elapsed().as_nanos() as u64);
         r
     }
-    fn last_outputs(&self) -> Option<(&socnav_core::Forecast, &socnav_core::LocalPlan)> {
-        self.inner.last_outputs()
+    fn copy_outputs(&self, forecast: &mut socnav_core::Forecast, plan: &mut socnav_core::LocalPlan) -> bool {
+        self.inner.copy_outputs(forecast, plan)
     }
 }
 
