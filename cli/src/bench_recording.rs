@@ -1,8 +1,8 @@
 //! `socnav bench --recording`: what recording costs — file size and write time of a 10 000-frame
 //! episode with 20 people as JSON Lines, MCAP with zstd chunks and MCAP uncompressed, and the
 //! overhead of `socnav eval --record-dir` on evaluation throughput (32 circle-crossing episodes
-//! a round, two rounds more than the writes). Figures, not assertions; rounds interleaved,
-//! medians printed.
+//! a round, in pairs with and without, 2 × rounds + 1 pairs). Figures, not assertions; rounds
+//! interleaved, medians printed.
 //!
 //! The long episode is the default pipeline's circle crossing with 20 people, recorded with the
 //! stages' outputs (forecasts, plan, scan at every tick, as `--record` keeps them), its frames
@@ -46,8 +46,15 @@ pub struct RecordingBench {
     pub eval_plain_eps: f64,
     /// `socnav eval --record-dir` (an MCAP per episode), episodes per second (median).
     pub eval_recorded_eps: f64,
-    /// How much slower recording makes the evaluation, %.
+    /// How much slower recording makes the evaluation, %: the median over the pairs of runs.
     pub eval_overhead_pct: f64,
+    /// Each pair's overhead, %, in the order run.
+    pub eval_overhead_pct_pairs: Vec<f64>,
+    /// The same cost timed inside each episode's worker thread: the time writing its MCAP as
+    /// a share of the time running it (with its stages kept), %, over all rounds' episodes.
+    /// Both are timed moments apart on one thread, so a slow spell of this machine, which
+    /// moves the A/B figure above by ±10 %, hits both alike.
+    pub eval_write_share_pct: f64,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -115,16 +122,30 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
     let episodes = 32;
     let suite = Suite { name: "bench".into(), scenarios: vec![(base, episodes)] };
     let jobs: Vec<(usize, u64)> = (1..=episodes as u64).map(|s| (0, s)).collect();
-    let (mut plain, mut recorded) = (Vec::new(), Vec::new());
+    let (mut plain, mut recorded, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
     let record_dir = dir.join("eval");
-    for _ in 0..(rounds + 2).max(1) {
+    let time_eps = |record: Option<&Path>| -> Result<f64, RunError> {
         let t = Instant::now();
-        evaluate_recorded(&cfg, &suite, &jobs, false, None)?;
-        plain.push(jobs.len() as f64 / t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        evaluate_recorded(&cfg, &suite, &jobs, false, Some(&record_dir))?;
-        recorded.push(jobs.len() as f64 / t.elapsed().as_secs_f64());
+        evaluate_recorded(&cfg, &suite, &jobs, false, record)?;
+        Ok(jobs.len() as f64 / t.elapsed().as_secs_f64())
+    };
+    // Pairs of runs, which one goes first alternating, so that neither gains from the order;
+    // the overhead is the median of the pairs' ratios (a slow spell of the machine hits both).
+    for round in 0..(2 * rounds + 1).max(1) {
+        let (p, r) = if round % 2 == 0 {
+            let p = time_eps(None)?;
+            (p, time_eps(Some(&record_dir))?)
+        } else {
+            let r = time_eps(Some(&record_dir))?;
+            (time_eps(None)?, r)
+        };
+        plain.push(p);
+        recorded.push(r);
+        ratios.push(p / r);
     }
+    let write_share_pct = write_share_pct(&cfg, &suite.scenarios[0].0, &jobs, rounds, &record_dir)?;
+    let pairs_pct: Vec<f64> = ratios.iter().map(|r| (r - 1.0) * 100.0).collect();
+    let overhead_pct = (median(ratios) - 1.0) * 100.0;
     let (plain, recorded) = (median(plain), median(recorded));
     Ok(RecordingBench {
         frames,
@@ -133,8 +154,54 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
         eval_episodes: jobs.len(),
         eval_plain_eps: plain,
         eval_recorded_eps: recorded,
-        eval_overhead_pct: (plain / recorded - 1.0) * 100.0,
+        eval_overhead_pct: overhead_pct,
+        eval_overhead_pct_pairs: pairs_pct,
+        eval_write_share_pct: write_share_pct,
     })
+}
+
+/// Each episode of `jobs` run with its stages kept and written as MCAP under `dir`, on every
+/// core as `socnav eval` runs them, `rounds` times: the time writing as a share of the time
+/// running, %.
+fn write_share_pct(
+    cfg: &PipelineConfig,
+    scenario: &Scenario,
+    jobs: &[(usize, u64)],
+    rounds: usize,
+    dir: &Path,
+) -> Result<f64, RunError> {
+    use rayon::prelude::*;
+    let registry = builtin_registry();
+    let mut run_s = 0.0;
+    let mut write_s = 0.0;
+    for _ in 0..rounds.max(1) {
+        let times: Result<Vec<(f64, f64)>, RunError> = jobs
+            .par_iter()
+            .map_init(
+                || socnav_core::Executor::from_config(cfg, &registry),
+                |exec, &(_, seed)| {
+                    let exec = exec.as_mut().map_err(|e| RunError::Arguments(e.to_string()))?;
+                    let t = Instant::now();
+                    let o =
+                        run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Stages)?;
+                    let ran = t.elapsed().as_secs_f64();
+                    let t = Instant::now();
+                    crate::mcap_recording::write_mcap(
+                        &o.recording,
+                        &[],
+                        &dir.join(format!("share_{seed}.mcap")),
+                    )
+                    .map_err(|e| RunError::Arguments(e.to_string()))?;
+                    Ok((ran, t.elapsed().as_secs_f64()))
+                },
+            )
+            .collect();
+        for (r, w) in times? {
+            run_s += r;
+            write_s += w;
+        }
+    }
+    Ok(write_s / run_s * 100.0)
 }
 
 /// The figures as text.
@@ -147,6 +214,12 @@ pub fn to_text(b: &RecordingBench) -> String {
     s += &format!(
         "socnav eval, {} circle-crossing episodes: {:.1} episodes/s plain, {:.1} with --record-dir (an MCAP each): {:+.1} % time\n",
         b.eval_episodes, b.eval_plain_eps, b.eval_recorded_eps, b.eval_overhead_pct
+    );
+    let pairs: Vec<String> = b.eval_overhead_pct_pairs.iter().map(|p| format!("{p:+.1}")).collect();
+    s += &format!("  (the median of {} pairs run in turn, %: {})\n", pairs.len(), pairs.join(" "));
+    s += &format!(
+        "  timed inside each episode's thread: writing its MCAP takes {:.1} % of the time running it\n",
+        b.eval_write_share_pct
     );
     s
 }

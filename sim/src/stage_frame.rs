@@ -3,6 +3,10 @@
 //! ([`crate::episode::RecordDetail::Stages`]), so that a viewer can draw what the robot
 //! expected and intended, not only what it did. `socnav run --record` and `socnav eval
 //! --record-dir` ask for it.
+//!
+//! Times are kept to the nanosecond and positions and σ to the micrometre ([`kept`]): far finer
+//! than anything drawn or measured from them, and a third of the digits of a full `f64`, which
+//! is what a recorded evaluation spends its time writing.
 
 use serde::{Deserialize, Serialize};
 use socnav_core::{Forecast, LaserScan, LocalPlan};
@@ -42,7 +46,19 @@ pub struct ScanFrame {
     /// Longest valid range, m.
     pub range_max_m: f64,
     /// Range per beam, m; `None` where the beam returned nothing (NaN in the message).
+    /// (Absent in an MCAP's `/socnav/frame`, whose `/scan` holds them.)
+    #[serde(default)]
     pub ranges_m: Vec<Option<f32>>,
+}
+
+/// `x` to `1 / scale` (a whole number of nanoseconds or micrometres).
+fn kept(x: f64, scale: f64) -> f64 {
+    (x * scale).round() / scale
+}
+
+/// `[t_s, x, y, sigma_m]` as kept.
+fn point(t_s: f64, x: f64, y: f64, sigma_m: f64) -> [f64; 4] {
+    [kept(t_s, 1e9), kept(x, 1e6), kept(y, 1e6), kept(sigma_m, 1e6)]
 }
 
 impl StageFrame {
@@ -61,12 +77,12 @@ impl StageFrame {
                             .iter()
                             .enumerate()
                             .map(|(k, p)| {
-                                [(k + 1) as f64 * forecast.dt_s, p.position.x, p.position.y, p.sigma_m]
+                                point((k + 1) as f64 * forecast.dt_s, p.position.x, p.position.y, p.sigma_m)
                             })
                             .collect(),
                     })
                     .collect(),
-                plan.as_slice().iter().map(|p| [p.t_s, p.position.x, p.position.y, p.sigma_m]).collect(),
+                plan.as_slice().iter().map(|p| point(p.t_s, p.position.x, p.position.y, p.sigma_m)).collect(),
             ),
             None => (Vec::new(), Vec::new()),
         };
@@ -102,5 +118,14 @@ mod tests {
         let back: StageFrame = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
         assert_eq!(back, f);
         assert_eq!(StageFrame::capture(None, None), StageFrame::default());
+    }
+
+    #[test]
+    fn times_are_kept_to_the_nanosecond_and_positions_to_the_micrometre() {
+        assert_eq!(
+            point(3.0 * 0.4, 1.0 / 3.0, -2.104421870761, 0.104873468454),
+            [1.2, 0.333333, -2.104422, 0.104873]
+        );
+        assert_eq!(serde_json::to_string(&point(3.0 * 0.4, 0.1, 0.2, 0.3)).unwrap(), "[1.2,0.1,0.2,0.3]");
     }
 }

@@ -51,44 +51,109 @@ pub(super) struct Time {
     nsec: u64,
 }
 
-/// A point or a size.
+/// A point or a size. The viewer channels' numbers are `f32`, already rounded (see
+/// [`rounded`]): the same digits in the file, at a fraction of the cost of printing an `f64`.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub(super) struct Vector3 {
-    x: f64,
-    y: f64,
-    z: f64,
+    x: f32,
+    y: f32,
+    z: f32,
 }
 
 /// A rotation.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub(super) struct Quaternion {
-    x: f64,
-    y: f64,
-    z: f64,
-    w: f64,
+    x: f32,
+    y: f32,
+    z: f32,
+    w: f32,
 }
 
 /// A position and an orientation.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub(super) struct Pose {
     position: Vector3,
-    orientation: Quaternion,
+    orientation: Orientation,
 }
 
+/// A pose's orientation: most primitives are upright and unturned, and that one is written
+/// as a constant fragment rather than four numbers printed every time.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Orientation {
+    Identity,
+    Turned(Quaternion),
+}
+
+impl Serialize for Orientation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Orientation::Identity => IDENTITY.serialize(s),
+            Orientation::Turned(q) => q.serialize(s),
+        }
+    }
+}
+
+/// A constant piece of JSON, written as it is (checked once, on first use).
+#[derive(Debug)]
+struct Fragment {
+    text: &'static str,
+    raw: std::sync::OnceLock<Box<serde_json::value::RawValue>>,
+}
+
+impl Fragment {
+    const fn new(text: &'static str) -> Self {
+        Fragment { text, raw: std::sync::OnceLock::new() }
+    }
+}
+
+impl Serialize for Fragment {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let raw = self.raw.get_or_init(|| {
+            serde_json::value::RawValue::from_string(self.text.to_owned())
+                .expect("a constant fragment is JSON")
+        });
+        raw.serialize(s)
+    }
+}
+
+static IDENTITY: Fragment = Fragment::new(r#"{"x":0.0,"y":0.0,"z":0.0,"w":1.0}"#);
+
+/// A colour of the fixed palette below, as Foxglove's `Color` object (r, g, b, a in 0..=1).
 #[derive(Clone, Copy, Debug, Serialize)]
-struct Color {
-    r: f64,
-    g: f64,
-    b: f64,
-    a: f64,
-}
+struct Color(&'static Fragment);
 
+static MAP_DISC_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.4,"g":0.4,"b":0.4,"a":1.0}"#);
+const MAP_DISC: Color = Color(&MAP_DISC_FRAGMENT);
+static MAP_WALL_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.3,"g":0.3,"b":0.3,"a":1.0}"#);
+const MAP_WALL: Color = Color(&MAP_WALL_FRAGMENT);
+static GOAL_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.9,"g":0.1,"b":0.1,"a":0.6}"#);
+const GOAL: Color = Color(&GOAL_FRAGMENT);
+static PERSON_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.2,"g":0.5,"b":0.9,"a":0.8}"#);
+const PERSON: Color = Color(&PERSON_FRAGMENT);
+static LABEL_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.0,"g":0.0,"b":0.0,"a":1.0}"#);
+const LABEL: Color = Color(&LABEL_FRAGMENT);
+static ROBOT_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.1,"g":0.7,"b":0.2,"a":0.9}"#);
+const ROBOT: Color = Color(&ROBOT_FRAGMENT);
+static HEADING_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.0,"g":0.3,"b":0.0,"a":1.0}"#);
+const HEADING: Color = Color(&HEADING_FRAGMENT);
+static FORECAST_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.2,"g":0.5,"b":0.9,"a":0.9}"#);
+const FORECAST: Color = Color(&FORECAST_FRAGMENT);
+static FORECAST_SIGMA_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.2,"g":0.5,"b":0.9,"a":0.12}"#);
+const FORECAST_SIGMA: Color = Color(&FORECAST_SIGMA_FRAGMENT);
+static PLAN_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.1,"g":0.7,"b":0.2,"a":1.0}"#);
+const PLAN: Color = Color(&PLAN_FRAGMENT);
+static PLAN_SIGMA_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.1,"g":0.7,"b":0.2,"a":0.15}"#);
+const PLAN_SIGMA: Color = Color(&PLAN_SIGMA_FRAGMENT);
+/// Every colour, for the test that checks them.
+#[cfg(test)]
+const PALETTE: [Color; 11] =
+    [MAP_DISC, MAP_WALL, GOAL, PERSON, LABEL, ROBOT, HEADING, FORECAST, FORECAST_SIGMA, PLAN, PLAN_SIGMA];
+
+/// A cylinder (`bottom_scale` and `top_scale` left at the viewer's default, 1: a straight one).
 #[derive(Debug, Serialize)]
 struct Cylinder {
     pose: Pose,
     size: Vector3,
-    bottom_scale: f64,
-    top_scale: f64,
     color: Color,
 }
 
@@ -109,18 +174,16 @@ struct Arrow {
     color: Color,
 }
 
-/// `type`: 0 line strip, 2 line list.
+/// `type`: 0 line strip, 2 line list (one colour, every point in order: `colors` and
+/// `indices` left out, as is `scale_invariant`, false).
 #[derive(Debug, Serialize)]
 struct Line {
     #[serde(rename = "type")]
     kind: u8,
     pose: Pose,
     thickness: f64,
-    scale_invariant: bool,
     points: Vec<Vector3>,
     color: Color,
-    colors: [Color; 0],
-    indices: [u32; 0],
 }
 
 #[derive(Debug, Serialize)]
@@ -133,23 +196,25 @@ struct Text {
     text: String,
 }
 
-/// `foxglove.SceneEntity`.
+/// `foxglove.SceneEntity`. Fields at the viewer's default are left out (Foxglove and
+/// Lichtblick read a partial message, an absent list as empty, `frame_locked` as false), which
+/// keeps every tick's messages short: an eval that records pays for its bytes.
 #[derive(Debug, Serialize)]
 struct Entity {
     timestamp: Time,
     frame_id: &'static str,
     id: String,
     lifetime: Time,
-    frame_locked: bool,
-    metadata: [(); 0],
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     arrows: Vec<Arrow>,
-    cubes: [(); 0],
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     spheres: Vec<Sphere>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     cylinders: Vec<Cylinder>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     lines: Vec<Line>,
-    triangles: [(); 0],
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     texts: Vec<Text>,
-    models: [(); 0],
 }
 
 /// `foxglove.SceneEntityDeletion`; `type` 1 deletes every entity.
@@ -215,8 +280,8 @@ pub(super) fn ns(t_s: f64) -> u64 {
 
 /// `x` rounded to `1 / scale`: the viewer channels carry positions to 0.1 mm and rotations to
 /// 1e-6, so that their JSON stays short (the lossless `/socnav/frame` keeps every digit).
-fn rounded(x: f64, scale: f64) -> f64 {
-    (x * scale).round() / scale
+fn rounded(x: f64, scale: f64) -> f32 {
+    ((x * scale).round() / scale) as f32
 }
 
 pub(super) fn point(x: f64, y: f64, z: f64) -> Vector3 {
@@ -229,15 +294,11 @@ pub(super) fn yaw(theta: f64) -> Quaternion {
 
 /// A pose on the floor at (x, y), heading `theta`.
 pub(super) fn pose(x: f64, y: f64, theta: f64) -> Pose {
-    Pose { position: point(x, y, 0.0), orientation: yaw(theta) }
+    Pose { position: point(x, y, 0.0), orientation: Orientation::Turned(yaw(theta)) }
 }
 
 fn at(x: f64, y: f64, z: f64) -> Pose {
-    Pose { position: point(x, y, z), orientation: yaw(0.0) }
-}
-
-fn color(r: f64, g: f64, b: f64, a: f64) -> Color {
-    Color { r, g, b, a }
+    Pose { position: point(x, y, z), orientation: Orientation::Identity }
 }
 
 fn entity(id: String, t_s: f64) -> Entity {
@@ -246,16 +307,11 @@ fn entity(id: String, t_s: f64) -> Entity {
         frame_id: "world",
         id,
         lifetime: Time { sec: 0, nsec: 0 },
-        frame_locked: false,
-        metadata: [],
         arrows: Vec::new(),
-        cubes: [],
         spheres: Vec::new(),
         cylinders: Vec::new(),
         lines: Vec::new(),
-        triangles: [],
         texts: Vec::new(),
-        models: [],
     }
 }
 
@@ -263,23 +319,12 @@ fn cylinder(x: f64, y: f64, radius_m: f64, height_m: f64, c: Color) -> Cylinder 
     Cylinder {
         pose: at(x, y, height_m / 2.0),
         size: point(2.0 * radius_m, 2.0 * radius_m, height_m),
-        bottom_scale: 1.0,
-        top_scale: 1.0,
         color: c,
     }
 }
 
 fn line(kind: u8, thickness: f64, points: Vec<Vector3>, c: Color) -> Line {
-    Line {
-        kind,
-        pose: at(0.0, 0.0, 0.0),
-        thickness,
-        scale_invariant: false,
-        points,
-        color: c,
-        colors: [],
-        indices: [],
-    }
+    Line { kind, pose: at(0.0, 0.0, 0.0), thickness, points, color: c }
 }
 
 /// The static map as one entity: walls as a line list, discs as cylinders.
@@ -296,11 +341,11 @@ fn map_entity(obstacles: &[ObstacleSpec]) -> Entity {
                 }
             }
             ObstacleSpec::Circle { center, radius_m } => {
-                e.cylinders.push(cylinder(center[0], center[1], *radius_m, 0.5, color(0.4, 0.4, 0.4, 1.0)))
+                e.cylinders.push(cylinder(center[0], center[1], *radius_m, 0.5, MAP_DISC))
             }
         }
     }
-    e.lines.push(line(2, 0.05, points, color(0.3, 0.3, 0.3, 1.0)));
+    e.lines.push(line(2, 0.05, points, MAP_WALL));
     e
 }
 
@@ -314,33 +359,33 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool) -> SceneUp
         goal.spheres.push(Sphere {
             pose: at(header.goal[0], header.goal[1], 0.05),
             size: point(d, d, 0.1),
-            color: color(0.9, 0.1, 0.1, 0.6),
+            color: GOAL,
         });
         entities.push(goal);
     }
     for p in &f.pedestrians {
         let mut e = entity(format!("person-{}", p.id), f.t_s);
-        e.cylinders.push(cylinder(p.x, p.y, p.radius_m, 1.7, color(0.2, 0.5, 0.9, 0.8)));
+        e.cylinders.push(cylinder(p.x, p.y, p.radius_m, 1.7, PERSON));
         e.texts.push(Text {
             pose: at(p.x, p.y, 1.9),
             billboard: true,
             font_size: 12.0,
             scale_invariant: true,
-            color: color(0.0, 0.0, 0.0, 1.0),
+            color: LABEL,
             text: p.id.to_string(),
         });
         entities.push(e);
     }
     let r = &f.robot;
     let mut robot = entity("robot".into(), f.t_s);
-    robot.cylinders.push(cylinder(r.x, r.y, header.robot_radius_m, 0.4, color(0.1, 0.7, 0.2, 0.9)));
+    robot.cylinders.push(cylinder(r.x, r.y, header.robot_radius_m, 0.4, ROBOT));
     robot.arrows.push(Arrow {
-        pose: Pose { position: point(r.x, r.y, 0.45), orientation: yaw(r.theta) },
+        pose: Pose { position: point(r.x, r.y, 0.45), orientation: Orientation::Turned(yaw(r.theta)) },
         shaft_length: header.robot_radius_m,
         shaft_diameter: 0.05,
         head_length: 0.15,
         head_diameter: 0.12,
-        color: color(0.0, 0.3, 0.0, 1.0),
+        color: HEADING,
     });
     entities.push(robot);
     // People who left the scene are deleted by id: entities live until replaced or deleted.
@@ -367,8 +412,6 @@ fn strip_with_sigma(
         .map(|(_, p)| Cylinder {
             pose: at(p[1], p[2], 0.02),
             size: point(2.0 * p[3], 2.0 * p[3], 0.01),
-            bottom_scale: 1.0,
-            top_scale: 1.0,
             color: disc,
         })
         .collect();
@@ -390,8 +433,8 @@ pub(super) fn forecast(t_s: f64, people: &[ForecastFrame]) -> SceneUpdate {
             t_s,
             &p.points,
             p.points.len().div_ceil(2),
-            color(0.2, 0.5, 0.9, 0.9),
-            color(0.2, 0.5, 0.9, 0.12),
+            FORECAST,
+            FORECAST_SIGMA,
         );
         all.lines.extend(one.lines);
         all.cylinders.extend(one.cylinders);
@@ -399,19 +442,13 @@ pub(super) fn forecast(t_s: f64, people: &[ForecastFrame]) -> SceneUpdate {
     replace_all(t_s, if people.is_empty() { Vec::new() } else { vec![all] })
 }
 
-/// `/plan`: the local plan, a disc of radius σ at each waypoint, replacing the last tick's.
+/// `/plan`: the local plan, a disc of radius σ at every second waypoint and the last,
+/// replacing the last tick's.
 pub(super) fn plan(t_s: f64, points: &[[f64; 4]]) -> SceneUpdate {
     let entities = if points.is_empty() {
         Vec::new()
     } else {
-        vec![strip_with_sigma(
-            "plan".into(),
-            t_s,
-            points,
-            1,
-            color(0.1, 0.7, 0.2, 1.0),
-            color(0.1, 0.7, 0.2, 0.15),
-        )]
+        vec![strip_with_sigma("plan".into(), t_s, points, 2, PLAN, PLAN_SIGMA)]
     };
     replace_all(t_s, entities)
 }
@@ -445,5 +482,24 @@ pub(super) fn robot_transform(f: &Frame) -> FrameTransforms {
             translation: point(f.robot.x, f.robot.y, 0.0),
             rotation: yaw(f.robot.theta),
         }],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_constant_fragments_are_foxglove_colours_and_the_identity_rotation() {
+        for c in PALETTE {
+            let v: Value = serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
+            for k in ["r", "g", "b", "a"] {
+                let x = v[k].as_f64().unwrap_or_else(|| panic!("{}: no {k}", c.0.text));
+                assert!((0.0..=1.0).contains(&x), "{}: {k} = {x}", c.0.text);
+            }
+            assert_eq!(v.as_object().unwrap().len(), 4);
+        }
+        let identity = serde_json::to_value(Orientation::Identity).unwrap();
+        assert_eq!(identity, serde_json::to_value(yaw(0.0)).unwrap());
     }
 }

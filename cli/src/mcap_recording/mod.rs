@@ -19,7 +19,8 @@
 //!   distance to the nearest person and the time to collision, `ttc_s`, `null` when none is
 //!   coming; at the end every episode metric), `/faults` (`socnav.Fault`);
 //! - `/socnav/header` and `/socnav/frame`: the recording itself, losslessly, so that reading
-//!   an MCAP back gives the very recording that was written.
+//!   an MCAP back gives the very recording that was written (a scan's ranges are read from
+//!   `/scan`, which holds the same numbers: see [`lossless`]).
 //!
 //! Attachments: the pipeline and scenario files when known; metadata `socnav`: seed, scenario,
 //! pipeline, git commit. The Foxglove schemas are JSON Schemas of the fields written here,
@@ -31,6 +32,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 mod foxglove;
+mod lossless;
 
 use serde_json::{json, Value};
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
@@ -95,6 +97,10 @@ fn thinned(poses: &[Pose], most: usize) -> Vec<Pose> {
     out
 }
 
+/// zstd's level for the chunks: its fastest regular level, which on socnav's recordings
+/// compresses as well as the default (3) at about a fifth less write time (`socnav bench --recording`).
+pub const ZSTD_LEVEL: u32 = 1;
+
 /// The topics written, with their schema names (and one `/person/<id>/path`,
 /// `foxglove.PosesInFrame`, per person).
 pub const CHANNELS: [(&str, &str); 11] = [
@@ -130,6 +136,10 @@ pub fn write_mcap_compressed(
     let file = std::fs::File::create(path).map_err(|e| err(e.to_string()))?;
     let mut w = mcap::WriteOptions::new()
         .compression(compression)
+        .compression_level(ZSTD_LEVEL)
+        // In the calling thread: `socnav eval` already keeps every core busy with episodes, and
+        // zstd's worker threads (one per core by default) would only compete with them.
+        .compression_threads(0)
         .profile("")
         .create(BufWriter::new(file))
         .map_err(|e| err(e.to_string()))?;
@@ -180,7 +190,7 @@ pub fn write_mcap_compressed(
     let every_s = 1.0;
     let mut next_path_s = 0.0;
     for (k, f) in rec.frames.iter().enumerate() {
-        put(&mut w, "/socnav/frame", f.t_s, f)?;
+        put(&mut w, "/socnav/frame", f.t_s, &lossless::FrameRecord::of(f))?;
         put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0))?;
         if let Some(stages) = &f.stages {
             put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
@@ -294,7 +304,7 @@ pub fn read_mcap(path: &Path) -> Result<Recording, McapError> {
         return Err(err("not an MCAP file (it does not start with MCAP's magic bytes)".into()));
     }
     let mut header: Option<RecordingHeader> = None;
-    let mut frames = Vec::new();
+    let mut frames: Vec<socnav_sim::recording::Frame> = Vec::new();
     for message in mcap::MessageStream::new(&bytes).map_err(|e| err(format!("not an MCAP file: {e}")))? {
         let message = message.map_err(|e| err(format!("damaged MCAP: {e}")))?;
         match message.channel.topic.as_str() {
@@ -305,6 +315,14 @@ pub fn read_mcap(path: &Path) -> Result<Recording, McapError> {
             }
             "/socnav/frame" => frames
                 .push(serde_json::from_slice(&message.data).map_err(|e| err(format!("/socnav/frame: {e}")))?),
+            // Written right after its frame: the ranges `/socnav/frame` leaves out.
+            "/scan" => {
+                let ranges: lossless::ScanRanges =
+                    serde_json::from_slice(&message.data).map_err(|e| err(format!("/scan: {e}")))?;
+                if let Some(frame) = frames.last_mut().filter(|f| ns(f.t_s) == message.log_time) {
+                    ranges.fill(frame);
+                }
+            }
             _ => {}
         }
     }
