@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod params;
+mod people;
 mod planner;
 mod scoring;
 

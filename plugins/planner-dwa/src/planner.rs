@@ -6,6 +6,7 @@ use socnav_core::{
 };
 
 use crate::params::DwaParams;
+use crate::people::PeopleSamples;
 use crate::scoring::{relevant_agents, Scene, Score};
 use socnav_core::distance_field::DistanceField;
 
@@ -18,6 +19,7 @@ pub struct DwaPlanner {
     last_score: Option<Score>,
     recovering_ticks: u32,
     relevant: [u8; MAX_AGENTS],
+    people: PeopleSamples,
 }
 
 /// `n` evenly spaced values over `[lo, hi]` (the midpoint when `n == 1`).
@@ -41,6 +43,7 @@ impl DwaPlanner {
             last_score: None,
             recovering_ticks: 0,
             relevant: [0; MAX_AGENTS],
+            people: PeopleSamples::default(),
         })
     }
 
@@ -101,9 +104,12 @@ impl KinematicPlanner for DwaPlanner {
             goal: robot.goal,
         };
 
+        self.people.begin_tick(n_relevant);
+        let people = &mut self.people;
         let mut best: Option<(Score, VelocityCmd)> = None;
         let mut consider = |vx: f64, vy: f64, w: f64| {
-            if let Some(s) = scene.score(vx, vy, w) {
+            let beat = best.as_ref().map_or(f64::INFINITY, |(b, _)| b.total);
+            if let Some(s) = scene.score(people, beat, vx, vy, w) {
                 if best.as_ref().is_none_or(|(b, _)| s.total < b.total) {
                     best = Some((s, VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }));
                 }

@@ -4,6 +4,7 @@ use socnav_core::geometry::{closest_point_on_segment, integrate_body_velocity};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::params::DwaParams;
+use crate::people::{braking_times, free_of, sample, PeopleSamples, PersonSample};
 use socnav_core::distance_field::DistanceField;
 
 /// ROS costmap value inside an obstacle.
@@ -125,13 +126,22 @@ pub struct Score {
 impl Scene<'_> {
     /// Simulates `(vx, vy, ω)` for `sim_time` and scores it; `None` when it hits a static
     /// obstacle.
-    pub fn score(&self, vx: f64, vy: f64, w: f64) -> Option<Score> {
+    /// People are sampled through `people` (this tick's grids, see [`PeopleSamples`]).
+    ///
+    /// Also `None`, abandoned early, once the trajectory cannot cost less than `beat` (the best
+    /// total so far): its obstacle and intrusion costs only grow along it, and the total adds
+    /// non-negative terms to them, so what it has gathered is a lower bound of its total as
+    /// computed (rounding is monotone). A trajectory abandoned this way would never have been
+    /// chosen; the choice is the same as scoring every one in full.
+    pub fn score(&self, people: &mut PeopleSamples, beat: f64, vx: f64, vy: f64, w: f64) -> Option<Score> {
         let p = self.p;
         let speed = vx.hypot(vy);
         let steps = ((speed * p.sim_time / p.sim_granularity).ceil())
             .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
             .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize;
         let dt = p.sim_time / steps as f64;
+        let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
+        let people = &*people;
         let body = Vec2::new(vx, vy);
         let mut pose = self.start;
         let mut obstacle: f64 = 0.0;
@@ -139,11 +149,37 @@ impl Scene<'_> {
         let mut comfort: f64 = 0.0;
         let already_inside = self.start_clearance_m < self.radius_m;
         let mut simulated = 0;
-        let mut closest_to_goal = f64::INFINITY;
+        let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
+        let scales_non_negative = [
+            p.path_distance_bias,
+            p.goal_distance_bias,
+            p.occdist_scale,
+            p.peddist_scale,
+            p.ped_comfort_scale,
+            p.speed_bias,
+            p.twirling_scale,
+        ]
+        .iter()
+        .all(|s| *s >= 0.0);
+        // The total with the terms not known yet at zero, summed in the total's order.
+        let cannot_win = |obstacle: f64, intrusion: f64| {
+            scales_non_negative
+                && 0.0
+                    + 0.0
+                    + p.occdist_scale * obstacle
+                    + p.peddist_scale * intrusion
+                    + 0.0
+                    + p.speed_bias * slowness
+                    + p.twirling_scale * w.abs()
+                    >= beat
+        };
+        // The closest approach to the local goal, compared squared (one root at the end).
+        let mut closest_to_goal_sq = f64::INFINITY;
+        let mut closest_point = self.start.position;
+        let goal_tolerance_sq = (p.xy_goal_tolerance + 1e-9).powi(2);
         for k in 1..=steps {
             pose = integrate_body_velocity(pose, body, w, dt);
             simulated = k;
-            let t = k as f64 * dt;
             let d = self.field.distance_m(pose.position);
             if already_inside {
                 if d + 1e-3 < self.start_clearance_m {
@@ -156,11 +192,22 @@ impl Scene<'_> {
                 }
                 obstacle = obstacle.max(c);
             }
-            let (i, c) = self.pedestrian_costs(pose.position, t);
+            let at = people.at(grid, k);
+            let (i, c) = self.pedestrian_costs(pose.position, at.discount, at.people.iter().copied());
             intrusion = intrusion.max(i);
             comfort += c;
-            closest_to_goal = closest_to_goal.min(pose.position.distance(self.local_goal));
-            if pose.position.distance(self.goal) <= p.xy_goal_tolerance {
+            if cannot_win(obstacle, intrusion) {
+                return None;
+            }
+            let to_local_goal = pose.position - self.local_goal;
+            let sq = to_local_goal.x * to_local_goal.x + to_local_goal.y * to_local_goal.y;
+            if sq < closest_to_goal_sq {
+                (closest_to_goal_sq, closest_point) = (sq, pose.position);
+            }
+            let to_goal = pose.position - self.goal;
+            if to_goal.x * to_goal.x + to_goal.y * to_goal.y <= goal_tolerance_sq
+                && pose.position.distance(self.goal) <= p.xy_goal_tolerance
+            {
                 break;
             }
         }
@@ -168,20 +215,32 @@ impl Scene<'_> {
         // Beyond sim_time the robot is assumed to brake to a stop (at acc_lim_x, straight on)
         // and people are checked against it until ped_horizon_s: the end state must leave a
         // way to stop without being run into (Fox et al.'s admissibility, for moving people).
-        let end_time = simulated as f64 * dt;
-        if p.ped_horizon_s > end_time {
+        let (end_time, extra, extra_steps) = braking_times(p, simulated, dt);
+        if extra_steps > 0 {
             let v_world = body.rotated(pose.theta_rad);
             let speed = v_world.norm();
             let dir = v_world.normalized_or_zero();
-            let extra = p.ped_horizon_s - end_time;
-            let extra_steps = (extra / 0.1).ceil().max(1.0) as usize;
             for k in 1..=extra_steps {
                 let tau = k as f64 * extra / extra_steps as f64;
                 let t_stop = speed / p.acc_lim_x;
                 let tb = tau.min(t_stop);
                 let travelled = speed * tb - 0.5 * p.acc_lim_x * tb * tb;
-                let (i, _) = self.pedestrian_costs(pose.position + dir * travelled, end_time + tau);
+                let q = pose.position + dir * travelled;
+                let (i, _) = if simulated == steps {
+                    let at = people.at(grid, steps + k);
+                    self.pedestrian_costs(q, at.discount, at.people.iter().copied())
+                } else {
+                    // Stopped at the goal early: times no other trajectory shares.
+                    let t = end_time + tau;
+                    let discount = (-t / p.ped_time_constant_s).exp();
+                    let at_t =
+                        self.relevant.iter().map(|&a| sample(p, self.forecast, a as usize, self.radius_m, t));
+                    self.pedestrian_costs(q, discount, at_t)
+                };
                 intrusion = intrusion.max(i);
+                if cannot_win(obstacle, intrusion) {
+                    return None;
+                }
             }
         }
         let end = pose.position;
@@ -195,8 +254,7 @@ impl Scene<'_> {
             self.plan_deviation(end).max(self.plan_deviation(forward))
         };
         // Closest approach: a trajectory that passes the local goal has made that progress.
-        let goal_m = closest_to_goal;
-        let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
+        let goal_m = closest_point.distance(self.local_goal);
         let total = p.path_distance_bias * path_m
             + p.goal_distance_bias * goal_m
             + p.occdist_scale * obstacle
@@ -207,19 +265,26 @@ impl Scene<'_> {
         Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
     }
 
-    /// The discounted intrusion cost and the comfort cost of the robot at `q` at time `t`.
-    fn pedestrian_costs(&self, q: Vec2, t: f64) -> (f64, f64) {
+    /// The discounted intrusion cost and the comfort cost of the robot at `q` among `people`
+    /// (each at one time, whose discount is `discount`). A person clear of every cost is
+    /// skipped: it would add nothing.
+    fn pedestrian_costs(
+        &self,
+        q: Vec2,
+        discount: f64,
+        people: impl Iterator<Item = PersonSample>,
+    ) -> (f64, f64) {
         let p = self.p;
-        let discount = (-t / p.ped_time_constant_s).exp();
         let (mut intrusion, mut comfort) = (0.0f64, 0.0);
-        for &i in self.relevant {
-            let a = &self.forecast.agents[i as usize];
-            let f = a.at(t, self.forecast.dt_s);
-            let gap = q.distance(f.position)
+        for s in people {
+            if free_of(q, &s) {
+                continue;
+            }
+            let gap = q.distance(s.at.position)
                 - self.radius_m
-                - a.radius_m
+                - s.radius_m
                 - p.ped_margin_m
-                - p.ped_sigma_scale * f.sigma_m.min(p.ped_sigma_cap_m);
+                - p.ped_sigma_scale * s.at.sigma_m.min(p.ped_sigma_cap_m);
             intrusion = intrusion.max(discount * intrusion_cost(gap));
             comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
         }

@@ -1,0 +1,157 @@
+//! [`PeopleSamples`]: each relevant person's forecast sampled once per tick at the times the
+//! trajectories are checked, instead of once per trajectory and time.
+//!
+//! A trajectory of `steps` simulation steps is checked against people at `k · sim_time /
+//! steps` (k = 1…steps) and, past its end, along its braking path until `ped_horizon_s`. Every
+//! velocity sample with the same number of steps uses the very same times, and a tick's ~130
+//! samples use only a few dozen step counts: so the forecast positions, σ and time discounts
+//! are computed once per step count (a *grid*) and shared — the same numbers, computed by the
+//! same expressions, as checking each trajectory on its own would give.
+//!
+//! Each sample also holds the squared distance beyond which that person costs nothing at that
+//! time (the gap past `ped_inflation_radius`, with a micrometre to spare for rounding), so the
+//! scoring loop skips far people without a square root. The buffers keep their capacity from
+//! tick to tick: after the first ticks nothing is allocated.
+
+use socnav_core::{Forecast, ForecastPoint, Vec2};
+
+use crate::params::{DwaParams, MAX_SIM_STEPS};
+
+/// One person at one time.
+#[derive(Clone, Copy, Debug)]
+pub struct PersonSample {
+    /// Forecast position and σ.
+    pub at: ForecastPoint,
+    /// The person's radius, m.
+    pub radius_m: f64,
+    /// Squared distance, m², beyond which the person costs nothing (neither intrusion nor
+    /// comfort).
+    pub free_beyond_sq_m2: f64,
+}
+
+/// The times of one step count: where its samples start in [`PeopleSamples`].
+#[derive(Clone, Copy, Debug)]
+pub struct Grid {
+    /// Steps of the trajectory.
+    pub steps: usize,
+    first_time: usize,
+}
+
+/// What the people cost at one time: the time discount and each relevant person there.
+pub struct AtTime<'a> {
+    /// `exp(−t / ped_time_constant_s)`.
+    pub discount: f64,
+    /// The relevant people, in the order of `Scene::relevant`.
+    pub people: &'a [PersonSample],
+}
+
+/// The grids of one tick.
+#[derive(Debug)]
+pub struct PeopleSamples {
+    /// Per step count, the index of its grid this tick (`u32::MAX`: none yet).
+    grid_of_steps: Vec<u32>,
+    grids: Vec<Grid>,
+    /// Per grid and time: the discount, then (in `samples`) each person.
+    discounts: Vec<f64>,
+    samples: Vec<PersonSample>,
+    people: usize,
+}
+
+impl Default for PeopleSamples {
+    fn default() -> Self {
+        Self {
+            grid_of_steps: vec![u32::MAX; MAX_SIM_STEPS + 1],
+            grids: Vec::new(),
+            discounts: Vec::new(),
+            samples: Vec::new(),
+            people: 0,
+        }
+    }
+}
+
+/// The braking checks after a trajectory that ran `steps` of `dt` (as `Scene::score` spaces
+/// them): the end time, the time after it to cover, and how many checks.
+pub fn braking_times(p: &DwaParams, simulated: usize, dt: f64) -> (f64, f64, usize) {
+    let end_time = simulated as f64 * dt;
+    let extra = p.ped_horizon_s - end_time;
+    let extra_steps = if extra > 0.0 { (extra / 0.1).ceil().max(1.0) as usize } else { 0 };
+    (end_time, extra, extra_steps)
+}
+
+/// Where person `a` of the forecast is at `t`, and the squared distance beyond which it costs
+/// nothing for a robot of `radius_m`.
+pub fn sample(p: &DwaParams, forecast: &Forecast, a: usize, radius_m: f64, t: f64) -> PersonSample {
+    let agent = &forecast.agents[a];
+    let at = agent.at(t, forecast.dt_s);
+    let free = radius_m
+        + agent.radius_m
+        + p.ped_margin_m
+        + p.ped_sigma_scale * at.sigma_m.min(p.ped_sigma_cap_m)
+        + p.ped_inflation_radius.max(0.0)
+        + 1e-6;
+    PersonSample { at, radius_m: agent.radius_m, free_beyond_sq_m2: free * free }
+}
+
+impl PeopleSamples {
+    /// Forgets the last tick's grids (keeping their memory) for a forecast with `people`
+    /// relevant persons.
+    pub fn begin_tick(&mut self, people: usize) {
+        for g in &self.grids {
+            self.grid_of_steps[g.steps] = u32::MAX;
+        }
+        self.grids.clear();
+        self.discounts.clear();
+        self.samples.clear();
+        self.people = people;
+    }
+
+    /// The grid of `steps`, computed on first use this tick.
+    pub fn grid(
+        &mut self,
+        p: &DwaParams,
+        forecast: &Forecast,
+        relevant: &[u8],
+        radius_m: f64,
+        steps: usize,
+    ) -> Grid {
+        let slot = self.grid_of_steps[steps];
+        if slot != u32::MAX {
+            return self.grids[slot as usize];
+        }
+        let dt = p.sim_time / steps as f64;
+        let (end_time, extra, brake_steps) = braking_times(p, steps, dt);
+        let grid = Grid { steps, first_time: self.discounts.len() };
+        let add_time = |t: f64, s: &mut Self| {
+            s.discounts.push((-t / p.ped_time_constant_s).exp());
+            for &i in relevant {
+                s.samples.push(sample(p, forecast, i as usize, radius_m, t));
+            }
+        };
+        for k in 1..=steps {
+            add_time(k as f64 * dt, self);
+        }
+        for k in 1..=brake_steps {
+            let tau = k as f64 * extra / brake_steps as f64;
+            add_time(end_time + tau, self);
+        }
+        self.grid_of_steps[steps] = self.grids.len() as u32;
+        self.grids.push(grid);
+        grid
+    }
+
+    /// Time `k` of `grid` (1…steps along the trajectory, then steps + 1… along the braking path).
+    pub fn at(&self, grid: Grid, k: usize) -> AtTime<'_> {
+        let time = grid.first_time + k - 1;
+        AtTime {
+            discount: self.discounts[time],
+            people: &self.samples[time * self.people..(time + 1) * self.people],
+        }
+    }
+}
+
+/// Whether a robot at `q` is clear of `s` by more than the costs reach (then it costs nothing).
+#[inline]
+pub fn free_of(q: Vec2, s: &PersonSample) -> bool {
+    let d = q - s.at.position;
+    d.x * d.x + d.y * d.y > s.free_beyond_sq_m2
+}
