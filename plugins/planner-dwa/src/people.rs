@@ -10,8 +10,11 @@
 //!
 //! Each sample also holds the squared distance beyond which that person costs nothing at that
 //! time (the gap past `ped_inflation_radius`, with a micrometre to spare for rounding), so the
-//! scoring loop skips far people without a square root. The buffers keep their capacity from
-//! tick to tick: after the first ticks nothing is allocated.
+//! scoring loop skips far people without a square root; and a person no trajectory can come
+//! that close to by then (the robot covers at most the window's top speed × t) is left out of
+//! that time altogether. Skipped people would only have added zeros, in the same order, so the
+//! costs are the same. The buffers keep their capacity from tick to tick: after the first ticks
+//! nothing is allocated.
 
 use socnav_core::{Forecast, ForecastPoint, Vec2};
 
@@ -24,8 +27,9 @@ pub struct PersonSample {
     pub at: ForecastPoint,
     /// The person's radius, m.
     pub radius_m: f64,
-    /// Squared distance, m², beyond which the person costs nothing (neither intrusion nor
-    /// comfort).
+    /// Distance, m, beyond which the person costs nothing (neither intrusion nor comfort).
+    pub free_beyond_m: f64,
+    /// Its square, m².
     pub free_beyond_sq_m2: f64,
 }
 
@@ -41,7 +45,7 @@ pub struct Grid {
 pub struct AtTime<'a> {
     /// `exp(−t / ped_time_constant_s)`.
     pub discount: f64,
-    /// The relevant people, in the order of `Scene::relevant`.
+    /// The relevant people a trajectory can reach by then, in the order of `Scene::relevant`.
     pub people: &'a [PersonSample],
 }
 
@@ -51,10 +55,13 @@ pub struct PeopleSamples {
     /// Per step count, the index of its grid this tick (`u32::MAX`: none yet).
     grid_of_steps: Vec<u32>,
     grids: Vec<Grid>,
-    /// Per grid and time: the discount, then (in `samples`) each person.
-    discounts: Vec<f64>,
+    /// Per grid and time: the discount and where its people start and end in `samples`.
+    times: Vec<(f64, u32, u32)>,
     samples: Vec<PersonSample>,
-    people: usize,
+    /// Where the robot starts this tick.
+    start: Vec2,
+    /// The fastest any trajectory of this tick moves, m/s.
+    reach_mps: f64,
 }
 
 impl Default for PeopleSamples {
@@ -62,9 +69,10 @@ impl Default for PeopleSamples {
         Self {
             grid_of_steps: vec![u32::MAX; MAX_SIM_STEPS + 1],
             grids: Vec::new(),
-            discounts: Vec::new(),
+            times: Vec::new(),
             samples: Vec::new(),
-            people: 0,
+            start: Vec2::ZERO,
+            reach_mps: f64::INFINITY,
         }
     }
 }
@@ -89,20 +97,21 @@ pub fn sample(p: &DwaParams, forecast: &Forecast, a: usize, radius_m: f64, t: f6
         + p.ped_sigma_scale * at.sigma_m.min(p.ped_sigma_cap_m)
         + p.ped_inflation_radius.max(0.0)
         + 1e-6;
-    PersonSample { at, radius_m: agent.radius_m, free_beyond_sq_m2: free * free }
+    PersonSample { at, radius_m: agent.radius_m, free_beyond_m: free, free_beyond_sq_m2: free * free }
 }
 
 impl PeopleSamples {
-    /// Forgets the last tick's grids (keeping their memory) for a forecast with `people`
-    /// relevant persons.
-    pub fn begin_tick(&mut self, people: usize) {
+    /// Forgets the last tick's grids (keeping their memory), for a robot at `start` whose
+    /// trajectories move at most `reach_mps`.
+    pub fn begin_tick(&mut self, start: Vec2, reach_mps: f64) {
         for g in &self.grids {
             self.grid_of_steps[g.steps] = u32::MAX;
         }
         self.grids.clear();
-        self.discounts.clear();
+        self.times.clear();
         self.samples.clear();
-        self.people = people;
+        self.start = start;
+        self.reach_mps = if reach_mps.is_finite() { reach_mps.max(0.0) } else { f64::INFINITY };
     }
 
     /// The grid of `steps`, computed on first use this tick.
@@ -120,12 +129,19 @@ impl PeopleSamples {
         }
         let dt = p.sim_time / steps as f64;
         let (end_time, extra, brake_steps) = braking_times(p, steps, dt);
-        let grid = Grid { steps, first_time: self.discounts.len() };
+        let grid = Grid { steps, first_time: self.times.len() };
         let add_time = |t: f64, s: &mut Self| {
-            s.discounts.push((-t / p.ped_time_constant_s).exp());
+            let first = s.samples.len() as u32;
+            let reach_m = s.reach_mps * t + 1e-6;
             for &i in relevant {
-                s.samples.push(sample(p, forecast, i as usize, radius_m, t));
+                let person = sample(p, forecast, i as usize, radius_m, t);
+                let d = person.at.position - s.start;
+                let bound = reach_m + person.free_beyond_m;
+                if d.x * d.x + d.y * d.y <= bound * bound {
+                    s.samples.push(person);
+                }
             }
+            s.times.push(((-t / p.ped_time_constant_s).exp(), first, s.samples.len() as u32));
         };
         for k in 1..=steps {
             add_time(k as f64 * dt, self);
@@ -141,11 +157,8 @@ impl PeopleSamples {
 
     /// Time `k` of `grid` (1…steps along the trajectory, then steps + 1… along the braking path).
     pub fn at(&self, grid: Grid, k: usize) -> AtTime<'_> {
-        let time = grid.first_time + k - 1;
-        AtTime {
-            discount: self.discounts[time],
-            people: &self.samples[time * self.people..(time + 1) * self.people],
-        }
+        let (discount, first, end) = self.times[grid.first_time + k - 1];
+        AtTime { discount, people: &self.samples[first as usize..end as usize] }
     }
 }
 
@@ -154,4 +167,65 @@ impl PeopleSamples {
 pub fn free_of(q: Vec2, s: &PersonSample) -> bool {
     let d = q - s.at.position;
     d.x * d.x + d.y * d.y > s.free_beyond_sq_m2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scoring::{comfort_cost, intrusion_cost};
+    use proptest::prelude::*;
+
+    /// The costs of a robot at `q` for `s`, by the scoring loop's formula, with no skipping.
+    fn costs(p: &DwaParams, radius_m: f64, q: Vec2, s: &PersonSample) -> (f64, f64) {
+        let gap = q.distance(s.at.position)
+            - radius_m
+            - s.radius_m
+            - p.ped_margin_m
+            - p.ped_sigma_scale * s.at.sigma_m.min(p.ped_sigma_cap_m);
+        (intrusion_cost(gap), comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius))
+    }
+
+    proptest! {
+        /// Whoever the grid leaves out at a time, or the loop skips as clear, would have cost
+        /// nothing — for any robot position a trajectory can reach by then.
+        #[test]
+        fn a_person_left_out_or_skipped_costs_nothing(
+            person in (-6.0..6.0f64, -6.0..6.0f64, -1.5..1.5f64, -1.5..1.5f64, 0.0..1.5f64),
+            robot in (0.0..std::f64::consts::TAU, 0.0..1.0f64),
+            steps in 1usize..40,
+            k_frac in 0.0..1.0f64,
+            reach_mps in 0.0..1.5f64,
+        ) {
+            let p = DwaParams::default();
+            let (x, y, vx, vy, sigma_growth) = person;
+            let mut forecast = Forecast::EMPTY;
+            forecast.dt_s = 0.4;
+            let a = forecast.push_agent(3, Vec2::new(x, y), 0.3).unwrap();
+            for j in 1..=12 {
+                let t = j as f64 * 0.4;
+                a.push(ForecastPoint { position: Vec2::new(x + vx * t, y + vy * t), sigma_m: sigma_growth * t }).unwrap();
+            }
+            let radius_m = 0.3;
+            let mut samples = PeopleSamples::default();
+            samples.begin_tick(Vec2::ZERO, reach_mps);
+            let grid = samples.grid(&p, &forecast, &[0], radius_m, steps);
+            let dt = p.sim_time / steps as f64;
+            let (_, _, brake_steps) = braking_times(&p, steps, dt);
+            let k = 1 + ((steps + brake_steps - 1) as f64 * k_frac) as usize;
+            let t = if k <= steps {
+                k as f64 * dt
+            } else {
+                let (end_time, extra, n) = braking_times(&p, steps, dt);
+                end_time + (k - steps) as f64 * extra / n as f64
+            };
+            // Somewhere the robot can be at t: at most reach × t from its start.
+            let (angle, fraction) = robot;
+            let q = Vec2::new(angle.cos(), angle.sin()) * (reach_mps * t * fraction);
+            let full = sample(&p, &forecast, 0, radius_m, t);
+            let kept = samples.at(grid, k).people;
+            if kept.is_empty() || free_of(q, &kept[0]) {
+                prop_assert_eq!(costs(&p, radius_m, q, &full), (0.0, 0.0));
+            }
+        }
+    }
 }

@@ -104,7 +104,9 @@ impl KinematicPlanner for DwaPlanner {
             goal: robot.goal,
         };
 
-        self.people.begin_tick(n_relevant);
+        // No sample moves faster than the window's corner (a conservative bound for the cull).
+        let reach_mps = vx_lo.abs().max(vx_hi.abs()).hypot(vy_lo.abs().max(vy_hi.abs())) * (1.0 + 1e-9);
+        self.people.begin_tick(robot.pose.position, reach_mps);
         let people = &mut self.people;
         let mut best: Option<(Score, VelocityCmd)> = None;
         let mut consider = |vx: f64, vy: f64, w: f64| {
