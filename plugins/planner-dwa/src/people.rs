@@ -14,7 +14,7 @@
 //! that close to by then (the robot covers at most the window's top speed × t) is left out of
 //! that time altogether. Skipped people would only have added zeros, in the same order, so the
 //! costs are the same. The buffers keep their capacity from tick to tick: after the first ticks
-//! nothing is allocated.
+//! DWA allocates nothing (`tests/no_allocation.rs` counts it).
 
 use socnav_core::{Forecast, ForecastPoint, Vec2};
 
