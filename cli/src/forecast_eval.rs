@@ -1,6 +1,12 @@
-//! `socnav forecast-eval`: ADE/FDE of constant velocity and of an ONNX forecaster on ETH/UCY,
-//! with the Social-GAN protocol (8 observed, 12 predicted frames, 0.4 s, leave-one-scene-out),
-//! per scene and the five-scene mean.
+//! `socnav forecast-eval`: ADE/FDE and 1σ/2σ coverage of an ONNX forecaster on ETH/UCY beside
+//! the two baselines it must beat, constant velocity and damped constant velocity, with the
+//! Social-GAN protocol (8 observed, 12 predicted frames, 0.4 s, leave-one-scene-out), per scene
+//! and the five-scene mean.
+//!
+//! The baselines are fitted on each fold's validation split, never on its test scene: the
+//! damping factor that gives the least ADE there, and for either a σ growing linearly with the
+//! horizon (maximum likelihood there), so that a model's coverage has something to stand beside
+//! (calibrated: 39.3 % within 1σ and 86.5 % within 2σ of an isotropic 2-D Gaussian).
 //!
 //! The model is either one `.onnx` file used for every scene, or a folder holding
 //! `<scene>.onnx` per fold (the default `models/lstm`): each scene is then scored by the model
@@ -10,7 +16,10 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use socnav_datasets::{constant_velocity, DisplacementErrors, WindowSet, OBS_LEN, PRED_LEN, SCENES};
+use socnav_datasets::{
+    damped_constant_velocity, fit_damping, DisplacementErrors, LinearSigma, Window, WindowSet, OBS_LEN,
+    PRED_LEN, SCENES,
+};
 use socnav_forecast_lstm::FORECAST_CONTRACT;
 use socnav_onnx::{OnnxError, OnnxModel};
 
@@ -44,13 +53,28 @@ pub enum ForecastEvalError {
     },
 }
 
-/// ADE and FDE of one predictor on one scene, m.
+/// ADE and FDE of one predictor on one scene, m, and how often the truth fell within its σ.
 #[derive(Clone, Copy, Debug, Serialize, PartialEq)]
 pub struct Errors {
     /// Average displacement error, m.
     pub ade_m: f64,
     /// Final displacement error, m.
     pub fde_m: f64,
+    /// Share of predicted points whose truth is within 1σ (calibrated: 0.393).
+    pub coverage_1sigma: f64,
+    /// Share within 2σ (calibrated: 0.865).
+    pub coverage_2sigma: f64,
+}
+
+impl Errors {
+    fn of(e: &DisplacementErrors) -> Self {
+        Errors {
+            ade_m: e.ade_m(),
+            fde_m: e.fde_m(),
+            coverage_1sigma: e.coverage_1sigma().unwrap_or(f64::NAN),
+            coverage_2sigma: e.coverage_2sigma().unwrap_or(f64::NAN),
+        }
+    }
 }
 
 /// One scene's row.
@@ -62,6 +86,10 @@ pub struct SceneRow {
     pub windows: usize,
     /// Constant velocity.
     pub constant_velocity: Errors,
+    /// Damped constant velocity.
+    pub damped_constant_velocity: Errors,
+    /// Its factor, fitted on the fold's validation split.
+    pub damping_factor: f64,
     /// The model (absent without one).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<Errors>,
@@ -86,9 +114,14 @@ pub struct SceneMean {
     pub scenes: usize,
     /// Constant velocity.
     pub constant_velocity: Errors,
+    /// Damped constant velocity.
+    pub damped_constant_velocity: Errors,
     /// The model.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<Errors>,
+    /// Scenes where the model's ADE is below damped constant velocity's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_beats_damped_scenes: Option<usize>,
 }
 
 /// Which model scores which scene.
@@ -138,10 +171,9 @@ pub fn evaluate(
                 data: data.display().to_string(),
             });
         }
-        let mut cv = DisplacementErrors::default();
-        for w in &windows.tracks {
-            cv.add(&constant_velocity(w), &w[OBS_LEN..]);
-        }
+        let val = WindowSet::read_split(data, scene, "val")?;
+        let (constant_velocity, damped_constant_velocity, damping_factor) =
+            baselines(&val.tracks, &windows.tracks);
         let file = model.for_scene(scene);
         let learned = match &file {
             Some(path) => Some(score_model(path, &windows)?),
@@ -150,7 +182,9 @@ pub fn evaluate(
         rows.push(SceneRow {
             scene: scene.clone(),
             windows: windows.len(),
-            constant_velocity: Errors { ade_m: cv.ade_m(), fde_m: cv.fde_m() },
+            constant_velocity,
+            damped_constant_velocity,
+            damping_factor,
             model: learned,
             model_file: file.map(|p| p.display().to_string()),
         });
@@ -158,17 +192,42 @@ pub fn evaluate(
     let n = rows.len() as f64;
     let mean_of = |f: &dyn Fn(&SceneRow) -> Option<Errors>| -> Option<Errors> {
         let all: Option<Vec<Errors>> = rows.iter().map(f).collect();
-        all.map(|v| Errors {
-            ade_m: v.iter().map(|e| e.ade_m).sum::<f64>() / n,
-            fde_m: v.iter().map(|e| e.fde_m).sum::<f64>() / n,
+        all.map(|v| {
+            let mean = |f: fn(&Errors) -> f64| v.iter().map(f).sum::<f64>() / n;
+            Errors {
+                ade_m: mean(|e| e.ade_m),
+                fde_m: mean(|e| e.fde_m),
+                coverage_1sigma: mean(|e| e.coverage_1sigma),
+                coverage_2sigma: mean(|e| e.coverage_2sigma),
+            }
         })
     };
     let mean = SceneMean {
         scenes: rows.len(),
         constant_velocity: mean_of(&|r| Some(r.constant_velocity)).expect("every row has constant velocity"),
+        damped_constant_velocity: mean_of(&|r| Some(r.damped_constant_velocity)).expect("every row has it"),
         model: mean_of(&|r| r.model),
+        model_beats_damped_scenes: rows
+            .iter()
+            .map(|r| r.model.map(|m| usize::from(m.ade_m < r.damped_constant_velocity.ade_m)))
+            .sum(),
     };
     Ok(ForecastReport { scenes: rows, mean })
+}
+
+/// Constant velocity and damped constant velocity on `test`, each with its linear σ, both
+/// fitted on `val`; and the damping factor.
+fn baselines(val: &[Window], test: &[Window]) -> (Errors, Errors, f64) {
+    let factor = fit_damping(val);
+    let score = |f: f64| {
+        let sigma = LinearSigma::fit(val, |w| damped_constant_velocity(w, f)).sigmas_m();
+        let mut e = DisplacementErrors::default();
+        for w in test {
+            e.add_with_sigma(&damped_constant_velocity(w, f), &sigma, &w[OBS_LEN..]);
+        }
+        Errors::of(&e)
+    };
+    (score(1.0), score(factor), factor)
 }
 
 /// ADE/FDE of the model at `path` on `windows`, one call per window: the contract's rows are
@@ -190,35 +249,67 @@ pub fn score_model(path: &Path, windows: &WindowSet) -> Result<Errors, ForecastE
                 let j = (i * PRED_LEN + k) * 2;
                 [pred_xy[j] as f64, pred_xy[j + 1] as f64]
             });
-            errors.add(&predicted, &w[OBS_LEN..]);
+            let sigmas: [f64; PRED_LEN] = std::array::from_fn(|k| pred_sigma[i * PRED_LEN + k] as f64);
+            errors.add_with_sigma(&predicted, &sigmas, &w[OBS_LEN..]);
         }
     }
-    Ok(Errors { ade_m: errors.ade_m(), fde_m: errors.fde_m() })
+    Ok(Errors::of(&errors))
 }
 
-/// The report as an aligned table.
+/// The report as two aligned tables: ADE / FDE, then 1σ / 2σ coverage.
 pub fn to_text(report: &ForecastReport) -> String {
     let has_model = report.mean.model.is_some();
     let mut s =
         String::from("ETH/UCY, Social-GAN protocol (8 observed → 12 predicted, 0.4 s), ADE / FDE in m\n");
-    s.push_str(&format!("{:<8} {:>8}  {:>17}", "scene", "windows", "constant velocity"));
-    if has_model {
-        s.push_str(&format!("  {:>17}", "model"));
-    }
-    s.push('\n');
-    let cell = |e: &Errors| format!("{:.3} / {:.3}", e.ade_m, e.fde_m);
-    for r in &report.scenes {
-        s.push_str(&format!("{:<8} {:>8}  {:>17}", r.scene, r.windows, cell(&r.constant_velocity)));
-        if let Some(m) = &r.model {
-            s.push_str(&format!("  {:>17}", cell(m)));
+    let header = |s: &mut String, what: &str| {
+        s.push_str(&format!(
+            "{:<8} {:>8}  {:>17}  {:>24}",
+            what, "windows", "constant velocity", "damped cv (factor)"
+        ));
+        if has_model {
+            s.push_str(&format!("  {:>17}", "model"));
         }
         s.push('\n');
+    };
+    let rows = |s: &mut String, cell: &dyn Fn(&Errors) -> String| {
+        for r in &report.scenes {
+            let damped = format!("{} ({:.3})", cell(&r.damped_constant_velocity), r.damping_factor);
+            s.push_str(&format!(
+                "{:<8} {:>8}  {:>17}  {:>24}",
+                r.scene,
+                r.windows,
+                cell(&r.constant_velocity),
+                damped
+            ));
+            if let Some(m) = &r.model {
+                s.push_str(&format!("  {:>17}", cell(m)));
+            }
+            s.push('\n');
+        }
+        let m = &report.mean;
+        s.push_str(&format!(
+            "{:<8} {:>8}  {:>17}  {:>24}",
+            "mean",
+            "",
+            cell(&m.constant_velocity),
+            cell(&m.damped_constant_velocity)
+        ));
+        if let Some(model) = &m.model {
+            s.push_str(&format!("  {:>17}", cell(model)));
+        }
+        s.push('\n');
+    };
+    header(&mut s, "scene");
+    rows(&mut s, &|e| format!("{:.3} / {:.3}", e.ade_m, e.fde_m));
+    s.push_str("\nshare of points within 1σ / 2σ (calibrated 0.393 / 0.865; the baselines' σ grows linearly, fitted on validation)\n");
+    header(&mut s, "scene");
+    rows(&mut s, &|e| format!("{:.3} / {:.3}", e.coverage_1sigma, e.coverage_2sigma));
+    if let Some(k) = report.mean.model_beats_damped_scenes {
+        s.push_str(&format!(
+            "\nthe model's ADE is below damped constant velocity's on {k} of {} scenes\n",
+            report.mean.scenes
+        ));
     }
-    s.push_str(&format!("{:<8} {:>8}  {:>17}", "mean", "", cell(&report.mean.constant_velocity)));
-    if let Some(m) = &report.mean.model {
-        s.push_str(&format!("  {:>17}", cell(m)));
-    }
-    s.push('\n');
     s
 }
 

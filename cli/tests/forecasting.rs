@@ -31,6 +31,25 @@ fn forecast_eval_scores_the_lstm_below_constant_velocity() {
     // Constant velocity under the Social-GAN protocol: 0.52 / 1.14 m (the protocol check).
     assert!((cv.0 - 0.520).abs() < 0.005 && (cv.1 - 1.141).abs() < 0.005, "constant velocity {cv:?}");
     assert!(lstm.0 < cv.0 && lstm.1 < cv.1, "LSTM {lstm:?} is not below constant velocity {cv:?}");
+    // Damped constant velocity, its factor fitted on each fold's validation split: people slow
+    // down, so it is below one and the baseline below plain constant velocity.
+    let damped = mean["damped_constant_velocity"]["ade_m"].as_f64().unwrap();
+    assert!(damped < cv.0, "damped {damped} vs constant velocity {cv:?}");
+    for row in v["scenes"].as_array().unwrap() {
+        let f = row["damping_factor"].as_f64().unwrap();
+        assert!((0.5..1.0).contains(&f), "{}: damping factor {f}", row["scene"]);
+    }
+    // Every predictor reports its coverage; the baselines' σ, fitted on validation, lands near
+    // a calibrated Gaussian's 39 % within 1σ on the test scenes' mean.
+    for who in ["constant_velocity", "damped_constant_velocity", "model"] {
+        for key in ["coverage_1sigma", "coverage_2sigma"] {
+            let c = mean[who][key].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&c), "{who}.{key} = {c}");
+        }
+    }
+    let cv_coverage = mean["constant_velocity"]["coverage_1sigma"].as_f64().unwrap();
+    assert!((0.25..0.6).contains(&cv_coverage), "constant velocity's 1σ coverage {cv_coverage}");
+    assert!(mean["model_beats_damped_scenes"].as_u64().unwrap() <= 5);
 }
 
 #[test]

@@ -6,8 +6,10 @@
 //! hand-made file.
 #![warn(missing_docs)]
 
+mod baselines;
 pub mod eth_ucy;
 mod scoring;
 
+pub use baselines::{damped_constant_velocity, fit_damping, LinearSigma};
 pub use eth_ucy::{EthUcyError, Recording, Window, WindowSet, OBS_LEN, PRED_LEN, SCENES, STEP_S};
-pub use scoring::{constant_velocity, DisplacementErrors};
+pub use scoring::{constant_velocity, DisplacementErrors, CALIBRATED_1SIGMA, CALIBRATED_2SIGMA};

@@ -4,9 +4,10 @@
 //! expected and intended, not only what it did. `socnav run --record` and `socnav eval
 //! --record-dir` ask for it.
 //!
-//! Times are kept to the nanosecond and positions and σ to the micrometre ([`kept`]): far finer
-//! than anything drawn or measured from them, and a third of the digits of a full `f64`, which
-//! is what a recorded evaluation spends its time writing.
+//! Times are kept to the nanosecond, positions, σ and ranges to the millimetre ([`kept`]):
+//! finer than anything drawn or measured from them (a lidar's own noise is centimetres), and a
+//! fifth of the digits of a full `f64`, which is what a recorded evaluation spends its time
+//! writing.
 
 use serde::{Deserialize, Serialize};
 use socnav_core::{Forecast, LaserScan, LocalPlan};
@@ -51,14 +52,14 @@ pub struct ScanFrame {
     pub ranges_m: Vec<Option<f32>>,
 }
 
-/// `x` to `1 / scale` (a whole number of nanoseconds or micrometres).
+/// `x` to `1 / scale` (a whole number of nanoseconds or millimetres).
 fn kept(x: f64, scale: f64) -> f64 {
     (x * scale).round() / scale
 }
 
 /// `[t_s, x, y, sigma_m]` as kept.
 fn point(t_s: f64, x: f64, y: f64, sigma_m: f64) -> [f64; 4] {
-    [kept(t_s, 1e9), kept(x, 1e6), kept(y, 1e6), kept(sigma_m, 1e6)]
+    [kept(t_s, 1e9), kept(x, 1e3), kept(y, 1e3), kept(sigma_m, 1e3)]
 }
 
 impl StageFrame {
@@ -91,7 +92,10 @@ impl StageFrame {
             angle_increment_rad: s.angle_increment_rad,
             range_min_m: s.range_min_m,
             range_max_m: s.range_max_m,
-            ranges_m: s.ranges_m[..s.count as usize].iter().map(|r| r.is_finite().then_some(*r)).collect(),
+            ranges_m: s.ranges_m[..s.count as usize]
+                .iter()
+                .map(|r| r.is_finite().then(|| kept(f64::from(*r), 1e3) as f32))
+                .collect(),
         });
         Self { forecast, plan, scan }
     }
@@ -110,10 +114,12 @@ mod tests {
         let forecast = Forecast::EMPTY;
         let scan = LaserScan { count: 3, range_max_m: 8.0, ..LaserScan::default() };
         let mut scan = scan;
-        scan.ranges_m[..3].copy_from_slice(&[1.0, f32::NAN, 2.5]);
+        scan.ranges_m[..3].copy_from_slice(&[1.0, f32::NAN, 2.71828]);
         let f = StageFrame::capture(Some((&forecast, &plan)), Some(&scan));
         assert_eq!(f.plan, [[0.25, 1.0, 2.0, 0.5]]);
-        assert_eq!(f.scan.as_ref().unwrap().ranges_m, [Some(1.0), None, Some(2.5)]);
+        // Ranges to the millimetre: the shortest digits that read back as the same f32.
+        assert_eq!(f.scan.as_ref().unwrap().ranges_m, [Some(1.0), None, Some(2.718)]);
+        assert!(serde_json::to_string(&f).unwrap().contains("[1.0,null,2.718]"));
         // It survives JSON (a NaN would not).
         let back: StageFrame = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
         assert_eq!(back, f);
@@ -121,11 +127,8 @@ mod tests {
     }
 
     #[test]
-    fn times_are_kept_to_the_nanosecond_and_positions_to_the_micrometre() {
-        assert_eq!(
-            point(3.0 * 0.4, 1.0 / 3.0, -2.104421870761, 0.104873468454),
-            [1.2, 0.333333, -2.104422, 0.104873]
-        );
+    fn times_are_kept_to_the_nanosecond_and_positions_to_the_millimetre() {
+        assert_eq!(point(3.0 * 0.4, 1.0 / 3.0, -2.104621870761, 0.104873468454), [1.2, 0.333, -2.105, 0.105]);
         assert_eq!(serde_json::to_string(&point(3.0 * 0.4, 0.1, 0.2, 0.3)).unwrap(), "[1.2,0.1,0.2,0.3]");
     }
 }

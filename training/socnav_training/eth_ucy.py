@@ -89,7 +89,25 @@ def load_dir(directory: str, obs_len: int = OBS_LEN, pred_len: int = PRED_LEN) -
     names = sorted(n for n in os.listdir(directory) if n.endswith(".txt"))
     if not names:
         raise FileNotFoundError(f"{directory}: no .txt trajectory files")
-    parts = [windows_of_rows(read_file(os.path.join(directory, n)), obs_len, pred_len) for n in names]
+    return load_files([os.path.join(directory, n) for n in names], obs_len, pred_len)
+
+
+def all_recording_parts(data_root: str, split: str) -> list[str]:
+    """Every recording's ``split`` part (train or val) once: each fold's folder holds the parts
+    of the other scenes' recordings, so each file name appears in four folds; the first is kept."""
+    seen: dict[str, str] = {}
+    for scene in SCENES:
+        directory = os.path.join(data_root, scene, split)
+        for name in sorted(n for n in os.listdir(directory) if n.endswith(".txt")):
+            seen.setdefault(name, os.path.join(directory, name))
+    return [seen[n] for n in sorted(seen)]
+
+
+def load_files(paths: list[str], obs_len: int = OBS_LEN, pred_len: int = PRED_LEN) -> Windows:
+    """Windows of the files ``paths``, in that order."""
+    if not paths:
+        raise FileNotFoundError("no .txt trajectory files")
+    parts = [windows_of_rows(read_file(p), obs_len, pred_len) for p in paths]
     traj = np.concatenate([p.traj for p in parts], axis=0)
     starts = [0]
     for p in parts:

@@ -11,15 +11,21 @@ I/O contract (``socnav-forecast/1``, see ``models/lstm/README.md``):
 
 Inside, each track is moved to its last observed position and rotated so that its last
 displacement points along +x (a standing agent keeps the world axes). The encoder reads the 7
-observed displacements and positions in that frame. With ``social=True`` every agent also pools
-(max over neighbours) an embedding of each other agent's position and velocity relative to it,
-in its own frame; the pooled vector is added to the decoder's initial state. The decoder
+observed displacements and positions in that frame. Its neighbours, the other rows of the call,
+are read one of two ways (``social``): ``"max-pool"`` pools (max over neighbours) an embedding of
+each other agent's position and velocity relative to it, in its own frame; ``"attention"`` lets
+the agent's encoder state attend, with several heads, over the same pair embeddings and a learned
+"nobody" slot (so an agent alone attends to it). Either result is added to the decoder's initial
+state through a layer that starts at zero, so an untrained social model is the non-social one;
+``"none"`` (the ablation) reads no neighbour. The decoder
 unrolls 12 steps, each predicting the correction to the constant-velocity position
 ``k · (last displacement)`` (not to the previous prediction, so errors do not accumulate), and a
 σ. An untrained head is exactly constant velocity.
 """
 
 from __future__ import annotations
+
+import math
 
 import torch
 from torch import nn
@@ -48,20 +54,44 @@ def to_local(xy: torch.Tensor, cos: torch.Tensor, sin: torch.Tensor) -> torch.Te
     return torch.stack((cos * xy[..., 0] + sin * xy[..., 1], -sin * xy[..., 0] + cos * xy[..., 1]), dim=-1)
 
 
+SOCIAL_MODES = ("none", "max-pool", "attention")
+
+
 class LstmForecaster(nn.Module):
-    def __init__(self, hidden: int = 64, embed: int = 32, pred_len: int = PRED_LEN, social: bool = False):
+    def __init__(
+        self, hidden: int = 64, embed: int = 32, pred_len: int = PRED_LEN, social: str = "none", heads: int = 4
+    ):
         super().__init__()
+        if social not in SOCIAL_MODES:
+            raise ValueError(f"social must be one of {SOCIAL_MODES}, not {social!r}")
         self.pred_len = pred_len
         self.social = social
+        self.heads = heads
+        self.head_dim = embed // heads
         self.embed = nn.Linear(4, embed)
         self.encoder = nn.LSTM(embed, hidden, batch_first=True)
         self.decoder = nn.LSTMCell(embed, hidden)
         self.head = nn.Linear(hidden, 3)
         nn.init.zeros_(self.head.weight)
         nn.init.zeros_(self.head.bias)
-        if social:
+        # σ multiplies by this after training (the calibration on validation); 1 while training.
+        self.register_buffer("sigma_scale", torch.ones(()))
+        if social != "none":
             self.pair = nn.Sequential(nn.Linear(5, embed), nn.ReLU(), nn.Linear(embed, embed), nn.ReLU())
+        if social == "max-pool":
             self.pool_to_state = nn.Linear(embed, hidden)
+        if social == "attention":
+            if embed % heads:
+                raise ValueError(f"embed ({embed}) must be a multiple of heads ({heads})")
+            self.query = nn.Linear(hidden, embed)
+            self.key = nn.Linear(embed, embed)
+            self.value = nn.Linear(embed, embed)
+            self.nobody_key = nn.Parameter(torch.zeros(embed))
+            self.nobody_value = nn.Parameter(torch.zeros(embed))
+            self.pool_to_state = nn.Linear(embed, hidden)
+        if social != "none":
+            nn.init.zeros_(self.pool_to_state.weight)
+            nn.init.zeros_(self.pool_to_state.bias)
 
     def forward(self, obs_xy: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """One scene: ``obs_xy [agents, T, 2]``."""
@@ -69,8 +99,9 @@ class LstmForecaster(nn.Module):
         pred, sigma = self.forward_scenes(obs_xy[None], mask[None])
         return pred[0], sigma[0]
 
-    def pooled_neighbours(self, obs: torch.Tensor, mask: torch.Tensor, cos, sin) -> torch.Tensor:
-        """``[B, N, embed]``: max over the other valid agents of the pair embedding."""
+    def pair_embeddings(self, obs: torch.Tensor, mask: torch.Tensor, cos, sin) -> tuple[torch.Tensor, torch.Tensor]:
+        """``[B, i, j, embed]``: agent j as agent i sees it (position, velocity, distance in i's
+        frame); and ``[B, i, j]``: 1 where j is another real agent."""
         p = obs[:, :, -1, :]
         v = obs[:, :, -1, :] - obs[:, :, -2, :]
         rel_p = p[:, None, :, :] - p[:, :, None, :]  # [B, i, j, 2]: j relative to i
@@ -81,7 +112,23 @@ class LstmForecaster(nn.Module):
         feats = torch.cat((lp, lv, dist), dim=-1)
         n = obs.shape[1]
         others = mask[:, :, None] * mask[:, None, :] * (1.0 - torch.eye(n, dtype=obs.dtype, device=obs.device))
-        return (self.pair(feats) * others[..., None]).amax(dim=2)
+        return self.pair(feats), others
+
+    def neighbours(self, obs: torch.Tensor, mask: torch.Tensor, cos, sin, h: torch.Tensor) -> torch.Tensor:
+        """``[B, N, hidden]``: what the neighbours add to each agent's encoder state ``h``."""
+        pairs, others = self.pair_embeddings(obs, mask, cos, sin)
+        if self.social == "max-pool":
+            return self.pool_to_state((pairs * others[..., None]).amax(dim=2))
+        b, n, _, e = pairs.shape
+        d = self.head_dim
+        q = self.query(h).reshape(b, n, 1, self.heads, d)
+        k = torch.cat((self.key(pairs), self.nobody_key.expand(b, n, 1, e)), dim=2).reshape(b, n, n + 1, self.heads, d)
+        v = torch.cat((self.value(pairs), self.nobody_value.expand(b, n, 1, e)), dim=2).reshape(b, n, n + 1, self.heads, d)
+        scores = (q * k).sum(-1) / math.sqrt(d)  # [B, i, j, heads]
+        allowed = torch.cat((others, torch.ones_like(others[:, :, :1])), dim=2)[..., None] > 0.5
+        weights = torch.softmax(torch.where(allowed, scores, torch.full_like(scores, -1e9)), dim=2)
+        attended = (weights[..., None] * v).sum(dim=2).reshape(b, n, e)
+        return self.pool_to_state(attended)
 
     def forward_scenes(self, obs: torch.Tensor, mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Padded scenes: ``obs [B, N, T, 2]``, ``mask [B, N]`` (1 for real agents)."""
@@ -92,8 +139,8 @@ class LstmForecaster(nn.Module):
         steps_in = torch.cat((disp, local[:, :, 1:, :]), dim=-1).reshape(b * n, t - 1, 4)
         _, (h, cell) = self.encoder(F.relu(self.embed(steps_in)))
         h, cell = h[0], cell[0]
-        if self.social:
-            h = h + self.pool_to_state(self.pooled_neighbours(obs, mask, cos, sin)).reshape(b * n, -1)
+        if self.social != "none":
+            h = h + self.neighbours(obs, mask, cos, sin, h.reshape(b, n, -1)).reshape(b * n, -1)
         last = disp[:, :, -1, :].reshape(b * n, 2)
         position, step = torch.zeros_like(last), last
         positions, raw_sigma = [], []
@@ -105,7 +152,8 @@ class LstmForecaster(nn.Module):
             positions.append(position)
             raw_sigma.append(out[:, 2])
         local_pred = torch.stack(positions, dim=1).reshape(b, n, self.pred_len, 2)
-        sigma = F.softplus(torch.stack(raw_sigma, dim=1) - 1.0).reshape(b, n, self.pred_len) + SIGMA_FLOOR_M
+        raw = F.softplus(torch.stack(raw_sigma, dim=1) - 1.0).reshape(b, n, self.pred_len) + SIGMA_FLOOR_M
+        sigma = raw * self.sigma_scale
         # Back to the world frame: rotate by +heading.
         world = to_local(local_pred, cos[:, :, None], -sin[:, :, None]) + origin[:, :, None, :]
         return world, sigma

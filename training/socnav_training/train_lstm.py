@@ -3,8 +3,11 @@
     python -m socnav_training.train_lstm --data ../shared/data/eth_ucy --scene eth --out models/lstm
 
 writes ``<out>/<scene>.onnx``, ``<out>/<scene>.parity.json`` (fixed inputs and PyTorch's outputs)
-and ``<out>/<scene>.json`` (settings and measured ADE/FDE). Training stops after ``--epochs`` or
-``--max-minutes``, whichever comes first; the epoch with the best validation ADE is exported.
+and ``<out>/<scene>.json`` (settings, learning curve, measured ADE/FDE and coverage). Training
+stops when validation ADE has not improved for ``--patience`` epochs, or at ``--epochs`` or
+``--max-minutes``; the epoch with the best validation ADE is exported, its σ scaled so that 39.3 %
+of validation points fall within 1σ. ``--scene all`` trains the deployment model on every scene.
+``--checkpoint FILE`` makes a run resumable (saved after every epoch).
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ import torch
 
 from . import eth_ucy
 from .export import add_training_args, export_onnx, parity_inputs, write_parity
-from .lstm_model import LstmForecaster, gaussian_nll
+from .lstm_model import SOCIAL_MODES, LstmForecaster, gaussian_nll
 
 
 def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[float, float]) -> torch.Tensor:
@@ -78,26 +81,81 @@ def evaluate(model: LstmForecaster, batches: list[tuple[torch.Tensor, torch.Tens
     return ade_sum / count, fde_sum / count
 
 
+def errors_and_sigmas(model: LstmForecaster, batches) -> tuple[np.ndarray, np.ndarray]:
+    """Every real agent's displacement errors ``[N, 12]`` and σ ``[N, 12]`` on ``batches``."""
+    model.eval()
+    errs, sigmas = [], []
+    with torch.no_grad():
+        for traj, mask in batches:
+            pred, sigma = model.forward_scenes(traj[:, :, : eth_ucy.OBS_LEN], mask)
+            err = torch.linalg.vector_norm(pred - traj[:, :, eth_ucy.OBS_LEN :], dim=-1)
+            valid = mask.bool()
+            errs.append(err[valid].numpy())
+            sigmas.append(sigma[valid].numpy())
+    return np.concatenate(errs), np.concatenate(sigmas)
+
+
+CALIBRATED_1SIGMA = 1.0 - math.exp(-0.5)  # share within 1σ of an isotropic 2-D Gaussian
+CALIBRATED_2SIGMA = 1.0 - math.exp(-2.0)
+
+
+def coverage(err: np.ndarray, sigma: np.ndarray) -> dict:
+    return {"coverage_1sigma": float((err <= sigma).mean()), "coverage_2sigma": float((err <= 2 * sigma).mean())}
+
+
+def split_windows(args: argparse.Namespace, split: str) -> eth_ucy.Windows:
+    """The fold's ``split``; for ``--scene all`` (the deployment model) every recording's
+    ``train`` or ``val`` part once (each fold's folders hold the other scenes' parts), and no test."""
+    if args.scene != "all":
+        return eth_ucy.load_split(args.data, args.scene, split)
+    return eth_ucy.load_files(eth_ucy.all_recording_parts(args.data, split))
+
+
 def train(args: argparse.Namespace) -> dict:
     torch.manual_seed(args.seed)
     np.random.seed(args.seed)
     torch.set_num_threads(args.threads)
     generator = torch.Generator().manual_seed(args.seed)
-    train_w = eth_ucy.load_split(args.data, args.scene, "train")
-    val_w = eth_ucy.load_split(args.data, args.scene, "val")
-    test_w = eth_ucy.load_split(args.data, args.scene, "test")
+    train_w = split_windows(args, "train")
+    val_w = split_windows(args, "val")
+    test_w = None if args.scene == "all" else eth_ucy.load_split(args.data, args.scene, "test")
     model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    # The rate halves when validation stops improving; training stops after --patience epochs
+    # without a better validation ADE (or at --epochs, --max-minutes, --max-steps).
+    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimizer, factor=0.5, patience=args.patience // 3)
     train_batches = scene_batches(train_w, args.batch)
     val_batches = scene_batches(val_w, 4096)
-    total_steps = max(1, args.epochs * len(train_batches))
-    scheduler = torch.optim.lr_scheduler.OneCycleLR(optimizer, max_lr=args.lr, total_steps=total_steps)
     best = (float("inf"), float("inf"))
     best_state = {k: v.clone() for k, v in model.state_dict().items()}
-    best_epoch, epochs_run, step = 0, 0, 0
-    started = time.monotonic()
+    best_epoch, epochs_run, step, start_epoch = 0, 0, 0, 1
     history = []
-    for epoch in range(1, args.epochs + 1):
+    minutes_before = 0.0
+    if args.checkpoint and os.path.exists(args.checkpoint):
+        saved = torch.load(args.checkpoint, weights_only=False)
+        if saved["settings"] != settings_of(args):
+            raise SystemExit(f"{args.checkpoint}: written with other settings ({saved['settings']}); delete it to start again")
+        model.load_state_dict(saved["model"])
+        optimizer.load_state_dict(saved["optimizer"])
+        scheduler.load_state_dict(saved["scheduler"])
+        generator.set_state(saved["generator"])
+        best, best_state, best_epoch = tuple(saved["best"]), saved["best_state"], saved["best_epoch"]
+        history, step, epochs_run = saved["history"], saved["step"], saved["epoch"]
+        start_epoch, minutes_before = saved["epoch"] + 1, saved["minutes"]
+        print(f"[{args.scene}] resuming after epoch {saved['epoch']} from {args.checkpoint}", flush=True)
+    started = time.monotonic()
+    minutes = lambda: minutes_before + (time.monotonic() - started) / 60  # noqa: E731
+    stopped = "epochs"
+    for epoch in range(start_epoch, args.epochs + 1):
+        if epoch - best_epoch > args.patience and best_epoch > 0:
+            stopped = "patience"
+            break
+        if minutes() > args.max_minutes:
+            stopped = "minutes"
+            break
+        if args.max_steps and step >= args.max_steps:
+            stopped = "steps"
+            break
         model.train()
         order = torch.randperm(len(train_batches), generator=generator)
         total, seen = 0.0, 0.0
@@ -107,6 +165,8 @@ def train(args: argparse.Namespace) -> dict:
             traj, mask = train_batches[index]
             traj = augment(traj, generator, (args.scale_min, args.scale_max))
             obs, truth = traj[:, :, : eth_ucy.OBS_LEN], traj[:, :, eth_ucy.OBS_LEN :]
+            if args.obs_noise_m > 0:
+                obs = obs + args.obs_noise_m * torch.randn(obs.shape, generator=generator)
             pred, sigma = model.forward_scenes(obs, mask)
             valid = mask.bool()
             pred, sigma, truth = pred[valid], sigma[valid], truth[valid]
@@ -118,76 +178,111 @@ def train(args: argparse.Namespace) -> dict:
             loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimizer.step()
-            if step + 1 < total_steps:
-                scheduler.step()
             step += 1
             total += float(loss.detach()) * len(pred)
             seen += len(pred)
         epochs_run = epoch
         val = evaluate(model, val_batches)
-        history.append({"epoch": epoch, "train_loss": total / max(seen, 1), "val_ade_m": val[0], "val_fde_m": val[1]})
-        print(f"[{args.scene}] epoch {epoch:3d}  loss {total / max(seen, 1):.4f}  val ADE {val[0]:.3f} FDE {val[1]:.3f}", flush=True)
+        scheduler.step(val[0])
+        lr = optimizer.param_groups[0]["lr"]
+        history.append({"epoch": epoch, "train_loss": total / max(seen, 1), "val_ade_m": val[0], "val_fde_m": val[1], "lr": lr})
         if val[0] < best[0]:
             best, best_epoch = val, epoch
             best_state = {k: v.clone() for k, v in model.state_dict().items()}
-        if (args.max_steps and step >= args.max_steps) or time.monotonic() - started > args.max_minutes * 60:
-            break
+        print(
+            f"[{args.scene}] epoch {epoch:3d}/{args.epochs}  {minutes():5.1f} min  loss {total / max(seen, 1):.4f}  "
+            f"val ADE {val[0]:.4f} FDE {val[1]:.4f}  best {best[0]:.4f} (epoch {best_epoch})  lr {lr:.1e}",
+            flush=True,
+        )
+        if args.checkpoint:
+            os.makedirs(os.path.dirname(os.path.abspath(args.checkpoint)), exist_ok=True)
+            torch.save(
+                {
+                    "settings": settings_of(args), "model": model.state_dict(), "optimizer": optimizer.state_dict(),
+                    "scheduler": scheduler.state_dict(), "generator": generator.get_state(), "best": list(best),
+                    "best_state": best_state, "best_epoch": best_epoch, "history": history, "step": step,
+                    "epoch": epoch, "minutes": minutes(),
+                },
+                args.checkpoint + ".tmp",
+            )
+            os.replace(args.checkpoint + ".tmp", args.checkpoint)
     model.load_state_dict(best_state)
-    test = evaluate(model, scene_batches(test_w, 4096))
-    cv_test = eth_ucy.ade_fde(eth_ucy.constant_velocity(test_w.obs), test_w.pred)
+    # Calibration on validation: σ scaled so that the share of validation points within 1σ is
+    # a 2-D Gaussian's 39.3 % (the NLL alone leaves σ too wide where errors are heavy-tailed).
+    val_err, val_sigma = errors_and_sigmas(model, val_batches)
+    raw_val_coverage = coverage(val_err, val_sigma)
+    scale = float(np.quantile(val_err / val_sigma, CALIBRATED_1SIGMA))
+    model.sigma_scale.fill_(scale)
+    val_coverage = coverage(val_err, val_sigma * scale)
+    test, test_coverage, cv_test = None, None, None
+    if test_w is not None:
+        test_batches = scene_batches(test_w, 4096)
+        test = evaluate(model, test_batches)
+        test_coverage = coverage(*errors_and_sigmas(model, test_batches))
+        cv_test = eth_ucy.ade_fde(eth_ucy.constant_velocity(test_w.obs), test_w.pred)
     os.makedirs(args.out, exist_ok=True)
-    model_name = "social-lstm-encoder-decoder" if args.social else "lstm-encoder-decoder"
+    model_name = {"none": "lstm-encoder-decoder", "max-pool": "social-lstm-encoder-decoder", "attention": "attention-lstm-encoder-decoder"}[args.social]
     onnx_path = os.path.join(args.out, f"{args.scene}.onnx")
     export_onnx(
         model,
         onnx_path,
         eth_ucy.OBS_LEN,
         eth_ucy.DT_S,
-        {"socnav.model": model_name, "socnav.test_scene": args.scene, "socnav.rows": "one scene"},
+        {"socnav.model": model_name, "socnav.test_scene": args.scene if test_w is not None else "none", "socnav.rows": "one scene"},
     )
-    write_parity(model, parity_inputs(test_w.obs), os.path.join(args.out, f"{args.scene}.parity.json"))
+    write_parity(model, parity_inputs((test_w or val_w).obs), os.path.join(args.out, f"{args.scene}.parity.json"))
     report = {
         "scene": args.scene,
         "model": model_name,
         "social": args.social,
-        "hidden": args.hidden,
-        "embed": args.embed,
-        "seed": args.seed,
+        **settings_of(args),
         "epochs_run": epochs_run,
         "best_epoch": best_epoch,
-        "batch": args.batch,
-        "lr": args.lr,
-        "ade_weight": args.ade_weight,
-        "scale_range": [args.scale_min, args.scale_max],
+        "stopped_by": stopped,
+        "optimizer_steps": step,
         "train_windows": len(train_w),
         "val_windows": len(val_w),
-        "test_windows": len(test_w),
-        "train_minutes": round((time.monotonic() - started) / 60, 2),
+        "test_windows": len(test_w) if test_w is not None else 0,
+        "train_minutes": round(minutes(), 2),
         "val_ade_m": best[0],
         "val_fde_m": best[1],
-        "test_ade_m": test[0],
-        "test_fde_m": test[1],
-        "cv_test_ade_m": cv_test[0],
-        "cv_test_fde_m": cv_test[1],
+        "sigma_scale": scale,
+        "val_coverage_uncalibrated": raw_val_coverage,
+        "val_coverage": val_coverage,
         "history": history,
     }
+    if test is not None:
+        report.update(
+            {"test_ade_m": test[0], "test_fde_m": test[1], "test_coverage": test_coverage, "cv_test_ade_m": cv_test[0], "cv_test_fde_m": cv_test[1]}
+        )
     with open(os.path.join(args.out, f"{args.scene}.json"), "w", encoding="utf-8") as f:
         json.dump(report, f, indent=1)
-    print(
-        f"[{args.scene}] best epoch {best_epoch}: test ADE/FDE {test[0]:.3f}/{test[1]:.3f} "
-        f"(constant velocity {cv_test[0]:.3f}/{cv_test[1]:.3f}) -> {onnx_path}",
-        flush=True,
-    )
+    summary = f"test ADE/FDE {test[0]:.3f}/{test[1]:.3f} (constant velocity {cv_test[0]:.3f}/{cv_test[1]:.3f})" if test else f"val ADE/FDE {best[0]:.3f}/{best[1]:.3f}"
+    print(f"[{args.scene}] best epoch {best_epoch} of {epochs_run} ({stopped}): {summary}, σ × {scale:.3f} -> {onnx_path}", flush=True)
     return report
+
+
+def settings_of(args: argparse.Namespace) -> dict:
+    """What a checkpoint must agree with to be resumed."""
+    keys = ("social", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
+    return {k: getattr(args, k) for k in keys}
 
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", required=True, help="ETH/UCY root with <scene>/{train,val,test}/*.txt")
-    p.add_argument("--scene", required=True, choices=eth_ucy.SCENES, help="held-out test scene")
+    p.add_argument(
+        "--scene",
+        required=True,
+        choices=(*eth_ucy.SCENES, "all"),
+        help="held-out test scene, or all: the deployment model (every scene's train part; val for early stopping and σ)",
+    )
     p.add_argument("--out", default="models/lstm", help="output folder")
-    add_training_args(p, epochs=10, batch=256, batch_help="agent slots per batch (scenes are padded)")
-    p.add_argument("--social", action=argparse.BooleanOptionalAction, default=False, help="pool neighbours (no gain measured)")
+    add_training_args(p, epochs=300, batch=256, batch_help="agent slots per batch (scenes are padded)")
+    p.add_argument("--patience", type=int, default=20, help="stop after this many epochs without a better validation ADE")
+    p.add_argument("--checkpoint", default="", help="resume from / save every epoch to this file (e.g. out/lstm/eth.pt)")
+    p.add_argument("--social", choices=SOCIAL_MODES, default="attention", help="how neighbours are read (none: the ablation)")
+    p.add_argument("--obs-noise-m", type=float, default=0.01, help="Gaussian noise added to observed positions while training, m")
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)
     p.add_argument("--ade-weight", type=float, default=1.0, help="weight of the ADE term (the mean's loss) beside the NLL (σ's loss)")

@@ -64,18 +64,31 @@ class TrainExportTest(unittest.TestCase):
 
 
 class ModelTest(unittest.TestCase):
-    def test_social_variant_is_permutation_equivariant(self):
-        torch.manual_seed(1)
-        model = LstmForecaster(social=True)
-        for p in list(model.head.parameters()) + list(model.pool_to_state.parameters()):
-            torch.nn.init.normal_(p, std=0.1)
-        obs = torch.cumsum(torch.rand(5, 8, 2) * 0.4, dim=1)
-        pred, _ = model(obs)
-        flipped, _ = model(obs.flip(0))
-        np.testing.assert_allclose(flipped.flip(0).detach().numpy(), pred.detach().numpy(), atol=1e-5)
-        # Neighbours matter: the first agent alone is predicted differently.
-        alone, _ = model(obs[:1])
-        self.assertGreater(float((alone - pred[:1]).abs().max()), 1e-4)
+    def test_social_variants_are_permutation_equivariant(self):
+        for social in ("max-pool", "attention"):
+            with self.subTest(social=social):
+                torch.manual_seed(1)
+                model = LstmForecaster(social=social)
+                obs = torch.cumsum(torch.rand(5, 8, 2) * 0.4, dim=1)
+                # Untrained, the neighbours' layer is zero: the non-social model exactly.
+                plain = LstmForecaster(social="none")
+                plain.load_state_dict({k: v for k, v in model.state_dict().items() if k in plain.state_dict()})
+                np.testing.assert_allclose(model(obs)[0].detach().numpy(), plain(obs)[0].detach().numpy(), atol=1e-6)
+                for p in model.parameters():
+                    torch.nn.init.normal_(p, std=0.1)
+                pred, _ = model(obs)
+                flipped, _ = model(obs.flip(0))
+                np.testing.assert_allclose(flipped.flip(0).detach().numpy(), pred.detach().numpy(), atol=1e-5)
+                # Neighbours matter: the first agent alone is predicted differently, and alone
+                # it is still defined (attention has its "nobody" slot).
+                alone, sigma = model(obs[:1])
+                self.assertTrue(bool(torch.isfinite(alone).all() and torch.isfinite(sigma).all()))
+                self.assertGreater(float((alone - pred[:1]).abs().max()), 1e-4)
+                # Padding slots (mask 0) change nothing for the real agents.
+                padded = torch.cat((obs, obs[:2] + 1e3))[None]
+                mask = torch.tensor([[1.0] * 5 + [0.0] * 2])
+                with_pad, _ = model.forward_scenes(padded, mask)
+                np.testing.assert_allclose(with_pad[0, :5].detach().numpy(), pred.detach().numpy(), atol=1e-4)
 
     def test_untrained_model_is_constant_velocity(self):
         model = LstmForecaster()

@@ -11,8 +11,8 @@
 //! - `cargo xtask venv`: the Python venv `.venv` (training requirements, the ONNX Runtime
 //!   library the learned plugins load, and the Python package `socnav` from `python/`);
 //!   `test` does this first.
-//! - `cargo xtask train-lstm [--data DIR]`: trains and exports the five leave-one-out LSTM
-//!   forecasters into `models/lstm/`.
+//! - `cargo xtask train-lstm [--data DIR] [--force]`: trains and exports the five leave-one-out
+//!   forecasters and the deployment one (`all`) into `models/lstm/`, resumable (`out/lstm/`).
 //! - `cargo xtask train-cnp [--force] [--only a,b]`: writes the demonstrations (`socnav demos
 //!   configs/demos/*.toml`) and trains the six CNN-CNPs (bars task; ETH/UCY with and without
 //!   forecasts, and on the nearest people as a vector; the expert's demonstrations, alone and
@@ -45,7 +45,7 @@ fn main() -> ExitCode {
                  demo        run the default pipeline on the circle crossing, print metrics, write a picture\n  \
                  test        Python venv, fmt check, clippy -D warnings, Python and Rust tests\n  \
                  venv        create .venv: training/requirements.txt (ONNX Runtime), python/requirements.txt, pip install ./python\n  \
-                 train-lstm  [--data DIR] train the five LSTM forecasters into models/lstm/\n  \
+                 train-lstm  [--data DIR] [--force] train the five fold forecasters and the deployment one into models/lstm/\n  \
                  train-cnp   write demonstrations and train the CNN-CNPs into models/cnp/\n  \
                  fuzz        [--cases N] [--seed S] mutated inputs to every command: no panic, signal or hang"
             );
@@ -122,18 +122,46 @@ fn data_dir(extra: &[String]) -> Result<String> {
     Ok(data)
 }
 
+/// The forecaster models `train-lstm` writes: the five leave-one-scene-out folds (scored by
+/// `socnav forecast-eval`) and `all`, the deployment model the pipelines load.
+const LSTM_MODELS: [&str; 6] = ["eth", "hotel", "univ", "zara1", "zara2", "all"];
+
+/// Trains [`LSTM_MODELS`] into `models/lstm/`. Each run checkpoints every epoch under
+/// `out/lstm/`, so an interrupted one resumes where it stopped; a model finished by an earlier
+/// run (`out/lstm/<name>.done`) is kept unless `--force`.
 fn train_lstm(extra: &[String]) -> Result<()> {
     venv::ensure()?;
     let data = std::fs::canonicalize(data_dir(extra)?)?;
-    for scene in ["eth", "hotel", "univ", "zara1", "zara2"] {
+    let force = extra.iter().any(|a| a == "--force");
+    let out = std::path::Path::new("out/lstm");
+    std::fs::create_dir_all(out).context("creating out/lstm")?;
+    for name in LSTM_MODELS {
+        let (checkpoint, done) = (out.join(format!("{name}.pt")), out.join(format!("{name}.done")));
+        if force {
+            let _ = std::fs::remove_file(&checkpoint);
+            let _ = std::fs::remove_file(&done);
+        }
+        if done.exists() && std::path::Path::new(&format!("models/lstm/{name}.onnx")).exists() {
+            eprintln!("==> models/lstm/{name}.onnx: trained by an earlier run (cargo xtask train-lstm --force trains again)");
+            continue;
+        }
+        let what = if name == "all" {
+            "training the deployment forecaster on all five scenes".to_owned()
+        } else {
+            format!("training the forecaster with {name} held out")
+        };
+        let resuming = if checkpoint.exists() { " (resuming its checkpoint)" } else { "" };
         step(
-            &format!("training the LSTM forecaster with {scene} held out"),
+            &format!("{what}{resuming}, at most 25 minutes"),
             Command::new(venv::python_absolute()?)
                 .current_dir("training")
-                .args(["-m", "socnav_training.train_lstm", "--scene", scene, "--out", "../models/lstm"])
+                .args(["-m", "socnav_training.train_lstm", "--scene", name, "--out", "../models/lstm"])
+                .args(["--max-minutes", "25", "--checkpoint"])
+                .arg(std::path::Path::new("..").join(&checkpoint))
                 .arg("--data")
                 .arg(&data),
         )?;
+        std::fs::write(&done, "").with_context(|| format!("writing {}", done.display()))?;
     }
     Ok(())
 }

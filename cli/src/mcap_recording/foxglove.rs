@@ -278,18 +278,19 @@ pub(super) fn ns(t_s: f64) -> u64 {
     (t_s.max(0.0) * 1e9).round() as u64
 }
 
-/// `x` rounded to `1 / scale`: the viewer channels carry positions to 0.1 mm and rotations to
-/// 1e-6, so that their JSON stays short (the lossless `/socnav/frame` keeps every digit).
+/// `x` rounded to `1 / scale`: the viewer channels carry positions to 1 mm and rotations to
+/// 1e-5 (a heading to 2e-5 rad), so that their JSON stays short (the lossless `/socnav/frame`
+/// keeps the recording's digits).
 fn rounded(x: f64, scale: f64) -> f32 {
     ((x * scale).round() / scale) as f32
 }
 
 pub(super) fn point(x: f64, y: f64, z: f64) -> Vector3 {
-    Vector3 { x: rounded(x, 1e4), y: rounded(y, 1e4), z: rounded(z, 1e4) }
+    Vector3 { x: rounded(x, 1e3), y: rounded(y, 1e3), z: rounded(z, 1e3) }
 }
 
 pub(super) fn yaw(theta: f64) -> Quaternion {
-    Quaternion { x: 0.0, y: 0.0, z: rounded((theta / 2.0).sin(), 1e6), w: rounded((theta / 2.0).cos(), 1e6) }
+    Quaternion { x: 0.0, y: 0.0, z: rounded((theta / 2.0).sin(), 1e5), w: rounded((theta / 2.0).cos(), 1e5) }
 }
 
 /// A pose on the floor at (x, y), heading `theta`.

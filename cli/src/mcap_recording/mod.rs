@@ -80,7 +80,7 @@ struct TickMetrics {
 }
 
 /// Most poses in one `/robot/path` message (a long path is thinned evenly, its end kept).
-pub const PATH_POSES: usize = 300;
+pub const PATH_POSES: usize = 100;
 /// The span of a person's trail on `/person/<id>/path`, s.
 pub const TRAIL_S: f64 = 10.0;
 /// Time between the poses of a person's trail, s.
