@@ -17,10 +17,13 @@ each other agent's position and velocity relative to it, in its own frame; ``"at
 the agent's encoder state attend, with several heads, over the same pair embeddings and a learned
 "nobody" slot (so an agent alone attends to it). Either result is added to the decoder's initial
 state through a layer that starts at zero, so an untrained social model is the non-social one;
-``"none"`` (the ablation) reads no neighbour. The decoder
-unrolls 12 steps, each predicting the correction to the constant-velocity position
-``k · (last displacement)`` (not to the previous prediction, so errors do not accumulate), and a
-σ. An untrained head is exactly constant velocity.
+``"none"`` (the ablation) reads no neighbour. The decoder predicts, for each of the 12 steps,
+the correction to the constant-velocity position ``k · (last displacement)`` (not to the
+previous prediction, so errors do not accumulate) and a σ: ``decoder="lstm"`` (the default)
+step by step with an LSTM cell unrolled 12 times, each step reading the previous one;
+``decoder="mlp"`` all 12 at once from the state through a two-layer perceptron — a few graph
+nodes, cheaper to run, but on the eth fold its validation ADE stayed near constant velocity's
+(0.445 against the LSTM decoder's 0.427). An untrained head is exactly constant velocity.
 """
 
 from __future__ import annotations
@@ -55,23 +58,37 @@ def to_local(xy: torch.Tensor, cos: torch.Tensor, sin: torch.Tensor) -> torch.Te
 
 
 SOCIAL_MODES = ("none", "max-pool", "attention")
+DECODERS = ("mlp", "lstm")
 
 
 class LstmForecaster(nn.Module):
     def __init__(
-        self, hidden: int = 64, embed: int = 32, pred_len: int = PRED_LEN, social: str = "none", heads: int = 4
+        self,
+        hidden: int = 64,
+        embed: int = 32,
+        pred_len: int = PRED_LEN,
+        social: str = "none",
+        heads: int = 4,
+        decoder: str = "lstm",
     ):
         super().__init__()
         if social not in SOCIAL_MODES:
             raise ValueError(f"social must be one of {SOCIAL_MODES}, not {social!r}")
+        if decoder not in DECODERS:
+            raise ValueError(f"decoder must be one of {DECODERS}, not {decoder!r}")
+        self.decoder_kind = decoder
         self.pred_len = pred_len
         self.social = social
         self.heads = heads
         self.head_dim = embed // heads
         self.embed = nn.Linear(4, embed)
         self.encoder = nn.LSTM(embed, hidden, batch_first=True)
-        self.decoder = nn.LSTMCell(embed, hidden)
-        self.head = nn.Linear(hidden, 3)
+        if decoder == "lstm":
+            self.decoder = nn.LSTMCell(embed, hidden)
+            self.head = nn.Linear(hidden, 3)
+        else:
+            self.decoder = nn.Sequential(nn.Linear(hidden, 2 * hidden), nn.ReLU())
+            self.head = nn.Linear(2 * hidden, 3 * pred_len)
         nn.init.zeros_(self.head.weight)
         nn.init.zeros_(self.head.bias)
         # σ multiplies by this after training (the calibration on validation); 1 while training.
@@ -142,17 +159,24 @@ class LstmForecaster(nn.Module):
         if self.social != "none":
             h = h + self.neighbours(obs, mask, cos, sin, h.reshape(b, n, -1)).reshape(b * n, -1)
         last = disp[:, :, -1, :].reshape(b * n, 2)
-        position, step = torch.zeros_like(last), last
-        positions, raw_sigma = [], []
-        for k in range(1, self.pred_len + 1):
-            h, cell = self.decoder(F.relu(self.embed(torch.cat((step, position), dim=-1))), (h, cell))
-            out = self.head(h)
-            new_position = k * last + out[:, :2]
-            step, position = new_position - position, new_position
-            positions.append(position)
-            raw_sigma.append(out[:, 2])
-        local_pred = torch.stack(positions, dim=1).reshape(b, n, self.pred_len, 2)
-        raw = F.softplus(torch.stack(raw_sigma, dim=1) - 1.0).reshape(b, n, self.pred_len) + SIGMA_FLOOR_M
+        if self.decoder_kind == "mlp":
+            out = self.head(self.decoder(h)).reshape(b * n, self.pred_len, 3)
+            k = torch.arange(1, self.pred_len + 1, dtype=obs.dtype, device=obs.device)[None, :, None]
+            local_pred = (k * last[:, None, :] + out[..., :2]).reshape(b, n, self.pred_len, 2)
+            raw_sigma = out[..., 2]
+        else:
+            position, step = torch.zeros_like(last), last
+            positions, sigmas = [], []
+            for k in range(1, self.pred_len + 1):
+                h, cell = self.decoder(F.relu(self.embed(torch.cat((step, position), dim=-1))), (h, cell))
+                out = self.head(h)
+                new_position = k * last + out[:, :2]
+                step, position = new_position - position, new_position
+                positions.append(position)
+                sigmas.append(out[:, 2])
+            local_pred = torch.stack(positions, dim=1).reshape(b, n, self.pred_len, 2)
+            raw_sigma = torch.stack(sigmas, dim=1)
+        raw = F.softplus(raw_sigma - 1.0).reshape(b, n, self.pred_len) + SIGMA_FLOOR_M
         sigma = raw * self.sigma_scale
         # Back to the world frame: rotate by +heading.
         world = to_local(local_pred, cos[:, :, None], -sin[:, :, None]) + origin[:, :, None, :]

@@ -23,7 +23,7 @@ import torch
 
 from . import eth_ucy
 from .export import add_training_args, export_onnx, parity_inputs, write_parity
-from .lstm_model import SOCIAL_MODES, LstmForecaster, gaussian_nll
+from .lstm_model import DECODERS, SOCIAL_MODES, LstmForecaster, gaussian_nll
 
 
 def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[float, float]) -> torch.Tensor:
@@ -119,7 +119,7 @@ def train(args: argparse.Namespace) -> dict:
     train_w = split_windows(args, "train")
     val_w = split_windows(args, "val")
     test_w = None if args.scene == "all" else eth_ucy.load_split(args.data, args.scene, "test")
-    model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social)
+    model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social, decoder=args.decoder)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
     # The rate halves when validation stops improving; training stops after --patience epochs
     # without a better validation ADE (or at --epochs, --max-minutes, --max-steps).
@@ -221,7 +221,8 @@ def train(args: argparse.Namespace) -> dict:
         test_coverage = coverage(*errors_and_sigmas(model, test_batches))
         cv_test = eth_ucy.ade_fde(eth_ucy.constant_velocity(test_w.obs), test_w.pred)
     os.makedirs(args.out, exist_ok=True)
-    model_name = {"none": "lstm-encoder-decoder", "max-pool": "social-lstm-encoder-decoder", "attention": "attention-lstm-encoder-decoder"}[args.social]
+    social_name = {"none": "", "max-pool": "social-", "attention": "attention-"}[args.social]
+    model_name = f"{social_name}lstm-encoder-{args.decoder}-decoder"
     onnx_path = os.path.join(args.out, f"{args.scene}.onnx")
     export_onnx(
         model,
@@ -264,7 +265,7 @@ def train(args: argparse.Namespace) -> dict:
 
 def settings_of(args: argparse.Namespace) -> dict:
     """What a checkpoint must agree with to be resumed."""
-    keys = ("social", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
+    keys = ("social", "decoder", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
     return {k: getattr(args, k) for k in keys}
 
 
@@ -282,6 +283,12 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--patience", type=int, default=20, help="stop after this many epochs without a better validation ADE")
     p.add_argument("--checkpoint", default="", help="resume from / save every epoch to this file (e.g. out/lstm/eth.pt)")
     p.add_argument("--social", choices=SOCIAL_MODES, default="attention", help="how neighbours are read (none: the ablation)")
+    p.add_argument(
+        "--decoder",
+        choices=DECODERS,
+        default="lstm",
+        help="step by step (lstm) or all 12 steps at once (mlp: cheaper to run, measured worse on validation)",
+    )
     p.add_argument("--obs-noise-m", type=float, default=0.01, help="Gaussian noise added to observed positions while training, m")
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)

@@ -91,24 +91,26 @@ class ModelTest(unittest.TestCase):
                 np.testing.assert_allclose(with_pad[0, :5].detach().numpy(), pred.detach().numpy(), atol=1e-4)
 
     def test_untrained_model_is_constant_velocity(self):
-        model = LstmForecaster()
-        obs = torch.tensor([[[0.4 * k, 0.1 * k] for k in range(8)], [[1.0, 2.0]] * 8], dtype=torch.float32)
-        pred, sigma = model(obs)
-        cv = eth_ucy.constant_velocity(obs.numpy().astype(np.float64))
-        np.testing.assert_allclose(pred.detach().numpy(), cv, atol=1e-5)
-        self.assertTrue(bool((sigma > 0).all()))
+        for decoder in ("mlp", "lstm"):
+            model = LstmForecaster(decoder=decoder)
+            obs = torch.tensor([[[0.4 * k, 0.1 * k] for k in range(8)], [[1.0, 2.0]] * 8], dtype=torch.float32)
+            pred, sigma = model(obs)
+            cv = eth_ucy.constant_velocity(obs.numpy().astype(np.float64))
+            np.testing.assert_allclose(pred.detach().numpy(), cv, atol=1e-5)
+            self.assertTrue(bool((sigma > 0).all()))
 
     def test_rotation_equivariant(self):
-        torch.manual_seed(0)
-        model = LstmForecaster()
-        for p in model.head.parameters():
-            torch.nn.init.normal_(p, std=0.1)
-        obs = torch.cumsum(torch.rand(4, 8, 2) * 0.4, dim=1)
-        c, s = np.cos(0.7), np.sin(0.7)
-        rot = torch.tensor([[c, -s], [s, c]], dtype=torch.float32)
-        pred, _ = model(obs)
-        pred_rot, _ = model(obs @ rot.T)
-        np.testing.assert_allclose((pred @ rot.T).detach().numpy(), pred_rot.detach().numpy(), atol=1e-4)
+        for decoder in ("mlp", "lstm"):
+            torch.manual_seed(0)
+            model = LstmForecaster(decoder=decoder, social="attention")
+            for p in model.parameters():
+                torch.nn.init.normal_(p, std=0.1)
+            obs = torch.cumsum(torch.rand(4, 8, 2) * 0.4, dim=1)
+            c, s = np.cos(0.7), np.sin(0.7)
+            rot = torch.tensor([[c, -s], [s, c]], dtype=torch.float32)
+            pred, _ = model(obs)
+            pred_rot, _ = model(obs @ rot.T)
+            np.testing.assert_allclose((pred @ rot.T).detach().numpy(), pred_rot.detach().numpy(), atol=1e-4)
 
 
 if __name__ == "__main__":
