@@ -44,7 +44,7 @@ pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
 
 /// The circle crossing `base` with `n` people on a circle of radius `max(4, 0.3·n)` m, the
 /// robot crossing it from bottom to top.
-pub(crate) fn circle_crossing_with(base: &Scenario, n: usize) -> Scenario {
+pub fn circle_crossing_with(base: &Scenario, n: usize) -> Scenario {
     let mut scenario = base.clone();
     let radius = (0.3 * n as f64).max(4.0);
     if let Some(c) = scenario.pedestrians.circle.as_mut() {
