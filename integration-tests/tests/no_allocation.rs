@@ -67,8 +67,8 @@ fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {
 
 /// Built-in stages that still allocate per tick, and why (the tick-budget issue's work).
 const KNOWN_TO_ALLOCATE: [(&str, &str); 4] = [
-    ("lstm", "ONNX Runtime allocates its input and output tensors each call"),
-    ("cnn-cnp", "ONNX Runtime allocates its input and output tensors each call"),
+    ("lstm", "the `ort` crate's Session::run allocates (tensor handles, output map); the stage adds none (plugins/forecast-lstm/tests/no_allocation.rs)"),
+    ("cnn-cnp", "runs ONNX Runtime each tick, and the `ort` crate's Session::run allocates"),
     ("teb", "the band's sparse system is assembled and factorised anew each cycle"),
     ("expert", "the privileged expert forks the world to roll its candidates forward"),
 ];

@@ -18,7 +18,13 @@ pub struct OnnxModel {
     input_shapes: Vec<Vec<i64>>,
     optional_shapes: Vec<Option<Vec<i64>>>,
     output_shapes: Vec<Vec<i64>>,
+    /// For each of the session's inputs, in its order, the index of the [`Self::run`] input
+    /// that feeds it: the inputs go by position, without a name map built per call.
+    feed_order: Vec<usize>,
 }
+
+/// Most inputs a contract may have (they are gathered on the stack per call).
+const MAX_INPUTS: usize = 8;
 
 impl OnnxModel {
     /// Loads `path` (single-threaded inference: socnav's models are small and a tick must not
@@ -49,6 +55,7 @@ impl OnnxModel {
             input_shapes: Vec::new(),
             optional_shapes: Vec::new(),
             output_shapes: Vec::new(),
+            feed_order: Vec::new(),
         };
         model.check()?;
         Ok(model)
@@ -115,6 +122,17 @@ impl OnnxModel {
             });
         }
         let output_shapes = shapes(self.contract.outputs, &outputs, "output")?;
+        let ports = self.contract.inputs.iter().chain(self.contract.optional_inputs);
+        let ports: Vec<&str> = ports.map(|p| p.name).collect();
+        if ports.len() > MAX_INPUTS {
+            return Err(error(format!("the contract has {} inputs; at most {MAX_INPUTS}", ports.len())));
+        }
+        self.feed_order = inputs
+            .iter()
+            .map(|(n, _)| {
+                ports.iter().position(|p| p == n).expect("every input is a contract port (checked above)")
+            })
+            .collect();
         self.input_shapes = input_shapes;
         self.optional_shapes = optional_shapes;
         self.output_shapes = output_shapes;
@@ -148,49 +166,40 @@ impl OnnxModel {
 
     /// Runs the model: `inputs[i]` is contract input `i` as (shape, row-major data), followed
     /// by one entry per optional input (ignored where the model does not take it); output `j`
-    /// of the contract is written into `outputs[j]` (resized), and its shape returned.
+    /// of the contract is written into `outputs[j]` (resized, its capacity kept). Nothing of
+    /// socnav's own is allocated per call once the output buffers have grown to their size
+    /// (ONNX Runtime's crate allocates its tensor handles and output map).
     pub fn run(
         &mut self,
         inputs: &[(&[usize], &[f32])],
         outputs: &mut [&mut Vec<f32>],
-    ) -> Result<Vec<Vec<usize>>, OnnxError> {
-        let path = self.path.clone();
+    ) -> Result<(), OnnxError> {
+        let Self { session, path, contract, feed_order, .. } = self;
         let failed = |message: String| OnnxError::Run { path: path.clone(), message };
-        let wanted = self.contract.inputs.len() + self.contract.optional_inputs.len();
-        if inputs.len() != wanted || outputs.len() != self.contract.outputs.len() {
+        let wanted = contract.inputs.len() + contract.optional_inputs.len();
+        if inputs.len() != wanted || outputs.len() != contract.outputs.len() {
             return Err(failed(format!(
                 "{} inputs and {} outputs given, the contract has {} and {}",
                 inputs.len(),
                 outputs.len(),
                 wanted,
-                self.contract.outputs.len()
+                contract.outputs.len()
             )));
         }
-        let mut values = Vec::with_capacity(inputs.len());
-        let present = self.contract.inputs.iter().zip(inputs).chain(
-            self.contract
-                .optional_inputs
-                .iter()
-                .zip(&inputs[self.contract.inputs.len()..])
-                .zip(&self.optional_shapes)
-                .filter(|(_, shape)| shape.is_some())
-                .map(|(pair, _)| pair),
-        );
-        for (port, (shape, data)) in present {
-            let tensor =
-                TensorRef::from_array_view((shape.to_vec(), *data)).map_err(|e| failed(e.to_string()))?;
-            values
-                .push((std::borrow::Cow::Borrowed(port.name), ort::session::SessionInputValue::from(tensor)));
+        let mut values: smallvec::SmallVec<[ort::session::SessionInputValue<'_>; MAX_INPUTS]> =
+            smallvec::SmallVec::new();
+        for &i in feed_order.iter() {
+            let (shape, data) = inputs[i];
+            let tensor = TensorRef::from_array_view((shape, data)).map_err(|e| failed(e.to_string()))?;
+            values.push(tensor.into());
         }
-        let result = self.session.run(values).map_err(|e| failed(e.to_string()))?;
-        let mut shapes = Vec::with_capacity(outputs.len());
-        for (port, out) in self.contract.outputs.iter().zip(outputs.iter_mut()) {
+        let result = session.run(&values[..]).map_err(|e| failed(e.to_string()))?;
+        for (port, out) in contract.outputs.iter().zip(outputs.iter_mut()) {
             let value = result.get(port.name).ok_or_else(|| failed(format!("no output `{}`", port.name)))?;
-            let (shape, data) = value.try_extract_tensor::<f32>().map_err(|e| failed(e.to_string()))?;
+            let (_, data) = value.try_extract_tensor::<f32>().map_err(|e| failed(e.to_string()))?;
             out.clear();
             out.extend_from_slice(data);
-            shapes.push(shape.iter().map(|&d| d as usize).collect());
         }
-        Ok(shapes)
+        Ok(())
     }
 }

@@ -30,8 +30,9 @@ fn ort_matches_pytorch_on_every_shipped_model() {
         let (sigma_shape, sigma_torch) = tensor(&doc, "pred_sigma");
         let mut model = OnnxModel::load(&onnx, FORECAST_CONTRACT).unwrap_or_else(|e| panic!("{e}"));
         let (mut pred, mut sigma) = (Vec::new(), Vec::new());
-        let shapes = model.run(&[(&obs_shape, &obs)], &mut [&mut pred, &mut sigma]).unwrap();
-        assert_eq!(shapes, vec![pred_shape, sigma_shape]);
+        model.run(&[(&obs_shape, &obs)], &mut [&mut pred, &mut sigma]).unwrap();
+        assert_eq!(pred.len(), pred_shape.iter().product::<usize>(), "{scene}: pred_xy size");
+        assert_eq!(sigma.len(), sigma_shape.iter().product::<usize>(), "{scene}: pred_sigma size");
         let worst = pred
             .iter()
             .zip(&pred_torch)
