@@ -159,9 +159,10 @@ pub fn evaluate_recorded(
                 let scenario = &suite.scenarios[i].0;
                 let detail = if record_dir.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
                 let o = run_episode_recorded(scenario, exec, EpisodeOptions { seed: s }, detail)?;
+                let metrics = SocialMetrics::with_episode_metrics(&o.recording, &o.metrics);
                 if let Some(dir) = record_dir {
                     let file = dir.join(format!("{}_seed{s}.mcap", scenario.scenario.name));
-                    crate::mcap_recording::write_mcap(&o.recording, &[], &file)
+                    crate::mcap_recording::write_mcap_with_metrics(&o.recording, &metrics, &[], &file)
                         .map_err(|e| RunError::Arguments(e.to_string()))?;
                 }
                 bar.inc(1);
@@ -169,7 +170,7 @@ pub fn evaluate_recorded(
                     scenario: scenario.scenario.name.clone(),
                     seed: s,
                     faults: o.faults.len(),
-                    metrics: SocialMetrics::compute(&o.recording),
+                    metrics,
                 }))
             },
         )

@@ -17,10 +17,12 @@ fn ok(args: &[&str]) {
 fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly() {
     let dir = temp_dir("mcap", "record");
     let (mcap, jsonl) = (dir.join("doorway.mcap"), dir.join("doorway.jsonl"));
+    // The lidar pipeline, so that the scan is recorded too (a pipeline that reads no scan
+    // records none: see below).
     let run = |record: &std::path::Path| {
         ok(&[
             "run",
-            "configs/pipelines/default.toml",
+            "configs/pipelines/lidar_dwa.toml",
             "--scenario",
             "configs/scenarios/doorway.toml",
             "--seed",
@@ -46,7 +48,7 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     assert_eq!(per_topic["/robot/path"].0, "foxglove.PosesInFrame");
     assert_eq!(per_topic["/socnav/frame"].1, frames);
     assert_eq!(per_topic["/metrics"].1, frames + 1, "a tick row per frame and the episode's at the end");
-    // The stages' outputs at every tick (the default pipeline ticks every step here).
+    // The stages' outputs at every tick (the pipeline ticks every step here).
     let ticks = frames - 1;
     assert_eq!(per_topic["/forecast"], ("foxglove.SceneUpdate".into(), ticks));
     assert_eq!(per_topic["/plan"], ("foxglove.SceneUpdate".into(), ticks));
@@ -57,7 +59,7 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     );
     let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
     let names: BTreeSet<String> = summary.attachment_indexes.iter().map(|a| a.name.clone()).collect();
-    assert_eq!(names, ["default.toml", "doorway.toml"].map(String::from).into());
+    assert_eq!(names, ["doorway.toml", "lidar_dwa.toml"].map(String::from).into());
     let meta = mcap::read::metadata(&bytes, &summary.metadata_indexes[0]).unwrap();
     assert_eq!(meta.metadata["seed"], "2");
     assert_eq!(meta.metadata["scenario"], "doorway");
@@ -122,4 +124,23 @@ fn eval_record_dir_writes_one_mcap_per_episode_named_by_scenario_and_seed() {
     assert!(names.contains(&"doorway_seed8.mcap".to_owned()), "{names:?}");
     let png = dir.join("d.png");
     ok(&["render", records.join("doorway_seed8.mcap").to_str().unwrap(), "--out", png.to_str().unwrap()]);
+}
+
+#[test]
+fn a_pipeline_that_reads_no_scan_records_none() {
+    let dir = temp_dir("mcap", "no-scan");
+    let mcap = dir.join("crossing.mcap");
+    ok(&[
+        "run",
+        "configs/pipelines/default.toml",
+        "--scenario",
+        "configs/scenarios/crossing.toml",
+        "--record",
+        mcap.to_str().unwrap(),
+    ]);
+    let bytes = std::fs::read(&mcap).unwrap();
+    let topics: BTreeSet<String> =
+        mcap::MessageStream::new(&bytes).unwrap().map(|m| m.unwrap().channel.topic.clone()).collect();
+    assert!(topics.contains("/forecast") && topics.contains("/plan"), "{topics:?}");
+    assert!(!topics.contains("/scan"), "ground truth → DWA reads no scan, yet one was recorded: {topics:?}");
 }

@@ -54,14 +54,15 @@ impl DistanceField {
         self.origin = image.origin;
         let (w, h) = (self.width, self.height);
         let data = image.data();
-        self.any_occupied = false;
-        for (i, &c) in data.iter().enumerate() {
-            let occ = c >= threshold;
-            self.any_occupied |= occ;
-            self.dist_sq_cells[i] = if occ { 0.0 } else { FAR };
-        }
+        // An image without obstacles (open space, most of a crowd's ticks) needs no field: every
+        // query answers ∞ from `any_occupied` alone, so the cells are left as they are.
+        // (The largest cell, not `any`: a reduction without an early exit, which vectorises.)
+        self.any_occupied = data.iter().copied().max().is_some_and(|m| m >= threshold);
         if !self.any_occupied || w == 0 || h == 0 {
             return;
+        }
+        for (cell, &c) in self.dist_sq_cells.iter_mut().zip(data) {
+            *cell = if c >= threshold { 0.0 } else { FAR };
         }
         // Columns, then rows.
         for x in 0..w {

@@ -167,17 +167,27 @@ pub struct Executor {
     /// A stage whose `reset` failed: its state is unknown, so every tick of this episode
     /// reports the fault and stops the robot until a later reset succeeds.
     reset_fault: Option<StageFault>,
+    /// Whether a stage reads the laser scan ([`Registry::reads_scan`]; true when unknown).
+    reads_scan: bool,
 }
 
 impl Executor {
     /// Wraps a built pipeline.
     pub fn new(pipeline: Pipeline) -> Self {
-        Self { pipeline, slots: Box::default(), timings: [StageTiming::default(); 4], reset_fault: None }
+        Self {
+            pipeline,
+            slots: Box::default(),
+            timings: [StageTiming::default(); 4],
+            reset_fault: None,
+            reads_scan: true,
+        }
     }
 
     /// Builds the pipeline from its config and wraps it.
     pub fn from_config(cfg: &PipelineConfig, registry: &Registry) -> Result<Self, ConfigError> {
-        Ok(Self::new(Pipeline::build(cfg, registry)?))
+        let mut executor = Self::new(Pipeline::build(cfg, registry)?);
+        executor.reads_scan = registry.reads_scan(cfg);
+        Ok(executor)
     }
 
     /// The pipeline's name and rate.
@@ -324,6 +334,11 @@ pub trait Controller {
     fn timings(&self) -> [StageTiming; 4] {
         [StageTiming::default(); 4]
     }
+    /// Whether a stage reads the observation's laser scan: a simulator skips the ray casting
+    /// (and records no scan) where none does. True unless known otherwise.
+    fn reads_scan(&self) -> bool {
+        true
+    }
     /// Copies the last tick's forecast and plan into `forecast` and `plan` where this
     /// controller can see them, and says whether it did. Called only by a recording episode,
     /// so a tick that is not recorded copies nothing.
@@ -347,6 +362,9 @@ impl Controller for Executor {
     }
     fn timings(&self) -> [StageTiming; 4] {
         self.timings
+    }
+    fn reads_scan(&self) -> bool {
+        self.reads_scan
     }
     fn copy_outputs(&self, forecast: &mut Forecast, plan: &mut LocalPlan) -> bool {
         *forecast = self.slots.forecast;

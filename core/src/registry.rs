@@ -21,6 +21,11 @@ pub struct PluginInfo {
     pub summary: String,
     /// Its parameters with their defaults, as a TOML table body.
     pub defaults_toml: String,
+    /// Whether the stage reads the laser scan (a perception stage the observation's, a
+    /// kinematic planner its input's). A simulator skips the ray casting in a pipeline where no
+    /// stage does. True unless the plugin says otherwise ([`Self::without_scan`]), and for
+    /// every plugin loaded from a library.
+    pub reads_scan: bool,
 }
 
 impl PluginInfo {
@@ -28,7 +33,13 @@ impl PluginInfo {
     pub fn new<P: serde::Serialize + Default>(name: &str, summary: &str) -> Self {
         let defaults_toml = toml::to_string(&P::default())
             .unwrap_or_else(|e| format!("# defaults could not be rendered: {e}\n"));
-        Self { name: name.to_owned(), summary: summary.to_owned(), defaults_toml }
+        Self { name: name.to_owned(), summary: summary.to_owned(), defaults_toml, reads_scan: true }
+    }
+
+    /// The same, for a stage that never reads the laser scan.
+    pub fn without_scan(mut self) -> Self {
+        self.reads_scan = false;
+        self
     }
 }
 
@@ -131,6 +142,16 @@ impl Registry {
     /// Registered names for a stage kind, sorted.
     pub fn names(&self, kind: StageKind) -> Vec<String> {
         self.infos(kind).into_iter().map(|i| i.name.clone()).collect()
+    }
+
+    /// Whether a stage of `pipeline` reads the laser scan: its perception or its kinematic
+    /// planner (the two stages given it), unless both are built-ins that say they do not.
+    pub fn reads_scan(&self, pipeline: &crate::PipelineConfig) -> bool {
+        let reads = |cfg: &StageConfig, entries: &dyn Fn(&str) -> Option<bool>| {
+            cfg.library().is_some() || entries(cfg.plugin()).unwrap_or(true)
+        };
+        reads(&pipeline.perception, &|n| self.perception.get(n).map(|e| e.info.reads_scan))
+            || reads(&pipeline.kinematic, &|n| self.kinematic.get(n).map(|e| e.info.reads_scan))
     }
 
     /// Registered plugins of a stage kind, sorted by name.

@@ -39,3 +39,42 @@ fn lidar_noise_and_dropout_are_seeded() {
     assert_ne!(scan(4), scan(5));
     assert!(scan(4).iter().any(|&b| f32::from_bits(b).is_nan()), "dropout gives NaN beams");
 }
+
+/// The default pipeline as if one of its stages read the scan: the simulator then casts the
+/// lidar's rays at every tick, which the real pipeline skips.
+struct ScanningAnyway(socnav_core::Executor);
+
+impl socnav_core::executor::Controller for ScanningAnyway {
+    fn info(&self) -> &socnav_core::config::PipelineInfo {
+        self.0.info()
+    }
+    fn reset(&mut self) {
+        self.0.reset()
+    }
+    fn tick(&mut self, obs: &socnav_core::Observation) -> socnav_core::TickReport {
+        self.0.tick(obs)
+    }
+    fn reads_scan(&self) -> bool {
+        true
+    }
+}
+
+#[test]
+fn skipping_the_scan_no_stage_reads_changes_nothing() {
+    use socnav_core::executor::Controller;
+    let (cfg, executor) = socnav_cli::load_executor(&config("pipelines/default.toml")).unwrap();
+    assert!(!executor.reads_scan(), "ground truth → cv → goal → dwa reads no scan");
+    let mut scanning = ScanningAnyway(executor);
+    let mut skipping = socnav_core::Executor::from_config(&cfg, &socnav_cli::builtin_registry()).unwrap();
+    // A noisy lidar, so that taking the scans draws from the sensor's random stream.
+    let mut scenario = socnav_sim::Scenario::load(&config("scenarios/circle_crossing.toml")).unwrap();
+    scenario.lidar.noise_std_m = 0.02;
+    scenario.lidar.dropout_probability = 0.1;
+    let options = socnav_sim::episode::EpisodeOptions { seed: 3 };
+    let a = socnav_sim::episode::run_episode_with(&scenario, &mut scanning, options).unwrap();
+    let b = socnav_sim::episode::run_episode_with(&scenario, &mut skipping, options).unwrap();
+    assert!(a.recording == b.recording, "the episode changed when the unread scan was skipped");
+    assert!(!socnav_cli::builtin_registry().reads_scan(&cfg));
+    let (lidar, _) = socnav_cli::load_executor(&config("pipelines/lidar_dwa.toml")).unwrap();
+    assert!(socnav_cli::builtin_registry().reads_scan(&lidar), "the lidar pipeline reads it");
+}

@@ -120,12 +120,15 @@ pub fn run_episode_recorded(
     let mut cmd = VelocityCmd::ZERO;
     let mut ticks = 0;
     let terminate_on_collision = scenario.scoring.terminate_on_collision;
+    // The lidar's ray casting only for a pipeline that reads the scan (nothing else depends on
+    // it: the scan's noise has a stream of its own).
+    let sensors = crate::world::Sensors { scan: executor.reads_scan(), image: true };
     // Where a recording episode copies each tick's forecast and plan.
     let mut outputs = Box::<(socnav_core::Forecast, socnav_core::LocalPlan)>::default();
     for step in 0..stepper.max_steps() {
         let mut fault = None;
         if step % every == 0 {
-            stepper.observe(&mut obs);
+            stepper.observe_selected(&mut obs, sensors);
             let report = executor.tick_in_simulation(&obs, stepper.world());
             ticks += 1;
             if detail == RecordDetail::Stages {

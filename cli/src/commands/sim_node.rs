@@ -30,6 +30,8 @@ struct TimedController<C> {
     inner: C,
     ticks_ns: Vec<u64>,
     process: ProcessArgs,
+    /// Whether a stage reads the scan (from the pipeline's plugins, as `socnav run` decides).
+    reads_scan: bool,
 }
 
 impl<C: Controller> Controller for TimedController<C> {
@@ -52,6 +54,9 @@ impl<C: Controller> Controller for TimedController<C> {
     fn copy_outputs(&self, forecast: &mut socnav_core::Forecast, plan: &mut socnav_core::LocalPlan) -> bool {
         self.inner.copy_outputs(forecast, plan)
     }
+    fn reads_scan(&self) -> bool {
+        self.reads_scan
+    }
 }
 
 /// Runs `socnav sim-node` (same arguments as `socnav run`).
@@ -64,7 +69,8 @@ pub fn run(args: SimNodeArgs) -> anyhow::Result<ExitCode> {
     cleanup_dead_nodes();
     let controller = RemoteController::<Ipc>::new(&cfg).context("opening the pipeline's services")?;
     controller.wait_for_stages()?;
-    let mut timed = TimedController { inner: controller, ticks_ns: Vec::new(), process };
+    let reads_scan = socnav_cli::builtin_registry().reads_scan(&cfg);
+    let mut timed = TimedController { inner: controller, ticks_ns: Vec::new(), process, reads_scan };
     let detail = if a.record.is_some() { RecordDetail::Stages } else { RecordDetail::Motion };
     let outcome = run_episode_recorded(&scenario, &mut timed, EpisodeOptions { seed: a.seed }, detail)?;
     let mut ns = timed.ticks_ns;

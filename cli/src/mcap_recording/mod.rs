@@ -122,9 +122,29 @@ pub fn write_mcap(rec: &Recording, attachments: &[(String, String)], path: &Path
     write_mcap_compressed(rec, attachments, path, Some(mcap::Compression::Zstd))
 }
 
+/// [`write_mcap`] with the episode's metrics already computed (as `socnav eval` has them).
+pub fn write_mcap_with_metrics(
+    rec: &Recording,
+    metrics: &SocialMetrics,
+    attachments: &[(String, String)],
+    path: &Path,
+) -> Result<(), McapError> {
+    write_mcap_parts(rec, metrics, attachments, path, Some(mcap::Compression::Zstd))
+}
+
 /// [`write_mcap`] with the chunks compressed by `compression` (`None`: not at all).
 pub fn write_mcap_compressed(
     rec: &Recording,
+    attachments: &[(String, String)],
+    path: &Path,
+    compression: Option<mcap::Compression>,
+) -> Result<(), McapError> {
+    write_mcap_parts(rec, &SocialMetrics::compute(rec), attachments, path, compression)
+}
+
+fn write_mcap_parts(
+    rec: &Recording,
+    metrics: &SocialMetrics,
     attachments: &[(String, String)],
     path: &Path,
     compression: Option<mcap::Compression>,
@@ -266,7 +286,6 @@ pub fn write_mcap_compressed(
         }
     }
     let end_s = rec.frames.last().map_or(0.0, |f| f.t_s);
-    let metrics = SocialMetrics::compute(rec);
     let values: serde_json::Map<String, Value> = SocialMetrics::NAMES
         .iter()
         .zip(metrics.values())

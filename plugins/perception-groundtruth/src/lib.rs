@@ -93,7 +93,8 @@ impl Perception for GroundTruthPerception {
 /// Registers `groundtruth`.
 pub fn register(r: &mut Registry) {
     r.add_perception(
-        PluginInfo::new::<GroundTruthParams>("groundtruth", "oracle agent states and the known static map"),
+        PluginInfo::new::<GroundTruthParams>("groundtruth", "oracle agent states and the known static map")
+            .without_scan(),
         |cfg| Ok(Box::new(GroundTruthPerception::from_config(cfg)?)),
     );
 }

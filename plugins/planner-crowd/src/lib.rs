@@ -212,14 +212,16 @@ pub fn register(r: &mut Registry) {
         PluginInfo::new::<CrowdRobotParams>(
             "orca-robot",
             "the robot driven by ORCA towards its goal (CrowdNav's baseline)",
-        ),
+        )
+        .without_scan(),
         |cfg| Ok(Box::new(CrowdModelRobot::from_config(cfg, Model::Orca)?)),
     );
     r.add_kinematic(
         PluginInfo::new::<CrowdRobotParams>(
             "sfm-robot",
             "the robot driven by the social force model (SocNavBench's baseline)",
-        ),
+        )
+        .without_scan(),
         |cfg| Ok(Box::new(CrowdModelRobot::from_config(cfg, Model::Sfm)?)),
     );
 }

@@ -40,7 +40,8 @@ pub fn register(r: &mut Registry) {
         PluginInfo::new::<DwaParams>(
             "dwa",
             "Dynamic Window Approach (ROS dwa_local_planner) with forecast pedestrians",
-        ),
+        )
+        .without_scan(),
         |cfg| Ok(Box::new(DwaPlanner::from_config(cfg)?)),
     );
 }

@@ -33,7 +33,8 @@ pub fn register(r: &mut Registry) {
         PluginInfo::new::<TebParams>(
             "teb",
             "Timed Elastic Band (teb_local_planner) with forecast pedestrians, LM on faer",
-        ),
+        )
+        .without_scan(),
         |cfg| Ok(Box::new(TebPlanner::from_config(cfg)?)),
     );
 }

@@ -38,7 +38,8 @@ pub fn register(r: &mut Registry) {
         PluginInfo::new::<tracker::TrackerParams>(
             "plan-tracker",
             "follows a timed plan with the expert's tracking law (no checks of its own: use it behind `expert`)",
-        ),
+        )
+        .without_scan(),
         |cfg| Ok(Box::new(tracker::PlanTracker::from_config(cfg)?)),
     );
     r.add_social(

@@ -239,8 +239,13 @@ impl SocialMetrics {
 
     /// Computes every metric of `rec`.
     pub fn compute(rec: &Recording) -> Self {
+        Self::with_episode_metrics(rec, &super::EpisodeMetrics::compute(rec))
+    }
+
+    /// [`Self::compute`] from the [`super::EpisodeMetrics`] of `rec` already computed (as every
+    /// episode's outcome carries them), so they are not computed twice.
+    pub fn with_episode_metrics(rec: &Recording, head: &super::EpisodeMetrics) -> Self {
         let h = &rec.header;
-        let head = super::EpisodeMetrics::compute(rec);
         let frames = &rec.frames;
         let dt = h.dt_s;
         let r = h.robot_radius_m;
@@ -271,13 +276,14 @@ impl SocialMetrics {
             for ped in &f.pedestrians {
                 let q = Vec2::new(ped.x, ped.y);
                 let u = Vec2::new(ped.vx, ped.vy);
-                nearest = nearest.min(p.distance(q) - r - ped.radius_m);
+                let distance = p.distance(q);
+                nearest = nearest.min(distance - r - ped.radius_m);
                 if let Some(t) = time_to_collision(q - p, u - vel[k], r + ped.radius_m) {
                     min_ttc = min_ttc.min(t);
                 }
                 let robot = Neighbour { position: p, velocity: vel[k], radius_m: r };
                 social_work += sfm.pedestrian_force(q, &robot).norm() * dt;
-                if k > 0 && p.distance(q) <= 2.0 {
+                if k > 0 && distance <= 2.0 {
                     if let Some(prev) = frames[k - 1].pedestrians.iter().find(|o| o.id == ped.id) {
                         let du = (u.norm() - Vec2::new(prev.vx, prev.vy).norm()) / dt;
                         decel.push((-du).max(0.0));
