@@ -114,12 +114,12 @@ mod tests {
         let forecast = Forecast::EMPTY;
         let scan = LaserScan { count: 3, range_max_m: 8.0, ..LaserScan::default() };
         let mut scan = scan;
-        scan.ranges_m[..3].copy_from_slice(&[1.0, f32::NAN, 2.71828]);
+        scan.ranges_m[..3].copy_from_slice(&[1.0, f32::NAN, 3.45678]);
         let f = StageFrame::capture(Some((&forecast, &plan)), Some(&scan));
         assert_eq!(f.plan, [[0.25, 1.0, 2.0, 0.5]]);
         // Ranges to the millimetre: the shortest digits that read back as the same f32.
-        assert_eq!(f.scan.as_ref().unwrap().ranges_m, [Some(1.0), None, Some(2.718)]);
-        assert!(serde_json::to_string(&f).unwrap().contains("[1.0,null,2.718]"));
+        assert_eq!(f.scan.as_ref().unwrap().ranges_m, [Some(1.0), None, Some(3.457)]);
+        assert!(serde_json::to_string(&f).unwrap().contains("[1.0,null,3.457]"));
         // It survives JSON (a NaN would not).
         let back: StageFrame = serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap();
         assert_eq!(back, f);
