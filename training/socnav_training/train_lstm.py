@@ -121,10 +121,16 @@ def train(args: argparse.Namespace) -> dict:
     test_w = None if args.scene == "all" else eth_ucy.load_split(args.data, args.scene, "test")
     model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social, decoder=args.decoder)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
-    # The rate halves when validation stops improving; training stops after --patience epochs
-    # without a better validation ADE (or at --epochs, --max-minutes, --max-steps).
-    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimizer, factor=0.5, patience=args.patience // 3)
     train_batches = scene_batches(train_w, args.batch)
+    # plateau: the rate halves when validation stops improving; onecycle: warm-up then
+    # annealing over --epochs. Either way training stops after --patience epochs without a
+    # better validation ADE (or at --epochs, --max-minutes, --max-steps).
+    if args.schedule == "plateau":
+        scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimizer, factor=0.5, patience=args.patience // 3)
+    else:
+        scheduler = torch.optim.lr_scheduler.OneCycleLR(
+            optimizer, max_lr=args.lr, total_steps=max(1, args.epochs * len(train_batches))
+        )
     val_batches = scene_batches(val_w, 4096)
     best = (float("inf"), float("inf"))
     best_state = {k: v.clone() for k, v in model.state_dict().items()}
@@ -178,12 +184,15 @@ def train(args: argparse.Namespace) -> dict:
             loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
             optimizer.step()
+            if args.schedule == "onecycle" and step + 1 < args.epochs * len(train_batches):
+                scheduler.step()
             step += 1
             total += float(loss.detach()) * len(pred)
             seen += len(pred)
         epochs_run = epoch
         val = evaluate(model, val_batches)
-        scheduler.step(val[0])
+        if args.schedule == "plateau":
+            scheduler.step(val[0])
         lr = optimizer.param_groups[0]["lr"]
         history.append({"epoch": epoch, "train_loss": total / max(seen, 1), "val_ade_m": val[0], "val_fde_m": val[1], "lr": lr})
         if val[0] < best[0]:
@@ -265,7 +274,7 @@ def train(args: argparse.Namespace) -> dict:
 
 def settings_of(args: argparse.Namespace) -> dict:
     """What a checkpoint must agree with to be resumed."""
-    keys = ("social", "decoder", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
+    keys = ("social", "decoder", "schedule", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
     return {k: getattr(args, k) for k in keys}
 
 
@@ -280,7 +289,13 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", default="models/lstm", help="output folder")
     add_training_args(p, epochs=300, batch=256, batch_help="agent slots per batch (scenes are padded)")
-    p.add_argument("--patience", type=int, default=20, help="stop after this many epochs without a better validation ADE")
+    p.add_argument(
+        "--schedule",
+        choices=("plateau", "onecycle"),
+        default="plateau",
+        help="learning rate: halved on a validation plateau, or one cycle over --epochs",
+    )
+    p.add_argument("--patience", type=int, default=12, help="stop after this many epochs without a better validation ADE")
     p.add_argument("--checkpoint", default="", help="resume from / save every epoch to this file (e.g. out/lstm/eth.pt)")
     p.add_argument("--social", choices=SOCIAL_MODES, default="attention", help="how neighbours are read (none: the ablation)")
     p.add_argument(
@@ -289,7 +304,12 @@ def parser() -> argparse.ArgumentParser:
         default="lstm",
         help="step by step (lstm) or all 12 steps at once (mlp: cheaper to run, measured worse on validation)",
     )
-    p.add_argument("--obs-noise-m", type=float, default=0.01, help="Gaussian noise added to observed positions while training, m")
+    p.add_argument(
+        "--obs-noise-m",
+        type=float,
+        default=0.0,
+        help="Gaussian noise added to observed positions while training, m (0.01 measured worse on the univ fold: it blurs the last displacement the predictions are anchored to)",
+    )
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)
     p.add_argument("--ade-weight", type=float, default=1.0, help="weight of the ADE term (the mean's loss) beside the NLL (σ's loss)")

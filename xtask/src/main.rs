@@ -152,11 +152,11 @@ fn train_lstm(extra: &[String]) -> Result<()> {
         };
         let resuming = if checkpoint.exists() { " (resuming its checkpoint)" } else { "" };
         step(
-            &format!("{what}{resuming}, at most 25 minutes"),
+            &format!("{what}{resuming}, at most 10 minutes"),
             Command::new(venv::python_absolute()?)
                 .current_dir("training")
                 .args(["-m", "socnav_training.train_lstm", "--scene", name, "--out", "../models/lstm"])
-                .args(["--max-minutes", "25", "--checkpoint"])
+                .args(["--max-minutes", "10", "--checkpoint"])
                 .arg(std::path::Path::new("..").join(&checkpoint))
                 .arg("--data")
                 .arg(&data),
