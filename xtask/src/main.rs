@@ -122,9 +122,20 @@ fn data_dir(extra: &[String]) -> Result<String> {
     Ok(data)
 }
 
-/// The forecaster models `train-lstm` writes: the five leave-one-scene-out folds (scored by
-/// `socnav forecast-eval`) and `all`, the deployment model the pipelines load.
-const LSTM_MODELS: [&str; 6] = ["eth", "hotel", "univ", "zara1", "zara2", "all"];
+/// The forecaster models `train-lstm` writes, with their trainer arguments beyond the defaults:
+/// the five leave-one-scene-out folds (scored by `socnav forecast-eval`) and `all`, the
+/// deployment model the pipelines load. The eth fold keeps observation noise (0.01 m) and a
+/// patience of 20 epochs (and 15 minutes): of the two settings tried on the folds run both
+/// ways, its validation split chose them (ADE 0.426 against 0.431); univ's and hotel's chose
+/// the defaults.
+const LSTM_MODELS: [(&str, &[&str]); 6] = [
+    ("eth", &["--obs-noise-m", "0.01", "--patience", "20", "--max-minutes", "15"]),
+    ("hotel", &[]),
+    ("univ", &[]),
+    ("zara1", &[]),
+    ("zara2", &[]),
+    ("all", &[]),
+];
 
 /// Trains [`LSTM_MODELS`] into `models/lstm/`. Each run checkpoints every epoch under
 /// `out/lstm/`, so an interrupted one resumes where it stopped; a model finished by an earlier
@@ -135,7 +146,7 @@ fn train_lstm(extra: &[String]) -> Result<()> {
     let force = extra.iter().any(|a| a == "--force");
     let out = std::path::Path::new("out/lstm");
     std::fs::create_dir_all(out).context("creating out/lstm")?;
-    for name in LSTM_MODELS {
+    for (name, extra_args) in LSTM_MODELS {
         let (checkpoint, done) = (out.join(format!("{name}.pt")), out.join(format!("{name}.done")));
         if force {
             let _ = std::fs::remove_file(&checkpoint);
@@ -152,11 +163,13 @@ fn train_lstm(extra: &[String]) -> Result<()> {
         };
         let resuming = if checkpoint.exists() { " (resuming its checkpoint)" } else { "" };
         step(
-            &format!("{what}{resuming}, at most 10 minutes"),
+            &format!("{what}{resuming}"),
             Command::new(venv::python_absolute()?)
                 .current_dir("training")
                 .args(["-m", "socnav_training.train_lstm", "--scene", name, "--out", "../models/lstm"])
-                .args(["--max-minutes", "10", "--checkpoint"])
+                .args(["--max-minutes", "10"])
+                .args(extra_args)
+                .arg("--checkpoint")
                 .arg(std::path::Path::new("..").join(&checkpoint))
                 .arg("--data")
                 .arg(&data),

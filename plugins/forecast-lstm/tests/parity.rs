@@ -20,7 +20,8 @@ fn tensor(doc: &serde_json::Value, key: &str) -> (Vec<usize>, Vec<f32>) {
 #[test]
 fn ort_matches_pytorch_on_every_shipped_model() {
     let mut checked = 0;
-    for scene in ["eth", "hotel", "univ", "zara1", "zara2"] {
+    // The five leave-one-scene-out folds and the deployment model.
+    for scene in ["eth", "hotel", "univ", "zara1", "zara2", "all"] {
         let onnx = models_dir().join(format!("{scene}.onnx"));
         let fixture = models_dir().join(format!("{scene}.parity.json"));
         let doc: serde_json::Value =
@@ -43,5 +44,5 @@ fn ort_matches_pytorch_on_every_shipped_model() {
         assert_eq!(model.metadata("socnav.contract").as_deref(), Some("socnav-forecast/1"));
         checked += 1;
     }
-    assert_eq!(checked, 5);
+    assert_eq!(checked, 6);
 }
