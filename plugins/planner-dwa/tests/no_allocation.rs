@@ -2,9 +2,6 @@
 //! counts this thread's allocations while `command` runs on a 20-person crowd that moves from
 //! tick to tick (so the ticks use different trajectory step counts and people).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use socnav_core::config::PipelineInfo;
 use socnav_core::{
     Forecast, ForecastPoint, KinematicInput, KinematicPlanner, LaserScan, LocalPlan, OccupancyImage,
@@ -12,38 +9,8 @@ use socnav_core::{
 };
 use socnav_planner_dwa::DwaPlanner;
 
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator; the counters are
-// thread-local cells with constant initialisers, which never allocate.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(Cell::get) {
-            ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        }
-        // SAFETY: same layout, as the caller guarantees for `GlobalAlloc::alloc`.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.with(Cell::get) {
-            ALLOCATIONS.with(|n| n.set(n.get() + 1));
-        }
-        // SAFETY: as for `GlobalAlloc::realloc`, forwarded.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: socnav_alloc_count::Counting = socnav_alloc_count::Counting;
 
 fn crowd(tick: usize) -> Box<Forecast> {
     let mut forecast = Box::new(Forecast::EMPTY);
@@ -96,11 +63,9 @@ fn dwa_allocates_nothing_per_tick_after_warm_up() {
             scan: &scan,
         };
         let mut out = VelocityCmd::ZERO;
-        ALLOCATIONS.with(|n| n.set(0));
-        COUNTING.with(|c| c.set(true));
-        dwa.command(&input, &mut out).unwrap();
-        COUNTING.with(|c| c.set(false));
-        allocations_per_tick.push(ALLOCATIONS.with(Cell::get));
+        let (result, allocations) = socnav_alloc_count::counted(|| dwa.command(&input, &mut out));
+        result.unwrap();
+        allocations_per_tick.push(allocations);
     }
     // The sampler's buffers grow during the first ticks, then hold.
     assert!(
