@@ -87,8 +87,10 @@ impl GridRouter {
         clearances_m: &[f64],
         out: &mut Vec<Vec2>,
     ) {
+        // One distance transform for every clearance tried: the image is the same.
+        self.field.update(image, 128);
         for &clearance_m in clearances_m {
-            if self.route(image, start, goal, clearance_m, out) {
+            if self.search(image, start, goal, clearance_m, out) {
                 return;
             }
         }
@@ -106,8 +108,20 @@ impl GridRouter {
         clearance_m: f64,
         out: &mut Vec<Vec2>,
     ) -> bool {
-        out.clear();
         self.field.update(image, 128);
+        self.search(image, start, goal, clearance_m, out)
+    }
+
+    /// [`Self::route`] on the distance field already computed for `image`.
+    fn search(
+        &mut self,
+        image: &OccupancyImage,
+        start: Vec2,
+        goal: Vec2,
+        clearance_m: f64,
+        out: &mut Vec<Vec2>,
+    ) -> bool {
+        out.clear();
         if !self.field.has_obstacles() || self.line_clear(image, start, goal, clearance_m) {
             out.push(goal);
             return true;
