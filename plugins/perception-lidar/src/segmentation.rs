@@ -2,9 +2,11 @@
 //! person detections.
 //!
 //! Two consecutive returns `r_{n-1}`, `r_n` (Δφ apart) belong to the same segment when their
-//! distance is below `D_max = r_{n-1}·sin(Δφ)/sin(λ − Δφ) + 3σ_r`. Invalid beams (NaN, ±inf,
-//! below the minimum or beyond the maximum range) end a segment. The first and last segments
-//! are merged when they meet across the scan's seam.
+//! distance is below `D_max = r_{n-1}·sin(Δφ)/sin(λ − Δφ) + 3σ_r`. A beam that saw through
+//! between them (no return: `+inf`, or beyond the maximum range) ends a segment: there is
+//! free space there, so two people a hand apart are two segments, however far away. Beams
+//! that say nothing (dropped: NaN, zero, below the minimum range) are bridged, Δφ growing
+//! with them. The first and last segments are merged when they meet across the scan's seam.
 
 use socnav_core::distance_field::DistanceField;
 use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
@@ -22,6 +24,8 @@ pub struct Return {
     pub point: Vec2,
     /// Near the known static map.
     pub is_static: bool,
+    /// A beam between the previous valid return and this one saw through (free space).
+    pub after_free_beam: bool,
 }
 
 /// A person detection: estimated body centre and the number of returns on it.
@@ -52,6 +56,15 @@ impl Segmenter {
         &self.returns
     }
 
+    /// The last scan's segments, each as its returns in scan order (one merged across the
+    /// seam runs from the end of the scan into its start).
+    pub fn segments(&self) -> impl Iterator<Item = impl Iterator<Item = &Return> + '_> + '_ {
+        let n = self.returns.len();
+        self.segments
+            .iter()
+            .map(move |&(s, e)| (s..e).map(move |k| &self.returns[if k >= n { k - n } else { k }]))
+    }
+
     /// Segments the scan and writes person detections into `out`.
     pub fn detect(
         &mut self,
@@ -66,16 +79,30 @@ impl Segmenter {
         self.segments.clear();
         let max_range =
             p.max_range_m.min(if scan.range_max_m > 0.0 { scan.range_max_m } else { f64::INFINITY });
+        let mut free_since_last = false;
         for (i, &r) in scan.ranges().iter().enumerate() {
             let r = r as f64;
-            if !r.is_finite() || r <= 0.0 || r < scan.range_min_m || r > max_range {
+            if r == f64::INFINITY || (r.is_finite() && r > max_range) {
+                free_since_last = true;
+                continue;
+            }
+            if !r.is_finite() || r <= 0.0 || r < scan.range_min_m {
                 continue;
             }
             let angle = pose.theta_rad + scan.beam_angle_rad(i);
             let point = pose.position + Vec2::from_angle(angle) * r;
             let is_static = known_map.distance_m(point) <= p.static_margin_m;
-            self.returns.push(Return { beam: i, range_m: r, point, is_static });
+            self.returns.push(Return {
+                beam: i,
+                range_m: r,
+                point,
+                is_static,
+                after_free_beam: free_since_last,
+            });
+            free_since_last = false;
         }
+        // Beams after the last return see through to the seam as well.
+        let free_across_seam = free_since_last || self.returns.first().is_some_and(|r| r.after_free_beam);
         if self.returns.is_empty() {
             return;
         }
@@ -95,7 +122,7 @@ impl Segmenter {
         let mut start = 0;
         for i in 1..self.returns.len() {
             let (a, b) = (&self.returns[i - 1], &self.returns[i]);
-            if !same(a, b, b.beam - a.beam) || a.is_static != b.is_static {
+            if b.after_free_beam || !same(a, b, b.beam - a.beam) || a.is_static != b.is_static {
                 self.segments.push((start, i));
                 start = i;
             }
@@ -106,7 +133,7 @@ impl Segmenter {
         if self.segments.len() > 1 {
             let (first, last) = (self.returns[0], self.returns[self.returns.len() - 1]);
             let seam_beams = count - last.beam + first.beam;
-            if first.is_static == last.is_static && same(&last, &first, seam_beams) {
+            if !free_across_seam && first.is_static == last.is_static && same(&last, &first, seam_beams) {
                 let (ls, _) = self.segments.pop().expect("more than one");
                 // The merged segment starts in the last one and wraps into the first.
                 let (_, fe) = self.segments[0];
@@ -226,6 +253,51 @@ mod tests {
             &mut out,
         );
         assert!(out.is_empty(), "{out:?}");
+    }
+
+    /// Ranges of 720 beams from the origin onto circles of radius 0.3 at `centres` (nearest
+    /// hit per beam); beams that hit nothing read `+inf`.
+    fn people_scan(centres: &[Vec2]) -> LaserScan {
+        let beams = 720;
+        let mut pts = Vec::new();
+        for i in 0..beams {
+            let a = -std::f64::consts::PI + (i as f64) * std::f64::consts::TAU / beams as f64;
+            let hit =
+                centres.iter().filter_map(|c| ray_circle(Vec2::from_angle(a), *c, 0.3)).reduce(f64::min);
+            if let Some(t) = hit {
+                pts.push((i, t as f32));
+            }
+        }
+        scan_of(&pts, beams)
+    }
+
+    fn detect(scan: &LaserScan) -> Vec<Detection> {
+        let (mut seg, mut out) = (Segmenter::default(), Vec::new());
+        let origin = Pose2::new(0.0, 0.0, 0.0);
+        seg.detect(&LidarParams::default(), scan, origin, &DistanceField::default(), &mut out);
+        out
+    }
+
+    #[test]
+    fn people_abreast_far_away_are_one_detection_each() {
+        // A group walking abreast 0.9 m apart, 6.5 m ahead: the beams between them see
+        // through, so they are four people, not one 3 m cluster (which no person model takes).
+        let centres: Vec<Vec2> = [1.2, 0.3, -0.6, -1.5].iter().map(|&y| Vec2::new(6.5, y)).collect();
+        let out = detect(&people_scan(&centres));
+        assert_eq!(out.len(), 4, "{out:?}");
+        for c in &centres {
+            assert!(out.iter().any(|d| d.position.distance(*c) < 0.15), "{c:?} in {out:?}");
+        }
+    }
+
+    #[test]
+    fn a_dropped_beam_inside_a_person_does_not_split_it() {
+        let mut scan = people_scan(&[Vec2::new(4.0, 0.0)]);
+        let hits: Vec<usize> = (0..scan.count as usize).filter(|&i| scan.ranges_m[i].is_finite()).collect();
+        scan.ranges_m[hits[hits.len() / 2]] = f32::NAN;
+        let out = detect(&scan);
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].position.distance(Vec2::new(4.0, 0.0)) < 0.1, "{out:?}");
     }
 
     fn ray_circle(d: Vec2, c: Vec2, r: f64) -> Option<f64> {
