@@ -22,6 +22,16 @@ pub struct TrackedAgent {
     pub position_cov_m2: [f64; 4],
 }
 
+impl TrackedAgent {
+    /// √(largest eigenvalue) of the position covariance: the track's position σ along its
+    /// least certain direction, m (0 for ground truth; never NaN for a finite covariance).
+    pub fn position_sigma_m(&self) -> f64 {
+        let [a, b, _, c] = self.position_cov_m2;
+        let spread = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+        (0.5 * (a + c) + spread).max(0.0).sqrt()
+    }
+}
+
 /// The set of agents tracked at `time_s`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
@@ -117,5 +127,16 @@ mod tests {
         t.count = 1;
         t.agents[0].velocity.x = f64::NAN;
         assert_eq!(t.first_fault(), Some(MessageFault::NonFinite("tracks.velocity")));
+    }
+
+    #[test]
+    fn position_sigma_is_the_largest_axis_of_the_covariance() {
+        let mut a = TrackedAgent::default();
+        assert_eq!(a.position_sigma_m(), 0.0);
+        a.position_cov_m2 = [0.04, 0.0, 0.0, 0.25];
+        assert!((a.position_sigma_m() - 0.5).abs() < 1e-12);
+        // Rotated by 45°: eigenvalues 0.3 ± 0.2.
+        a.position_cov_m2 = [0.3, 0.2, 0.2, 0.3];
+        assert!((a.position_sigma_m() - 0.5f64.sqrt()).abs() < 1e-12);
     }
 }

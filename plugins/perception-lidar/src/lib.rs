@@ -6,7 +6,8 @@
 //! 3. detects people as non-static clusters of person width (a torso or a pair of legs at
 //!    sensor height), corrected from the visible arc to the body's centre,
 //! 4. tracks them with constant-velocity Kalman filters and global-nearest-neighbour
-//!    association, with track birth, confirmation and death ([`tracker`]),
+//!    association, with track birth, confirmation and death ([`tracker`]); a track whose
+//!    place is hidden from the scan ([`occlusion`]) coasts on, its σ growing,
 //!
 //! and writes `Tracks` with covariances plus an ego-centred occupancy image for the planners:
 //! the known map's window and every return not on a person (mapped or not). NaN, ±inf and zero beams, empty scans and dropped beams are skipped, never fatal.
@@ -14,6 +15,7 @@
 //! [`LaserScan`]: socnav_core::LaserScan
 #![warn(missing_docs)]
 
+pub mod occlusion;
 pub mod params;
 pub mod segmentation;
 pub mod tracker;
@@ -128,7 +130,9 @@ impl Perception for LidarPerception {
         self.known_map.update(&obs.static_map, 128);
         self.segmenter.detect(&self.params, &obs.scan, pose, &self.known_map, &mut self.detections);
         let time_s = if obs.scan.time_s.is_finite() { obs.scan.time_s } else { obs.robot.time_s };
-        self.tracker.step(&self.params, time_s, &self.detections, &mut out.tracks);
+        let (p, scan) = (&self.params, &obs.scan);
+        let hidden = |q: Vec2| occlusion::hidden(scan, pose, q, p.person_radius_m, p.max_range_m);
+        self.tracker.step(p, time_s, &self.detections, hidden, &mut out.tracks);
         self.draw_image(&obs.static_map, pose.position, time_s, &mut out.image);
         Ok(())
     }

@@ -28,6 +28,12 @@ pub struct LidarParams {
     pub confirm_hits: u32,
     /// Consecutive misses after which a track is deleted (it coasts on its prediction until).
     pub max_missed: u32,
+    /// Consecutive misses a track may coast while its predicted place is hidden from the
+    /// lidar (behind someone or something nearer); ≥ `max_missed`.
+    pub max_missed_hidden: u32,
+    /// Widest association gate, m: a coasting track's gate grows to 3σ of its predicted
+    /// position, up to this.
+    pub max_gate_m: f64,
     /// Measurement noise of a detection's position, m.
     pub measurement_std_m: f64,
     /// Process noise: unmodelled acceleration, m/s².
@@ -53,6 +59,8 @@ impl Default for LidarParams {
             gate_m: 1.0,
             confirm_hits: 3,
             max_missed: 5,
+            max_missed_hidden: 30,
+            max_gate_m: 2.0,
             measurement_std_m: 0.1,
             accel_std_mps2: 1.0,
             max_range_m: 10.0,
@@ -71,6 +79,7 @@ impl LidarParams {
             ("max_width_m", p.max_width_m),
             ("person_radius_m", p.person_radius_m),
             ("gate_m", p.gate_m),
+            ("max_gate_m", p.max_gate_m),
             ("measurement_std_m", p.measurement_std_m),
             ("accel_std_mps2", p.accel_std_mps2),
             ("max_range_m", p.max_range_m),
@@ -102,6 +111,9 @@ impl LidarParams {
         }
         if p.min_points == 0 {
             return Err(cfg.invalid("min_points", "must be ≥ 1"));
+        }
+        if p.max_missed_hidden < p.max_missed {
+            return Err(cfg.invalid("max_missed_hidden", format!("must be ≥ max_missed ({})", p.max_missed)));
         }
         if p.confirm_hits == 0 {
             return Err(cfg.invalid("confirm_hits", "must be ≥ 1"));
