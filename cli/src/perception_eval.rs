@@ -9,6 +9,13 @@
 //! identity switches (a person matched to another track id than last time).
 //! MOTA = 1 − (misses + false positives + switches) / people-ticks (Bernardin & Stiefelhagen
 //! 2008); RMSEs are over matched pairs.
+//!
+//! Occlusion apart: a person is *visible* in a scan when at least two of its returns end on
+//! them ([`socnav_perception_lidar::occlusion::returns_on`]), *occluded* otherwise; recall is
+//! also reported for each (what a detector can be asked for is the first; the second says
+//! how well tracks coast behind others). Continuity: a *fragmentation* is a tick at which a
+//! person who had a track the tick before has none (Li, Huang & Nevatia 2009); track length
+//! is the time from a confirmed track's first to last report.
 
 use std::path::Path;
 use std::time::Instant;
@@ -17,6 +24,7 @@ use serde::Serialize;
 use socnav_core::{
     Executor, Observation, Perceived, Perception, PipelineConfig, StageConfig, StageKind, VelocityCmd,
 };
+use socnav_perception_lidar::occlusion::returns_on;
 use socnav_perception_lidar::LidarPerception;
 use socnav_sim::episode::steps_per_tick;
 use socnav_sim::{Scenario, World};
@@ -54,6 +62,20 @@ pub struct PerceptionScores {
     pub position_rmse_m: f64,
     /// Velocity RMSE of matched pairs, m/s.
     pub velocity_rmse_mps: f64,
+    /// Σ over ticks of the people visible to the lidar (see the module docs).
+    pub visible_people_ticks: usize,
+    /// Σ over ticks of the people in range but hidden from it.
+    pub occluded_people_ticks: usize,
+    /// Recall over visible people.
+    pub recall_visible: f64,
+    /// Recall over occluded people (tracks coasting behind others).
+    pub recall_occluded: f64,
+    /// Times a person who had a track lost it.
+    pub fragmentations: usize,
+    /// Confirmed tracks reported.
+    pub tracks: usize,
+    /// Mean time from a confirmed track's first to last report, s.
+    pub mean_track_length_s: f64,
     /// Mean perception time per scan, µs.
     pub scan_mean_us: f64,
     /// 99th-percentile perception time per scan, µs.
@@ -102,11 +124,16 @@ pub fn evaluate(
     let (mut pos_sq, mut vel_sq) = (0.0, 0.0);
     let mut times_us = Vec::new();
     let mut n_people = 0;
+    let (mut visible_ticks, mut occluded_ticks, mut tp_visible, mut tp_occluded, mut fragmentations) =
+        (0, 0, 0, 0, 0);
+    let mut track_lengths_s: Vec<f64> = Vec::new();
     for &seed in seeds {
         let mut world = World::new(&scenario, seed)?;
         exec.reset();
         lidar.reset();
         let mut last_match: std::collections::HashMap<u32, u32> = Default::default();
+        let mut tracked_last_tick: std::collections::HashMap<u32, bool> = Default::default();
+        let mut track_life_s: std::collections::BTreeMap<u32, (f64, f64)> = Default::default();
         let mut cmd = VelocityCmd::ZERO;
         for step in 0..scenario.max_steps() {
             if step % every == 0 {
@@ -127,8 +154,18 @@ pub fn evaluate(
                 let truth = truth.as_slice();
                 n_people = n_people.max(obs.ground_truth_agents.len());
                 let tracks = out.tracks.as_slice();
+                let now_s = obs.robot.time_s;
+                for t in tracks {
+                    track_life_s.entry(t.id).and_modify(|(_, last)| *last = now_s).or_insert((now_s, now_s));
+                }
+                let visible: Vec<bool> = truth
+                    .iter()
+                    .map(|g| returns_on(&obs.scan, obs.robot.pose, g.position, g.radius_m) >= 2)
+                    .collect();
                 ticks += 1;
                 people_ticks += truth.len();
+                visible_ticks += visible.iter().filter(|v| **v).count();
+                occluded_ticks += visible.iter().filter(|v| !**v).count();
                 let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
                 for (gi, g) in truth.iter().enumerate() {
                     for (ti, t) in tracks.iter().enumerate() {
@@ -147,12 +184,22 @@ pub fn evaluate(
                     g_used[gi] = true;
                     t_used[ti] = true;
                     tp += 1;
+                    if visible[gi] {
+                        tp_visible += 1;
+                    } else {
+                        tp_occluded += 1;
+                    }
                     pos_sq += d * d;
                     vel_sq += (truth[gi].velocity - tracks[ti].velocity).norm_squared();
                     if let Some(prev) = last_match.insert(truth[gi].id, tracks[ti].id) {
                         if prev != tracks[ti].id {
                             switches += 1;
                         }
+                    }
+                }
+                for (g, &tracked) in truth.iter().zip(&g_used) {
+                    if tracked_last_tick.insert(g.id, tracked) == Some(true) && !tracked {
+                        fragmentations += 1;
                     }
                 }
                 misses += g_used.iter().filter(|u| !**u).count();
@@ -163,6 +210,7 @@ pub fn evaluate(
                 break;
             }
         }
+        track_lengths_s.extend(track_life_s.values().map(|(first, last)| last - first));
     }
     let ratio = |a: usize, b: usize| if b == 0 { f64::NAN } else { a as f64 / b as f64 };
     let mean = times_us.iter().sum::<f64>() / times_us.len().max(1) as f64;
@@ -183,6 +231,13 @@ pub fn evaluate(
         mota: 1.0 - ratio(misses + fp + switches, people_ticks),
         position_rmse_m: (pos_sq / tp.max(1) as f64).sqrt(),
         velocity_rmse_mps: (vel_sq / tp.max(1) as f64).sqrt(),
+        visible_people_ticks: visible_ticks,
+        occluded_people_ticks: occluded_ticks,
+        recall_visible: ratio(tp_visible, visible_ticks),
+        recall_occluded: ratio(tp_occluded, occluded_ticks),
+        fragmentations,
+        tracks: track_lengths_s.len(),
+        mean_track_length_s: track_lengths_s.iter().sum::<f64>() / track_lengths_s.len().max(1) as f64,
         scan_mean_us: mean,
         scan_p99_us: p99,
     })
@@ -191,17 +246,21 @@ pub fn evaluate(
 /// The rows as a table.
 pub fn to_text(scenario: &str, rows: &[PerceptionScores]) -> String {
     let mut s = format!("lidar perception vs simulator truth · {scenario}\n");
-    s.push_str("people  noise[m]  beams  precision  recall   MOTA  IDsw  pos RMSE[m]  vel RMSE[m/s]  scan mean/p99 [µs]\n");
+    s.push_str("people  noise[m]  beams  precision  recall  visible  occluded   MOTA  IDsw  frag  track[s]  pos RMSE[m]  vel RMSE[m/s]  scan mean/p99 [µs]\n");
     for r in rows {
         s.push_str(&format!(
-            "{:>6}  {:>8.3}  {:>5}  {:>9.3}  {:>6.3}  {:>5.3}  {:>4}  {:>11.3}  {:>13.3}  {:>8.0} / {:.0}\n",
+            "{:>6}  {:>8.3}  {:>5}  {:>9.3}  {:>6.3}  {:>7.3}  {:>8.3}  {:>5.3}  {:>4}  {:>4}  {:>8.1}  {:>11.3}  {:>13.3}  {:>8.0} / {:.0}\n",
             r.people,
             r.noise_std_m,
             r.beams,
             r.precision,
             r.recall,
+            r.recall_visible,
+            r.recall_occluded,
             r.mota,
             r.id_switches,
+            r.fragmentations,
+            r.mean_track_length_s,
             r.position_rmse_m,
             r.velocity_rmse_mps,
             r.scan_mean_us,

@@ -28,6 +28,29 @@ fn tracking_scores_on_the_crossing() {
 }
 
 #[test]
+fn people_walking_abreast_are_each_tracked_from_afar() {
+    // Four people 0.8 m apart walking towards the robot from 12 m: each one a track for
+    // nearly the whole episode (it was 0.23 of the time when the gaps between them, seen
+    // through by the beams, did not split the segment).
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/walking_group.toml")).unwrap();
+    let s = socnav_cli::perception_eval::evaluate(&scenario, None, 0.0, None, &[1, 2], 0.5).unwrap();
+    assert!(s.recall > 0.95 && s.precision > 0.95, "{s:?}");
+    assert!(s.fragmentations <= 2 && s.id_switches <= 2, "{s:?}");
+}
+
+#[test]
+fn twenty_people_crossing_visible_ones_are_found_and_occluded_ones_coast() {
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/circle_crossing.toml")).unwrap();
+    let s = socnav_cli::perception_eval::evaluate(&scenario, Some(20), 0.03, None, &[1, 2], 0.5).unwrap();
+    assert_eq!(s.people, 20);
+    assert_eq!(s.visible_people_ticks + s.occluded_people_ticks, s.people_ticks);
+    assert!(s.occluded_people_ticks > 0, "a crowd hides some of itself: {s:?}");
+    assert!(s.recall_visible >= 0.9, "{s:?}");
+    assert!(s.recall_occluded > 0.25, "tracks coast behind others: {s:?}");
+    assert!(s.mean_track_length_s > 3.0, "{s:?}");
+}
+
+#[test]
 fn nan_inf_and_dropped_beams_never_fault_the_stage() {
     let mut scenario = socnav_sim::Scenario::load(&config("scenarios/doorway.toml")).unwrap();
     scenario.lidar.noise_std_m = 0.02;
