@@ -109,6 +109,10 @@ pub struct LidarSpec {
     /// Probability that a beam returns nothing (NaN), per beam and scan.
     #[serde(default)]
     pub dropout_probability: f64,
+    /// Probability that a beam at a depth edge returns a mixed pixel, a range between the
+    /// two surfaces it straddles (see `sim::lidar`).
+    #[serde(default)]
+    pub mixed_pixel_probability: f64,
     /// Beam height above the floor, m (informational: what a detector sees: legs or torso).
     #[serde(default = "d_height")]
     pub height_m: f64,
@@ -122,6 +126,7 @@ impl Default for LidarSpec {
             range_min_m: d_range_min(),
             noise_std_m: 0.0,
             dropout_probability: 0.0,
+            mixed_pixel_probability: 0.0,
             height_m: d_height(),
         }
     }
@@ -467,6 +472,9 @@ impl Scenario {
         positive_length("lidar.range_max_m", l.range_max_m)?;
         non_negative("lidar.range_min_m", l.range_min_m)?;
         non_negative("lidar.noise_std_m", l.noise_std_m)?;
+        if !(0.0..=1.0).contains(&l.mixed_pixel_probability) {
+            return Err(root.error("lidar.mixed_pixel_probability", "must be in [0, 1]"));
+        }
         if !(0.0..=1.0).contains(&l.dropout_probability) {
             return Err(root.error("lidar.dropout_probability", "must be in [0, 1]"));
         }

@@ -20,6 +20,12 @@ pub struct PerceptionEvalArgs {
     /// Lidar beams (default: the scenario's).
     #[arg(long)]
     pub beams: Option<usize>,
+    /// Probability that a beam returns nothing (default: the scenario's).
+    #[arg(long)]
+    pub dropout: Option<f64>,
+    /// Probability that a beam at a depth edge returns a mixed pixel (default: the scenario's).
+    #[arg(long)]
+    pub mixed_pixels: Option<f64>,
     /// Seeds 1..=N.
     #[arg(long, default_value_t = 3)]
     pub seeds: u64,
@@ -33,7 +39,18 @@ pub struct PerceptionEvalArgs {
 
 /// Runs `socnav perception-eval`.
 pub fn run(a: PerceptionEvalArgs) -> anyhow::Result<ExitCode> {
-    let scenario = Scenario::load(&a.scenario)?;
+    let mut scenario = Scenario::load(&a.scenario)?;
+    for (flag, value) in [("--dropout", a.dropout), ("--mixed-pixels", a.mixed_pixels)] {
+        if value.is_some_and(|p| !(0.0..=1.0).contains(&p)) {
+            anyhow::bail!("{flag} must be a probability in [0, 1]");
+        }
+    }
+    if let Some(p) = a.dropout {
+        scenario.lidar.dropout_probability = p;
+    }
+    if let Some(p) = a.mixed_pixels {
+        scenario.lidar.mixed_pixel_probability = p;
+    }
     let seeds: Vec<u64> = (1..=a.seeds).collect();
     let people: Vec<Option<usize>> = if scenario.pedestrians.circle.is_some() {
         a.people.iter().map(|n| Some(*n)).collect()
