@@ -1,9 +1,9 @@
 //! `constant-velocity` forecaster: every agent keeps its current velocity,
 //! `p(t) = p0 + v·t`, with σ growing linearly in time and faster for faster walkers,
 //! `σ(t) = sigma0_m + (sigma_growth_mps + sigma_growth_per_speed·|v|)·t`
-//! (a walker's heading is uncertain; a person standing still mostly stays put), combined in
-//! quadrature with the track's own position σ (a lidar track coasting behind someone is less
-//! sure where it is; ground truth has none).
+//! (a walker's heading is uncertain; a person standing still mostly stays put). `sigma0_m`,
+//! the σ of where the person is now, is raised to the track's own position σ when that is
+//! larger (a lidar track coasting behind someone is less sure where it is).
 //! The standard baseline of pedestrian forecasting (and a strong one on ETH/UCY).
 #![warn(missing_docs)]
 
@@ -114,13 +114,13 @@ impl ConstantVelocityForecaster {
             } else {
                 (socnav_core::Vec2::ZERO, 0.0)
             };
-            let track_sigma_m = a.position_sigma_m();
+            let sigma_now_m = p.sigma0_m.max(a.position_sigma_m());
             let f = out.push_agent(a.id, a.position, a.radius_m)?;
             for k in 1..=self.points {
                 let t = k as f64 * p.dt_s;
                 f.push(ForecastPoint {
                     position: a.position + velocity * t,
-                    sigma_m: (p.sigma0_m + growth * t).hypot(track_sigma_m),
+                    sigma_m: sigma_now_m + growth * t,
                 })?;
             }
         }
@@ -219,11 +219,15 @@ mod tests {
         // |v| = √1.25: σ(0.5) = 0.05 + (0.05 + 0.2·1.118…)·0.5.
         let expected = 0.05 + (0.05 + 0.2 * 1.25f64.sqrt()) * 0.5;
         assert!((a.points()[0].sigma_m - expected).abs() < 1e-12);
-        // A track 0.4 m unsure of where it is: that σ adds in quadrature.
+        // A track 0.4 m unsure of where it is starts from that σ; one surer than sigma0_m
+        // (ground truth's 0.05 m) changes nothing.
         tracks.agents[0].position_cov_m2 = [0.16, 0.0, 0.0, 0.01];
         f.forecast(&RobotState::default(), &tracks, &mut out).unwrap();
         let sigma = out.as_slice()[0].points()[0].sigma_m;
-        assert!((sigma - expected.hypot(0.4)).abs() < 1e-12, "{sigma}");
+        assert!((sigma - (expected - 0.05 + 0.4)).abs() < 1e-12, "{sigma}");
+        tracks.agents[0].position_cov_m2 = [0.0025, 0.0, 0.0, 0.0025];
+        f.forecast(&RobotState::default(), &tracks, &mut out).unwrap();
+        assert!((out.as_slice()[0].points()[0].sigma_m - expected).abs() < 1e-12);
     }
 
     #[test]
