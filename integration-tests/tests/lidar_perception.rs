@@ -51,6 +51,19 @@ fn twenty_people_crossing_visible_ones_are_found_and_occluded_ones_coast() {
 }
 
 #[test]
+fn teb_escaping_a_late_seen_person_never_drives_into_a_wall() {
+    // Blind corner, seed 61: the person is seen 1.4 m away round the corner; TEB's escape
+    // took the band that met the forecast person latest — one that ran into the wall.
+    let o = socnav_cli::run_files(
+        &config("pipelines/lidar_teb.toml"),
+        &config("scenarios/blind_corner.toml"),
+        61,
+    )
+    .unwrap();
+    assert_eq!(o.metrics.obstacle_collisions, 0, "{:?}", o.metrics);
+}
+
+#[test]
 fn nan_inf_and_dropped_beams_never_fault_the_stage() {
     let mut scenario = socnav_sim::Scenario::load(&config("scenarios/doorway.toml")).unwrap();
     scenario.lidar.noise_std_m = 0.02;

@@ -13,6 +13,9 @@ use crate::feasibility::{first_collision_s, Feasibility};
 use crate::optimizer::{Scene, Workspace};
 use crate::params::TebParams;
 
+/// No one: the forecast of a check against walls alone.
+static NO_PEOPLE: socnav_core::Forecast = socnav_core::Forecast::EMPTY;
+
 /// The Timed Elastic Band planner.
 pub struct TebPlanner {
     params: TebParams,
@@ -149,11 +152,32 @@ impl KinematicPlanner for TebPlanner {
                     optimised.push((cost, band));
                 }
             }
-            let times: Vec<f64> =
-                optimised.iter().map(|(_, b)| collides(b, &self.field).unwrap_or(f64::INFINITY)).collect();
+            // A wall is where it is; a forecast person may not be. So a band whose beginning
+            // touches a wall is never taken, however late it meets someone — standing still
+            // never touches one.
+            let hits_wall = |band: &Band| {
+                let walls = Feasibility {
+                    lookahead_s: check_s,
+                    radius_m: robot.radius_m,
+                    field: &self.field,
+                    forecast: &NO_PEOPLE,
+                    sigma_scale: 0.0,
+                };
+                first_collision_s(band, &walls).is_some()
+            };
+            let times: Vec<f64> = optimised
+                .iter()
+                .map(|(_, b)| {
+                    if hits_wall(b) {
+                        f64::NEG_INFINITY
+                    } else {
+                        collides(b, &self.field).unwrap_or(f64::INFINITY)
+                    }
+                })
+                .collect();
             // Keep escaping the same way while that stays free: turning back and forth between
             // two ways out is slower than either.
-            let free = (first_escape..optimised.len()).filter(|&i| times[i].is_infinite());
+            let free = (first_escape..optimised.len()).filter(|&i| times[i] == f64::INFINITY);
             let free_escape = match free.clone().next() {
                 Some(i) if previous_escape.is_some() && i == first_escape => Some(i),
                 _ => free.min_by(|&a, &b| optimised[a].0.total_cmp(&optimised[b].0)),
