@@ -152,12 +152,14 @@ impl KinematicPlanner for TebPlanner {
                     optimised.push((cost, band));
                 }
             }
-            // A wall is where it is; a forecast person may not be. So a band whose beginning
-            // touches a wall is never taken, however late it meets someone — standing still
-            // never touches one.
+            // A wall is where it is; a forecast person may not be. So a band that touches a
+            // wall before the robot could still brake to a stop (and replan) is never taken,
+            // however late it meets someone — standing still never touches one. A contact
+            // later than that is left to the next cycles, as teb does.
+            let braking_s = robot.forward_speed_mps().abs() / p.acc_lim_x + 2.0 * self.period_s;
             let hits_wall = |band: &Band| {
                 let walls = Feasibility {
-                    lookahead_s: check_s,
+                    lookahead_s: braking_s.min(check_s),
                     radius_m: robot.radius_m,
                     field: &self.field,
                     forecast: &NO_PEOPLE,
