@@ -100,6 +100,23 @@ mod tests {
     use crate::scenario::ObstacleSpec;
     use rand::SeedableRng;
 
+    /// A person of radius 0.3 standing at their goal `at`.
+    fn standing_person(at: Vec2) -> Pedestrian {
+        Pedestrian {
+            replay: None,
+            id: 0,
+            position: at,
+            velocity: Vec2::ZERO,
+            radius_m: 0.3,
+            preferred_speed_mps: 1.0,
+            route: vec![at, at],
+            next_waypoint: 1,
+            appear_s: 0.0,
+            active: true,
+            arrived: true,
+        }
+    }
+
     #[test]
     fn ray_circle_hand_computed() {
         let t = ray_circle(Vec2::ZERO, Vec2::new(1.0, 0.0), Vec2::new(3.0, 0.0), 0.5).unwrap();
@@ -111,19 +128,7 @@ mod tests {
     #[test]
     fn scan_sees_wall_and_person() {
         let map = StaticMap::new(&[ObstacleSpec::Segment { a: [2.0, -5.0], b: [2.0, 5.0] }]);
-        let ped = Pedestrian {
-            replay: None,
-            id: 0,
-            position: Vec2::new(0.0, 3.0),
-            velocity: Vec2::ZERO,
-            radius_m: 0.3,
-            preferred_speed_mps: 1.0,
-            route: vec![Vec2::new(0.0, 3.0), Vec2::new(0.0, 3.0)],
-            next_waypoint: 1,
-            appear_s: 0.0,
-            active: true,
-            arrived: true,
-        };
+        let ped = standing_person(Vec2::new(0.0, 3.0));
         let spec = LidarSpec { beams: 360, ..LidarSpec::default() };
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut s = LaserScan::EMPTY;
@@ -141,19 +146,7 @@ mod tests {
         // A person 2 m ahead in front of a wall 4 m ahead: the beams at the person's edges
         // straddle the depth edge.
         let map = StaticMap::new(&[ObstacleSpec::Segment { a: [4.0, -5.0], b: [4.0, 5.0] }]);
-        let ped = Pedestrian {
-            replay: None,
-            id: 0,
-            position: Vec2::new(2.0, 0.0),
-            velocity: Vec2::ZERO,
-            radius_m: 0.3,
-            preferred_speed_mps: 1.0,
-            route: vec![Vec2::new(2.0, 0.0), Vec2::new(2.0, 0.0)],
-            next_waypoint: 1,
-            appear_s: 0.0,
-            active: true,
-            arrived: true,
-        };
+        let ped = standing_person(Vec2::new(2.0, 0.0));
         let clean_spec = LidarSpec { beams: 720, ..LidarSpec::default() };
         let mixed_spec = LidarSpec { mixed_pixel_probability: 1.0, ..clean_spec.clone() };
         let (mut clean, mut mixed) = (LaserScan::EMPTY, LaserScan::EMPTY);
