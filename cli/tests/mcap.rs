@@ -38,8 +38,17 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
-        assert_eq!(m.channel.message_encoding, "json");
-        serde_json::from_slice::<serde_json::Value>(&m.data).expect("every message is JSON");
+        if m.channel.topic == "/socnav/frame" {
+            // The lossless copy: CBOR, without a schema.
+            assert_eq!((m.channel.message_encoding.as_str(), schema.as_str()), ("cbor", ""));
+            let frame: ciborium::Value = ciborium::from_reader(m.data.as_ref()).expect("a CBOR frame");
+            assert!(frame
+                .as_map()
+                .is_some_and(|f| f.iter().any(|(k, _)| k.as_text() == Some("pedestrians"))));
+        } else {
+            assert_eq!(m.channel.message_encoding, "json", "{}", m.channel.topic);
+            serde_json::from_slice::<serde_json::Value>(&m.data).expect("every other message is JSON");
+        }
         per_topic.entry(m.channel.topic.clone()).or_insert((schema, 0)).1 += 1;
     }
     let frames = std::fs::read_to_string(&jsonl).unwrap().lines().count() - 1;

@@ -1,6 +1,7 @@
 """A recording written as MCAP reads back with Python's `mcap` reader (the one Foxglove users
 script with): Foxglove's schema names, message counts, monotonic timestamps, the stages'
-outputs at every tick, and a channel for every topic the layout file names."""
+outputs at every tick, and a channel for every topic the layout file names. The lossless
+`/socnav/frame` channel is CBOR (MCAP's well-known `cbor` encoding), read with `cbor2`."""
 
 import json
 from collections import Counter
@@ -11,26 +12,35 @@ import socnav
 from conftest import CIRCLE, REPO
 
 reader = pytest.importorskip("mcap.reader")
+cbor2 = pytest.importorskip("cbor2")
+
+DECODE = {"json": json.loads, "cbor": cbor2.loads}
 
 
 def read(path):
-    counts, schemas, times = Counter(), {}, {}
+    counts, schemas, times, frames = Counter(), {}, {}, []
     with open(path, "rb") as f:
         for schema, channel, message in reader.make_reader(f).iter_messages():
             counts[channel.topic] += 1
-            schemas[channel.topic] = schema.name
+            schemas[channel.topic] = schema.name if schema else ""
             assert message.log_time >= times.get(channel.topic, 0), channel.topic
             times[channel.topic] = message.log_time
-            json.loads(message.data)
-    return counts, schemas
+            decoded = DECODE[channel.message_encoding](message.data)
+            if channel.topic == "/socnav/frame":
+                frames.append(decoded)
+    return counts, schemas, frames
 
 
 def test_a_lidar_pipelines_recording_reads_back_with_foxglove_schemas(tmp_path):
     path = tmp_path / "x.mcap"
     socnav.run(REPO / "configs/pipelines/lidar_dwa.toml", CIRCLE, seed=1, record=path)
-    counts, schemas = read(path)
+    counts, schemas, frame_messages = read(path)
     frames = counts["/socnav/frame"]
     assert frames > 10
+    # The lossless frames: the simulation time (in ns on the log), the robot, the people.
+    first = frame_messages[1]
+    assert first["t_s"] > 0 and {"x", "y", "theta"} <= first["robot"].keys()
+    assert all({"id", "x", "y", "radius_m"} <= p.keys() for p in first["pedestrians"])
     for topic, schema in [
         ("/scene", "foxglove.SceneUpdate"),
         ("/tf", "foxglove.FrameTransforms"),

@@ -74,6 +74,19 @@ pub struct PedestrianFrame {
     pub vy: f64,
     /// Radius, m.
     pub radius_m: f64,
+    /// Whether the crowd model lets this person react to the robot now (see
+    /// [`crate::pedestrians::Crowd::sees_robot`]); absent in a file (and left out when
+    /// writing): true.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub sees_robot: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// The state after one simulation step.

@@ -110,7 +110,15 @@ mod tests {
             cmd: [0.0; 3],
             pedestrians: peds
                 .iter()
-                .map(|&(id, x, y)| PedestrianFrame { id, x, y, vx: 0.0, vy: 0.0, radius_m: 0.3 })
+                .map(|&(id, x, y)| PedestrianFrame {
+                    id,
+                    x,
+                    y,
+                    vx: 0.0,
+                    vy: 0.0,
+                    radius_m: 0.3,
+                    sees_robot: true,
+                })
                 .collect(),
             fault: None,
             stages: None,

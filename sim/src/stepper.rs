@@ -189,6 +189,7 @@ fn frame_of(world: &World, cmd: &VelocityCmd, fault: Option<String>) -> Frame {
                 vx: p.velocity.x,
                 vy: p.velocity.y,
                 radius_m: p.radius_m,
+                sees_robot: world.crowd.sees_robot(p, r.pose.position, world.scenario.scenario.robot_visible),
             })
             .collect(),
         fault,

@@ -130,6 +130,9 @@ static GOAL_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.9,"g":0.1,"b":0.1,"a":0
 const GOAL: Color = Color(&GOAL_FRAGMENT);
 static PERSON_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.2,"g":0.5,"b":0.9,"a":0.8}"#);
 const PERSON: Color = Color(&PERSON_FRAGMENT);
+/// A person who does not react to the robot (see `PedestrianFrame::sees_robot`).
+static PERSON_UNAWARE_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.95,"g":0.55,"b":0.1,"a":0.8}"#);
+const PERSON_UNAWARE: Color = Color(&PERSON_UNAWARE_FRAGMENT);
 static LABEL_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.0,"g":0.0,"b":0.0,"a":1.0}"#);
 const LABEL: Color = Color(&LABEL_FRAGMENT);
 static ROBOT_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.1,"g":0.7,"b":0.2,"a":0.9}"#);
@@ -146,8 +149,20 @@ static PLAN_SIGMA_FRAGMENT: Fragment = Fragment::new(r#"{"r":0.1,"g":0.7,"b":0.2
 const PLAN_SIGMA: Color = Color(&PLAN_SIGMA_FRAGMENT);
 /// Every colour, for the test that checks them.
 #[cfg(test)]
-const PALETTE: [Color; 11] =
-    [MAP_DISC, MAP_WALL, GOAL, PERSON, LABEL, ROBOT, HEADING, FORECAST, FORECAST_SIGMA, PLAN, PLAN_SIGMA];
+const PALETTE: [Color; 12] = [
+    MAP_DISC,
+    MAP_WALL,
+    GOAL,
+    PERSON,
+    PERSON_UNAWARE,
+    LABEL,
+    ROBOT,
+    HEADING,
+    FORECAST,
+    FORECAST_SIGMA,
+    PLAN,
+    PLAN_SIGMA,
+];
 
 /// A cylinder (`bottom_scale` and `top_scale` left at the viewer's default, 1: a straight one).
 #[derive(Debug, Serialize)]
@@ -196,6 +211,15 @@ struct Text {
     text: String,
 }
 
+/// A triangle list (`TrianglePrimitive`): each three of `indices` a triangle of `points`.
+#[derive(Debug, Serialize)]
+struct Triangles {
+    pose: Pose,
+    points: Vec<Vector3>,
+    color: Color,
+    indices: Vec<u32>,
+}
+
 /// `foxglove.SceneEntity`. Fields at the viewer's default are left out (Foxglove and
 /// Lichtblick read a partial message, an absent list as empty, `frame_locked` as false), which
 /// keeps every tick's messages short: an eval that records pays for its bytes.
@@ -214,16 +238,18 @@ struct Entity {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     lines: Vec<Line>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
+    triangles: Vec<Triangles>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     texts: Vec<Text>,
 }
 
-/// `foxglove.SceneEntityDeletion`; `type` 1 deletes every entity.
+/// `foxglove.SceneEntityDeletion`; `type` 0 deletes the entity `id`, 1 every entity.
 #[derive(Debug, Serialize)]
 struct Deletion {
     timestamp: Time,
     #[serde(rename = "type")]
     kind: u8,
-    id: &'static str,
+    id: String,
 }
 
 /// `foxglove.SceneUpdate`.
@@ -312,6 +338,7 @@ fn entity(id: String, t_s: f64) -> Entity {
         spheres: Vec::new(),
         cylinders: Vec::new(),
         lines: Vec::new(),
+        triangles: Vec::new(),
         texts: Vec::new(),
     }
 }
@@ -350,8 +377,14 @@ fn map_entity(obstacles: &[ObstacleSpec]) -> Entity {
     e
 }
 
-/// `/scene`: the map and the goal in the first message, then the people and the robot.
-pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool) -> SceneUpdate {
+fn person_id(id: u32) -> String {
+    format!("person-{id}")
+}
+
+/// `/scene`: the map and the goal in the first message, then the people (coloured by whether
+/// they react to the robot) and the robot; `gone`: the people in the last frame and not in this
+/// one, whose entities are deleted (an entity lives until it is replaced or deleted).
+pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u32]) -> SceneUpdate {
     let mut entities = Vec::new();
     if first {
         entities.push(map_entity(&header.obstacles));
@@ -365,8 +398,9 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool) -> SceneUp
         entities.push(goal);
     }
     for p in &f.pedestrians {
-        let mut e = entity(format!("person-{}", p.id), f.t_s);
-        e.cylinders.push(cylinder(p.x, p.y, p.radius_m, 1.7, PERSON));
+        let mut e = entity(person_id(p.id), f.t_s);
+        let colour = if p.sees_robot { PERSON } else { PERSON_UNAWARE };
+        e.cylinders.push(cylinder(p.x, p.y, p.radius_m, 1.7, colour));
         e.texts.push(Text {
             pose: at(p.x, p.y, 1.9),
             billboard: true,
@@ -389,69 +423,129 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool) -> SceneUp
         color: HEADING,
     });
     entities.push(robot);
-    // People who left the scene are deleted by id: entities live until replaced or deleted.
-    SceneUpdate { deletions: Vec::new(), entities }
+    let deletions =
+        gone.iter().map(|id| Deletion { timestamp: stamp(f.t_s), kind: 0, id: person_id(*id) }).collect();
+    SceneUpdate { deletions, entities }
 }
 
-/// A line strip through `points` ([t, x, y, σ]) with a flat disc of radius σ at every
-/// `disc_every`-th point and at the last.
-fn strip_with_sigma(
-    id: String,
-    t_s: f64,
-    points: &[[f64; 4]],
-    disc_every: usize,
-    c: Color,
-    disc: Color,
-) -> Entity {
-    let mut e = entity(id, t_s);
-    let every = disc_every.max(1);
-    let last = points.len().saturating_sub(1);
-    e.cylinders = points
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| k % every == every - 1 || *k == last)
-        .map(|(_, p)| Cylinder {
-            pose: at(p[1], p[2], 0.02),
-            size: point(2.0 * p[3], 2.0 * p[3], 0.01),
-            color: disc,
-        })
-        .collect();
-    e.lines.push(line(0, 0.04, points.iter().map(|p| point(p[1], p[2], 0.05)).collect(), c));
-    e
+/// How far a drawn forecast or plan may stray from its points, m: its centre line and the
+/// edges of its σ band keep only the points they need to pass within this of every point
+/// ([`simplified`]), so a straight constant-velocity forecast whose σ grows linearly is drawn
+/// from its two ends instead of its dozen points.
+pub(super) const LINE_TOLERANCE_M: f64 = 0.005;
+
+/// The indices of `points` ([t, x, y, σ]) a drawing keeps (Ramer–Douglas–Peucker, the first
+/// and last always, in order): between two kept points, every point lies within `tolerance_m`
+/// of the segment joining them, and its σ within `tolerance_m` of the σ interpolated there.
+pub(super) fn simplified(points: &[[f64; 4]], tolerance_m: f64) -> Vec<usize> {
+    let n = points.len();
+    if n <= 2 {
+        return (0..n).collect();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut spans = vec![(0, n - 1)];
+    while let Some((a, b)) = spans.pop() {
+        let (pa, pb) = (points[a], points[b]);
+        let (dx, dy) = (pb[1] - pa[1], pb[2] - pa[2]);
+        let length2 = dx * dx + dy * dy;
+        let off = |k: usize| {
+            let p = points[k];
+            let (ex, ey) = (p[1] - pa[1], p[2] - pa[2]);
+            let along = if length2 > 0.0 { ((ex * dx + ey * dy) / length2).clamp(0.0, 1.0) } else { 0.0 };
+            let sideways = (ex - along * dx).hypot(ey - along * dy);
+            let share = (k - a) as f64 / (b - a) as f64;
+            sideways.max((p[3] - (pa[3] + share * (pb[3] - pa[3]))).abs())
+        };
+        let farthest = (a + 1..b).map(|k| (k, off(k))).max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((k, _)) = farthest.filter(|(_, d)| *d > tolerance_m) {
+            keep[k] = true;
+            spans.push((a, k));
+            spans.push((k, b));
+        }
+    }
+    (0..n).filter(|k| keep[*k]).collect()
+}
+
+/// Lines and σ bands of several paths, drawn as one entity: the centre lines as one line list,
+/// the bands (a strip of ±σ either side of the centre line, two triangles a segment, vertices
+/// shared by index) as one triangle list.
+#[derive(Default)]
+struct Bands {
+    centre: Vec<Vector3>,
+    band: Vec<Vector3>,
+    indices: Vec<u32>,
+}
+
+impl Bands {
+    /// Adds the path through `points` ([t, x, y, σ]).
+    fn add(&mut self, points: &[[f64; 4]]) {
+        let kept: Vec<[f64; 4]> =
+            simplified(points, LINE_TOLERANCE_M).into_iter().map(|k| points[k]).collect();
+        for w in kept.windows(2) {
+            self.centre.extend([point(w[0][1], w[0][2], 0.05), point(w[1][1], w[1][2], 0.05)]);
+        }
+        if kept.len() < 2 {
+            return;
+        }
+        let first = self.band.len() as u32;
+        for (k, p) in kept.iter().enumerate() {
+            // The normal at a point: of the direction from its neighbour before to its neighbour after.
+            let (before, after) = (kept[k.saturating_sub(1)], kept[(k + 1).min(kept.len() - 1)]);
+            let (dx, dy) = (after[1] - before[1], after[2] - before[2]);
+            let norm = dx.hypot(dy);
+            let (nx, ny) = if norm > 1e-12 { (-dy / norm, dx / norm) } else { (0.0, 0.0) };
+            let s = p[3].max(0.0);
+            self.band.extend([
+                point(p[1] + nx * s, p[2] + ny * s, 0.02),
+                point(p[1] - nx * s, p[2] - ny * s, 0.02),
+            ]);
+        }
+        for k in 0..kept.len() as u32 - 1 {
+            let (l0, r0, l1, r1) = (first + 2 * k, first + 2 * k + 1, first + 2 * k + 2, first + 2 * k + 3);
+            self.indices.extend([l0, r0, l1, r0, r1, l1]);
+        }
+    }
+
+    fn entity(self, id: &str, t_s: f64, line_colour: Color, band_colour: Color) -> Entity {
+        let mut e = entity(id.into(), t_s);
+        e.triangles.push(Triangles {
+            pose: at(0.0, 0.0, 0.0),
+            points: self.band,
+            color: band_colour,
+            indices: self.indices,
+        });
+        e.lines.push(line(2, 0.04, self.centre, line_colour));
+        e
+    }
 }
 
 fn replace_all(t_s: f64, entities: Vec<Entity>) -> SceneUpdate {
-    SceneUpdate { deletions: vec![Deletion { timestamp: stamp(t_s), kind: 1, id: "" }], entities }
+    SceneUpdate { deletions: vec![Deletion { timestamp: stamp(t_s), kind: 1, id: String::new() }], entities }
 }
 
-/// `/forecast`: every person's forecast — a line strip each, and σ as a disc at its middle
-/// and its end — as one entity replacing the last tick's (a deletion of all first).
+/// `/forecast`: every person's forecast — a line each and its ±σ band — as one entity
+/// replacing the last tick's (a deletion of all first).
 pub(super) fn forecast(t_s: f64, people: &[ForecastFrame]) -> SceneUpdate {
-    let mut all = entity("forecasts".into(), t_s);
-    for p in people {
-        let one = strip_with_sigma(
-            String::new(),
-            t_s,
-            &p.points,
-            p.points.len().div_ceil(2),
-            FORECAST,
-            FORECAST_SIGMA,
-        );
-        all.lines.extend(one.lines);
-        all.cylinders.extend(one.cylinders);
+    if people.is_empty() {
+        return replace_all(t_s, Vec::new());
     }
-    replace_all(t_s, if people.is_empty() { Vec::new() } else { vec![all] })
+    let mut bands = Bands::default();
+    for p in people {
+        bands.add(&p.points);
+    }
+    replace_all(t_s, vec![bands.entity("forecasts", t_s, FORECAST, FORECAST_SIGMA)])
 }
 
-/// `/plan`: the local plan, a disc of radius σ at every second waypoint and the last,
-/// replacing the last tick's.
+/// `/plan`: the local plan, a line and its ±σ band, replacing the last tick's.
 pub(super) fn plan(t_s: f64, points: &[[f64; 4]]) -> SceneUpdate {
-    let entities = if points.is_empty() {
-        Vec::new()
-    } else {
-        vec![strip_with_sigma("plan".into(), t_s, points, 2, PLAN, PLAN_SIGMA)]
-    };
-    replace_all(t_s, entities)
+    if points.is_empty() {
+        return replace_all(t_s, Vec::new());
+    }
+    let mut bands = Bands::default();
+    bands.add(points);
+    replace_all(t_s, vec![bands.entity("plan", t_s, PLAN, PLAN_SIGMA)])
 }
 
 /// `/scan`: the scan in the `robot` frame.
@@ -502,5 +596,61 @@ mod tests {
         }
         let identity = serde_json::to_value(Orientation::Identity).unwrap();
         assert_eq!(identity, serde_json::to_value(yaw(0.0)).unwrap());
+    }
+
+    fn distance_to_strip(p: [f64; 2], strip: &[[f64; 4]]) -> f64 {
+        strip
+            .windows(2)
+            .map(|w| {
+                let (a, b) =
+                    (socnav_core::Vec2::new(w[0][1], w[0][2]), socnav_core::Vec2::new(w[1][1], w[1][2]));
+                let q = socnav_core::Vec2::new(p[0], p[1]);
+                socnav_core::geometry::closest_point_on_segment(q, a, b).0
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn a_straight_forecast_is_drawn_with_its_ends_and_a_bent_one_within_tolerance_of_every_point() {
+        let straight: Vec<[f64; 4]> =
+            (0..13).map(|k| [0.4 * k as f64, 0.5 * k as f64, 1.0 - 0.2 * k as f64, 0.1]).collect();
+        assert_eq!(simplified(&straight, LINE_TOLERANCE_M), vec![0, 12]);
+        let bent: Vec<[f64; 4]> = (0..25)
+            .map(|k| {
+                let a = 0.02 * k as f64;
+                [0.2 * k as f64, 3.0 * a.cos(), 3.0 * a.sin(), 0.1]
+            })
+            .collect();
+        let kept = simplified(&bent, LINE_TOLERANCE_M);
+        assert!(kept.len() > 2 && kept.len() < bent.len(), "{kept:?}");
+        assert_eq!((kept[0], *kept.last().unwrap()), (0, 24));
+        let strip: Vec<[f64; 4]> = kept.iter().map(|k| bent[*k]).collect();
+        for p in &bent {
+            assert!(distance_to_strip([p[1], p[2]], &strip) <= LINE_TOLERANCE_M + 1e-12);
+        }
+        assert_eq!(simplified(&bent[..2], LINE_TOLERANCE_M), vec![0, 1]);
+        assert!(simplified(&[], LINE_TOLERANCE_M).is_empty());
+        // Straight, but σ growing as t²: the band needs more than its ends.
+        let widening: Vec<[f64; 4]> =
+            straight.iter().map(|p| [p[0], p[1], p[2], 0.1 + 0.05 * p[0] * p[0]]).collect();
+        assert!(simplified(&widening, LINE_TOLERANCE_M).len() > 2);
+    }
+
+    #[test]
+    fn a_forecast_is_a_centre_line_and_a_band_of_plus_minus_sigma() {
+        let straight = [[0.0, 0.0, 0.0, 0.1], [1.0, 1.0, 0.0, 0.2], [2.0, 2.0, 0.0, 0.3]];
+        let mut bands = Bands::default();
+        bands.add(&straight);
+        bands.add(&[[0.0, 5.0, 5.0, 0.1]]);
+        assert_eq!(bands.centre.len(), 2, "one segment: the line is straight");
+        let ys: Vec<f32> = bands.band.iter().map(|p| p.y).collect();
+        assert_eq!(ys, vec![0.1, -0.1, 0.3, -0.3]);
+        assert_eq!(bands.indices, vec![0, 1, 2, 1, 3, 2]);
+        let json = serde_json::to_value(forecast(1.0, &[ForecastFrame { id: 3, points: straight.to_vec() }]))
+            .unwrap();
+        let e = &json["entities"][0];
+        assert_eq!(e["lines"][0]["type"], 2);
+        assert_eq!(e["triangles"][0]["indices"].as_array().unwrap().len(), 6);
+        assert_eq!(json["deletions"][0]["type"], 1);
     }
 }

@@ -97,7 +97,15 @@ mod tests {
             t_s: 0.30000000000000004,
             robot: RobotFrame { x: 1.0 / 3.0, y: -2.5, theta: 0.1, vx: 0.2, vy: -0.3, omega: 0.05 },
             cmd: [0.5, 0.0, -0.25],
-            pedestrians: vec![PedestrianFrame { id: 7, x: 1.5, y: 2.0, vx: -0.1, vy: 0.7, radius_m: 0.3 }],
+            pedestrians: vec![PedestrianFrame {
+                id: 7,
+                x: 1.5,
+                y: 2.0,
+                vx: -0.1,
+                vy: 0.7,
+                radius_m: 0.3,
+                sees_robot: false,
+            }],
             fault: Some("social: timed out".into()),
             stages: Some(Box::new(StageFrame {
                 forecast: vec![ForecastFrame { id: 7, points: vec![[0.4, 1.46, 2.28, 0.1]] }],

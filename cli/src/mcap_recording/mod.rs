@@ -5,9 +5,12 @@
 //!
 //! Channels, in world time (the episode's `t_s`):
 //! - `/scene` (`foxglove.SceneUpdate`): the static map (walls as lines, discs as cylinders), each
-//!   person as a cylinder with an id label, the robot's footprint with a heading arrow, the goal;
+//!   person as a cylinder with an id label (blue when the crowd model lets them react to the
+//!   robot, orange when not: an invisible robot, a replayed track, behind them), the robot's
+//!   footprint with a heading arrow, the goal; a person who leaves is deleted;
 //! - `/forecast` (`foxglove.SceneUpdate`): at each pipeline tick, each person's forecast as a
-//!   line strip with a disc of radius σ at every point; `/plan` likewise for the local plan
+//!   line with its ±σ band (a triangle strip), both within 5 mm of every forecast point;
+//!   `/plan` likewise for the local plan
 //!   (both from recordings made with the stages' outputs, as `--record` makes them);
 //! - `/scan` (`foxglove.LaserScan`, in the `robot` frame): the lidar scan at each tick (a beam
 //!   that returned nothing is `null`);
@@ -18,9 +21,12 @@
 //! - `/cmd_vel` (`socnav.VelocityCmd`), `/metrics` (`socnav.Metrics`: each step the speed, the
 //!   distance to the nearest person and the time to collision, `ttc_s`, `null` when none is
 //!   coming; at the end every episode metric), `/faults` (`socnav.Fault`);
-//! - `/socnav/header` and `/socnav/frame`: the recording itself, losslessly, so that reading
-//!   an MCAP back gives the very recording that was written (a scan's ranges are read from
-//!   `/scan`, which holds the same numbers: see [`lossless`]).
+//! - `/socnav/header` (JSON) and `/socnav/frame` (CBOR, MCAP's well-known `cbor` encoding,
+//!   schemaless): the recording itself, losslessly, so that reading an MCAP back gives the very
+//!   recording that was written (a scan's ranges are read from `/scan`, which holds the same
+//!   numbers: see [`lossless`]). CBOR because the frame is for programs, not eyes, and printing
+//!   its ~1 000 full-precision `f64` a tick as text was a third of an MCAP's write time; files
+//!   whose frames are JSON (written before) read back as well.
 //!
 //! Attachments: the pipeline and scenario files when known; metadata `socnav`: seed, scenario,
 //! pipeline, git commit. The Foxglove schemas are JSON Schemas of the fields written here,
@@ -51,14 +57,34 @@ pub struct McapError {
     pub message: String,
 }
 
-/// Anything serialisable as one JSON message, behind a `dyn` (so one closure writes them all).
-trait ErasedJson {
-    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()>;
+/// How a channel's messages are encoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Encoding {
+    Json,
+    Cbor,
 }
 
-impl<T: serde::Serialize> ErasedJson for T {
-    fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
-        serde_json::to_writer(out, self)
+impl Encoding {
+    /// MCAP's name for it.
+    fn name(self) -> &'static str {
+        match self {
+            Encoding::Json => "json",
+            Encoding::Cbor => "cbor",
+        }
+    }
+}
+
+/// Anything serialisable as one message, behind a `dyn` (so one closure writes them all).
+trait ErasedMessage {
+    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String>;
+}
+
+impl<T: serde::Serialize> ErasedMessage for T {
+    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String> {
+        match encoding {
+            Encoding::Json => serde_json::to_writer(out, self).map_err(|e| e.to_string()),
+            Encoding::Cbor => ciborium::into_writer(self, out).map_err(|e| e.to_string()),
+        }
     }
 }
 
@@ -101,9 +127,9 @@ fn thinned(poses: &[Pose], most: usize) -> Vec<Pose> {
 /// compresses as well as the default (3) at about a fifth less write time (`socnav bench --recording`).
 pub const ZSTD_LEVEL: u32 = 1;
 
-/// The topics written, with their schema names (and one `/person/<id>/path`,
-/// `foxglove.PosesInFrame`, per person).
-pub const CHANNELS: [(&str, &str); 11] = [
+/// The JSON topics written, with their schema names (and one `/person/<id>/path`,
+/// `foxglove.PosesInFrame`, per person; and [`FRAME_TOPIC`], CBOR without a schema).
+pub const CHANNELS: [(&str, &str); 10] = [
     ("/scene", "foxglove.SceneUpdate"),
     ("/forecast", "foxglove.SceneUpdate"),
     ("/plan", "foxglove.SceneUpdate"),
@@ -114,8 +140,10 @@ pub const CHANNELS: [(&str, &str); 11] = [
     ("/metrics", "socnav.Metrics"),
     ("/faults", "socnav.Fault"),
     ("/socnav/header", "socnav.RecordingHeader"),
-    ("/socnav/frame", "socnav.Frame"),
 ];
+
+/// The lossless frames' topic (CBOR, schemaless).
+pub const FRAME_TOPIC: &str = "/socnav/frame";
 
 /// Writes `rec` (and `attachments`: (name, text)) as MCAP at `path`, zstd-compressed.
 pub fn write_mcap(rec: &Recording, attachments: &[(String, String)], path: &Path) -> Result<(), McapError> {
@@ -166,7 +194,7 @@ fn write_mcap_parts(
     let people: BTreeSet<u32> = rec.frames.iter().flat_map(|f| f.pedestrians.iter().map(|p| p.id)).collect();
     let person_topics: BTreeMap<u32, String> =
         people.iter().map(|id| (*id, format!("/person/{id}/path"))).collect();
-    let mut ids: BTreeMap<String, u16> = BTreeMap::new();
+    let mut ids: BTreeMap<String, (u16, Encoding)> = BTreeMap::new();
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
     let topics = CHANNELS.iter().map(|(t, n)| ((*t).to_owned(), *n));
     for (topic, name) in topics.chain(person_topics.values().map(|t| (t.clone(), "foxglove.PosesInFrame"))) {
@@ -181,37 +209,50 @@ fn write_mcap_parts(
         };
         let channel =
             w.add_channel(schema_id, &topic, "json", &BTreeMap::new()).map_err(|e| err(e.to_string()))?;
-        ids.insert(topic, channel);
+        ids.insert(topic, (channel, Encoding::Json));
     }
+    let frame_channel = w
+        .add_channel(0, FRAME_TOPIC, Encoding::Cbor.name(), &BTreeMap::new())
+        .map_err(|e| err(e.to_string()))?;
+    ids.insert(FRAME_TOPIC.to_owned(), (frame_channel, Encoding::Cbor));
     let mut sequence = 0u32;
-    // Every message is JSON, serialised straight from its type.
-    let mut put_bytes =
-        |w: &mut mcap::Writer<_>, topic: &str, t_s: f64, data: &[u8]| -> Result<(), McapError> {
-            sequence += 1;
-            let header = mcap::records::MessageHeader {
-                channel_id: ids[topic],
-                sequence,
-                log_time: ns(t_s),
-                publish_time: ns(t_s),
-            };
-            w.write_to_known_channel(&header, data).map_err(|e| err(e.to_string()))
-        };
+    // Every message is serialised straight from its type, in its channel's encoding.
+    let mut put_bytes = |w: &mut mcap::Writer<_>,
+                         channel_id: u16,
+                         t_s: f64,
+                         data: &[u8]|
+     -> Result<(), McapError> {
+        sequence += 1;
+        let header =
+            mcap::records::MessageHeader { channel_id, sequence, log_time: ns(t_s), publish_time: ns(t_s) };
+        w.write_to_known_channel(&header, data).map_err(|e| err(e.to_string()))
+    };
     let mut buffer = Vec::new();
-    let mut put =
-        |w: &mut mcap::Writer<_>, topic: &str, t_s: f64, message: &dyn ErasedJson| -> Result<(), McapError> {
-            buffer.clear();
-            message.write_json(&mut buffer).map_err(|e| err(e.to_string()))?;
-            put_bytes(w, topic, t_s, &buffer)
-        };
+    let mut put = |w: &mut mcap::Writer<_>,
+                   topic: &str,
+                   t_s: f64,
+                   message: &dyn ErasedMessage|
+     -> Result<(), McapError> {
+        let (channel_id, encoding) = ids[topic];
+        buffer.clear();
+        message.write(encoding, &mut buffer).map_err(|e| err(format!("{topic}: {e}")))?;
+        put_bytes(w, channel_id, t_s, &buffer)
+    };
     let h = &rec.header;
     put(&mut w, "/socnav/header", 0.0, h)?;
     let mut path_poses = Vec::new();
     let mut person_poses: BTreeMap<u32, std::collections::VecDeque<(f64, Pose)>> = BTreeMap::new();
     let every_s = 1.0;
     let mut next_path_s = 0.0;
+    let (mut shown, mut shown_before, mut gone) = (Vec::new(), Vec::<u32>::new(), Vec::new());
     for (k, f) in rec.frames.iter().enumerate() {
-        put(&mut w, "/socnav/frame", f.t_s, &lossless::FrameRecord::of(f))?;
-        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0))?;
+        put(&mut w, FRAME_TOPIC, f.t_s, &lossless::FrameRecord::of(f))?;
+        shown.clear();
+        shown.extend(f.pedestrians.iter().map(|p| p.id));
+        gone.clear();
+        gone.extend(shown_before.iter().filter(|id| !shown.contains(id)));
+        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &gone))?;
+        std::mem::swap(&mut shown, &mut shown_before);
         if let Some(stages) = &f.stages {
             put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
             put(&mut w, "/plan", f.t_s, &foxglove::plan(f.t_s, &stages.plan))?;
@@ -332,8 +373,13 @@ pub fn read_mcap(path: &Path) -> Result<Recording, McapError> {
                     serde_json::from_slice(&message.data).map_err(|e| err(format!("/socnav/header: {e}")))?,
                 )
             }
-            "/socnav/frame" => frames
-                .push(serde_json::from_slice(&message.data).map_err(|e| err(format!("/socnav/frame: {e}")))?),
+            FRAME_TOPIC => frames.push(
+                match message.channel.message_encoding.as_str() {
+                    "cbor" => ciborium::from_reader(message.data.as_ref()).map_err(|e| e.to_string()),
+                    _ => serde_json::from_slice(&message.data).map_err(|e| e.to_string()),
+                }
+                .map_err(|e| err(format!("{FRAME_TOPIC}: {e}")))?,
+            ),
             // Written right after its frame: the ranges `/socnav/frame` leaves out.
             "/scan" => {
                 let ranges: lossless::ScanRanges =
@@ -386,4 +432,70 @@ pub fn write_any(
 /// Whether `path` names an MCAP file.
 pub fn is_mcap(path: &Path) -> bool {
     path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use socnav_sim::recording::{Frame, PedestrianFrame, RobotFrame, FORMAT};
+
+    fn person(id: u32, sees_robot: bool) -> PedestrianFrame {
+        PedestrianFrame { id, x: id as f64, y: 1.0, vx: 0.5, vy: 0.0, radius_m: 0.3, sees_robot }
+    }
+
+    fn frame(t_s: f64, pedestrians: Vec<PedestrianFrame>) -> Frame {
+        let robot = RobotFrame { x: 0.0, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 };
+        Frame { t_s, robot, cmd: [0.0; 3], pedestrians, fault: None, stages: None }
+    }
+
+    /// The `/scene` messages of `rec` written as MCAP.
+    fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
+        let path = std::env::temp_dir().join(format!("socnav-mcap-{}-{name}.mcap", std::process::id()));
+        write_mcap(rec, &[], &path).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::remove_file(&path).ok();
+        mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap())
+            .filter(|m| m.channel.topic == "/scene")
+            .map(|m| serde_json::from_slice(&m.data).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is_drawn_apart() {
+        let header = RecordingHeader {
+            format: FORMAT.into(),
+            scenario: "s".into(),
+            pipeline: "p".into(),
+            seed: 1,
+            dt_s: 0.1,
+            duration_s: 1.0,
+            robot_radius_m: 0.3,
+            robot_start: [0.0, 0.0],
+            goal: [5.0, 0.0],
+            goal_tolerance_m: 0.2,
+            obstacles: Vec::new(),
+            scoring: Default::default(),
+        };
+        let frames = vec![
+            frame(0.0, vec![person(1, true), person(2, false)]),
+            frame(0.1, vec![person(1, true), person(2, false)]),
+            frame(0.2, vec![person(1, true)]),
+        ];
+        let scenes = scenes(&Recording { header, frames }, "leave");
+        let deleted: Vec<Vec<Value>> =
+            scenes.iter().map(|s| s["deletions"].as_array().cloned().unwrap_or_default()).collect();
+        assert!(deleted[0].is_empty() && deleted[1].is_empty());
+        assert_eq!(deleted[2].len(), 1);
+        assert_eq!(
+            (deleted[2][0]["type"].as_u64(), deleted[2][0]["id"].as_str()),
+            (Some(0), Some("person-2"))
+        );
+        let colour = |id: &str| {
+            let e = scenes[1]["entities"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap().clone();
+            e["cylinders"][0]["color"].clone()
+        };
+        assert_ne!(colour("person-1"), colour("person-2"));
+    }
 }

@@ -26,7 +26,7 @@ fn robot(x: f64, y: f64, theta: f64, vx: f64, vy: f64, omega: f64) -> RobotFrame
 }
 
 fn ped(id: u32, x: f64, y: f64, vx: f64, vy: f64) -> PedestrianFrame {
-    PedestrianFrame { id, x, y, vx, vy, radius_m: 0.3 }
+    PedestrianFrame { id, x, y, vx, vy, radius_m: 0.3, sees_robot: true }
 }
 
 fn frame(t: f64, r: RobotFrame, peds: Vec<PedestrianFrame>) -> Frame {

@@ -160,6 +160,24 @@ impl Crowd {
         self
     }
 
+    /// Whether `p` reacts to a robot at `robot`: the robot is visible (the scenario's
+    /// `robot_visible`), `p` walks by the model rather than replaying a recorded track, and,
+    /// under the social force model, the robot is inside `p`'s field of view around their
+    /// walking direction (towards their next waypoint when standing). ORCA sees all round.
+    pub fn sees_robot(&self, p: &Pedestrian, robot: Vec2, robot_visible: bool) -> bool {
+        if !robot_visible || p.replay.is_some() {
+            return false;
+        }
+        match self.model {
+            PedestrianModelKind::Orca => true,
+            PedestrianModelKind::Sfm => {
+                let walking =
+                    if p.velocity.norm() > 1e-6 { p.velocity } else { p.current_target() - p.position };
+                self.sfm.in_view(walking, robot - p.position)
+            }
+        }
+    }
+
     /// Advances every pedestrian by `dt_s`; `robot` is `Some` when pedestrians can see it.
     pub fn step(&mut self, robot: Option<Neighbour>, map: &StaticMap, time_s: f64, dt_s: f64) {
         for p in &mut self.pedestrians {
@@ -250,5 +268,35 @@ impl Crowd {
             }
             p.advance_route(self.arrival.on_goal);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn crowd(model: PedestrianModelKind, velocity: Vec2) -> Crowd {
+        let mut p = crate::world::new_pedestrian(0, vec![Vec2::ZERO, Vec2::new(10.0, 0.0)], 0.3, 1.2, 0.0);
+        p.velocity = velocity;
+        let arrival = Arrival { on_goal: OnGoal::Stop, goal_slowdown_m: 0.5 };
+        Crowd::new(vec![p], model, OrcaParams::default(), SfmParams::default(), arrival)
+    }
+
+    #[test]
+    fn a_person_sees_a_visible_robot_all_round_under_orca_and_only_ahead_under_the_social_force_model() {
+        let (ahead, behind) = (Vec2::new(3.0, 0.5), Vec2::new(-3.0, 0.0));
+        let walking = Vec2::new(1.2, 0.0);
+        let orca = crowd(PedestrianModelKind::Orca, walking);
+        let p = &orca.pedestrians[0];
+        assert!(orca.sees_robot(p, ahead, true) && orca.sees_robot(p, behind, true));
+        assert!(!orca.sees_robot(p, ahead, false), "an invisible robot is seen by no one");
+        let sfm = crowd(PedestrianModelKind::Sfm, walking);
+        let p = &sfm.pedestrians[0];
+        assert!(sfm.sees_robot(p, ahead, true));
+        assert!(!sfm.sees_robot(p, behind, true), "behind them, outside a 200° field of view");
+        // Standing, they look towards their next waypoint.
+        let standing = crowd(PedestrianModelKind::Sfm, Vec2::ZERO);
+        let p = &standing.pedestrians[0];
+        assert!(standing.sees_robot(p, ahead, true) && !standing.sees_robot(p, behind, true));
     }
 }

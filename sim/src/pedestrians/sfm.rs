@@ -126,6 +126,13 @@ impl SfmParams {
         r / d * (self.u0_m2_s2 / self.obstacle_range_m * (-d / self.obstacle_range_m).exp())
     }
 
+    /// Whether `to_other` (from a person to someone) lies within the field of view around
+    /// `heading` (a person with no heading sees all round).
+    pub fn in_view(&self, heading: Vec2, to_other: Vec2) -> bool {
+        let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
+        heading.norm() < 1e-9 || heading.dot(to_other) >= heading.norm() * to_other.norm() * cos_phi
+    }
+
     fn view_weight(&self, heading: Vec2, force: Vec2) -> f64 {
         let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
         if heading.dot(-force) >= force.norm() * cos_phi {
