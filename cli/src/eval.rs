@@ -99,7 +99,7 @@ pub fn summarize(rows: &[EpisodeRow]) -> Summary {
 }
 
 /// Runs `pipeline` over `suite`: `episodes` overrides the suite's counts, seeds start at
-/// `seed`. `progress` draws a progress bar on stderr.
+/// `seed`. `progress` reports on stderr how far it got (`crate::progress`).
 pub fn evaluate(
     pipeline: &PipelineConfig,
     suite: &Suite,
@@ -135,18 +135,11 @@ pub fn evaluate_recorded(
     }
     let registry = builtin_registry();
     Executor::from_config(pipeline, &registry)?; // report configuration errors before forking work
-    let bar = if progress {
-        indicatif::ProgressBar::new(jobs.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} [{bar:40}] {pos}/{len} episodes, {per_sec}, eta {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let bar = crate::progress::EpisodeProgress::new(
+        progress,
+        jobs.len(),
+        format!("{} on {}", pipeline.pipeline.name, suite.name),
     );
-    bar.set_message(format!("{} on {}", pipeline.pipeline.name, suite.name));
     let rows: Result<Vec<Option<EpisodeRow>>, RunError> = jobs
         .par_iter()
         .map_init(
@@ -165,7 +158,7 @@ pub fn evaluate_recorded(
                     crate::mcap_recording::write_mcap_with_metrics(&o.recording, &metrics, &[], &file)
                         .map_err(|e| RunError::Arguments(e.to_string()))?;
                 }
-                bar.inc(1);
+                bar.inc();
                 Ok(Some(EpisodeRow {
                     scenario: scenario.scenario.name.clone(),
                     seed: s,
@@ -175,7 +168,7 @@ pub fn evaluate_recorded(
             },
         )
         .collect();
-    bar.finish_and_clear();
+    bar.finish();
     Ok(rows?.into_iter().flatten().collect())
 }
 

@@ -16,6 +16,7 @@ pub mod git;
 pub mod interrupt;
 pub mod mcap_recording;
 pub mod perception_eval;
+pub mod progress;
 pub mod report;
 pub mod shard;
 pub mod sharded_runs;

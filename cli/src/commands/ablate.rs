@@ -1,6 +1,5 @@
 //! `socnav ablate EXPERIMENT --out DIR`: see [`socnav_cli::ablate`].
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -30,12 +29,7 @@ pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
     socnav_cli::threads::set_worker_threads(a.threads)?;
     if let Some(shard) = a.shard {
         socnav_cli::interrupt::install();
-        let files = socnav_cli::sharded_runs::ablate_shard(
-            &a.experiment,
-            shard,
-            &a.out,
-            std::io::stderr().is_terminal(),
-        )?;
+        let files = socnav_cli::sharded_runs::ablate_shard(&a.experiment, shard, &a.out, true)?;
         for p in &files {
             println!("wrote {}", p.display());
         }
@@ -50,7 +44,7 @@ pub fn run(a: AblateArgs) -> anyhow::Result<ExitCode> {
         exp.suite.name
     );
     socnav_cli::interrupt::install();
-    let results = run_matrix(&exp, std::io::stderr().is_terminal())?;
+    let results = run_matrix(&exp, true)?;
     if results.is_empty() {
         anyhow::bail!("interrupted before any episode finished; nothing written");
     }

@@ -1,6 +1,5 @@
 //! `socnav eval PIPELINE --suite SUITE`: see [`socnav_cli::eval`].
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -46,7 +45,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     socnav_cli::threads::set_worker_threads(a.threads)?;
     if let Some(shard) = a.shard {
         socnav_cli::interrupt::install();
-        let progress = !a.json && std::io::stderr().is_terminal();
+        let progress = !a.json;
         let files = socnav_cli::sharded_runs::eval_shard(
             &a.pipeline,
             &a.suite,
@@ -65,7 +64,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let suite = Suite::load(&a.suite)?;
     socnav_cli::interrupt::install();
     let jobs = socnav_cli::eval::episode_jobs(&suite, a.episodes, a.seed)?;
-    let progress = !a.json && std::io::stderr().is_terminal();
+    let progress = !a.json;
     let rows = evaluate_recorded(&cfg, &suite, &jobs, progress, a.record_dir.as_deref())?;
     if rows.is_empty() {
         anyhow::bail!("interrupted before any episode finished; nothing written");
