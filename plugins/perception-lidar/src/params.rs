@@ -18,8 +18,13 @@ pub struct LidarParams {
     pub min_points: usize,
     /// Narrowest and widest cluster taken for a person (legs or torso at sensor height), m.
     pub min_width_m: f64,
-    /// Widest cluster taken for a person, m.
+    /// Widest cluster taken for one person, m.
     pub max_width_m: f64,
+    /// Widest cluster taken for people side by side (a group, or two people in contact, whose
+    /// returns run together): a cluster wider than `max_width_m` and up to this is split into
+    /// `round(width / (2·person_radius_m))` people along its length (0: never; wider clusters
+    /// are dropped), m. Where unmapped furniture is, it too would be read as people.
+    pub max_group_width_m: f64,
     /// Radius of a person, used to move the visible arc's centroid to the body's centre, m.
     pub person_radius_m: f64,
     /// Detections farther than this from a track's prediction are not associated, m.
@@ -55,6 +60,7 @@ impl Default for LidarParams {
             min_points: 2,
             min_width_m: 0.05,
             max_width_m: 1.0,
+            max_group_width_m: 2.5,
             person_radius_m: 0.3,
             gate_m: 1.0,
             confirm_hits: 3,
@@ -96,6 +102,7 @@ impl LidarParams {
             ("range_sigma_m", p.range_sigma_m),
             ("static_margin_m", p.static_margin_m),
             ("min_width_m", p.min_width_m),
+            ("max_group_width_m", p.max_group_width_m),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(
@@ -108,6 +115,9 @@ impl LidarParams {
         }
         if p.min_width_m > p.max_width_m {
             return Err(cfg.invalid("min_width_m", "must be ≤ max_width_m"));
+        }
+        if p.max_group_width_m > 0.0 && p.max_group_width_m < p.max_width_m {
+            return Err(cfg.invalid("max_group_width_m", "must be 0 (no groups) or ≥ max_width_m"));
         }
         if p.min_points == 0 {
             return Err(cfg.invalid("min_points", "must be ≥ 1"));

@@ -7,6 +7,10 @@
 //! free space there, so two people a hand apart are two segments, however far away. Beams
 //! that say nothing (dropped: NaN, zero, below the minimum range) are bridged, Δφ growing
 //! with them. The first and last segments are merged when they meet across the scan's seam.
+//! A non-static segment of one person's width is one detection; a wider one, up to
+//! `max_group_width_m`, is people side by side (in contact, their returns run together) and is
+//! cut into as many detections as person widths fit along it ([`people_in`]) when it bulges
+//! towards the lidar as bodies do (by a third of a person's radius; a flat one is a wall).
 
 use socnav_core::distance_field::DistanceField;
 use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
@@ -35,6 +39,22 @@ pub struct Detection {
     pub position: Vec2,
     /// Returns in the cluster.
     pub points: usize,
+}
+
+/// Most people one cluster is split into (`max_group_width_m`).
+pub const MAX_GROUP: usize = 8;
+
+/// How many people a non-static cluster `width_m` wide is taken for (0: none, not a person).
+pub fn people_in(p: &LidarParams, width_m: f64) -> usize {
+    if width_m < p.min_width_m {
+        0
+    } else if width_m <= p.max_width_m {
+        1
+    } else if width_m <= p.max_group_width_m {
+        ((width_m / (2.0 * p.person_radius_m)).round() as usize).clamp(2, MAX_GROUP)
+    } else {
+        0
+    }
 }
 
 /// Scratch for one scan, sized once.
@@ -150,18 +170,50 @@ impl Segmenter {
             }
             let last = self.returns[idx(s + len - 1)];
             let width = first.point.distance(last.point);
-            if width < p.min_width_m || width > p.max_width_m {
+            let mut people = people_in(p, width);
+            if people > 1 {
+                // People bulge towards the lidar, each a torso's depth; a flat cluster (an
+                // unmapped wall or board) is not a group.
+                let chord = last.point - first.point;
+                let bulge = (s..s + len)
+                    .map(|k| chord.cross(self.returns[idx(k)].point - first.point).abs() / width.max(1e-12))
+                    .fold(0.0, f64::max);
+                if bulge < p.person_radius_m / 3.0 {
+                    people = 0;
+                }
+            }
+            if people == 0 {
                 continue;
             }
-            let mut centroid = Vec2::ZERO;
-            for k in s..s + len {
-                centroid += self.returns[idx(k)].point;
+            // People side by side: the cluster cut into `people` equal lengths along its returns.
+            let mut length = 0.0;
+            for k in s + 1..s + len {
+                length += self.returns[idx(k - 1)].point.distance(self.returns[idx(k)].point);
             }
-            centroid = centroid / len as f64;
-            // The visible half of a circle has its centroid 2r/π in front of the centre.
-            let away = (centroid - pose.position).normalized_or_zero();
-            let position = centroid + away * (2.0 * p.person_radius_m / std::f64::consts::PI);
-            out.push(Detection { position, points: len });
+            let (mut sums, mut counts) = ([Vec2::ZERO; MAX_GROUP], [0usize; MAX_GROUP]);
+            let mut along = 0.0;
+            for k in s..s + len {
+                if k > s {
+                    along += self.returns[idx(k - 1)].point.distance(self.returns[idx(k)].point);
+                }
+                let person = if length > 0.0 {
+                    ((along / length * people as f64) as usize).min(people - 1)
+                } else {
+                    0
+                };
+                sums[person] += self.returns[idx(k)].point;
+                counts[person] += 1;
+            }
+            for (sum, points) in sums.iter().zip(counts).take(people) {
+                if points < p.min_points {
+                    continue;
+                }
+                let centroid = *sum / points as f64;
+                // The visible half of a circle has its centroid 2r/π in front of the centre.
+                let away = (centroid - pose.position).normalized_or_zero();
+                let position = centroid + away * (2.0 * p.person_radius_m / std::f64::consts::PI);
+                out.push(Detection { position, points });
+            }
         }
     }
 }
@@ -288,6 +340,28 @@ mod tests {
         for c in &centres {
             assert!(out.iter().any(|d| d.position.distance(*c) < 0.15), "{c:?} in {out:?}");
         }
+    }
+
+    #[test]
+    fn people_in_contact_are_split_into_one_detection_each_and_a_wider_cluster_is_none() {
+        // Two people shoulder to shoulder (centres 0.6 m apart) 3 m ahead: one 1.2 m cluster.
+        for pair in [[Vec2::new(3.0, 0.3), Vec2::new(3.0, -0.3)], [Vec2::new(2.0, 2.3), Vec2::new(2.4, 1.85)]]
+        {
+            let out = detect(&people_scan(&pair));
+            assert_eq!(out.len(), 2, "{pair:?}: {out:?}");
+            for c in &pair {
+                assert!(out.iter().any(|d| d.position.distance(*c) < 0.2), "{c:?} in {out:?}");
+            }
+        }
+        // Three in a row, touching.
+        let row: Vec<Vec2> = [0.6, 0.0, -0.6].iter().map(|&y| Vec2::new(3.5, y)).collect();
+        assert_eq!(detect(&people_scan(&row)).len(), 3);
+        // Without groups the pair is dropped (wider than one person); a 4 m wall-like cluster
+        // is never people.
+        let no_groups = LidarParams { max_group_width_m: 0.0, ..LidarParams::default() };
+        assert_eq!(people_in(&no_groups, 1.2), 0);
+        assert_eq!(people_in(&LidarParams::default(), 4.0), 0);
+        assert_eq!(people_in(&LidarParams::default(), 0.5), 1);
     }
 
     #[test]
