@@ -281,6 +281,23 @@ impl StageConfig {
         self.params.error(key, message)
     }
 
+    /// Every value finite and > 0, or an error naming the first that is not (`must be > 0,
+    /// got -1`): the check nearly every plugin makes of its rates, lengths and weights.
+    pub fn require_positive(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
+        match values.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
+            Some((key, v)) => Err(self.invalid(key, format!("must be > 0, got {}", super::show_value(*v)))),
+            None => Ok(()),
+        }
+    }
+
+    /// Every value finite and ≥ 0, or an error naming the first that is not (`must be ≥ 0, got …`).
+    pub fn require_non_negative(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
+        match values.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
+            Some((key, v)) => Err(self.invalid(key, format!("must be ≥ 0, got {}", super::show_value(*v)))),
+            None => Ok(()),
+        }
+    }
+
     /// The pipeline this stage belongs to.
     pub fn pipeline(&self) -> &PipelineInfo {
         &self.pipeline
@@ -473,6 +490,21 @@ plugin = "dwa"
         let text = GOOD.replace("plugin = \"goal\"", "speed = 1");
         let err = PipelineConfig::parse(Path::new("p.toml"), &text).unwrap_err().to_string();
         assert!(err.contains("`social.plugin`") && err.contains("missing"), "{err}");
+    }
+
+    #[test]
+    fn required_signs_name_the_first_bad_key_with_its_line() {
+        let p = PipelineConfig::parse(Path::new("p.toml"), GOOD).unwrap();
+        let cfg = &p.forecaster;
+        assert!(cfg.require_positive(&[("horizon_s", 4.8), ("dt_s", 0.4)]).is_ok());
+        assert!(cfg.require_non_negative(&[("horizon_s", 0.0)]).is_ok());
+        let err = cfg.require_positive(&[("dt_s", 0.4), ("horizon_s", 0.0)]).unwrap_err().to_string();
+        assert!(err.starts_with("p.toml:11:1: `forecaster.horizon_s`"), "{err}");
+        assert!(err.contains("must be > 0, got 0"), "{err}");
+        for bad in [f64::NAN, f64::INFINITY, -1.0] {
+            let err = cfg.require_non_negative(&[("horizon_s", bad)]).unwrap_err().to_string();
+            assert!(err.contains("must be ≥ 0, got"), "{err}");
+        }
     }
 
     #[test]

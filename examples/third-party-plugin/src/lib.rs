@@ -54,16 +54,13 @@ impl KalmanForecaster {
     /// Builds the forecaster from its TOML table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: KalmanParams = cfg.parse()?;
-        for (key, v) in [
+        // Errors name the file, line and key: `…/pipeline.toml:14: forecaster.dt_s: must be > 0, got -1`.
+        cfg.require_positive(&[
             ("horizon_s", p.horizon_s),
             ("dt_s", p.dt_s),
             ("measurement_std_m", p.measurement_std_m),
             ("accel_std_mps2", p.accel_std_mps2),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(cfg.invalid(key, format!("must be > 0, got {v}")));
-            }
-        }
+        ])?;
         let points = (p.horizon_s / p.dt_s).round() as usize;
         if points == 0 || points > MAX_FORECAST_POINTS {
             return Err(cfg.invalid(

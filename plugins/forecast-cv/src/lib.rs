@@ -58,11 +58,7 @@ impl ConstantVelocityForecaster {
     /// Builds the stage from parameters read elsewhere (a forecaster that falls back on
     /// constant velocity); errors name the keys of `cfg`.
     pub fn new(p: ConstantVelocityParams, cfg: &StageConfig) -> Result<Self, ConfigError> {
-        if !(p.dt_s > 0.0 && p.dt_s.is_finite()) {
-            return Err(
-                cfg.invalid("dt_s", format!("must be > 0, got {}", socnav_core::config::show_value(p.dt_s)))
-            );
-        }
+        cfg.require_positive(&[("dt_s", p.dt_s)])?;
         if !(p.horizon_s >= p.dt_s && p.horizon_s.is_finite()) {
             return Err(cfg.invalid("horizon_s", format!("must be ≥ dt_s ({}), got {}", p.dt_s, p.horizon_s)));
         }
@@ -75,17 +71,11 @@ impl ConstantVelocityForecaster {
                 ),
             ));
         }
-        for (key, v) in [
+        cfg.require_non_negative(&[
             ("sigma0_m", p.sigma0_m),
             ("sigma_growth_mps", p.sigma_growth_mps),
             ("sigma_growth_per_speed", p.sigma_growth_per_speed),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        ])?;
         Ok(Self { params: p, points })
     }
 

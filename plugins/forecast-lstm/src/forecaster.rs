@@ -103,9 +103,7 @@ impl LstmForecaster {
         }
         // Output step, horizon and the fallback's σ are validated as constant velocity's.
         let constant_velocity = ConstantVelocityForecaster::new(p.constant_velocity(), cfg)?;
-        if !(p.forget_after_s >= 0.0 && p.forget_after_s.is_finite()) {
-            return Err(cfg.invalid("forget_after_s", format!("must be ≥ 0, got {}", p.forget_after_s)));
-        }
+        cfg.require_non_negative(&[("forget_after_s", p.forget_after_s)])?;
         let path: PathBuf = cfg.params().resolve_path(&p.model);
         let model = OnnxModel::load(&path, FORECAST_CONTRACT)
             .map_err(|e| cfg.params().file_error("model", e.to_string()))?;

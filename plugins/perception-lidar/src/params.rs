@@ -91,25 +91,13 @@ impl LidarParams {
             ("max_range_m", p.max_range_m),
             ("image_resolution_m", p.image_resolution_m),
         ];
-        for (key, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(
-                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
-        for (key, v) in [
+        cfg.require_positive(&positive)?;
+        cfg.require_non_negative(&[
             ("range_sigma_m", p.range_sigma_m),
             ("static_margin_m", p.static_margin_m),
             ("min_width_m", p.min_width_m),
             ("max_group_width_m", p.max_group_width_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        ])?;
         if p.breakpoint_lambda_deg >= 90.0 {
             return Err(cfg.invalid("breakpoint_lambda_deg", "must be < 90"));
         }

@@ -81,18 +81,12 @@ impl std::fmt::Debug for CrowdModelRobot {
 impl CrowdModelRobot {
     fn from_config(cfg: &StageConfig, model: Model) -> Result<Self, ConfigError> {
         let p: CrowdRobotParams = cfg.parse()?;
-        for (key, v) in [
+        cfg.require_positive(&[
             ("preferred_speed_mps", p.preferred_speed_mps),
             ("max_vel_theta", p.max_vel_theta),
             ("heading_gain", p.heading_gain),
             ("obstacle_range_m", p.obstacle_range_m),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(
-                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        ])?;
         if !(p.goal_slowdown_m.is_finite() && (0.0..=100.0).contains(&p.goal_slowdown_m)) {
             return Err(cfg.invalid(
                 "goal_slowdown_m",

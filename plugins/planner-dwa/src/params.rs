@@ -145,13 +145,7 @@ impl DwaParams {
             ("ped_time_constant_s", p.ped_time_constant_s),
             ("ped_horizon_s", p.ped_horizon_s),
         ];
-        for (key, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        cfg.require_positive(&positive)?;
         if p.sim_time > MAX_SIM_TIME_S {
             return Err(cfg.invalid(
                 "sim_time",
@@ -197,13 +191,7 @@ impl DwaParams {
             ("ped_sigma_cap_m", p.ped_sigma_cap_m),
             ("xy_goal_tolerance", p.xy_goal_tolerance),
         ];
-        for (key, v) in non_negative {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        cfg.require_non_negative(&non_negative)?;
         if !(p.min_vel_x <= p.max_vel_x && p.min_vel_x.is_finite()) {
             return Err(cfg.invalid(
                 "min_vel_x",

@@ -110,21 +110,15 @@ impl TebParams {
     /// Parses and validates the stage table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: TebParams = cfg.parse()?;
-        for (key, v) in [
+        cfg.require_positive(&[
             ("dt_ref", p.dt_ref),
             ("max_vel_x", p.max_vel_x),
             ("max_vel_theta", p.max_vel_theta),
             ("acc_lim_x", p.acc_lim_x),
             ("acc_lim_theta", p.acc_lim_theta),
             ("max_global_plan_lookahead_dist", p.max_global_plan_lookahead_dist),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(
-                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
-        for (key, v) in [
+        ])?;
+        cfg.require_non_negative(&[
             ("dt_hysteresis", p.dt_hysteresis),
             ("max_vel_x_backwards", p.max_vel_x_backwards),
             ("min_obstacle_dist", p.min_obstacle_dist),
@@ -143,13 +137,7 @@ impl TebParams {
             ("selection_cost_hysteresis", p.selection_cost_hysteresis),
             ("feasibility_check_lookahead_s", p.feasibility_check_lookahead_s),
             ("feasibility_check_sigma_scale", p.feasibility_check_sigma_scale),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        ])?;
         if p.dt_hysteresis >= p.dt_ref {
             return Err(cfg.invalid("dt_hysteresis", "must be smaller than dt_ref"));
         }

@@ -141,7 +141,7 @@ impl CnpPlanner {
                 cfg.invalid("plan_points", format!("must be 1…{MAX_PLAN_POINTS}, got {}", p.plan_points))
             );
         }
-        for (key, v) in [
+        cfg.require_non_negative(&[
             ("lookahead_m", p.lookahead_m),
             ("sigma_scale", p.sigma_scale),
             ("sigma_max_m", p.sigma_max_m),
@@ -150,13 +150,7 @@ impl CnpPlanner {
             ("direct_speed_mps", p.direct_speed_mps),
             ("route_sigma_m", p.route_sigma_m),
             ("fallback_hold_s", p.fallback_hold_s),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        ])?;
         if !(p.min_progress_m.is_finite() && p.min_progress_m.abs() <= p.lookahead_m) {
             return Err(cfg.invalid(
                 "min_progress_m",

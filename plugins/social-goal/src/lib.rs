@@ -62,20 +62,8 @@ impl GoalPlanner {
     /// Builds the stage from its TOML table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: GoalParams = cfg.parse()?;
-        for (key, v) in [("horizon_s", p.horizon_s), ("dt_s", p.dt_s), ("speed_mps", p.speed_mps)] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be > 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
-        for (key, v) in [("sigma_m", p.sigma_m), ("obstacle_margin_m", p.obstacle_margin_m)] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(
-                    cfg.invalid(key, format!("must be ≥ 0, got {}", socnav_core::config::show_value(v)))
-                );
-            }
-        }
+        cfg.require_positive(&[("horizon_s", p.horizon_s), ("dt_s", p.dt_s), ("speed_mps", p.speed_mps)])?;
+        cfg.require_non_negative(&[("sigma_m", p.sigma_m), ("obstacle_margin_m", p.obstacle_margin_m)])?;
         let points = (p.horizon_s / p.dt_s).round() as usize;
         if points == 0 || points > MAX_PLAN_POINTS {
             return Err(cfg.invalid(
