@@ -81,6 +81,14 @@ pub struct PedestrianFrame {
     pub sees_robot: bool,
 }
 
+#[cfg(test)]
+impl PedestrianFrame {
+    /// Someone standing at (x, y), 0.3 m in radius, who sees the robot (the tests' fixture).
+    pub(crate) fn standing(id: u32, x: f64, y: f64) -> Self {
+        PedestrianFrame { id, x, y, vx: 0.0, vy: 0.0, radius_m: 0.3, sees_robot: true }
+    }
+}
+
 fn yes() -> bool {
     true
 }

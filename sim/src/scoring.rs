@@ -108,18 +108,7 @@ mod tests {
             t_s: 0.0,
             robot: RobotFrame { x: robot_x, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 },
             cmd: [0.0; 3],
-            pedestrians: peds
-                .iter()
-                .map(|&(id, x, y)| PedestrianFrame {
-                    id,
-                    x,
-                    y,
-                    vx: 0.0,
-                    vy: 0.0,
-                    radius_m: 0.3,
-                    sees_robot: true,
-                })
-                .collect(),
+            pedestrians: peds.iter().map(|&(id, x, y)| PedestrianFrame::standing(id, x, y)).collect(),
             fault: None,
             stages: None,
         }

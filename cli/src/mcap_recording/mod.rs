@@ -24,9 +24,10 @@
 //! - `/socnav/header` (JSON) and `/socnav/frame` (CBOR, MCAP's well-known `cbor` encoding,
 //!   schemaless): the recording itself, losslessly, so that reading an MCAP back gives the very
 //!   recording that was written (a scan's ranges are read from `/scan`, which holds the same
-//!   numbers: see [`lossless`]). CBOR because the frame is for programs, not eyes, and printing
-//!   its ~1 000 full-precision `f64` a tick as text was a third of an MCAP's write time; files
-//!   whose frames are JSON (written before) read back as well.
+//!   numbers: see [`lossless`]). CBOR because the frame is for programs, not eyes: at 20 people
+//!   printing its ~1 000 full-precision `f64` a tick as text took 370 ms of a 10 000-frame
+//!   file's 2.4 s, CBOR 184 ms (`socnav bench --recording`); files whose frames are JSON
+//!   (written before) read back as well.
 //!
 //! Attachments: the pipeline and scenario files when known; metadata `socnav`: seed, scenario,
 //! pipeline, git commit. The Foxglove schemas are JSON Schemas of the fields written here,
@@ -244,15 +245,16 @@ fn write_mcap_parts(
     let mut person_poses: BTreeMap<u32, std::collections::VecDeque<(f64, Pose)>> = BTreeMap::new();
     let every_s = 1.0;
     let mut next_path_s = 0.0;
-    let (mut shown, mut shown_before, mut gone) = (Vec::new(), Vec::<u32>::new(), Vec::new());
+    let mut gone = Vec::new();
     for (k, f) in rec.frames.iter().enumerate() {
         put(&mut w, FRAME_TOPIC, f.t_s, &lossless::FrameRecord::of(f))?;
-        shown.clear();
-        shown.extend(f.pedestrians.iter().map(|p| p.id));
+        // Who was in the last frame and is not in this one.
         gone.clear();
-        gone.extend(shown_before.iter().filter(|id| !shown.contains(id)));
+        if let Some(before) = k.checked_sub(1).map(|j| &rec.frames[j]) {
+            let here = |id: u32| f.pedestrians.iter().any(|p| p.id == id);
+            gone.extend(before.pedestrians.iter().map(|p| p.id).filter(|id| !here(*id)));
+        }
         put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &gone))?;
-        std::mem::swap(&mut shown, &mut shown_before);
         if let Some(stages) = &f.stages {
             put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
             put(&mut w, "/plan", f.t_s, &foxglove::plan(f.t_s, &stages.plan))?;

@@ -13,6 +13,7 @@
 //! towards the lidar as bodies do (by a third of a person's radius; a flat one is a wall).
 
 use socnav_core::distance_field::DistanceField;
+use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
 
 use crate::params::LidarParams;
@@ -174,9 +175,8 @@ impl Segmenter {
             if people > 1 {
                 // People bulge towards the lidar, each a torso's depth; a flat cluster (an
                 // unmapped wall or board) is not a group.
-                let chord = last.point - first.point;
                 let bulge = (s..s + len)
-                    .map(|k| chord.cross(self.returns[idx(k)].point - first.point).abs() / width.max(1e-12))
+                    .map(|k| closest_point_on_segment(self.returns[idx(k)].point, first.point, last.point).0)
                     .fold(0.0, f64::max);
                 if bulge < p.person_radius_m / 3.0 {
                     people = 0;

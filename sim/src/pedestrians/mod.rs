@@ -173,7 +173,7 @@ impl Crowd {
             PedestrianModelKind::Sfm => {
                 let walking =
                     if p.velocity.norm() > 1e-6 { p.velocity } else { p.current_target() - p.position };
-                self.sfm.in_view(walking, robot - p.position)
+                self.sfm.in_view(walking.normalized_or_zero(), robot - p.position)
             }
         }
     }

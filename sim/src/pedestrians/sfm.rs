@@ -127,15 +127,15 @@ impl SfmParams {
     }
 
     /// Whether `to_other` (from a person to someone) lies within the field of view around
-    /// `heading` (a person with no heading sees all round).
+    /// `heading`, a unit vector (zero: no heading, which sees only what a field of view of
+    /// 180° or more takes in, as the force model weighs it).
     pub fn in_view(&self, heading: Vec2, to_other: Vec2) -> bool {
         let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
-        heading.norm() < 1e-9 || heading.dot(to_other) >= heading.norm() * to_other.norm() * cos_phi
+        heading.dot(to_other) >= to_other.norm() * cos_phi
     }
 
     fn view_weight(&self, heading: Vec2, force: Vec2) -> f64 {
-        let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
-        if heading.dot(-force) >= force.norm() * cos_phi {
+        if self.in_view(heading, -force) {
             1.0
         } else {
             self.outside_view_weight
