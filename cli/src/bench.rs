@@ -141,7 +141,9 @@ pub struct AbiRow {
 /// `libforecast_cv_library.so`), interleaving the two in rounds so machine noise hits both.
 pub fn abi_overhead(library: &Path, track_counts: &[usize], calls: usize) -> Result<Vec<AbiRow>, RunError> {
     use socnav_core::config::PipelineInfo;
-    use socnav_core::{Forecast, RobotState, StageConfig, StageKind, TrackedAgent, Tracks, Vec2};
+    use socnav_core::{
+        kind, Board, Forecast, Observation, Perceived, StageConfig, StageKind, TrackedAgent, Vec2,
+    };
     let info = PipelineInfo { name: "bench".into(), rate_hz: 10.0 };
     let registry = builtin_registry();
     let compiled_cfg =
@@ -151,13 +153,15 @@ pub fn abi_overhead(library: &Path, track_counts: &[usize], calls: usize) -> Res
         &format!("library = {:?}", library.display().to_string()),
         info,
     )?;
-    let mut compiled = registry.build_forecaster(&compiled_cfg)?;
-    let mut loaded = registry.build_forecaster(&library_cfg)?;
+    let mut compiled = registry.build::<kind::Forecaster>(&compiled_cfg)?;
+    let mut loaded = registry.build::<kind::Forecaster>(&library_cfg)?;
     let mut out = Box::<Forecast>::default();
-    let robot = RobotState::default();
+    let obs = Box::<Observation>::default();
+    let mut perceived = Box::<Perceived>::default();
     let mut rows = Vec::new();
     for &n in track_counts {
-        let mut tracks = Tracks::EMPTY;
+        let tracks = &mut perceived.tracks;
+        tracks.clear();
         for i in 0..n.min(socnav_core::MAX_AGENTS) {
             let a = i as f64;
             let agent = TrackedAgent {
@@ -169,17 +173,18 @@ pub fn abi_overhead(library: &Path, track_counts: &[usize], calls: usize) -> Res
             };
             tracks.push(agent).expect("within capacity");
         }
+        let board = Board::new(&obs).with_perceived(&perceived);
         let (mut t_compiled, mut t_library) = (0.0f64, 0.0f64);
         let rounds = 10;
         for _ in 0..rounds {
             let t = Instant::now();
             for _ in 0..calls / rounds {
-                let _ = compiled.forecast(&robot, &tracks, &mut out);
+                let _ = compiled.step(&board, &mut out);
             }
             t_compiled += t.elapsed().as_secs_f64();
             let t = Instant::now();
             for _ in 0..calls / rounds {
-                let _ = loaded.forecast(&robot, &tracks, &mut out);
+                let _ = loaded.step(&board, &mut out);
             }
             t_library += t.elapsed().as_secs_f64();
         }

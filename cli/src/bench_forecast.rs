@@ -11,7 +11,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 use socnav_core::config::PipelineInfo;
-use socnav_core::{Forecast, RobotState, StageConfig, StageKind, TrackedAgent, Tracks, Vec2};
+use socnav_core::{
+    kind, Board, Forecast, Observation, Perceived, StageConfig, StageKind, TrackedAgent, Tracks, Vec2,
+};
 
 use crate::bench::percentile;
 use crate::{builtin_registry, RunError};
@@ -57,24 +59,26 @@ pub fn run(model: &Path, track_counts: &[usize], ticks: usize) -> Result<Vec<For
     let build = |body: String| StageConfig::from_toml_str(StageKind::Forecaster, &body, info.clone());
     let cv_cfg = build("plugin = \"constant-velocity\"".into())?;
     let lstm_cfg = build(format!("plugin = \"lstm\"\nmodel = {:?}", model.display().to_string()))?;
-    let robot = RobotState::default();
+    let obs = Box::<Observation>::default();
+    let mut perceived = Box::<Perceived>::default();
     let mut out = Box::<Forecast>::default();
     let mut rows = Vec::new();
     for &n in track_counts {
-        let mut cv = registry.build_forecaster(&cv_cfg)?;
-        let mut lstm = registry.build_forecaster(&lstm_cfg)?;
+        let mut cv = registry.build::<kind::Forecaster>(&cv_cfg)?;
+        let mut lstm = registry.build::<kind::Forecaster>(&lstm_cfg)?;
         for tick in 0..30 {
-            let tracks = tracks_at(n, tick as f64 * 0.1);
-            lstm.forecast(&robot, &tracks, &mut out)?;
+            perceived.tracks = tracks_at(n, tick as f64 * 0.1);
+            lstm.step(&Board::new(&obs).with_perceived(&perceived), &mut out)?;
         }
         let (mut cv_us, mut lstm_us) = (Vec::with_capacity(ticks), Vec::with_capacity(ticks));
         for tick in 30..30 + ticks {
-            let tracks = tracks_at(n, tick as f64 * 0.1);
+            perceived.tracks = tracks_at(n, tick as f64 * 0.1);
+            let board = Board::new(&obs).with_perceived(&perceived);
             let t = Instant::now();
-            cv.forecast(&robot, &tracks, &mut out)?;
+            cv.step(&board, &mut out)?;
             cv_us.push(t.elapsed().as_secs_f64() * 1e6);
             let t = Instant::now();
-            lstm.forecast(&robot, &tracks, &mut out)?;
+            lstm.step(&board, &mut out)?;
             lstm_us.push(t.elapsed().as_secs_f64() * 1e6);
         }
         cv_us.sort_by(f64::total_cmp);

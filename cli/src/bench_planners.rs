@@ -13,7 +13,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use serde::Serialize;
-use socnav_core::{Executor, KinematicInput, Observation, PipelineConfig, VelocityCmd};
+use socnav_core::{kind, Board, Executor, Observation, PipelineConfig, StageOf, VelocityCmd};
 use socnav_sim::episode::steps_per_tick;
 use socnav_sim::{Scenario, World};
 
@@ -47,8 +47,8 @@ pub fn run(
     let teb_cfg = PipelineConfig::load(teb_pipeline)?;
     let base = Scenario::parse(Path::new("configs/scenarios/circle_crossing.toml"), DEFAULT_SCENARIO_TOML)?;
     let registry = builtin_registry();
-    let mut dwa = registry.build_kinematic(&cfg.kinematic)?;
-    let mut teb = registry.build_kinematic(&teb_cfg.kinematic)?;
+    let mut dwa = registry.build::<kind::Kinematic>(&cfg.kinematic)?;
+    let mut teb = registry.build::<kind::Kinematic>(&teb_cfg.kinematic)?;
     let mut rows = Vec::new();
     for &n in obstacle_counts {
         let scenario = circle_crossing_with(&base, n);
@@ -71,19 +71,14 @@ pub fn run(
                     world.observe(&mut obs);
                     cmd = exec.tick(&obs).cmd;
                     let slots = exec.slots();
-                    let input = KinematicInput {
-                        robot: &obs.robot,
-                        plan: &slots.plan,
-                        tracks: &slots.perceived.tracks,
-                        forecast: &slots.forecast,
-                        image: &slots.perceived.image,
-                        scan: &obs.scan,
-                    };
+                    let board = Board::new(&obs)
+                        .with_perceived(&slots.perceived)
+                        .with_forecast(&slots.forecast)
+                        .with_plan(&slots.plan);
                     let mut out = VelocityCmd::ZERO;
-                    let mut time = |planner: &mut Box<dyn socnav_core::KinematicPlanner>,
-                                    into: &mut Vec<f64>| {
+                    let mut time = |planner: &mut Box<dyn StageOf<kind::Kinematic>>, into: &mut Vec<f64>| {
                         let t = Instant::now();
-                        let _ = planner.command(&input, &mut out);
+                        let _ = planner.step(&board, &mut out);
                         into.push(t.elapsed().as_secs_f64() * 1e6);
                     };
                     if dwa_us.len() % 2 == 0 {

@@ -11,26 +11,24 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
 use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
+use crate::kind::{self, Board, Kind, StageOf};
 use crate::messages::{CheckMessage, Forecast, LocalPlan, Observation, Perceived, VelocityCmd};
 use crate::privileged::Simulation;
 use crate::registry::Registry;
-use crate::stage::{
-    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
-    StageKind,
-};
+use crate::stage::{StageError, StageKind};
 
 /// The four built stages of one pipeline.
 pub struct Pipeline {
     /// Name and rate.
     pub info: PipelineInfo,
     /// Perception stage.
-    pub perception: Box<dyn Perception>,
+    pub perception: Box<dyn StageOf<kind::Perception>>,
     /// Forecaster stage.
-    pub forecaster: Box<dyn Forecaster>,
+    pub forecaster: Box<dyn StageOf<kind::Forecaster>>,
     /// Social planner stage.
-    pub social: Box<dyn SocialPlanner>,
+    pub social: Box<dyn StageOf<kind::Social>>,
     /// Kinematic planner stage.
-    pub kinematic: Box<dyn KinematicPlanner>,
+    pub kinematic: Box<dyn StageOf<kind::Kinematic>>,
 }
 
 impl Pipeline {
@@ -38,23 +36,21 @@ impl Pipeline {
     pub fn build(cfg: &PipelineConfig, registry: &Registry) -> Result<Self, ConfigError> {
         Ok(Self {
             info: cfg.info(),
-            perception: registry.build_perception(&cfg.perception)?,
-            forecaster: registry.build_forecaster(&cfg.forecaster)?,
-            social: registry.build_social(&cfg.social)?,
-            kinematic: registry.build_kinematic(&cfg.kinematic)?,
+            perception: registry.build(&cfg.perception)?,
+            forecaster: registry.build(&cfg.forecaster)?,
+            social: registry.build(&cfg.social)?,
+            kinematic: registry.build(&cfg.kinematic)?,
         })
     }
-}
 
-impl Pipeline {
     /// Resets every stage for a new episode, containing panics: the first stage that
     /// panicked, if any (its state is then unknown).
     pub fn reset(&mut self) -> Option<StageFault> {
         let faults = [
-            contain(StageKind::Perception, || self.perception.reset()),
-            contain(StageKind::Forecaster, || self.forecaster.reset()),
-            contain(StageKind::Social, || self.social.reset()),
-            contain(StageKind::Kinematic, || self.kinematic.reset()),
+            reset_stage(&mut *self.perception),
+            reset_stage(&mut *self.forecaster),
+            reset_stage(&mut *self.social),
+            reset_stage(&mut *self.kinematic),
         ];
         faults.into_iter().flatten().next()
     }
@@ -242,78 +238,32 @@ impl Executor {
     ) -> Result<(), StageFault> {
         let Self { pipeline, slots, timings, .. } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
-        run_perception(&mut *pipeline.perception, &mut timings[0], obs, perceived)?;
-        run_forecaster(&mut *pipeline.forecaster, &mut timings[1], &obs.robot, &perceived.tracks, forecast)?;
-        let social_in = SocialInput::new(&obs.robot, &perceived.tracks, forecast, &perceived.image)
-            .with_simulation(simulation);
-        run_social(&mut *pipeline.social, &mut timings[2], &social_in, plan)?;
-        let kin_in = KinematicInput {
-            robot: &obs.robot,
-            plan,
-            tracks: &perceived.tracks,
-            forecast,
-            image: &perceived.image,
-            scan: &obs.scan,
-        };
-        run_kinematic(&mut *pipeline.kinematic, &mut timings[3], &kin_in, cmd)
+        let board = Board::new(obs);
+        run_stage(&mut *pipeline.perception, &mut timings[0], &board, perceived)?;
+        let board = board.with_perceived(perceived);
+        run_stage(&mut *pipeline.forecaster, &mut timings[1], &board, forecast)?;
+        let board = board.with_forecast(forecast);
+        run_stage(&mut *pipeline.social, &mut timings[2], &board.with_simulation(simulation), plan)?;
+        run_stage(&mut *pipeline.kinematic, &mut timings[3], &board.with_plan(plan), cmd)
     }
 }
 
-/// Runs a perception stage as the executor does: refuses an invalid observation, clears the
-/// output, times the call, contains panics and checks the output. Multi-process stage nodes
-/// use these runners so that a stage behaves the same in or out of process.
-pub fn run_perception(
-    stage: &mut dyn Perception,
+/// Runs one stage as the executor does: refuses a board its kind must not run on (an invalid
+/// observation), clears the output, times the call, contains panics and checks the output.
+/// Multi-process stage nodes and the gym use this runner, so that a stage behaves the same in
+/// or out of process.
+pub fn run_stage<K: Kind>(
+    stage: &mut dyn StageOf<K>,
     timing: &mut StageTiming,
-    obs: &Observation,
-    out: &mut Perceived,
+    board: &Board<'_>,
+    out: &mut K::Output,
 ) -> Result<(), StageFault> {
-    if let Some(fault) = obs.first_fault() {
-        return Err(StageFault {
-            stage: StageKind::Perception,
-            kind: FaultKind::InvalidInput(fault.to_string()),
-        });
+    if let Some(fault) = K::refuse(board) {
+        return Err(StageFault { stage: K::KIND, kind: FaultKind::InvalidInput(fault.to_string()) });
     }
-    out.tracks.clear();
-    timed(timing, StageKind::Perception, || stage.perceive(obs, out))?;
-    check(StageKind::Perception, out)
-}
-
-/// Runs a forecaster as the executor does (see [`run_perception`]).
-pub fn run_forecaster(
-    stage: &mut dyn Forecaster,
-    timing: &mut StageTiming,
-    robot: &crate::RobotState,
-    tracks: &crate::Tracks,
-    out: &mut Forecast,
-) -> Result<(), StageFault> {
-    out.clear();
-    timed(timing, StageKind::Forecaster, || stage.forecast(robot, tracks, out))?;
-    check(StageKind::Forecaster, out)
-}
-
-/// Runs a social planner as the executor does (see [`run_perception`]).
-pub fn run_social(
-    stage: &mut dyn SocialPlanner,
-    timing: &mut StageTiming,
-    input: &SocialInput<'_>,
-    out: &mut LocalPlan,
-) -> Result<(), StageFault> {
-    out.clear();
-    timed(timing, StageKind::Social, || stage.plan(input, out))?;
-    check(StageKind::Social, out)
-}
-
-/// Runs a kinematic planner as the executor does (see [`run_perception`]).
-pub fn run_kinematic(
-    stage: &mut dyn KinematicPlanner,
-    timing: &mut StageTiming,
-    input: &KinematicInput<'_>,
-    out: &mut VelocityCmd,
-) -> Result<(), StageFault> {
-    *out = VelocityCmd::ZERO;
-    timed(timing, StageKind::Kinematic, || stage.command(input, out))?;
-    check(StageKind::Kinematic, out)
+    K::clear(out);
+    timed(timing, K::KIND, || stage.step(board, out))?;
+    check(K::KIND, out)
 }
 
 /// What drives the robot: the in-process [`Executor`], or a client of stages running in other
@@ -390,9 +340,9 @@ fn timed(
 }
 
 /// Runs a stage's `reset`, turning a panic into a fault that names the reset.
-fn contain(stage: StageKind, f: impl FnOnce()) -> Option<StageFault> {
-    catch_unwind(AssertUnwindSafe(f)).err().map(|payload| StageFault {
-        stage,
+pub fn reset_stage<K: Kind>(stage: &mut dyn StageOf<K>) -> Option<StageFault> {
+    catch_unwind(AssertUnwindSafe(|| stage.reset())).err().map(|payload| StageFault {
+        stage: K::KIND,
         kind: FaultKind::Panic(format!("in reset: {}", panic_message(&payload))),
     })
 }
@@ -416,6 +366,9 @@ pub fn panic_message(payload: &Box<dyn std::any::Any + Send>) -> String {
 mod tests {
     use super::*;
     use crate::messages::{ForecastPoint, Tracks};
+    use crate::stage::{
+        Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner,
+    };
     use crate::{Pose2, RobotState, Vec2};
 
     struct Copy;

@@ -5,6 +5,8 @@
 //! - [`messages`]: the plain-data, fixed-capacity messages that flow between stages. They are
 //!   `#[repr(C)]` and `Copy` so the same bytes can cross a thread, a process or a C ABI.
 //! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
+//! - [`kind`]: the stage kinds described once ([`kind::Kind`], [`kind::StageOf`], the tick's
+//!   [`kind::Board`]), so the executor, registry, ABI and transport have one generic path.
 //! - [`privileged`]: what only a simulation can give a stage (the true world, rolled forward).
 //! - [`registry`]: named plugin factories.
 //! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
@@ -19,6 +21,7 @@ pub mod distance_field;
 pub mod executor;
 pub mod geometry;
 pub mod kalman;
+pub mod kind;
 pub mod messages;
 pub mod panic_log;
 pub mod privileged;
@@ -28,6 +31,7 @@ pub mod stage;
 pub use config::{ConfigError, PipelineConfig, StageConfig};
 pub use executor::{Executor, FaultKind, StageFault, TickReport};
 pub use geometry::{normalize_angle, Pose2, Vec2};
+pub use kind::{Board, StageOf};
 pub use messages::*;
 pub use privileged::{Simulation, SimulationFork};
 pub use registry::{LibraryLoader, PluginInfo, Registry};

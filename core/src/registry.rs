@@ -4,13 +4,16 @@
 //! wants. A factory receives the stage's [`StageConfig`] and returns the ready stage or a
 //! [`ConfigError`] that names file, line and key.
 
+use std::any::Any;
 use std::collections::BTreeMap;
 
+use crate::abi::{AbiStage, LibraryStage};
 use crate::config::{ConfigError, StageConfig};
-use crate::stage::{Forecaster, KinematicPlanner, Perception, SocialPlanner, StageKind};
+use crate::kind::{Kind, StageOf};
+use crate::stage::StageKind;
 
-/// Builds a stage from its configuration.
-pub type Factory<T> = Box<dyn Fn(&StageConfig) -> Result<Box<T>, ConfigError> + Send + Sync>;
+/// Builds a stage of kind `K` from its configuration.
+pub type Factory<K> = Box<dyn Fn(&StageConfig) -> Result<Box<dyn StageOf<K>>, ConfigError> + Send + Sync>;
 
 /// What `socnav plugins` shows about a plugin.
 #[derive(Clone, Debug)]
@@ -43,63 +46,27 @@ impl PluginInfo {
     }
 }
 
-struct Entry<T: ?Sized> {
+/// A factory as stored: a [`Factory`] of the entry's own kind, behind `Any` so that one table
+/// holds all four kinds.
+struct Entry {
     info: PluginInfo,
-    factory: Factory<T>,
+    factory: Box<dyn Any + Send + Sync>,
 }
 
 /// Builds stages from shared libraries (`library = "…"` in a stage table). The host crate
 /// `socnav-plugin-host` implements it; `core` itself never opens a library.
 pub trait LibraryLoader: Send + Sync {
-    /// A perception stage from the library `cfg.library()`.
-    fn perception(&self, cfg: &StageConfig) -> Result<Box<dyn Perception>, ConfigError>;
-    /// A forecaster from the library.
-    fn forecaster(&self, cfg: &StageConfig) -> Result<Box<dyn Forecaster>, ConfigError>;
-    /// A social planner from the library.
-    fn social(&self, cfg: &StageConfig) -> Result<Box<dyn SocialPlanner>, ConfigError>;
-    /// A kinematic planner from the library.
-    fn kinematic(&self, cfg: &StageConfig) -> Result<Box<dyn KinematicPlanner>, ConfigError>;
+    /// Loads the library `cfg.library()`, checks that it implements `kind`, and creates its
+    /// stage with the table's parameters.
+    fn load(&self, cfg: &StageConfig, kind: StageKind) -> Result<Box<dyn AbiStage>, ConfigError>;
 }
 
 /// Named plugin factories for the four stage kinds, and optionally a loader for plugin
 /// libraries.
 #[derive(Default)]
 pub struct Registry {
-    perception: BTreeMap<String, Entry<dyn Perception>>,
-    forecaster: BTreeMap<String, Entry<dyn Forecaster>>,
-    social: BTreeMap<String, Entry<dyn SocialPlanner>>,
-    kinematic: BTreeMap<String, Entry<dyn KinematicPlanner>>,
+    entries: BTreeMap<(StageKind, String), Entry>,
     loader: Option<Box<dyn LibraryLoader>>,
-}
-
-macro_rules! stage_accessors {
-    ($add:ident, $build:ident, $field:ident, $trait:ident, $kind:expr, $load:ident) => {
-        /// Registers a factory under `info.name`, replacing any earlier one of that name.
-        pub fn $add(
-            &mut self,
-            info: PluginInfo,
-            factory: impl Fn(&StageConfig) -> Result<Box<dyn $trait>, ConfigError> + Send + Sync + 'static,
-        ) {
-            self.$field.insert(info.name.clone(), Entry { info, factory: Box::new(factory) });
-        }
-
-        /// Builds the plugin the stage config names, or explains which names exist.
-        pub fn $build(&self, cfg: &StageConfig) -> Result<Box<dyn $trait>, ConfigError> {
-            if cfg.library().is_some() {
-                return match &self.loader {
-                    Some(l) => l.$load(cfg),
-                    None => {
-                        Err(cfg
-                            .library_error("this program cannot load plugin libraries (no loader installed)"))
-                    }
-                };
-            }
-            match self.$field.get(cfg.plugin()) {
-                Some(e) => (e.factory)(cfg),
-                None => Err(cfg.unknown_plugin(self.names($kind))),
-            }
-        }
-    };
 }
 
 impl Registry {
@@ -108,31 +75,48 @@ impl Registry {
         Self::default()
     }
 
-    stage_accessors!(
-        add_perception,
-        build_perception,
-        perception,
-        Perception,
-        StageKind::Perception,
-        perception
-    );
-    stage_accessors!(
-        add_forecaster,
-        build_forecaster,
-        forecaster,
-        Forecaster,
-        StageKind::Forecaster,
-        forecaster
-    );
-    stage_accessors!(add_social, build_social, social, SocialPlanner, StageKind::Social, social);
-    stage_accessors!(
-        add_kinematic,
-        build_kinematic,
-        kinematic,
-        KinematicPlanner,
-        StageKind::Kinematic,
-        kinematic
-    );
+    /// Registers a factory of kind `K` under `info.name`, replacing any earlier one of that
+    /// kind and name. The factory returns the stage as its kind's trait object:
+    ///
+    /// ```
+    /// # use socnav_core::{kind, Forecaster, Forecast, PluginInfo, Registry, RobotState, StageError, Tracks};
+    /// struct Still;
+    /// impl Forecaster for Still {
+    ///     fn forecast(&mut self, _: &RobotState, _: &Tracks, _: &mut Forecast) -> Result<(), StageError> {
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut r = Registry::new();
+    /// r.add::<kind::Forecaster>(PluginInfo::new::<()>("still", "never moves"), |_cfg| Ok(Box::new(Still)));
+    /// assert_eq!(r.names(socnav_core::StageKind::Forecaster), ["still"]);
+    /// ```
+    pub fn add<K: Kind>(
+        &mut self,
+        info: PluginInfo,
+        factory: impl Fn(&StageConfig) -> Result<Box<dyn StageOf<K>>, ConfigError> + Send + Sync + 'static,
+    ) {
+        let factory: Factory<K> = Box::new(factory);
+        self.entries.insert((K::KIND, info.name.clone()), Entry { info, factory: Box::new(factory) });
+    }
+
+    /// Builds the stage of kind `K` that `cfg` names — a registered plugin, or a plugin library
+    /// through the loader — or explains which names exist.
+    pub fn build<K: Kind>(&self, cfg: &StageConfig) -> Result<Box<dyn StageOf<K>>, ConfigError> {
+        if cfg.library().is_some() {
+            let loader = self.loader.as_ref().ok_or_else(|| {
+                cfg.library_error("this program cannot load plugin libraries (no loader installed)")
+            })?;
+            let stage = LibraryStage::<K>::new(loader.load(cfg, K::KIND)?)
+                .map_err(|declared| cfg.library_error(format!("the loader returned a {declared} stage")))?;
+            return Ok(Box::new(stage));
+        }
+        let factory = self
+            .entries
+            .get(&(K::KIND, cfg.plugin().to_owned()))
+            .and_then(|e| e.factory.downcast_ref::<Factory<K>>())
+            .ok_or_else(|| cfg.unknown_plugin(self.names(K::KIND)))?;
+        factory(cfg)
+    }
 
     /// Installs the loader used for `library = "…"` stages.
     pub fn set_library_loader(&mut self, loader: Box<dyn LibraryLoader>) {
@@ -150,17 +134,18 @@ impl Registry {
         let reads = |cfg: &StageConfig, entries: &dyn Fn(&str) -> Option<bool>| {
             cfg.library().is_some() || entries(cfg.plugin()).unwrap_or(true)
         };
-        reads(&pipeline.perception, &|n| self.perception.get(n).map(|e| e.info.reads_scan))
-            || reads(&pipeline.kinematic, &|n| self.kinematic.get(n).map(|e| e.info.reads_scan))
+        let info = |kind: StageKind| move |n: &str| self.info(kind, n).map(|i| i.reads_scan);
+        reads(&pipeline.perception, &info(StageKind::Perception))
+            || reads(&pipeline.kinematic, &info(StageKind::Kinematic))
+    }
+
+    /// The registered plugin `name` of `kind`.
+    pub fn info(&self, kind: StageKind, name: &str) -> Option<&PluginInfo> {
+        self.entries.get(&(kind, name.to_owned())).map(|e| &e.info)
     }
 
     /// Registered plugins of a stage kind, sorted by name.
     pub fn infos(&self, kind: StageKind) -> Vec<&PluginInfo> {
-        match kind {
-            StageKind::Perception => self.perception.values().map(|e| &e.info).collect(),
-            StageKind::Forecaster => self.forecaster.values().map(|e| &e.info).collect(),
-            StageKind::Social => self.social.values().map(|e| &e.info).collect(),
-            StageKind::Kinematic => self.kinematic.values().map(|e| &e.info).collect(),
-        }
+        self.entries.iter().filter(|((k, _), _)| *k == kind).map(|(_, e)| &e.info).collect()
     }
 }

@@ -9,7 +9,13 @@
 //!   A stage allocates nothing per tick.
 //! - An error, a panic, or a NaN/inf in the output makes the executor stop the robot for that
 //!   tick and report the fault; the next tick calls the stage again.
+//!
+//! Each kind is described once, here: its trait, its input struct and how that input is
+//! gathered from the tick's [`Board`] (the `impl StageOf<kind::…>` under each trait). The
+//! executor, registry, plugin ABI and transport run every kind through that one description
+//! ([`crate::kind`]).
 
+use crate::kind::{self, Board, StageOf};
 use crate::messages::{
     Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks, VelocityCmd,
 };
@@ -77,6 +83,15 @@ pub trait Perception: Send {
     fn perceive(&mut self, obs: &Observation, out: &mut Perceived) -> Result<(), StageError>;
 }
 
+impl<T: Perception + ?Sized> StageOf<kind::Perception> for T {
+    fn reset(&mut self) {
+        Perception::reset(self)
+    }
+    fn step(&mut self, board: &Board<'_>, out: &mut Perceived) -> Result<(), StageError> {
+        self.perceive(board.observation, out)
+    }
+}
+
 /// Predicts where each tracked pedestrian will be over the horizon.
 pub trait Forecaster: Send {
     /// Called at the start of each episode.
@@ -84,6 +99,15 @@ pub trait Forecaster: Send {
     /// Writes one [`AgentForecast`](crate::AgentForecast) per track into `out`.
     fn forecast(&mut self, robot: &RobotState, tracks: &Tracks, out: &mut Forecast)
         -> Result<(), StageError>;
+}
+
+impl<T: Forecaster + ?Sized> StageOf<kind::Forecaster> for T {
+    fn reset(&mut self) {
+        Forecaster::reset(self)
+    }
+    fn step(&mut self, board: &Board<'_>, out: &mut Forecast) -> Result<(), StageError> {
+        self.forecast(&board.observation.robot, &board.perceived().tracks, out)
+    }
 }
 
 /// What the social planner sees each tick.
@@ -118,6 +142,18 @@ impl<'a> SocialInput<'a> {
     pub fn with_simulation(self, simulation: Option<&'a dyn Simulation>) -> Self {
         Self { simulation, ..self }
     }
+
+    /// What the social planner reads off the tick's board.
+    pub fn gather(board: &Board<'a>) -> Self {
+        let perceived = board.perceived();
+        Self {
+            robot: &board.observation.robot,
+            tracks: &perceived.tracks,
+            forecast: board.forecast(),
+            image: &perceived.image,
+            simulation: board.simulation,
+        }
+    }
 }
 
 impl std::fmt::Debug for SocialInput<'_> {
@@ -139,6 +175,15 @@ pub trait SocialPlanner: Send {
     fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError>;
 }
 
+impl<T: SocialPlanner + ?Sized> StageOf<kind::Social> for T {
+    fn reset(&mut self) {
+        SocialPlanner::reset(self)
+    }
+    fn step(&mut self, board: &Board<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        self.plan(&SocialInput::gather(board), out)
+    }
+}
+
 /// What the kinematic planner sees each tick.
 #[derive(Clone, Copy, Debug)]
 pub struct KinematicInput<'a> {
@@ -156,10 +201,34 @@ pub struct KinematicInput<'a> {
     pub scan: &'a LaserScan,
 }
 
+impl<'a> KinematicInput<'a> {
+    /// What the kinematic planner reads off the tick's board.
+    pub fn gather(board: &Board<'a>) -> Self {
+        let perceived = board.perceived();
+        Self {
+            robot: &board.observation.robot,
+            plan: board.plan(),
+            tracks: &perceived.tracks,
+            forecast: board.forecast(),
+            image: &perceived.image,
+            scan: &board.observation.scan,
+        }
+    }
+}
+
 /// Tracks the local plan within the robot's dynamics and outputs a velocity command.
 pub trait KinematicPlanner: Send {
     /// Called at the start of each episode.
     fn reset(&mut self) {}
     /// Writes this tick's velocity command into `out`.
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError>;
+}
+
+impl<T: KinematicPlanner + ?Sized> StageOf<kind::Kinematic> for T {
+    fn reset(&mut self) {
+        KinematicPlanner::reset(self)
+    }
+    fn step(&mut self, board: &Board<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
+        self.command(&KinematicInput::gather(board), out)
+    }
 }

@@ -19,8 +19,9 @@ use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 use socnav_core::executor::Pipeline;
+use socnav_core::kind::{self, Board, StageOf};
 use socnav_core::{
-    ConfigError, Executor, LocalPlan, PipelineConfig, Registry, SocialInput, SocialPlanner, StageError, Vec2,
+    ConfigError, Executor, LocalPlan, PipelineConfig, Registry, SocialInput, StageError, Vec2,
 };
 use socnav_sim::episode::{run_episode, EpisodeOptions};
 use socnav_sim::Scenario;
@@ -49,8 +50,8 @@ struct TickSample {
 /// The driving social stage, with the CNP's view of each tick written down — and, for DAgger,
 /// the expert's plan for the same input as the label.
 struct Recorder {
-    inner: Box<dyn SocialPlanner>,
-    labeller: Option<(Box<dyn SocialPlanner>, Box<LocalPlan>)>,
+    inner: Box<dyn StageOf<kind::Social>>,
+    labeller: Option<(Box<dyn StageOf<kind::Social>>, Box<LocalPlan>)>,
     view: CnpView,
     stride: usize,
     min_goal_m: f64,
@@ -58,7 +59,8 @@ struct Recorder {
     samples: Arc<Mutex<Vec<TickSample>>>,
 }
 
-impl SocialPlanner for Recorder {
+/// A wrapper around another social stage, so it takes the board as the executor hands it on.
+impl StageOf<kind::Social> for Recorder {
     fn reset(&mut self) {
         self.inner.reset();
         if let Some((l, _)) = &mut self.labeller {
@@ -67,8 +69,9 @@ impl SocialPlanner for Recorder {
         self.tick = 0;
     }
 
-    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
-        self.inner.plan(input, out)?;
+    fn step(&mut self, board: &Board<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        self.inner.step(board, out)?;
+        let input = &SocialInput::gather(board);
         let tick = self.tick;
         self.tick += 1;
         let robot = input.robot;
@@ -76,7 +79,7 @@ impl SocialPlanner for Recorder {
         // The labeller plans every tick (its plans are consistent with its previous ones).
         let label = match &mut self.labeller {
             Some((expert, plan)) => {
-                expert.plan(input, plan)?;
+                expert.step(board, plan)?;
                 Some(label_path(plan, robot.pose.position, &frame))
             }
             None => None,

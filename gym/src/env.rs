@@ -14,10 +14,8 @@
 //!
 //! A stage fault stops the robot for that step and is recorded, as in `socnav run`.
 
-use socnav_core::executor::{
-    run_forecaster, run_kinematic, run_perception, run_social, Pipeline, Slots, StageTiming,
-};
-use socnav_core::{KinematicInput, Observation, PipelineConfig, SocialInput, StageFault, VelocityCmd};
+use socnav_core::executor::{run_stage, Pipeline, Slots, StageTiming};
+use socnav_core::{Board, Observation, PipelineConfig, StageFault, VelocityCmd};
 use socnav_sim::metrics::SocialMetrics;
 use socnav_sim::world::Sensors;
 use socnav_sim::{EpisodeStepper, Recording, Scenario};
@@ -172,15 +170,9 @@ impl GymEnv {
             (AgentRole::Social, Some(p)) if fault.is_none() => {
                 let Slots { perceived, forecast, plan, cmd } = &mut *self.slots;
                 subgoal_plan(&self.obs.robot, action, plan);
-                let input = KinematicInput {
-                    robot: &self.obs.robot,
-                    plan,
-                    tracks: &perceived.tracks,
-                    forecast,
-                    image: &perceived.image,
-                    scan: &self.obs.scan,
-                };
-                match run_kinematic(&mut *p.kinematic, &mut self.timings[3], &input, cmd) {
+                let board =
+                    Board::new(&self.obs).with_perceived(perceived).with_forecast(forecast).with_plan(plan);
+                match run_stage(&mut *p.kinematic, &mut self.timings[3], &board, cmd) {
                     Ok(()) => *cmd,
                     Err(f) => {
                         fault = Some(f);
@@ -296,12 +288,13 @@ fn front_stages(
     slots: &mut Slots,
 ) -> Result<(), StageFault> {
     let Slots { perceived, forecast, plan, .. } = slots;
-    run_perception(&mut *p.perception, &mut timings[0], obs, perceived)?;
-    run_forecaster(&mut *p.forecaster, &mut timings[1], &obs.robot, &perceived.tracks, forecast)?;
+    let board = Board::new(obs);
+    run_stage(&mut *p.perception, &mut timings[0], &board, perceived)?;
+    let board = board.with_perceived(perceived);
+    run_stage(&mut *p.forecaster, &mut timings[1], &board, forecast)?;
     if agent == AgentRole::Kinematic {
-        let input = SocialInput::new(&obs.robot, &perceived.tracks, forecast, &perceived.image)
-            .with_simulation(Some(stepper.world()));
-        run_social(&mut *p.social, &mut timings[2], &input, plan)?;
+        let board = board.with_forecast(forecast).with_simulation(Some(stepper.world()));
+        run_stage(&mut *p.social, &mut timings[2], &board, plan)?;
     }
     Ok(())
 }

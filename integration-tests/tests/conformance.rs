@@ -7,9 +7,8 @@ mod common;
 use common::{config, example_library, third_party_library};
 use socnav_core::config::PipelineInfo;
 use socnav_core::{
-    Forecast, Forecaster, KinematicInput, KinematicPlanner, LaserScan, LocalPlan, Observation,
-    OccupancyImage, Perceived, Perception, Registry, RobotState, SocialInput, SocialPlanner, StageConfig,
-    StageKind, Tracks, VelocityCmd,
+    kind, Board, Forecast, LaserScan, LocalPlan, Observation, Perceived, Registry, StageConfig, StageKind,
+    StageOf, VelocityCmd,
 };
 
 fn registry() -> Registry {
@@ -50,35 +49,38 @@ fn observations(n: usize) -> Vec<Box<Observation>> {
 }
 
 fn perceived(obs: &[Box<Observation>]) -> Vec<Box<Perceived>> {
-    let mut p = registry().build_perception(&cfg(StageKind::Perception, "plugin = \"groundtruth\"")).unwrap();
+    let mut p = registry()
+        .build::<kind::Perception>(&cfg(StageKind::Perception, "plugin = \"groundtruth\""))
+        .unwrap();
     obs.iter()
         .map(|o| {
             let mut out = Box::<Perceived>::default();
-            p.perceive(o, &mut out).unwrap();
+            p.step(&Board::new(o), &mut out).unwrap();
             out
         })
         .collect()
 }
 
 fn forecasts(obs: &[Box<Observation>], per: &[Box<Perceived>]) -> Vec<Box<Forecast>> {
-    let mut f =
-        registry().build_forecaster(&cfg(StageKind::Forecaster, "plugin = \"constant-velocity\"")).unwrap();
+    let mut f = registry()
+        .build::<kind::Forecaster>(&cfg(StageKind::Forecaster, "plugin = \"constant-velocity\""))
+        .unwrap();
     obs.iter()
         .zip(per)
         .map(|(o, p)| {
             let mut out = Box::<Forecast>::default();
-            f.forecast(&o.robot, &p.tracks, &mut out).unwrap();
+            f.step(&Board::new(o).with_perceived(p), &mut out).unwrap();
             out
         })
         .collect()
 }
 
-fn run_perception(p: &mut dyn Perception, obs: &[Box<Observation>]) -> Vec<Vec<u8>> {
+fn run_perception(p: &mut dyn StageOf<kind::Perception>, obs: &[Box<Observation>]) -> Vec<Vec<u8>> {
     p.reset();
     obs.iter()
         .map(|o| {
             let mut out = Box::<Perceived>::default();
-            p.perceive(o, &mut out).unwrap();
+            p.step(&Board::new(o), &mut out).unwrap();
             assert!(out.tracks.count as usize <= socnav_core::MAX_AGENTS);
             assert!(out.tracks.as_slice().iter().all(|a| a.position.is_finite() && a.velocity.is_finite()));
             assert!(out.image.width as usize <= socnav_core::MAX_IMAGE_SIDE);
@@ -89,12 +91,16 @@ fn run_perception(p: &mut dyn Perception, obs: &[Box<Observation>]) -> Vec<Vec<u
         .collect()
 }
 
-fn run_forecaster(f: &mut dyn Forecaster, obs: &[Box<Observation>], per: &[Box<Perceived>]) -> Vec<String> {
+fn run_forecaster(
+    f: &mut dyn StageOf<kind::Forecaster>,
+    obs: &[Box<Observation>],
+    per: &[Box<Perceived>],
+) -> Vec<String> {
     f.reset();
     let mut outputs = Vec::new();
     for (o, p) in obs.iter().zip(per) {
         let mut out = Box::<Forecast>::default();
-        f.forecast(&o.robot, &p.tracks, &mut out).unwrap();
+        f.step(&Board::new(o).with_perceived(p), &mut out).unwrap();
         assert_eq!(out.count, p.tracks.count, "one forecast per track");
         assert!(out.dt_s > 0.0);
         for (a, t) in out.as_slice().iter().zip(p.tracks.as_slice()) {
@@ -108,13 +114,13 @@ fn run_forecaster(f: &mut dyn Forecaster, obs: &[Box<Observation>], per: &[Box<P
         outputs.push(format!("{:?}", out.as_slice()));
     }
     let mut empty = Box::<Forecast>::default();
-    f.forecast(&obs[0].robot, &Tracks::EMPTY, &mut empty).unwrap();
+    f.step(&Board::new(&obs[0]).with_perceived(&Perceived::default()), &mut empty).unwrap();
     assert_eq!(empty.count, 0, "no tracks, no forecasts");
     outputs
 }
 
 fn run_social(
-    s: &mut dyn SocialPlanner,
+    s: &mut dyn StageOf<kind::Social>,
     obs: &[Box<Observation>],
     per: &[Box<Perceived>],
     fc: &[Box<Forecast>],
@@ -123,7 +129,7 @@ fn run_social(
     let mut outputs = Vec::new();
     for ((o, p), f) in obs.iter().zip(per).zip(fc) {
         let mut out = Box::<LocalPlan>::default();
-        s.plan(&SocialInput::new(&o.robot, &p.tracks, f, &p.image), &mut out).unwrap();
+        s.step(&Board::new(o).with_perceived(p).with_forecast(f), &mut out).unwrap();
         assert!(out.count >= 1);
         let pts = out.as_slice();
         assert!(pts.windows(2).all(|w| w[1].t_s > w[0].t_s), "waypoints are timed in order");
@@ -131,49 +137,38 @@ fn run_social(
         outputs.push(format!("{pts:?}"));
     }
     // At the goal: a plan without NaN.
-    let at_goal = RobotState { goal: obs[0].robot.pose.position, ..obs[0].robot };
+    let mut at_goal = obs[0].clone();
+    at_goal.robot.goal = at_goal.robot.pose.position;
     let mut out = Box::<LocalPlan>::default();
-    s.plan(&SocialInput::new(&at_goal, &per[0].tracks, &fc[0], &per[0].image), &mut out).unwrap();
+    s.step(&Board::new(&at_goal).with_perceived(&per[0]).with_forecast(&fc[0]), &mut out).unwrap();
     assert!(out.as_slice().iter().all(|q| q.position.is_finite()));
     outputs
 }
 
 fn run_kinematic(
-    k: &mut dyn KinematicPlanner,
+    k: &mut dyn StageOf<kind::Kinematic>,
     obs: &[Box<Observation>],
     per: &[Box<Perceived>],
     fc: &[Box<Forecast>],
 ) -> Vec<String> {
     k.reset();
-    let mut social = registry().build_social(&cfg(StageKind::Social, "plugin = \"goal\"")).unwrap();
+    let mut social = registry().build::<kind::Social>(&cfg(StageKind::Social, "plugin = \"goal\"")).unwrap();
     let mut outputs = Vec::new();
     for ((o, p), f) in obs.iter().zip(per).zip(fc) {
         let mut plan = Box::<LocalPlan>::default();
-        social.plan(&SocialInput::new(&o.robot, &p.tracks, f, &p.image), &mut plan).unwrap();
+        let board = Board::new(o).with_perceived(p).with_forecast(f);
+        social.step(&board, &mut plan).unwrap();
         let mut out = VelocityCmd::ZERO;
-        let input = KinematicInput {
-            robot: &o.robot,
-            plan: &plan,
-            tracks: &p.tracks,
-            forecast: f,
-            image: &p.image,
-            scan: &o.scan,
-        };
-        k.command(&input, &mut out).unwrap();
+        k.step(&board.with_plan(&plan), &mut out).unwrap();
         assert!(out.vx_mps.is_finite() && out.vy_mps.is_finite() && out.omega_rad_s.is_finite());
         outputs.push(format!("{out:?}"));
     }
     // Degenerate inputs: empty plan, empty image, empty scan.
+    // (A board with no upstream outputs reads them as empty messages.)
     let mut out = VelocityCmd::ZERO;
-    let input = KinematicInput {
-        robot: &obs[0].robot,
-        plan: &LocalPlan::EMPTY,
-        tracks: &Tracks::EMPTY,
-        forecast: &Forecast::EMPTY,
-        image: &OccupancyImage::EMPTY,
-        scan: &LaserScan::EMPTY,
-    };
-    k.command(&input, &mut out).unwrap();
+    let mut bare = obs[0].clone();
+    bare.scan = LaserScan::EMPTY;
+    k.step(&Board::new(&bare), &mut out).unwrap();
     assert!(out.vx_mps.is_finite() && out.omega_rad_s.is_finite());
     outputs
 }
@@ -183,18 +178,20 @@ fn perception_plugins_conform() {
     let obs = observations(6);
     let r = registry();
     let compiled = run_perception(
-        &mut *r.build_perception(&cfg(StageKind::Perception, "plugin = \"groundtruth\"")).unwrap(),
+        &mut *r.build::<kind::Perception>(&cfg(StageKind::Perception, "plugin = \"groundtruth\"")).unwrap(),
         &obs,
     );
     let lib = library(&example_library("perception_groundtruth_library"));
-    let loaded = run_perception(&mut *r.build_perception(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
+    let loaded =
+        run_perception(&mut *r.build::<kind::Perception>(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
     assert!(compiled == loaded, "groundtruth: compiled-in and library outputs differ");
     let compiled = run_perception(
-        &mut *r.build_perception(&cfg(StageKind::Perception, "plugin = \"lidar\"")).unwrap(),
+        &mut *r.build::<kind::Perception>(&cfg(StageKind::Perception, "plugin = \"lidar\"")).unwrap(),
         &obs,
     );
     let lib = library(&example_library("perception_lidar_library"));
-    let loaded = run_perception(&mut *r.build_perception(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
+    let loaded =
+        run_perception(&mut *r.build::<kind::Perception>(&cfg(StageKind::Perception, &lib)).unwrap(), &obs);
     assert!(compiled == loaded, "lidar: compiled-in and library outputs differ");
 }
 
@@ -217,18 +214,24 @@ fn forecaster_plugins_conform() {
     let per = perceived(&obs);
     let r = registry();
     for name in r.names(StageKind::Forecaster) {
-        let mut f = r.build_forecaster(&cfg(StageKind::Forecaster, &forecaster_table(&name))).unwrap();
+        let mut f =
+            r.build::<kind::Forecaster>(&cfg(StageKind::Forecaster, &forecaster_table(&name))).unwrap();
         let first = run_forecaster(&mut *f, &obs, &per);
         assert_eq!(first, run_forecaster(&mut *f, &obs, &per), "{name}: reset + same inputs must repeat");
     }
     let compiled = run_forecaster(
-        &mut *r.build_forecaster(&cfg(StageKind::Forecaster, "plugin = \"constant-velocity\"")).unwrap(),
+        &mut *r
+            .build::<kind::Forecaster>(&cfg(StageKind::Forecaster, "plugin = \"constant-velocity\""))
+            .unwrap(),
         &obs,
         &per,
     );
     let lib = library(&example_library("forecast_cv_library"));
-    let loaded =
-        run_forecaster(&mut *r.build_forecaster(&cfg(StageKind::Forecaster, &lib)).unwrap(), &obs, &per);
+    let loaded = run_forecaster(
+        &mut *r.build::<kind::Forecaster>(&cfg(StageKind::Forecaster, &lib)).unwrap(),
+        &obs,
+        &per,
+    );
     assert_eq!(compiled, loaded, "constant-velocity: compiled-in and library outputs differ");
     // lstm needs 2.8 s of history before the model takes over from constant velocity.
     let (long_obs, long_per) = {
@@ -236,7 +239,7 @@ fn forecaster_plugins_conform() {
         let p = perceived(&o);
         (o, p)
     };
-    let build = |table: &str| r.build_forecaster(&cfg(StageKind::Forecaster, table)).unwrap();
+    let build = |table: &str| r.build::<kind::Forecaster>(&cfg(StageKind::Forecaster, table)).unwrap();
     let compiled = run_forecaster(&mut *build(&forecaster_table("lstm")), &long_obs, &long_per);
     let lib = format!("{}\n{}", library(&example_library("forecast_lstm_library")), lstm_model_line());
     let loaded = run_forecaster(&mut *build(&lib), &long_obs, &long_per);
@@ -245,7 +248,7 @@ fn forecaster_plugins_conform() {
     assert_ne!(compiled.last(), cv.last(), "lstm: the model never took over from constant velocity");
     // The third-party plugin, only available as a library.
     let kalman = library(&third_party_library());
-    let mut k = r.build_forecaster(&cfg(StageKind::Forecaster, &kalman)).unwrap();
+    let mut k = r.build::<kind::Forecaster>(&cfg(StageKind::Forecaster, &kalman)).unwrap();
     let first = run_forecaster(&mut *k, &obs, &per);
     assert_eq!(first, run_forecaster(&mut *k, &obs, &per), "kalman: reset + same inputs must repeat");
 }
@@ -257,23 +260,26 @@ fn social_plugins_conform() {
     let fc = forecasts(&obs, &per);
     let r = registry();
     let compiled = run_social(
-        &mut *r.build_social(&cfg(StageKind::Social, "plugin = \"goal\"")).unwrap(),
+        &mut *r.build::<kind::Social>(&cfg(StageKind::Social, "plugin = \"goal\"")).unwrap(),
         &obs,
         &per,
         &fc,
     );
     let lib = library(&example_library("social_goal_library"));
-    let loaded = run_social(&mut *r.build_social(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
+    let loaded =
+        run_social(&mut *r.build::<kind::Social>(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
     assert_eq!(compiled, loaded, "goal: compiled-in and library outputs differ");
     let model = format!(
         "model = {:?}",
         common::repo().join("models/cnp/eth_ucy_forecast.onnx").display().to_string()
     );
-    let mut cnp = r.build_social(&cfg(StageKind::Social, &format!("plugin = \"cnn-cnp\"\n{model}"))).unwrap();
+    let mut cnp =
+        r.build::<kind::Social>(&cfg(StageKind::Social, &format!("plugin = \"cnn-cnp\"\n{model}"))).unwrap();
     let compiled = run_social(&mut *cnp, &obs, &per, &fc);
     assert_eq!(compiled, run_social(&mut *cnp, &obs, &per, &fc), "cnn-cnp: reset + same inputs must repeat");
     let lib = format!("{}\n{model}", library(&example_library("social_cnp_library")));
-    let loaded = run_social(&mut *r.build_social(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
+    let loaded =
+        run_social(&mut *r.build::<kind::Social>(&cfg(StageKind::Social, &lib)).unwrap(), &obs, &per, &fc);
     assert_eq!(compiled, loaded, "cnn-cnp: compiled-in and library outputs differ");
 }
 
@@ -284,17 +290,33 @@ fn kinematic_plugins_conform() {
     let fc = forecasts(&obs, &per);
     let r = registry();
     let dwa = "plugin = \"dwa\"\nmax_vel_x = 1.0";
-    let compiled =
-        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, dwa)).unwrap(), &obs, &per, &fc);
+    let compiled = run_kinematic(
+        &mut *r.build::<kind::Kinematic>(&cfg(StageKind::Kinematic, dwa)).unwrap(),
+        &obs,
+        &per,
+        &fc,
+    );
     let lib = format!("{}\nmax_vel_x = 1.0", library(&example_library("planner_dwa_library")));
-    let loaded =
-        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, &lib)).unwrap(), &obs, &per, &fc);
+    let loaded = run_kinematic(
+        &mut *r.build::<kind::Kinematic>(&cfg(StageKind::Kinematic, &lib)).unwrap(),
+        &obs,
+        &per,
+        &fc,
+    );
     assert_eq!(compiled, loaded, "dwa: compiled-in and library outputs differ");
     let teb = "plugin = \"teb\"\nmax_vel_x = 1.0";
-    let compiled =
-        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, teb)).unwrap(), &obs, &per, &fc);
+    let compiled = run_kinematic(
+        &mut *r.build::<kind::Kinematic>(&cfg(StageKind::Kinematic, teb)).unwrap(),
+        &obs,
+        &per,
+        &fc,
+    );
     let lib = format!("{}\nmax_vel_x = 1.0", library(&example_library("planner_teb_library")));
-    let loaded =
-        run_kinematic(&mut *r.build_kinematic(&cfg(StageKind::Kinematic, &lib)).unwrap(), &obs, &per, &fc);
+    let loaded = run_kinematic(
+        &mut *r.build::<kind::Kinematic>(&cfg(StageKind::Kinematic, &lib)).unwrap(),
+        &obs,
+        &per,
+        &fc,
+    );
     assert_eq!(compiled, loaded, "teb: compiled-in and library outputs differ");
 }

@@ -4,6 +4,7 @@
 mod common;
 
 use common::config;
+use socnav_core::kind;
 use socnav_core::{
     Executor, Forecast, Forecaster, KinematicInput, KinematicPlanner, PipelineConfig, PluginInfo, RobotState,
     StageError, Tracks, VelocityCmd,
@@ -40,10 +41,10 @@ struct NoParams {}
 
 fn executor_with(edit: &str) -> Executor {
     let mut registry = socnav_cli::builtin_registry();
-    registry.add_forecaster(PluginInfo::new::<NoParams>("test-panics", "test"), |_| {
+    registry.add::<kind::Forecaster>(PluginInfo::new::<NoParams>("test-panics", "test"), |_| {
         Ok(Box::new(PanicsOnThirdTick(0)))
     });
-    registry.add_kinematic(PluginInfo::new::<NoParams>("test-nan", "test"), |_| {
+    registry.add::<kind::Kinematic>(PluginInfo::new::<NoParams>("test-nan", "test"), |_| {
         Ok(Box::new(NanFromFifthTick(0)))
     });
     let text = std::fs::read_to_string(config("pipelines/default.toml")).unwrap();

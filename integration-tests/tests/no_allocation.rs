@@ -14,12 +14,9 @@ use std::collections::BTreeMap;
 
 use common::config;
 use socnav_alloc_count::counted;
-use socnav_core::executor::{
-    run_forecaster, run_kinematic, run_perception, run_social, Pipeline, StageTiming,
-};
+use socnav_core::executor::{run_stage, Pipeline, StageTiming};
 use socnav_core::{
-    Forecast, KinematicInput, LocalPlan, Observation, Perceived, PipelineConfig, SocialInput, StageKind,
-    VelocityCmd,
+    Board, Forecast, LocalPlan, Observation, Perceived, PipelineConfig, StageKind, VelocityCmd,
 };
 
 #[global_allocator]
@@ -81,35 +78,21 @@ fn run_ticks(pipeline: &mut Pipeline, world: &mut socnav_sim::World, steps: usiz
     let mut totals = [0usize; 4];
     for _ in 0..TICKS {
         world.observe(&mut obs);
-        let (r, n) = counted(|| run_perception(&mut *pipeline.perception, &mut timing, &obs, &mut perceived));
+        let board = Board::new(&obs);
+        let (r, n) = counted(|| run_stage(&mut *pipeline.perception, &mut timing, &board, &mut perceived));
         r.unwrap();
         totals[0] += n;
-        let (r, n) = counted(|| {
-            run_forecaster(
-                &mut *pipeline.forecaster,
-                &mut timing,
-                &obs.robot,
-                &perceived.tracks,
-                &mut forecast,
-            )
-        });
+        let board = board.with_perceived(&perceived);
+        let (r, n) = counted(|| run_stage(&mut *pipeline.forecaster, &mut timing, &board, &mut forecast));
         r.unwrap();
         totals[1] += n;
         let simulation: &dyn socnav_core::Simulation = &*world;
-        let social_in = SocialInput::new(&obs.robot, &perceived.tracks, &forecast, &perceived.image)
-            .with_simulation(Some(simulation));
-        let (r, n) = counted(|| run_social(&mut *pipeline.social, &mut timing, &social_in, &mut plan));
+        let board = board.with_forecast(&forecast).with_simulation(Some(simulation));
+        let (r, n) = counted(|| run_stage(&mut *pipeline.social, &mut timing, &board, &mut plan));
         r.unwrap();
         totals[2] += n;
-        let kin_in = KinematicInput {
-            robot: &obs.robot,
-            plan: &plan,
-            tracks: &perceived.tracks,
-            forecast: &forecast,
-            image: &perceived.image,
-            scan: &obs.scan,
-        };
-        let (r, n) = counted(|| run_kinematic(&mut *pipeline.kinematic, &mut timing, &kin_in, &mut cmd));
+        let board = board.with_plan(&plan);
+        let (r, n) = counted(|| run_stage(&mut *pipeline.kinematic, &mut timing, &board, &mut cmd));
         r.unwrap();
         totals[3] += n;
         for _ in 0..steps {

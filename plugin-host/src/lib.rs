@@ -7,9 +7,9 @@
 //! `socnav_plugin_declaration`, its ABI version equals ours, its message-layout hash equals
 //! ours, and it implements the stage kind of the table it is in. Libraries stay loaded for the
 //! life of the process (they are never unloaded, so no code or static can vanish under a live
-//! stage). A library stage ([`adapters::LibraryStage`]) implements the ordinary trait of its own
-//! kind only, so the executor cannot tell it from a compiled-in one and nothing can call it as
-//! another kind.
+//! stage). A library stage ([`adapters::DynStage`]) reaches the executor as a
+//! [`LibraryStage<K>`](socnav_core::abi::LibraryStage) of its declared kind only, so the executor
+//! cannot tell it from a compiled-in one and nothing can call it as another kind.
 #![warn(missing_docs)]
 
 pub mod adapters;
@@ -19,28 +19,17 @@ mod library;
 
 pub use library::{load_declaration, LoadedPlugin};
 
-use adapters::{AsForecaster, AsKinematic, AsPerception, AsSocial, LibraryStage};
-use socnav_core::{
-    ConfigError, Forecaster, KinematicPlanner, LibraryLoader, Perception, Registry, SocialPlanner,
-    StageConfig,
-};
+use adapters::DynStage;
+use socnav_core::abi::AbiStage;
+use socnav_core::{ConfigError, LibraryLoader, Registry, StageConfig, StageKind};
 
 /// The [`LibraryLoader`] backed by `libloading`.
 #[derive(Debug, Default)]
 pub struct DylibLoader;
 
 impl LibraryLoader for DylibLoader {
-    fn perception(&self, cfg: &StageConfig) -> Result<Box<dyn Perception>, ConfigError> {
-        Ok(Box::new(LibraryStage::<AsPerception>::create(cfg)?))
-    }
-    fn forecaster(&self, cfg: &StageConfig) -> Result<Box<dyn Forecaster>, ConfigError> {
-        Ok(Box::new(LibraryStage::<AsForecaster>::create(cfg)?))
-    }
-    fn social(&self, cfg: &StageConfig) -> Result<Box<dyn SocialPlanner>, ConfigError> {
-        Ok(Box::new(LibraryStage::<AsSocial>::create(cfg)?))
-    }
-    fn kinematic(&self, cfg: &StageConfig) -> Result<Box<dyn KinematicPlanner>, ConfigError> {
-        Ok(Box::new(LibraryStage::<AsKinematic>::create(cfg)?))
+    fn load(&self, cfg: &StageConfig, kind: StageKind) -> Result<Box<dyn AbiStage>, ConfigError> {
+        Ok(Box::new(DynStage::create(cfg, kind)?))
     }
 }
 

@@ -29,6 +29,16 @@ pub enum Topic {
 }
 
 impl Topic {
+    /// The topic a stage of `kind` writes.
+    pub fn output_of(kind: socnav_core::StageKind) -> Self {
+        match kind {
+            socnav_core::StageKind::Perception => Topic::Perceived,
+            socnav_core::StageKind::Forecaster => Topic::Forecast,
+            socnav_core::StageKind::Social => Topic::Plan,
+            socnav_core::StageKind::Kinematic => Topic::Cmd,
+        }
+    }
+
     /// The last part of the service name.
     pub fn name(self) -> &'static str {
         match self {
@@ -166,6 +176,11 @@ impl<S: Service, T: WirePayload> Input<S, T> {
     /// Calls `f` with the newest envelope received, if any.
     pub fn with_latest<R>(&self, f: impl FnOnce(&Envelope<T>) -> R) -> Option<R> {
         self.latest.borrow().as_ref().map(|s| f(s.payload()))
+    }
+
+    /// The newest envelope received, borrowed (several inputs' can be held at once).
+    pub fn latest(&self) -> Option<std::cell::Ref<'_, Envelope<T>>> {
+        std::cell::Ref::filter_map(self.latest.borrow(), |s| s.as_ref().map(|s| s.payload())).ok()
     }
 
     /// `(episode, tick)` of the newest envelope.

@@ -5,7 +5,7 @@
 //! the in-process executor. In lockstep it computes tick *k* once every input it needs is at
 //! tick *k*; in real time it computes whenever its immediate upstream input is new, with the
 //! latest of the others. An upstream fault is forwarded instead of computing, exactly as the
-//! executor skips the later stages.
+//! executor skips the later stages. One generic `NodeStage` implementation serves every kind.
 
 use std::time::Duration;
 
@@ -13,14 +13,12 @@ use iceoryx2::node::Node;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
 use socnav_core::config::TransportMode;
-use socnav_core::executor::{run_forecaster, run_kinematic, run_perception, run_social, StageTiming};
-use socnav_core::{
-    Forecast, Forecaster, KinematicInput, KinematicPlanner, LocalPlan, Observation, Perceived, Perception,
-    PipelineConfig, Registry, SocialInput, SocialPlanner, StageKind, VelocityCmd,
-};
+use socnav_core::executor::{run_stage, StageTiming};
+use socnav_core::kind::{self, Board, Kind, StageOf};
+use socnav_core::{Forecast, LocalPlan, Observation, Perceived, PipelineConfig, Registry, StageKind};
 
 use crate::endpoints::{pipeline_scope, Input, Output, Topic};
-use crate::wire::{Envelope, FaultWire};
+use crate::wire::{Envelope, FaultWire, WirePayload};
 use crate::{ipc_err, Ipc, TransportError};
 
 /// Why a node's loop ended.
@@ -30,11 +28,73 @@ pub enum StageNodeExit {
     Terminated,
 }
 
-enum Stage<S: Service = Ipc> {
-    Perception(Box<dyn Perception>, Output<S, Perceived>),
-    Forecaster(Box<dyn Forecaster>, Output<S, Forecast>),
-    Social(Box<dyn SocialPlanner>, Output<S, LocalPlan>),
-    Kinematic(Box<dyn KinematicPlanner>, Output<S, VelocityCmd>),
+/// A stage of one kind with the topic it writes; what the node runs, whatever the kind.
+trait NodeStage<S: Service> {
+    fn reset(&mut self);
+    /// Computes tick `(episode, tick)` from `inputs` and publishes it (or forwards the first
+    /// upstream fault instead of computing, exactly as the executor skips the later stages).
+    fn step(
+        &mut self,
+        inputs: &Inputs<S>,
+        timing: &mut StageTiming,
+        stamp: (u64, u64),
+    ) -> Result<(), TransportError>;
+}
+
+struct KindStage<S: Service, K: Kind>
+where
+    K::Output: WirePayload,
+{
+    stage: Box<dyn StageOf<K>>,
+    out: Output<S, K::Output>,
+}
+
+impl<S: Service, K: Kind> NodeStage<S> for KindStage<S, K>
+where
+    K::Output: WirePayload,
+{
+    fn reset(&mut self) {
+        self.stage.reset();
+    }
+
+    fn step(
+        &mut self,
+        inputs: &Inputs<S>,
+        timing: &mut StageTiming,
+        (episode, tick): (u64, u64),
+    ) -> Result<(), TransportError> {
+        let upstream = inputs.upstream_fault();
+        let stage = &mut *self.stage;
+        self.out.publish(|e| {
+            e.episode = episode;
+            e.tick = tick;
+            if let Some(f) = upstream {
+                e.fault = f;
+                return;
+            }
+            // A stage process has no simulator to give privileged access to.
+            let result = inputs.with_board(|board| run_stage(stage, timing, board, &mut e.payload));
+            if let Some(Err(fault)) = result {
+                e.fault = FaultWire::from_fault(&fault);
+                K::clear(&mut e.payload);
+            }
+        })
+    }
+}
+
+/// Builds the pipeline's stage of kind `K` and opens the topic it writes.
+fn open_stage<K: Kind>(
+    node: &Node<Ipc>,
+    scope: &str,
+    cfg: &PipelineConfig,
+    registry: &Registry,
+) -> Result<Box<dyn NodeStage<Ipc>>, TransportError>
+where
+    K::Output: WirePayload,
+{
+    let stage = registry.build::<K>(cfg.stage(K::KIND))?;
+    let out = Output::open(node, scope, Topic::output_of(K::KIND))?;
+    Ok(Box::new(KindStage { stage, out }))
 }
 
 struct Inputs<S: Service> {
@@ -78,6 +138,29 @@ impl<S: Service> Inputs<S> {
         Some(n)
     }
 
+    /// Calls `f` with the board of the newest inputs (`None` while a needed one is missing).
+    fn with_board<R>(&self, f: impl FnOnce(&Board<'_>) -> R) -> Option<R> {
+        fn newest<S: Service, T: WirePayload>(
+            input: &Option<Input<S, T>>,
+        ) -> Option<Option<std::cell::Ref<'_, Envelope<T>>>> {
+            match input {
+                Some(i) => Some(Some(i.latest()?)),
+                None => Some(None),
+            }
+        }
+        let obs = self.obs.latest()?;
+        let (perceived, forecast, plan) =
+            (newest(&self.perceived)?, newest(&self.forecast)?, newest(&self.plan)?);
+        let board = Board {
+            observation: &obs.payload,
+            perceived: perceived.as_deref().map(|e| &e.payload),
+            forecast: forecast.as_deref().map(|e| &e.payload),
+            plan: plan.as_deref().map(|e| &e.payload),
+            simulation: None,
+        };
+        Some(f(&board))
+    }
+
     /// The first upstream fault, in pipeline order.
     fn upstream_fault(&self) -> Option<FaultWire> {
         let pick = |f: FaultWire| f.is_fault().then_some(f);
@@ -95,7 +178,7 @@ pub struct StageNode<S: Service = Ipc> {
     kind: StageKind,
     mode: TransportMode,
     max_lag: u64,
-    stage: Stage<S>,
+    stage: Box<dyn NodeStage<S>>,
     inputs: Inputs<S>,
     timing: StageTiming,
     episode: Option<u64>,
@@ -115,21 +198,10 @@ impl StageNode<Ipc> {
         let p = scope.as_str();
         // Outputs first: once this node subscribes to the observation, its outputs exist.
         let stage = match kind {
-            StageKind::Perception => Stage::Perception(
-                registry.build_perception(&cfg.perception)?,
-                Output::open(&node, p, Topic::Perceived)?,
-            ),
-            StageKind::Forecaster => Stage::Forecaster(
-                registry.build_forecaster(&cfg.forecaster)?,
-                Output::open(&node, p, Topic::Forecast)?,
-            ),
-            StageKind::Social => {
-                Stage::Social(registry.build_social(&cfg.social)?, Output::open(&node, p, Topic::Plan)?)
-            }
-            StageKind::Kinematic => Stage::Kinematic(
-                registry.build_kinematic(&cfg.kinematic)?,
-                Output::open(&node, p, Topic::Cmd)?,
-            ),
+            StageKind::Perception => open_stage::<kind::Perception>(&node, p, cfg, registry)?,
+            StageKind::Forecaster => open_stage::<kind::Forecaster>(&node, p, cfg, registry)?,
+            StageKind::Social => open_stage::<kind::Social>(&node, p, cfg, registry)?,
+            StageKind::Kinematic => open_stage::<kind::Kinematic>(&node, p, cfg, registry)?,
         };
         let needs = |k: StageKind| kind > k;
         let inputs = Inputs {
@@ -196,7 +268,11 @@ impl StageNode<Ipc> {
             }
             inputs.drain()?;
             while let Some(stamp) = ready(*mode, *max_lag, inputs, *last) {
-                step(stage, inputs, timing, episode, stamp)?;
+                if *episode != Some(stamp.0) {
+                    stage.reset();
+                    *episode = Some(stamp.0);
+                }
+                stage.step(inputs, timing, stamp)?;
                 *last = Some(stamp);
                 inputs.drain()?;
             }
@@ -233,113 +309,4 @@ fn ready<S: Service>(
         }
     };
     (Some(target) != last && last.is_none_or(|l| target > l || target.0 != l.0)).then_some(target)
-}
-
-fn step<S: Service>(
-    stage: &mut Stage<S>,
-    inputs: &Inputs<S>,
-    timing: &mut StageTiming,
-    episode: &mut Option<u64>,
-    (ep, tick): (u64, u64),
-) -> Result<(), TransportError> {
-    if *episode != Some(ep) {
-        match stage {
-            Stage::Perception(s, _) => s.reset(),
-            Stage::Forecaster(s, _) => s.reset(),
-            Stage::Social(s, _) => s.reset(),
-            Stage::Kinematic(s, _) => s.reset(),
-        }
-        *episode = Some(ep);
-    }
-    let upstream = inputs.upstream_fault();
-    fn stamp<T: crate::wire::WirePayload>(e: &mut Envelope<T>, ep: u64, tick: u64) {
-        e.episode = ep;
-        e.tick = tick;
-    }
-    let obs = &inputs.obs;
-    match stage {
-        Stage::Perception(s, out) => out.publish(|e| {
-            stamp(e, ep, tick);
-            obs.with_latest(|o| {
-                if let Err(f) = run_perception(&mut **s, timing, &o.payload, &mut e.payload) {
-                    e.fault = FaultWire::from_fault(&f);
-                }
-            });
-        }),
-        Stage::Forecaster(s, out) => out.publish(|e| {
-            stamp(e, ep, tick);
-            if let Some(f) = upstream {
-                e.fault = f;
-                return;
-            }
-            let per = inputs.perceived.as_ref().expect("forecaster reads perceived");
-            obs.with_latest(|o| {
-                per.with_latest(|p| {
-                    if let Err(f) =
-                        run_forecaster(&mut **s, timing, &o.payload.robot, &p.payload.tracks, &mut e.payload)
-                    {
-                        e.fault = FaultWire::from_fault(&f);
-                    }
-                })
-            });
-        }),
-        Stage::Social(s, out) => out.publish(|e| {
-            stamp(e, ep, tick);
-            if let Some(f) = upstream {
-                e.fault = f;
-                return;
-            }
-            let (per, fc) = (
-                inputs.perceived.as_ref().expect("reads perceived"),
-                inputs.forecast.as_ref().expect("reads forecast"),
-            );
-            obs.with_latest(|o| {
-                per.with_latest(|p| {
-                    fc.with_latest(|f| {
-                        // A stage process has no simulator to give privileged access to.
-                        let input = SocialInput::new(
-                            &o.payload.robot,
-                            &p.payload.tracks,
-                            &f.payload,
-                            &p.payload.image,
-                        );
-                        if let Err(fault) = run_social(&mut **s, timing, &input, &mut e.payload) {
-                            e.fault = FaultWire::from_fault(&fault);
-                        }
-                    })
-                })
-            });
-        }),
-        Stage::Kinematic(s, out) => out.publish(|e| {
-            stamp(e, ep, tick);
-            if let Some(f) = upstream {
-                e.fault = f;
-                e.payload = VelocityCmd::ZERO;
-                return;
-            }
-            let per = inputs.perceived.as_ref().expect("reads perceived");
-            let fc = inputs.forecast.as_ref().expect("reads forecast");
-            let plan = inputs.plan.as_ref().expect("reads plan");
-            obs.with_latest(|o| {
-                per.with_latest(|p| {
-                    fc.with_latest(|f| {
-                        plan.with_latest(|l| {
-                            let input = KinematicInput {
-                                robot: &o.payload.robot,
-                                plan: &l.payload,
-                                tracks: &p.payload.tracks,
-                                forecast: &f.payload,
-                                image: &p.payload.image,
-                                scan: &o.payload.scan,
-                            };
-                            if let Err(fault) = run_kinematic(&mut **s, timing, &input, &mut e.payload) {
-                                e.fault = FaultWire::from_fault(&fault);
-                                e.payload = VelocityCmd::ZERO;
-                            }
-                        })
-                    })
-                })
-            });
-        }),
-    }
 }

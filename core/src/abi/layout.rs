@@ -9,8 +9,8 @@
 use std::mem::{align_of, offset_of, size_of};
 
 use super::{
-    CreateArgs, CreateFn, DestroyFn, ErrorBuffer, ForecasterInputs, KinematicInputs, PerceptionInputs,
-    PluginDeclaration, ResetFn, SocialInputs, StepFn, StrRef, ERROR_CAPACITY,
+    BoardRefs, CreateArgs, CreateFn, DestroyFn, ErrorBuffer, PluginDeclaration, ResetFn, StepFn, StrRef,
+    ERROR_CAPACITY,
 };
 use crate::geometry::{Pose2, Vec2};
 use crate::messages::*;
@@ -215,32 +215,11 @@ pub const LAYOUT_HASH: u64 = {
     );
     h = layout!(
         h,
-        PerceptionInputs,
-        observation: *const Observation
-    );
-    h = layout!(
-        h,
-        ForecasterInputs,
-        robot: *const RobotState,
-        tracks: *const Tracks
-    );
-    h = layout!(
-        h,
-        SocialInputs,
-        robot: *const RobotState,
-        tracks: *const Tracks,
+        BoardRefs,
+        observation: *const Observation,
+        perceived: *const Perceived,
         forecast: *const Forecast,
-        image: *const OccupancyImage
-    );
-    h = layout!(
-        h,
-        KinematicInputs,
-        robot: *const RobotState,
-        plan: *const LocalPlan,
-        tracks: *const Tracks,
-        forecast: *const Forecast,
-        image: *const OccupancyImage,
-        scan: *const LaserScan
+        plan: *const LocalPlan
     );
     h = layout!(
         h,

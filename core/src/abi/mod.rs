@@ -11,19 +11,23 @@
 //! and write one line, [`export_plugin!`](crate::export_plugin).
 
 mod layout;
+mod library_stage;
 #[doc(hidden)]
 pub mod shims;
 
 pub use layout::LAYOUT_HASH;
+pub use library_stage::{AbiStage, LibraryStage};
 
 use std::ffi::c_void;
 
-use crate::messages::{Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, RobotState, Tracks};
+use crate::kind::Board;
+use crate::messages::{Forecast, LocalPlan, Observation, Perceived};
 use crate::stage::StageKind;
 
 /// Version of the declaration and of the shims' calling convention. Bumped on any change
-/// (2: the declaration says the library's panic strategy).
-pub const ABI_VERSION: u32 = 2;
+/// (2: the declaration says the library's panic strategy; 3: `step` reads a [`BoardRefs`]
+/// for every kind instead of one inputs struct per kind).
+pub const ABI_VERSION: u32 = 3;
 
 /// [`PluginDeclaration::panic_strategy`] of a library built with `panic = "unwind"` (the
 /// default): its panics are caught by the shims and reported as stage faults.
@@ -148,61 +152,62 @@ pub struct CreateArgs {
     pub rate_hz: f64,
 }
 
-/// Inputs of a perception step.
+/// The tick's [`Board`] across the ABI: what a library stage gathers its inputs from. An
+/// entry the stage's kind does not read (an output computed after it) is null.
+///
+/// Passing the board rather than one struct per kind keeps the ABI independent of which
+/// fields a kind's input struct has: a library gathers them with its own copy of
+/// [`crate::stage`].
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
-pub struct PerceptionInputs {
-    /// The observation.
+pub struct BoardRefs {
+    /// The observation (never null).
     pub observation: *const Observation,
-}
-
-/// Inputs of a forecaster step.
-#[repr(C)]
-#[derive(Clone, Copy, Debug)]
-pub struct ForecasterInputs {
-    /// Robot state.
-    pub robot: *const RobotState,
-    /// Tracks.
-    pub tracks: *const Tracks,
-}
-
-/// Inputs of a social planner step.
-#[repr(C)]
-#[derive(Clone, Copy, Debug)]
-pub struct SocialInputs {
-    /// Robot state.
-    pub robot: *const RobotState,
-    /// Tracks.
-    pub tracks: *const Tracks,
-    /// Forecasts.
+    /// Perception's output, or null.
+    pub perceived: *const Perceived,
+    /// The forecaster's output, or null.
     pub forecast: *const Forecast,
-    /// Local image.
-    pub image: *const OccupancyImage,
-}
-
-/// Inputs of a kinematic planner step.
-#[repr(C)]
-#[derive(Clone, Copy, Debug)]
-pub struct KinematicInputs {
-    /// Robot state.
-    pub robot: *const RobotState,
-    /// Local plan.
+    /// The social planner's output, or null.
     pub plan: *const LocalPlan,
-    /// Tracks.
-    pub tracks: *const Tracks,
-    /// Forecasts.
-    pub forecast: *const Forecast,
-    /// Local image.
-    pub image: *const OccupancyImage,
-    /// Raw scan.
-    pub scan: *const LaserScan,
+}
+
+impl BoardRefs {
+    /// The pointers of `board` (its privileged simulation access does not cross the ABI).
+    pub fn of(board: &Board<'_>) -> Self {
+        fn ptr<T>(r: Option<&T>) -> *const T {
+            r.map_or(std::ptr::null(), |r| r as *const T)
+        }
+        Self {
+            observation: board.observation,
+            perceived: ptr(board.perceived),
+            forecast: ptr(board.forecast),
+            plan: ptr(board.plan),
+        }
+    }
+
+    /// The board these pointers describe, without simulation access.
+    ///
+    /// # Safety
+    /// `observation` must be valid, and every other pointer null or valid, for `'a`.
+    pub unsafe fn board<'a>(&self) -> Board<'a> {
+        // SAFETY: guaranteed by the caller.
+        unsafe {
+            Board {
+                observation: &*self.observation,
+                perceived: self.perceived.as_ref(),
+                forecast: self.forecast.as_ref(),
+                plan: self.plan.as_ref(),
+                simulation: None,
+            }
+        }
+    }
 }
 
 /// Builds the plugin's stage; null on failure (message in the error buffer).
 pub type CreateFn = unsafe extern "C" fn(args: *const CreateArgs, err: *mut ErrorBuffer) -> *mut c_void;
 /// Starts a new episode.
 pub type ResetFn = unsafe extern "C" fn(state: *mut c_void);
-/// One tick: `inputs` points to the kind's `*Inputs` struct, `output` to its output message.
+/// One tick: `inputs` points to a [`BoardRefs`], `output` to the kind's output message.
 /// Returns [`STEP_OK`], [`STEP_ERROR`] or [`STEP_PANIC`].
 pub type StepFn = unsafe extern "C" fn(
     state: *mut c_void,

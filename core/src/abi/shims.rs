@@ -1,21 +1,18 @@
 //! The `extern "C"` shims behind [`export_plugin!`](crate::export_plugin). Each one catches
 //! panics; errors and panic messages go into the host's [`ErrorBuffer`].
 //!
-//! A stage lives behind the boundary as a thin `*mut Held<dyn Trait>`, created and destroyed
-//! on the plugin's side only.
+//! A stage lives behind the boundary as a thin `*mut Held<dyn StageOf<K>>`, created and
+//! destroyed on the plugin's side only. One generic set of shims serves all four kinds.
 
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::{CreateArgs, ErrorBuffer, ForecasterInputs, KinematicInputs, PerceptionInputs, SocialInputs};
+use super::{BoardRefs, CreateArgs, ErrorBuffer};
 use super::{STEP_ERROR, STEP_OK, STEP_PANIC};
 use crate::config::{ConfigError, PipelineInfo, StageConfig};
 use crate::executor::panic_message;
-use crate::messages::{Forecast, LocalPlan, Perceived, VelocityCmd};
-use crate::stage::{
-    Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,
-    StageKind,
-};
+use crate::kind::{Kind, StageOf};
+use crate::stage::StageError;
 
 /// A stage and what its last `reset` left: a panic there makes every step fail with that
 /// message until a later reset succeeds (the host cannot be told from `reset` itself, which
@@ -42,15 +39,14 @@ impl<T: ?Sized> Held<T> {
     }
 }
 
-/// Builds a stage from the host's arguments with `ctor`.
+/// Builds a stage of kind `K` from the host's arguments with `ctor`.
 ///
 /// # Safety
 /// `args` and `err` must be valid pointers from the host.
-pub unsafe fn create<T: ?Sized>(
+pub unsafe fn create<K: Kind>(
     args: *const CreateArgs,
     err: *mut ErrorBuffer,
-    kind: StageKind,
-    ctor: impl FnOnce(&StageConfig) -> Result<Box<T>, ConfigError>,
+    ctor: impl FnOnce(&StageConfig) -> Result<Box<dyn StageOf<K>>, ConfigError>,
 ) -> *mut c_void {
     // SAFETY: the host passes valid pointers that outlive the call.
     let (args, err) = unsafe { (&*args, &mut *err) };
@@ -65,11 +61,14 @@ pub unsafe fn create<T: ?Sized>(
             )
         };
         let info = PipelineInfo { name: name.to_owned(), rate_hz: args.rate_hz };
-        let cfg = StageConfig::from_abi(kind, path, source, params, info)?;
+        let cfg = StageConfig::from_abi(K::KIND, path, source, params, info)?;
         ctor(&cfg)
     }));
     match result {
-        Ok(Ok(stage)) => Box::into_raw(Box::new(Held { reset_panic: None, stage })) as *mut c_void,
+        Ok(Ok(stage)) => {
+            let held: Box<Held<dyn StageOf<K>>> = Box::new(Held { reset_panic: None, stage });
+            Box::into_raw(held) as *mut c_void
+        }
         Ok(Err(e)) => {
             err.set(&e.to_string());
             std::ptr::null_mut()
@@ -102,44 +101,36 @@ fn guarded(err: *mut ErrorBuffer, f: impl FnOnce() -> Result<(), StageError>) ->
     }
 }
 
-macro_rules! lifecycle_shims {
-    ($trait:ident, $reset:ident, $destroy:ident) => {
-        /// Resets the stage. A panic is contained and kept: every later step reports it.
-        ///
-        /// # Safety
-        /// `state` must come from this library's `create`.
-        pub unsafe extern "C" fn $reset(state: *mut c_void) {
-            // SAFETY: `state` is a `Held<dyn Trait>` made by `create`.
-            let s = unsafe { &mut *(state as *mut Held<dyn $trait>) };
-            s.reset_with(|stage| stage.reset());
-        }
-
-        /// Frees the stage.
-        ///
-        /// # Safety
-        /// `state` must come from this library's `create` and not be used afterwards.
-        pub unsafe extern "C" fn $destroy(state: *mut c_void) {
-            if state.is_null() {
-                return;
-            }
-            // SAFETY: `state` was made by `Box::into_raw` in `create`.
-            let b = unsafe { Box::from_raw(state as *mut Held<dyn $trait>) };
-            let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
-        }
-    };
-}
-
-lifecycle_shims!(Perception, reset_perception, destroy_perception);
-lifecycle_shims!(Forecaster, reset_forecaster, destroy_forecaster);
-lifecycle_shims!(SocialPlanner, reset_social, destroy_social);
-lifecycle_shims!(KinematicPlanner, reset_kinematic, destroy_kinematic);
-
-/// One perception tick.
+/// Resets the stage. A panic is contained and kept: every later step reports it.
 ///
 /// # Safety
-/// Pointers from the host: `state` from `create`, `inputs` a [`PerceptionInputs`], `output` a
-/// [`Perceived`], `err` an [`ErrorBuffer`].
-pub unsafe extern "C" fn step_perception(
+/// `state` must come from this library's `create` for kind `K`.
+pub unsafe extern "C" fn reset<K: Kind>(state: *mut c_void) {
+    // SAFETY: `state` is a `Held<dyn StageOf<K>>` made by `create`.
+    let s = unsafe { &mut *(state as *mut Held<dyn StageOf<K>>) };
+    s.reset_with(|stage| stage.reset());
+}
+
+/// Frees the stage.
+///
+/// # Safety
+/// `state` must come from this library's `create` for kind `K` and not be used afterwards.
+pub unsafe extern "C" fn destroy<K: Kind>(state: *mut c_void) {
+    if state.is_null() {
+        return;
+    }
+    // SAFETY: `state` was made by `Box::into_raw` in `create`.
+    let b = unsafe { Box::from_raw(state as *mut Held<dyn StageOf<K>>) };
+    let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
+}
+
+/// One tick of a stage of kind `K`: gathers its input from the board as this library's copy
+/// of [`crate::stage`] describes it.
+///
+/// # Safety
+/// Pointers from the host: `state` from `create` for kind `K`, `inputs` a [`BoardRefs`],
+/// `output` a `K::Output`, `err` an [`ErrorBuffer`].
+pub unsafe extern "C" fn step<K: Kind>(
     state: *mut c_void,
     inputs: *const c_void,
     output: *mut c_void,
@@ -147,98 +138,14 @@ pub unsafe extern "C" fn step_perception(
 ) -> i32 {
     guarded(err, || {
         // SAFETY: see the function's contract.
-        let (s, i, out) = unsafe {
+        let (s, board, out) = unsafe {
             (
-                &mut *(state as *mut Held<dyn Perception>),
-                &*(inputs as *const PerceptionInputs),
-                &mut *(output as *mut Perceived),
+                &mut *(state as *mut Held<dyn StageOf<K>>),
+                (*(inputs as *const BoardRefs)).board(),
+                &mut *(output as *mut K::Output),
             )
         };
-        // SAFETY: the input pointers are valid for the call.
-        s.ready()?.perceive(unsafe { &*i.observation }, out)
-    })
-}
-
-/// One forecaster tick.
-///
-/// # Safety
-/// As [`step_perception`], with [`ForecasterInputs`] and [`Forecast`].
-pub unsafe extern "C" fn step_forecaster(
-    state: *mut c_void,
-    inputs: *const c_void,
-    output: *mut c_void,
-    err: *mut ErrorBuffer,
-) -> i32 {
-    guarded(err, || {
-        // SAFETY: see the function's contract.
-        let (s, i, out) = unsafe {
-            (
-                &mut *(state as *mut Held<dyn Forecaster>),
-                &*(inputs as *const ForecasterInputs),
-                &mut *(output as *mut Forecast),
-            )
-        };
-        // SAFETY: the input pointers are valid for the call.
-        s.ready()?.forecast(unsafe { &*i.robot }, unsafe { &*i.tracks }, out)
-    })
-}
-
-/// One social planner tick.
-///
-/// # Safety
-/// As [`step_perception`], with [`SocialInputs`] and [`LocalPlan`].
-pub unsafe extern "C" fn step_social(
-    state: *mut c_void,
-    inputs: *const c_void,
-    output: *mut c_void,
-    err: *mut ErrorBuffer,
-) -> i32 {
-    guarded(err, || {
-        // SAFETY: see the function's contract.
-        let (s, i, out) = unsafe {
-            (
-                &mut *(state as *mut Held<dyn SocialPlanner>),
-                &*(inputs as *const SocialInputs),
-                &mut *(output as *mut LocalPlan),
-            )
-        };
-        // SAFETY: the input pointers are valid for the call.
-        let input = unsafe { SocialInput::new(&*i.robot, &*i.tracks, &*i.forecast, &*i.image) };
-        s.ready()?.plan(&input, out)
-    })
-}
-
-/// One kinematic planner tick.
-///
-/// # Safety
-/// As [`step_perception`], with [`KinematicInputs`] and [`VelocityCmd`].
-pub unsafe extern "C" fn step_kinematic(
-    state: *mut c_void,
-    inputs: *const c_void,
-    output: *mut c_void,
-    err: *mut ErrorBuffer,
-) -> i32 {
-    guarded(err, || {
-        // SAFETY: see the function's contract.
-        let (s, i, out) = unsafe {
-            (
-                &mut *(state as *mut Held<dyn KinematicPlanner>),
-                &*(inputs as *const KinematicInputs),
-                &mut *(output as *mut VelocityCmd),
-            )
-        };
-        // SAFETY: the input pointers are valid for the call.
-        let input = unsafe {
-            KinematicInput {
-                robot: &*i.robot,
-                plan: &*i.plan,
-                tracks: &*i.tracks,
-                forecast: &*i.forecast,
-                image: &*i.image,
-                scan: &*i.scan,
-            }
-        };
-        s.ready()?.command(&input, out)
+        s.ready()?.step(&board, out)
     })
 }
 
@@ -255,58 +162,27 @@ pub unsafe extern "C" fn step_kinematic(
 #[macro_export]
 macro_rules! export_plugin {
     (perception, $name:expr, $ctor:path) => {
-        $crate::__export_plugin!(
-            Perception,
-            Perception,
-            reset_perception,
-            step_perception,
-            destroy_perception,
-            $name,
-            $ctor
-        );
+        $crate::__export_plugin!(Perception, $name, $ctor);
     };
     (forecaster, $name:expr, $ctor:path) => {
-        $crate::__export_plugin!(
-            Forecaster,
-            Forecaster,
-            reset_forecaster,
-            step_forecaster,
-            destroy_forecaster,
-            $name,
-            $ctor
-        );
+        $crate::__export_plugin!(Forecaster, $name, $ctor);
     };
     (social, $name:expr, $ctor:path) => {
-        $crate::__export_plugin!(
-            Social,
-            SocialPlanner,
-            reset_social,
-            step_social,
-            destroy_social,
-            $name,
-            $ctor
-        );
+        $crate::__export_plugin!(Social, $name, $ctor);
     };
     (kinematic, $name:expr, $ctor:path) => {
-        $crate::__export_plugin!(
-            Kinematic,
-            KinematicPlanner,
-            reset_kinematic,
-            step_kinematic,
-            destroy_kinematic,
-            $name,
-            $ctor
-        );
+        $crate::__export_plugin!(Kinematic, $name, $ctor);
     };
 }
 
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __export_plugin {
-    ($kind:ident, $trait:ident, $reset:ident, $step:ident, $destroy:ident, $name:expr, $ctor:path) => {
+    ($kind:ident, $name:expr, $ctor:path) => {
         /// The socnav plugin declaration of this library.
         #[no_mangle]
         pub extern "C" fn socnav_plugin_declaration() -> *const $crate::abi::PluginDeclaration {
+            type K = $crate::kind::$kind;
             unsafe extern "C" fn create(
                 args: *const $crate::abi::CreateArgs,
                 err: *mut $crate::abi::ErrorBuffer,
@@ -314,27 +190,22 @@ macro_rules! __export_plugin {
                 $crate::panic_log::install();
                 // SAFETY: the host passes valid pointers.
                 unsafe {
-                    $crate::abi::shims::create::<dyn $crate::stage::$trait>(
-                        args,
-                        err,
-                        $crate::stage::StageKind::$kind,
-                        |cfg| {
-                            $ctor(cfg).map(|s| {
-                                ::std::boxed::Box::new(s) as ::std::boxed::Box<dyn $crate::stage::$trait>
-                            })
-                        },
-                    )
+                    $crate::abi::shims::create::<K>(args, err, |cfg| {
+                        $ctor(cfg).map(|s| {
+                            ::std::boxed::Box::new(s) as ::std::boxed::Box<dyn $crate::kind::StageOf<K>>
+                        })
+                    })
                 }
             }
             static DECLARATION: $crate::abi::PluginDeclaration = $crate::abi::PluginDeclaration {
                 abi_version: $crate::abi::ABI_VERSION,
-                stage_kind: $crate::abi::kind_code($crate::stage::StageKind::$kind),
+                stage_kind: $crate::abi::kind_code(<K as $crate::kind::Kind>::KIND),
                 layout_hash: $crate::abi::LAYOUT_HASH,
                 name: $crate::abi::StrRef::from_static($name),
                 create,
-                reset: $crate::abi::shims::$reset,
-                step: $crate::abi::shims::$step,
-                destroy: $crate::abi::shims::$destroy,
+                reset: $crate::abi::shims::reset::<K>,
+                step: $crate::abi::shims::step::<K>,
+                destroy: $crate::abi::shims::destroy::<K>,
                 panic_strategy: $crate::panic_strategy!(),
             };
             &DECLARATION

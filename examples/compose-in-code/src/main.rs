@@ -6,6 +6,7 @@
 
 use std::path::Path;
 
+use socnav_core::kind;
 use socnav_core::{
     ConfigError, Executor, Forecast, ForecastPoint, Forecaster, PipelineConfig, PluginInfo, RobotState,
     StageConfig, StageError, StageKind, Tracks,
@@ -52,9 +53,10 @@ impl Forecaster for StandStill {
 
 fn main() -> anyhow::Result<()> {
     let mut registry = socnav_cli::builtin_registry();
-    registry.add_forecaster(PluginInfo::new::<StandStillParams>("stand-still", "people stay put"), |cfg| {
-        Ok(Box::new(StandStill::from_config(cfg)?))
-    });
+    registry.add::<kind::Forecaster>(
+        PluginInfo::new::<StandStillParams>("stand-still", "people stay put"),
+        |cfg| Ok(Box::new(StandStill::from_config(cfg)?)),
+    );
     let scenario = Scenario::load(Path::new("configs/scenarios/circle_crossing.toml"))?;
     let base = PipelineConfig::load(Path::new("configs/pipelines/default.toml"))?;
     let mut naive = base.clone();

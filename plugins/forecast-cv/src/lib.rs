@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
+use socnav_core::kind;
 use socnav_core::{
     ConfigError, Forecast, ForecastPoint, Forecaster, PluginInfo, Registry, RobotState, StageConfig,
     StageError, Tracks, MAX_FORECAST_POINTS,
@@ -156,14 +157,14 @@ impl Forecaster for StaticForecaster {
 
 /// Registers `constant-velocity` and `static`.
 pub fn register(r: &mut Registry) {
-    r.add_forecaster(
+    r.add::<kind::Forecaster>(
         PluginInfo::new::<ConstantVelocityParams>(
             "static",
             "people stay where they are (the no-forecast ablation)",
         ),
         |cfg| Ok(Box::new(StaticForecaster::from_config(cfg)?)),
     );
-    r.add_forecaster(
+    r.add::<kind::Forecaster>(
         PluginInfo::new::<ConstantVelocityParams>(
             "constant-velocity",
             "constant-velocity extrapolation, σ growing linearly",

@@ -16,11 +16,12 @@ mod history;
 pub use forecaster::{LstmForecaster, LstmParams, FORECAST_CONTRACT};
 pub use history::TrackHistory;
 
+use socnav_core::kind;
 use socnav_core::{PluginInfo, Registry};
 
 /// Registers `lstm`.
 pub fn register(r: &mut Registry) {
-    r.add_forecaster(
+    r.add::<kind::Forecaster>(
         PluginInfo::new::<LstmParams>(
             "lstm",
             "LSTM encoder–decoder trained on ETH/UCY, run with ONNX Runtime (constant velocity for new tracks)",

@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
+use socnav_core::kind;
 use socnav_core::{
     ConfigError, Observation, Perceived, Perception, PluginInfo, Registry, StageConfig, StageError,
 };
@@ -92,7 +93,7 @@ impl Perception for GroundTruthPerception {
 
 /// Registers `groundtruth`.
 pub fn register(r: &mut Registry) {
-    r.add_perception(
+    r.add::<kind::Perception>(
         PluginInfo::new::<GroundTruthParams>("groundtruth", "oracle agent states and the known static map")
             .without_scan(),
         |cfg| Ok(Box::new(GroundTruthPerception::from_config(cfg)?)),

@@ -23,6 +23,7 @@ pub mod tracker;
 pub use params::LidarParams;
 
 use socnav_core::distance_field::DistanceField;
+use socnav_core::kind;
 use socnav_core::{
     ConfigError, Observation, OccupancyImage, Perceived, Perception, PluginInfo, Registry, StageConfig,
     StageError, Vec2,
@@ -140,7 +141,7 @@ impl Perception for LidarPerception {
 
 /// Registers `lidar`.
 pub fn register(r: &mut Registry) {
-    r.add_perception(
+    r.add::<kind::Perception>(
         PluginInfo::new::<LidarParams>(
             "lidar",
             "360° lidar: segmentation, person detection, Kalman tracking, local image",

@@ -9,6 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 use socnav_core::distance_field::DistanceField;
+use socnav_core::kind;
 use socnav_core::{
     normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, OccupancyImage, PluginInfo,
     Registry, StageConfig, StageError, Vec2, VelocityCmd,
@@ -202,7 +203,7 @@ impl KinematicPlanner for CrowdModelRobot {
 
 /// Registers `orca-robot` and `sfm-robot`.
 pub fn register(r: &mut Registry) {
-    r.add_kinematic(
+    r.add::<kind::Kinematic>(
         PluginInfo::new::<CrowdRobotParams>(
             "orca-robot",
             "the robot driven by ORCA towards its goal (CrowdNav's baseline)",
@@ -210,7 +211,7 @@ pub fn register(r: &mut Registry) {
         .without_scan(),
         |cfg| Ok(Box::new(CrowdModelRobot::from_config(cfg, Model::Orca)?)),
     );
-    r.add_kinematic(
+    r.add::<kind::Kinematic>(
         PluginInfo::new::<CrowdRobotParams>(
             "sfm-robot",
             "the robot driven by the social force model (SocNavBench's baseline)",

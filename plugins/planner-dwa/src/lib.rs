@@ -32,11 +32,12 @@ mod scoring;
 pub use params::DwaParams;
 pub use planner::DwaPlanner;
 
+use socnav_core::kind;
 use socnav_core::{PluginInfo, Registry};
 
 /// Registers `dwa`.
 pub fn register(r: &mut Registry) {
-    r.add_kinematic(
+    r.add::<kind::Kinematic>(
         PluginInfo::new::<DwaParams>(
             "dwa",
             "Dynamic Window Approach (ROS dwa_local_planner) with forecast pedestrians",

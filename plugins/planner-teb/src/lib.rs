@@ -25,11 +25,12 @@ mod planner;
 pub use params::TebParams;
 pub use planner::TebPlanner;
 
+use socnav_core::kind;
 use socnav_core::{PluginInfo, Registry};
 
 /// Registers `teb`.
 pub fn register(r: &mut Registry) {
-    r.add_kinematic(
+    r.add::<kind::Kinematic>(
         PluginInfo::new::<TebParams>(
             "teb",
             "Timed Elastic Band (teb_local_planner) with forecast pedestrians, LM on faer",

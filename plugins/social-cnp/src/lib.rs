@@ -18,11 +18,12 @@ pub mod view;
 pub use planner::{CnpParams, CnpPlanner, CNP_CONTRACT};
 pub use view::CnpView;
 
+use socnav_core::kind;
 use socnav_core::{PluginInfo, Registry};
 
 /// Registers `cnn-cnp`.
 pub fn register(r: &mut Registry) {
-    r.add_social(
+    r.add::<kind::Social>(
         PluginInfo::new::<CnpParams>(
             "cnn-cnp",
             "CNN-conditioned CNP learned from demonstrations (ONNX); plans towards a local goal around people and their forecasts",

@@ -30,11 +30,12 @@ pub mod tracking;
 pub use params::ExpertParams;
 pub use planner::ExpertPlanner;
 
+use socnav_core::kind;
 use socnav_core::{PluginInfo, Registry};
 
 /// Registers `expert` (social) and `plan-tracker` (kinematic).
 pub fn register(r: &mut Registry) {
-    r.add_kinematic(
+    r.add::<kind::Kinematic>(
         PluginInfo::new::<tracker::TrackerParams>(
             "plan-tracker",
             "follows a timed plan with the expert's tracking law (no checks of its own: use it behind `expert`)",
@@ -42,7 +43,7 @@ pub fn register(r: &mut Registry) {
         .without_scan(),
         |cfg| Ok(Box::new(tracker::PlanTracker::from_config(cfg)?)),
     );
-    r.add_social(
+    r.add::<kind::Social>(
         PluginInfo::new::<ExpertParams>(
             "expert",
             "privileged expert: candidate plans rolled forward in a copy of the simulated world (simulation only)",

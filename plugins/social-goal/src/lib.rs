@@ -11,6 +11,7 @@
 pub mod grid_route;
 
 use serde::{Deserialize, Serialize};
+use socnav_core::kind;
 use socnav_core::{
     ConfigError, LocalPlan, PlanPoint, PluginInfo, Registry, SocialInput, SocialPlanner, StageConfig,
     StageError, Vec2, MAX_PLAN_POINTS,
@@ -140,7 +141,7 @@ pub fn walk_route(
 
 /// Registers `goal`.
 pub fn register(r: &mut Registry) {
-    r.add_social(
+    r.add::<kind::Social>(
         PluginInfo::new::<GoalParams>("goal", "straight line to the goal (no social module)"),
         |cfg| Ok(Box::new(GoalPlanner::from_config(cfg)?)),
     );
