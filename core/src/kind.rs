@@ -20,7 +20,42 @@ use std::sync::OnceLock;
 
 use crate::messages::{CheckMessage, Forecast, LocalPlan, MessageFault, Observation, Perceived, VelocityCmd};
 use crate::privileged::Simulation;
-use crate::stage::{StageError, StageKind};
+use crate::stage_error::StageError;
+
+/// Which of the four stages a plugin implements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum StageKind {
+    /// Sensors → tracks and local image.
+    Perception,
+    /// Tracks → predicted paths.
+    Forecaster,
+    /// Tracks, forecasts, image → a timed local plan.
+    Social,
+    /// Local plan → velocity command.
+    Kinematic,
+}
+
+impl StageKind {
+    /// All kinds in execution order.
+    pub const ALL: [StageKind; 4] =
+        [StageKind::Perception, StageKind::Forecaster, StageKind::Social, StageKind::Kinematic];
+
+    /// The TOML table name of this stage in a pipeline file.
+    pub fn table_name(self) -> &'static str {
+        match self {
+            StageKind::Perception => "perception",
+            StageKind::Forecaster => "forecaster",
+            StageKind::Social => "social",
+            StageKind::Kinematic => "kinematic",
+        }
+    }
+}
+
+impl std::fmt::Display for StageKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.table_name())
+    }
+}
 
 /// What a tick has produced so far, for the stage whose turn it is: the observation and the
 /// outputs of the stages before it. An output not computed yet (or not handed over, as

@@ -27,6 +27,7 @@ pub mod panic_log;
 pub mod privileged;
 pub mod registry;
 pub mod stage;
+pub mod stage_error;
 
 pub use config::{ConfigError, PipelineConfig, StageConfig};
 pub use executor::{Executor, FaultKind, StageFault, TickReport};

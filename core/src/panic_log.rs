@@ -34,6 +34,17 @@ pub fn install() {
     });
 }
 
+/// The text of a panic payload (`&str` or `String`), or a generic description.
+pub fn panic_message(payload: &Box<dyn std::any::Any + Send>) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "panic with a non-string payload".to_owned()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     /// Run in a child process (the test binary re-executed), so the hook does not touch the

@@ -15,65 +15,14 @@
 //! executor, registry, plugin ABI and transport run every kind through that one description
 //! ([`crate::kind`]).
 
+pub use crate::kind::StageKind;
+pub use crate::stage_error::StageError;
+
 use crate::kind::{self, Board, StageOf};
 use crate::messages::{
     Forecast, LaserScan, LocalPlan, Observation, OccupancyImage, Perceived, RobotState, Tracks, VelocityCmd,
 };
 use crate::privileged::Simulation;
-
-/// Which of the four stages a plugin implements.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum StageKind {
-    /// Sensors → tracks and local image.
-    Perception,
-    /// Tracks → predicted paths.
-    Forecaster,
-    /// Tracks, forecasts, image → a timed local plan.
-    Social,
-    /// Local plan → velocity command.
-    Kinematic,
-}
-
-impl StageKind {
-    /// All kinds in execution order.
-    pub const ALL: [StageKind; 4] =
-        [StageKind::Perception, StageKind::Forecaster, StageKind::Social, StageKind::Kinematic];
-
-    /// The TOML table name of this stage in a pipeline file.
-    pub fn table_name(self) -> &'static str {
-        match self {
-            StageKind::Perception => "perception",
-            StageKind::Forecaster => "forecaster",
-            StageKind::Social => "social",
-            StageKind::Kinematic => "kinematic",
-        }
-    }
-}
-
-impl std::fmt::Display for StageKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.table_name())
-    }
-}
-
-/// Why a stage could not produce its output this tick.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum StageError {
-    /// The inputs were unusable (for example a NaN robot pose).
-    #[error("invalid input: {0}")]
-    InvalidInput(String),
-    /// A message's fixed capacity was exceeded.
-    #[error(transparent)]
-    Capacity(#[from] crate::messages::CapacityError),
-    /// Any other failure, described by the stage.
-    #[error("{0}")]
-    Failed(String),
-    /// The stage panicked behind a boundary that turned the panic into a value (a plugin
-    /// library); the executor reports it as a panic.
-    #[error("panicked: {0}")]
-    Panicked(String),
-}
 
 /// Turns sensor data into tracked agents and an ego-centred image.
 pub trait Perception: Send {

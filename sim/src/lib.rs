@@ -11,6 +11,7 @@
 //! - [`episode`]: runs a pipeline [`Executor`] on a scenario and records the episode.
 //! - [`stage_frame`]: the stages' outputs at a tick (forecast, plan, scan), kept for viewers.
 //! - [`stepper`]: one episode advanced a step at a time by any driver (a pipeline, an agent).
+//! - [`frame`]: the world at one step as recorded; [`scoring`]: how contacts are detected.
 //! - [`recording`], [`metrics`], [`picture`], [`replay`]: episode files, the metrics, a
 //!   top-down picture and an animated replay.
 //!
@@ -22,6 +23,7 @@
 
 pub mod episode;
 pub mod fork;
+pub mod frame;
 pub mod lidar;
 pub mod map;
 pub mod metrics;

@@ -97,7 +97,7 @@ pub fn scan(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::ObstacleSpec;
+    use crate::map::ObstacleSpec;
     use rand::SeedableRng;
 
     /// A person of radius 0.3 standing at their goal `at`.

@@ -4,9 +4,8 @@
 use parry2d::math::{Isometry, Point, Real, Vector};
 use parry2d::query::Ray;
 use parry2d::shape::SharedShape;
+use serde::{Deserialize, Serialize};
 use socnav_core::{OccupancyImage, Vec2};
-
-use crate::scenario::ObstacleSpec;
 
 /// True when the vertices, in either winding, form a convex polygon.
 pub fn is_convex(points: &[[f64; 2]]) -> bool {
@@ -27,6 +26,31 @@ pub fn is_convex(points: &[[f64; 2]]) -> bool {
         sign = cross.signum();
     }
     sign != 0.0
+}
+
+/// A static obstacle.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A wall segment from `a` to `b`.
+    Segment {
+        /// One end, m.
+        a: [f64; 2],
+        /// Other end, m.
+        b: [f64; 2],
+    },
+    /// A convex polygon (vertices in order, m).
+    Polygon {
+        /// Vertices.
+        points: Vec<[f64; 2]>,
+    },
+    /// A disc.
+    Circle {
+        /// Centre, m.
+        center: [f64; 2],
+        /// Radius, m.
+        radius_m: f64,
+    },
 }
 
 /// A convex polygon shape from vertices, or `None` when they are not convex.

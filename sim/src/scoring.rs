@@ -16,8 +16,8 @@
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
+use crate::frame::Frame;
 use crate::map::StaticMap;
-use crate::recording::Frame;
 
 /// How a contact is detected.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -100,8 +100,8 @@ pub fn contacts(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::recording::{PedestrianFrame, RobotFrame};
-    use crate::scenario::ObstacleSpec;
+    use crate::frame::{PedestrianFrame, RobotFrame};
+    use crate::map::ObstacleSpec;
 
     fn frame(robot_x: f64, peds: &[(u32, f64, f64)]) -> Frame {
         Frame {

@@ -10,7 +10,46 @@ use socnav_core::Vec2;
 
 use crate::pedestrians::Pedestrian;
 use crate::scenario::{CircleSpec, GroupSpec, RandomCrowdSpec, Scenario, SquareSpec};
-use crate::world::{jitter, new_pedestrian, SpawnError};
+
+/// Why an episode could not be set up.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SpawnError {
+    /// The random placement could not satisfy the clearance constraints.
+    #[error("scenario {scenario}: could not place pedestrian {index} clear of the others after {tries} tries (seed {seed}); reduce the count or the discomfort distance")]
+    Placement {
+        /// Scenario name.
+        scenario: String,
+        /// Index of the pedestrian.
+        index: usize,
+        /// Tries made.
+        tries: usize,
+        /// Seed.
+        seed: u64,
+    },
+    /// The pipeline's rate does not fit the scenario's time step.
+    #[error("scenario {scenario} steps every {dt_s} s, pipeline rate {rate_hz} Hz: {problem}")]
+    PipelineRate {
+        /// Scenario name.
+        scenario: String,
+        /// The scenario's step, s.
+        dt_s: f64,
+        /// The pipeline's rate, Hz.
+        rate_hz: f64,
+        /// What does not fit.
+        problem: String,
+    },
+}
+
+pub(crate) fn jitter(rng: &mut ChaCha8Rng, p: [f64; 2], half_width_m: f64) -> Vec2 {
+    if half_width_m <= 0.0 {
+        return Vec2::from(p);
+    }
+    Vec2::new(
+        p[0] + rng.random_range(-half_width_m..=half_width_m),
+        p[1] + rng.random_range(-half_width_m..=half_width_m),
+    )
+}
 
 const TRIES: usize = 10_000;
 
@@ -52,7 +91,7 @@ impl Placer<'_> {
             if self.clear(start, peds, discomfort) && self.clear(goal, peds, discomfort) {
                 let v = speed(rng, None);
                 let index = peds.len();
-                peds.push(new_pedestrian(
+                peds.push(Pedestrian::new(
                     index,
                     vec![start, goal],
                     self.scenario.pedestrians.radius_m,
@@ -159,7 +198,7 @@ impl Placer<'_> {
         for k in 0..n {
             let offset = side * ((k as f64 - (n as f64 - 1.0) / 2.0) * g.spacing_m);
             let index = peds.len();
-            peds.push(new_pedestrian(
+            peds.push(Pedestrian::new(
                 index,
                 vec![start + offset, goal + offset],
                 self.scenario.pedestrians.radius_m,

@@ -9,37 +9,8 @@ use crate::map::{MapRaster, StaticMap};
 use crate::pedestrians::{Arrival, Crowd, Neighbour, Pedestrian};
 use crate::robot::{BaseLimits, RobotBody};
 use crate::scenario::Scenario;
-use crate::spawn::Placer;
-
-/// Why an episode could not be set up.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum SpawnError {
-    /// The random placement could not satisfy the clearance constraints.
-    #[error("scenario {scenario}: could not place pedestrian {index} clear of the others after {tries} tries (seed {seed}); reduce the count or the discomfort distance")]
-    Placement {
-        /// Scenario name.
-        scenario: String,
-        /// Index of the pedestrian.
-        index: usize,
-        /// Tries made.
-        tries: usize,
-        /// Seed.
-        seed: u64,
-    },
-    /// The pipeline's rate does not fit the scenario's time step.
-    #[error("scenario {scenario} steps every {dt_s} s, pipeline rate {rate_hz} Hz: {problem}")]
-    PipelineRate {
-        /// Scenario name.
-        scenario: String,
-        /// The scenario's step, s.
-        dt_s: f64,
-        /// The pipeline's rate, Hz.
-        rate_hz: f64,
-        /// What does not fit.
-        problem: String,
-    },
-}
+pub use crate::spawn::SpawnError;
+use crate::spawn::{jitter, Placer};
 
 /// Which sensors [`World::observe_selected`] reads (the robot's state and the oracle's people
 /// always).
@@ -77,16 +48,6 @@ pub struct World {
     /// Steps taken.
     pub steps: u64,
     sensor_rng: ChaCha8Rng,
-}
-
-pub(crate) fn jitter(rng: &mut ChaCha8Rng, p: [f64; 2], half_width_m: f64) -> Vec2 {
-    if half_width_m <= 0.0 {
-        return Vec2::from(p);
-    }
-    Vec2::new(
-        p[0] + rng.random_range(-half_width_m..=half_width_m),
-        p[1] + rng.random_range(-half_width_m..=half_width_m),
-    )
 }
 
 impl World {
@@ -133,7 +94,7 @@ impl World {
             route.extend(a.via.iter().map(|v| Vec2::from(*v)));
             route.push(g);
             let v = speed(&mut rng, a.speed_mps);
-            peds.push(new_pedestrian(peds.len(), route, p.radius_m, v, a.start_delay_s));
+            peds.push(Pedestrian::new(peds.len(), route, p.radius_m, v, a.start_delay_s));
         }
         let placer = Placer { scenario, seed, robot_start: start, robot_goal: goal };
         if let Some(c) = &p.circle {
@@ -272,7 +233,7 @@ fn replayed_people(
         let appear_s = (first - start_s).max(0.0);
         let here = follow.position_at(appear_s);
         let speed = track.mean_speed_mps();
-        let mut p = new_pedestrian(
+        let mut p = Pedestrian::new(
             peds.len(),
             vec![here, track.points[track.points.len() - 1].1],
             radius_m,
@@ -282,27 +243,5 @@ fn replayed_people(
         p.velocity = (follow.position_at(appear_s + 0.1) - here) / 0.1;
         p.replay = Some(follow);
         peds.push(p);
-    }
-}
-
-pub(crate) fn new_pedestrian(
-    index: usize,
-    route: Vec<Vec2>,
-    radius_m: f64,
-    speed: f64,
-    appear_s: f64,
-) -> Pedestrian {
-    Pedestrian {
-        id: index as u32,
-        position: route[0],
-        velocity: Vec2::ZERO,
-        radius_m,
-        preferred_speed_mps: speed,
-        route,
-        next_waypoint: 1,
-        appear_s,
-        active: appear_s <= 0.0,
-        arrived: false,
-        replay: None,
     }
 }

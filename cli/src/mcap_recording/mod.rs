@@ -40,10 +40,12 @@ use std::path::Path;
 
 mod foxglove;
 mod lossless;
+mod read;
+
+pub use read::read_mcap;
 
 use serde_json::{json, Value};
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
-use socnav_sim::recording::RecordingHeader;
 use socnav_sim::Recording;
 
 use foxglove::{ns, pose, schema, Pose};
@@ -358,49 +360,6 @@ fn write_mcap_parts(
     Ok(())
 }
 
-/// Reads the recording back from an MCAP socnav wrote (`/socnav/header`, `/socnav/frame`).
-pub fn read_mcap(path: &Path) -> Result<Recording, McapError> {
-    let err = |m: String| McapError { path: path.display().to_string(), message: m };
-    let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
-    if !bytes.starts_with(mcap::MAGIC) {
-        return Err(err("not an MCAP file (it does not start with MCAP's magic bytes)".into()));
-    }
-    let mut header: Option<RecordingHeader> = None;
-    let mut frames: Vec<socnav_sim::recording::Frame> = Vec::new();
-    for message in mcap::MessageStream::new(&bytes).map_err(|e| err(format!("not an MCAP file: {e}")))? {
-        let message = message.map_err(|e| err(format!("damaged MCAP: {e}")))?;
-        match message.channel.topic.as_str() {
-            "/socnav/header" => {
-                header = Some(
-                    serde_json::from_slice(&message.data).map_err(|e| err(format!("/socnav/header: {e}")))?,
-                )
-            }
-            FRAME_TOPIC => frames.push(
-                match message.channel.message_encoding.as_str() {
-                    "cbor" => ciborium::from_reader(message.data.as_ref()).map_err(|e| e.to_string()),
-                    _ => serde_json::from_slice(&message.data).map_err(|e| e.to_string()),
-                }
-                .map_err(|e| err(format!("{FRAME_TOPIC}: {e}")))?,
-            ),
-            // Written right after its frame: the ranges `/socnav/frame` leaves out.
-            "/scan" => {
-                let ranges: lossless::ScanRanges =
-                    serde_json::from_slice(&message.data).map_err(|e| err(format!("/scan: {e}")))?;
-                if let Some(frame) = frames.last_mut().filter(|f| ns(f.t_s) == message.log_time) {
-                    ranges.fill(frame);
-                }
-            }
-            _ => {}
-        }
-    }
-    let header =
-        header.ok_or_else(|| err("no /socnav/header channel: not a recording socnav wrote".into()))?;
-    if frames.is_empty() {
-        return Err(err("no /socnav/frame messages".into()));
-    }
-    Ok(Recording { header, frames })
-}
-
 /// Why a recording file (either format) could not be read or written.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingFileError {
@@ -437,67 +396,4 @@ pub fn is_mcap(path: &Path) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use socnav_sim::recording::{Frame, PedestrianFrame, RobotFrame, FORMAT};
-
-    fn person(id: u32, sees_robot: bool) -> PedestrianFrame {
-        PedestrianFrame { id, x: id as f64, y: 1.0, vx: 0.5, vy: 0.0, radius_m: 0.3, sees_robot }
-    }
-
-    fn frame(t_s: f64, pedestrians: Vec<PedestrianFrame>) -> Frame {
-        let robot = RobotFrame { x: 0.0, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 };
-        Frame { t_s, robot, cmd: [0.0; 3], pedestrians, fault: None, stages: None }
-    }
-
-    /// The `/scene` messages of `rec` written as MCAP.
-    fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
-        let path = std::env::temp_dir().join(format!("socnav-mcap-{}-{name}.mcap", std::process::id()));
-        write_mcap(rec, &[], &path).unwrap();
-        let bytes = std::fs::read(&path).unwrap();
-        std::fs::remove_file(&path).ok();
-        mcap::MessageStream::new(&bytes)
-            .unwrap()
-            .map(|m| m.unwrap())
-            .filter(|m| m.channel.topic == "/scene")
-            .map(|m| serde_json::from_slice(&m.data).unwrap())
-            .collect()
-    }
-
-    #[test]
-    fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is_drawn_apart() {
-        let header = RecordingHeader {
-            format: FORMAT.into(),
-            scenario: "s".into(),
-            pipeline: "p".into(),
-            seed: 1,
-            dt_s: 0.1,
-            duration_s: 1.0,
-            robot_radius_m: 0.3,
-            robot_start: [0.0, 0.0],
-            goal: [5.0, 0.0],
-            goal_tolerance_m: 0.2,
-            obstacles: Vec::new(),
-            scoring: Default::default(),
-        };
-        let frames = vec![
-            frame(0.0, vec![person(1, true), person(2, false)]),
-            frame(0.1, vec![person(1, true), person(2, false)]),
-            frame(0.2, vec![person(1, true)]),
-        ];
-        let scenes = scenes(&Recording { header, frames }, "leave");
-        let deleted: Vec<Vec<Value>> =
-            scenes.iter().map(|s| s["deletions"].as_array().cloned().unwrap_or_default()).collect();
-        assert!(deleted[0].is_empty() && deleted[1].is_empty());
-        assert_eq!(deleted[2].len(), 1);
-        assert_eq!(
-            (deleted[2][0]["type"].as_u64(), deleted[2][0]["id"].as_str()),
-            (Some(0), Some("person-2"))
-        );
-        let colour = |id: &str| {
-            let e = scenes[1]["entities"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap().clone();
-            e["cylinders"][0]["color"].clone()
-        };
-        assert_ne!(colour("person-1"), colour("person-2"));
-    }
-}
+mod tests;

@@ -10,8 +10,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use super::{BoardRefs, CreateArgs, ErrorBuffer};
 use super::{STEP_ERROR, STEP_OK, STEP_PANIC};
 use crate::config::{ConfigError, PipelineInfo, StageConfig};
-use crate::executor::panic_message;
 use crate::kind::{Kind, StageOf};
+use crate::panic_log::panic_message;
 use crate::stage::StageError;
 
 /// A stage and what its last `reset` left: a panic there makes every step fail with that

@@ -8,10 +8,12 @@
 mod document;
 mod error;
 mod pipeline;
+mod stage_config;
 
 pub use document::{Document, Section};
 pub use error::{show_value, ConfigError, Location, UnknownPlugin};
 pub use pipeline::{
-    PipelineConfig, PipelineInfo, PipelineSection, RestartPolicy, StageConfig, TransportMode,
-    TransportSection, MAX_NAMESPACE_LEN, MAX_PIPELINE_NAME_LEN,
+    PipelineConfig, PipelineSection, RestartPolicy, TransportMode, TransportSection, MAX_NAMESPACE_LEN,
+    MAX_PIPELINE_NAME_LEN,
 };
+pub use stage_config::{PipelineInfo, StageConfig};

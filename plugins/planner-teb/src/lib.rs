@@ -21,6 +21,7 @@ mod feasibility;
 pub mod optimizer;
 pub mod params;
 mod planner;
+mod variables;
 
 pub use params::TebParams;
 pub use planner::TebPlanner;

@@ -23,6 +23,7 @@ use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
 use crate::params::TebParams;
+use crate::variables::{dt_var, get, pose_var, pose_vars, set};
 
 /// Everything the terms are evaluated against.
 pub struct Scene<'a> {
@@ -43,48 +44,6 @@ pub struct Scene<'a> {
     /// A holonomic base: no non-holonomic or forward-driving terms, speed limits on the
     /// speed in any direction.
     pub holonomic: bool,
-}
-
-/// Variable index of coordinate `c` (0 x, 1 y, 2 θ) of pose `i`, if that pose is free. The
-/// first pose is the robot and the last the local goal, both fixed as in teb: a free end
-/// would let the band shrink short of the goal, where no one it would meet can be seen.
-fn pose_var(n: usize, i: usize, c: usize) -> Option<usize> {
-    (i > 0 && i + 1 < n).then(|| 3 * (i - 1) + c)
-}
-
-/// Number of pose variables of an `n`-pose band.
-fn pose_vars(n: usize) -> usize {
-    3 * (n - 2)
-}
-
-fn dt_var(n: usize, k: usize) -> usize {
-    pose_vars(n) + k
-}
-
-fn get(b: &Band, var: usize) -> f64 {
-    let n = b.poses.len();
-    if var < pose_vars(n) {
-        let (i, c) = (var / 3 + 1, var % 3);
-        let p = b.poses[i];
-        [p.position.x, p.position.y, p.theta_rad][c]
-    } else {
-        b.dts[var - pose_vars(n)]
-    }
-}
-
-fn set(b: &mut Band, var: usize, v: f64) {
-    let n = b.poses.len();
-    if var < pose_vars(n) {
-        let (i, c) = (var / 3 + 1, var % 3);
-        let p = &mut b.poses[i];
-        match c {
-            0 => p.position.x = v,
-            1 => p.position.y = v,
-            _ => p.theta_rad = v,
-        }
-    } else {
-        b.dts[var - pose_vars(n)] = v;
-    }
 }
 
 /// The smallest distance between a robot moving from `a0` to `a1` and a person moving from

@@ -103,8 +103,8 @@ impl EpisodeMetrics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::ObstacleSpec;
     use crate::recording::{Frame, PedestrianFrame, RecordingHeader, RobotFrame, FORMAT};
-    use crate::scenario::ObstacleSpec;
 
     fn frame(t: f64, x: f64, peds: &[(u32, f64, f64)]) -> Frame {
         Frame {

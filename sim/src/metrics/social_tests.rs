@@ -1,8 +1,8 @@
 //! Every metric on hand-computed trajectories.
 
 use super::*;
+use crate::map::ObstacleSpec;
 use crate::recording::{Frame, PedestrianFrame, RecordingHeader, RobotFrame, FORMAT};
-use crate::scenario::ObstacleSpec;
 
 fn header(goal: [f64; 2], obstacles: Vec<ObstacleSpec>) -> RecordingHeader {
     RecordingHeader {

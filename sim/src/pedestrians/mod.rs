@@ -12,10 +12,34 @@ pub mod sfm;
 pub use orca::OrcaParams;
 pub use sfm::SfmParams;
 
+use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
 use crate::map::StaticMap;
-use crate::scenario::{OnGoal, PedestrianModelKind};
+
+/// Which model drives the pedestrians.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PedestrianModelKind {
+    /// Optimal Reciprocal Collision Avoidance (van den Berg et al. 2011).
+    #[default]
+    Orca,
+    /// Social Force Model (Helbing & Molnár 1995).
+    Sfm,
+}
+
+/// What a pedestrian does when it reaches its last waypoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OnGoal {
+    /// Stand still (and still make way).
+    #[default]
+    Stop,
+    /// Walk the route back, forever.
+    Return,
+    /// Never done: keep closing in on the goal, slowing down (CrowdNav's humans).
+    KeepWalking,
+}
 
 /// Another body a pedestrian reacts to.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,6 +80,24 @@ pub struct Pedestrian {
 }
 
 impl Pedestrian {
+    /// A pedestrian at the start of `route`, walking it at `speed` m/s; it appears at
+    /// `appear_s` (active at once when ≤ 0).
+    pub fn new(index: usize, route: Vec<Vec2>, radius_m: f64, speed: f64, appear_s: f64) -> Self {
+        Self {
+            id: index as u32,
+            position: route[0],
+            velocity: Vec2::ZERO,
+            radius_m,
+            preferred_speed_mps: speed,
+            route,
+            next_waypoint: 1,
+            appear_s,
+            active: appear_s <= 0.0,
+            arrived: false,
+            replay: None,
+        }
+    }
+
     /// Where it is heading now.
     pub fn current_target(&self) -> Vec2 {
         self.route[self.next_waypoint.min(self.route.len() - 1)]
@@ -276,7 +318,7 @@ mod tests {
     use super::*;
 
     fn crowd(model: PedestrianModelKind, velocity: Vec2) -> Crowd {
-        let mut p = crate::world::new_pedestrian(0, vec![Vec2::ZERO, Vec2::new(10.0, 0.0)], 0.3, 1.2, 0.0);
+        let mut p = Pedestrian::new(0, vec![Vec2::ZERO, Vec2::new(10.0, 0.0)], 0.3, 1.2, 0.0);
         p.velocity = velocity;
         let arrival = Arrival { on_goal: OnGoal::Stop, goal_slowdown_m: 0.5 };
         Crowd::new(vec![p], model, OrcaParams::default(), SfmParams::default(), arrival)
