@@ -25,7 +25,7 @@ pub mod threads;
 
 use std::path::Path;
 
-use socnav_core::{ConfigError, Executor, PipelineConfig, Registry};
+use socnav_core::{ConfigError, Executor, PipelineConfig};
 use socnav_sim::episode::{run_episode, run_episode_recorded, EpisodeOptions, EpisodeOutcome, RecordDetail};
 use socnav_sim::world::SpawnError;
 use socnav_sim::Scenario;
@@ -35,22 +35,7 @@ pub const DEFAULT_PIPELINE_TOML: &str = include_str!("../../configs/pipelines/de
 /// The default scenario, embedded for `socnav demo`.
 pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../configs/scenarios/circle_crossing.toml");
 
-/// Every plugin compiled into socnav, plus the loader for `library = "…"` stages.
-pub fn builtin_registry() -> Registry {
-    let mut r = Registry::new();
-    socnav_plugin_host::install(&mut r);
-    socnav_perception_groundtruth::register(&mut r);
-    socnav_perception_lidar::register(&mut r);
-    socnav_forecast_cv::register(&mut r);
-    socnav_forecast_lstm::register(&mut r);
-    socnav_social_goal::register(&mut r);
-    socnav_social_cnp::register(&mut r);
-    socnav_social_expert::register(&mut r);
-    socnav_planner_dwa::register(&mut r);
-    socnav_planner_crowd::register(&mut r);
-    socnav_planner_teb::register(&mut r);
-    r
-}
+pub use socnav_builtins::builtin_registry;
 
 /// Anything that stops an episode from running.
 #[derive(Debug, thiserror::Error)]

@@ -1,7 +1,9 @@
-//! `socnav perception-eval`: the lidar perception scored against simulator truth.
+//! `socnav perception-eval`: a perception stage scored against simulator truth — the `lidar`
+//! plugin by default, or any perception stage (`--pipeline FILE`: its `[perception]` table,
+//! built through the registry, so a third party's plugin or library is scored the same way).
 //!
 //! The robot drives under the default pipeline (so every variant sees the same kind of
-//! episode) while the `lidar` perception runs on the same observations. Each tick its
+//! episode) while the perception under test runs on the same observations. Each tick its
 //! confirmed tracks are matched to the true people (greedy nearest first, within
 //! `match_m`). Counted over all ticks: true positives, false positives (tracks without a
 //! person), misses (people within lidar range without a track — occluded people included, as
@@ -22,10 +24,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 use socnav_core::{
-    Executor, Observation, Perceived, Perception, PipelineConfig, StageConfig, StageKind, VelocityCmd,
+    kind, Board, Executor, Observation, Perceived, PipelineConfig, StageConfig, StageKind, VelocityCmd,
 };
 use socnav_perception_lidar::occlusion::returns_on;
-use socnav_perception_lidar::LidarPerception;
 use socnav_sim::episode::steps_per_tick;
 use socnav_sim::{Scenario, World};
 
@@ -82,8 +83,23 @@ pub struct PerceptionScores {
     pub scan_p99_us: f64,
 }
 
-/// Evaluates `lidar` perception (default parameters) on `scenario` over `seeds`.
+/// Evaluates `lidar` perception (default parameters, told the sensor's noise) on `scenario`
+/// over `seeds`.
 pub fn evaluate(
+    base: &Scenario,
+    people: Option<usize>,
+    noise_std_m: f64,
+    beams: Option<usize>,
+    seeds: &[u64],
+    match_m: f64,
+) -> Result<PerceptionScores, RunError> {
+    evaluate_stage(None, base, people, noise_std_m, beams, seeds, match_m)
+}
+
+/// [`evaluate`] for any perception stage: `perception` is a stage table (a built-in plugin, a
+/// third party's, or a `library = "…"`), built through the registry; `None` is the lidar.
+pub fn evaluate_stage(
+    perception: Option<&StageConfig>,
     base: &Scenario,
     people: Option<usize>,
     noise_std_m: f64,
@@ -115,7 +131,7 @@ pub fn evaluate(
         ),
         cfg.info(),
     )?;
-    let mut lidar = LidarPerception::from_config(&lidar_cfg)?;
+    let mut lidar = registry.build::<kind::Perception>(perception.unwrap_or(&lidar_cfg))?;
     let mut exec = Executor::from_config(&cfg, &registry)?;
     let every = steps_per_tick(cfg.pipeline.rate_hz, &scenario)?;
     let mut obs = Box::<Observation>::default();
@@ -140,7 +156,7 @@ pub fn evaluate(
                 world.observe(&mut obs);
                 cmd = exec.tick(&obs).cmd;
                 let t = Instant::now();
-                lidar.perceive(&obs, &mut out)?;
+                lidar.step(&Board::new(&obs), &mut out)?;
                 times_us.push(t.elapsed().as_secs_f64() * 1e6);
                 // People within the lidar's range are expected (occluded ones included).
                 let robot = obs.robot.pose.position;

@@ -1,7 +1,6 @@
 //! socnav core: everything a pipeline and a plugin author share.
 //!
 //! - [`geometry`]: SI-unit 2-D geometry on nalgebra (right-handed world frame, radians).
-//! - [`kalman`]: a constant-velocity Kalman filter for tracking and forecasting.
 //! - [`messages`]: the plain-data, fixed-capacity messages that flow between stages. They are
 //!   `#[repr(C)]` and `Copy` so the same bytes can cross a thread, a process or a C ABI.
 //! - [`stage`]: the four stage traits (perception, forecaster, social planner, kinematic planner).
@@ -10,17 +9,14 @@
 //! - [`privileged`]: what only a simulation can give a stage (the true world, rolled forward).
 //! - [`registry`]: named plugin factories.
 //! - [`config`]: TOML documents whose errors name file, line and key, and the pipeline file.
-//! - [`distance_field`]: clearance to static obstacles from an occupancy image.
 //! - [`abi`]: the versioned C ABI for plugin libraries and the [`export_plugin!`] macro.
 //! - [`executor`]: runs one pipeline tick by tick, timing each stage and containing faults.
 #![warn(missing_docs)]
 
 pub mod abi;
 pub mod config;
-pub mod distance_field;
 pub mod executor;
 pub mod geometry;
-pub mod kalman;
 pub mod kind;
 pub mod messages;
 pub mod panic_log;

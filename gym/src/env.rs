@@ -77,7 +77,7 @@ impl GymEnv {
         let (pipeline, steps_per_action) = match &spec.pipeline {
             Some(path) => {
                 let cfg = PipelineConfig::load(path)?;
-                let pipeline = Pipeline::build(&cfg, &socnav_cli::builtin_registry())?;
+                let pipeline = Pipeline::build(&cfg, &socnav_builtins::builtin_registry())?;
                 let every = socnav_sim::episode::steps_per_tick(pipeline.info.rate_hz, &scenario)?;
                 (Some(pipeline), every)
             }

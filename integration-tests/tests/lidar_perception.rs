@@ -74,3 +74,27 @@ fn nan_inf_and_dropped_beams_never_fault_the_stage() {
     assert!(o.faults.is_empty(), "{:?}", o.faults.first());
     assert!(o.recording.frames.iter().all(|f| f.robot.x.is_finite()));
 }
+
+#[test]
+fn perception_eval_scores_any_perception_stage_through_the_registry() {
+    // Ground truth as the stage under test: every person within range is found, occluded or
+    // not, and where they are exactly — what the lidar is measured against.
+    let scenario = socnav_sim::Scenario::load(&config("scenarios/circle_crossing.toml")).unwrap();
+    let cfg = PipelineConfig::load(&config("pipelines/default.toml")).unwrap();
+    assert_eq!(cfg.perception.plugin(), "groundtruth");
+    let s = socnav_cli::perception_eval::evaluate_stage(
+        Some(&cfg.perception),
+        &scenario,
+        Some(20),
+        0.03,
+        None,
+        &[1],
+        0.5,
+    )
+    .unwrap();
+    assert!(s.recall_visible > 0.999 && s.recall_occluded > 0.999, "{s:?}");
+    assert!(s.position_rmse_m < 1e-9, "{s:?}");
+    // The lidar on the same episodes is not perfect, so the two really are different stages.
+    let lidar = socnav_cli::perception_eval::evaluate(&scenario, Some(20), 0.03, None, &[1], 0.5).unwrap();
+    assert!(lidar.recall_occluded < s.recall_occluded, "{lidar:?}");
+}

@@ -32,6 +32,10 @@ pub struct PerceptionEvalArgs {
     /// A track within this distance of a person matches it, m.
     #[arg(long, default_value_t = 0.5)]
     pub match_m: f64,
+    /// Score this pipeline's `[perception]` stage instead of the default `lidar` (any
+    /// registered plugin or `library = "…"`).
+    #[arg(long)]
+    pub pipeline: Option<PathBuf>,
     /// Print the rows as JSON.
     #[arg(long)]
     pub json: bool,
@@ -57,11 +61,13 @@ pub fn run(a: PerceptionEvalArgs) -> anyhow::Result<ExitCode> {
     } else {
         vec![None]
     };
+    let pipeline = a.pipeline.as_deref().map(socnav_core::PipelineConfig::load).transpose()?;
+    let stage = pipeline.as_ref().map(|p| &p.perception);
     let mut rows = Vec::new();
     for n in &people {
         for &noise in &a.noise {
-            rows.push(socnav_cli::perception_eval::evaluate(
-                &scenario, *n, noise, a.beams, &seeds, a.match_m,
+            rows.push(socnav_cli::perception_eval::evaluate_stage(
+                stage, &scenario, *n, noise, a.beams, &seeds, a.match_m,
             )?);
         }
     }

@@ -52,7 +52,7 @@ impl Forecaster for StandStill {
 }
 
 fn main() -> anyhow::Result<()> {
-    let mut registry = socnav_cli::builtin_registry();
+    let mut registry = socnav_builtins::builtin_registry();
     registry.add::<kind::Forecaster>(
         PluginInfo::new::<StandStillParams>("stand-still", "people stay put"),
         |cfg| Ok(Box::new(StandStill::from_config(cfg)?)),

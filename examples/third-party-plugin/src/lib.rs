@@ -8,7 +8,7 @@
 //! position covariance. The filter itself is socnav-core's [`CvKalman`], which plugins share.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::kalman::CvKalman;
+use socnav_algorithms::kalman::CvKalman;
 use socnav_core::{
     ConfigError, Forecast, ForecastPoint, Forecaster, RobotState, StageConfig, StageError, Tracks, Vec2,
     MAX_AGENTS, MAX_FORECAST_POINTS,

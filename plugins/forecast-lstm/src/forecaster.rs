@@ -4,11 +4,11 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
+use socnav_algorithms::extrapolation::{ConstantVelocity, ConstantVelocityParams};
 use socnav_core::{
     ConfigError, Forecast, ForecastPoint, Forecaster, RobotState, StageConfig, StageError, Tracks, Vec2,
     MAX_AGENTS,
 };
-use socnav_forecast_cv::{ConstantVelocityForecaster, ConstantVelocityParams};
 use socnav_onnx::{Contract, Dim, OnnxModel, Port};
 
 use crate::history::TrackHistory;
@@ -77,7 +77,7 @@ impl LstmParams {
 #[derive(Debug)]
 pub struct LstmForecaster {
     forget_after_s: f64,
-    constant_velocity: ConstantVelocityForecaster,
+    constant_velocity: ConstantVelocity,
     model: OnnxModel,
     obs_len: usize,
     pred_len: usize,
@@ -102,7 +102,7 @@ impl LstmForecaster {
             ));
         }
         // Output step, horizon and the fallback's σ are validated as constant velocity's.
-        let constant_velocity = ConstantVelocityForecaster::new(p.constant_velocity(), cfg)?;
+        let constant_velocity = ConstantVelocity::new(p.constant_velocity(), cfg)?;
         cfg.require_non_negative(&[("forget_after_s", p.forget_after_s)])?;
         let path: PathBuf = cfg.params().resolve_path(&p.model);
         let model = OnnxModel::load(&path, FORECAST_CONTRACT)

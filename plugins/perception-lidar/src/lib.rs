@@ -22,7 +22,7 @@ pub mod tracker;
 
 pub use params::LidarParams;
 
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::kind;
 use socnav_core::{
     ConfigError, Observation, OccupancyImage, Perceived, Perception, PluginInfo, Registry, StageConfig,

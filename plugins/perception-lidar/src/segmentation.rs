@@ -12,7 +12,7 @@
 //! cut into as many detections as person widths fit along it ([`people_in`]) when it bulges
 //! towards the lidar as bodies do (by a third of a person's radius; a flat one is a wall).
 
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
 

@@ -13,7 +13,7 @@
 //! pairs are taken cheapest first (ties by index), each track and detection at most once
 //! (global nearest neighbour). Unmatched detections start tentative tracks.
 
-use socnav_core::kalman::CvKalman;
+use socnav_algorithms::kalman::CvKalman;
 use socnav_core::{TrackedAgent, Tracks, MAX_AGENTS};
 
 use crate::params::LidarParams;

@@ -8,14 +8,14 @@
 #![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::kind;
 use socnav_core::{
     normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, OccupancyImage, PluginInfo,
     Registry, StageConfig, StageError, Vec2, VelocityCmd,
 };
-use socnav_sim::pedestrians::orca::{orca_velocity, OrcaParams, OrcaScratch};
-use socnav_sim::pedestrians::{Neighbour, SfmParams};
+use socnav_crowd::orca::{orca_velocity, OrcaParams, OrcaScratch};
+use socnav_crowd::{Neighbour, SfmParams};
 
 /// Parameters shared by both baselines.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]

@@ -8,7 +8,7 @@ use socnav_core::{
 use crate::params::DwaParams;
 use crate::people::PeopleSamples;
 use crate::scoring::{relevant_agents, Scene, Score};
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 
 /// The Dynamic Window Approach local planner.
 #[derive(Debug)]

@@ -5,7 +5,7 @@ use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::params::DwaParams;
 use crate::people::{braking_times, free_of, sample, PeopleSamples, PersonSample};
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 
 /// ROS costmap value inside an obstacle.
 pub const LETHAL: f64 = 254.0;

@@ -7,7 +7,7 @@
 
 use std::f64::consts::PI;
 
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, Pose2, Vec2};
 
 use crate::band::Band;

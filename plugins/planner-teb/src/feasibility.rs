@@ -3,7 +3,7 @@
 //! widened by `sigma_scale` forecast σ, so that a robot does not wait where a person who is
 //! forecast to pass beside it may well walk.
 
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::Forecast;
 
 use crate::band::Band;

@@ -18,7 +18,7 @@
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;

@@ -1,7 +1,7 @@
 //! [`TebPlanner`]: optimises the candidate bands, keeps the cheapest one that is free of
 //! collisions (with hysteresis for last cycle's class), and commands its first segment.
 
-use socnav_core::distance_field::DistanceField;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{
     normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, StageConfig, StageError,
     Vec2, VelocityCmd,

@@ -1,8 +1,8 @@
 //! TEB on canonical cases, degenerate inputs, and random obstacle sets.
 
 use proptest::prelude::*;
+use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::config::PipelineInfo;
-use socnav_core::distance_field::DistanceField;
 use socnav_core::{
     Forecast, ForecastPoint, KinematicInput, KinematicPlanner, LaserScan, LocalPlan, OccupancyImage,
     PlanPoint, Pose2, RobotState, StageConfig, StageKind, Tracks, Vec2, VelocityCmd,

@@ -3,9 +3,9 @@
 //! one piece of code for the planner and for the demonstrations it learns from
 //! (`socnav demos`), so training and planning see the same inputs.
 
+use socnav_algorithms::grid_route::GridRouter;
+use socnav_algorithms::route_walk::walk_route;
 use socnav_core::{LocalPlan, RobotState, SocialInput, StageError, Tracks, Vec2};
-use socnav_social_goal::grid_route::GridRouter;
-use socnav_social_goal::walk_route;
 
 use crate::image::{fade, render, EgoFrame, ImageGeometry, Mark, CHANNELS};
 

@@ -3,10 +3,10 @@
 //! cost against last tick's plan — becomes the local plan: its timed reference, which
 //! `plan-tracker` follows with the same law the roll-out used.
 
+use socnav_algorithms::grid_route::GridRouter;
 use socnav_core::{
     ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Tracks, Vec2,
 };
-use socnav_social_goal::grid_route::GridRouter;
 
 use crate::params::ExpertParams;
 use crate::rollout::{candidate_reference, roll_out, Candidate, Counterfactual, Rollout};

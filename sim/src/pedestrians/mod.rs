@@ -1,16 +1,13 @@
-//! Pedestrians and the crowd models that move them: [`orca`] and [`sfm`].
+//! Pedestrians and the crowd that moves them with the models of `socnav-crowd` ([`orca`],
+//! [`sfm`], re-exported here).
 //!
 //! A pedestrian walks its route (start → via points → goal) at its preferred speed; the model
 //! turns the preferred velocity into an actual one that avoids the others, the obstacles and,
 //! when the scenario makes the robot visible, the robot.
 
-pub mod linear_program;
-pub mod orca;
 pub mod replay;
-pub mod sfm;
 
-pub use orca::OrcaParams;
-pub use sfm::SfmParams;
+pub use socnav_crowd::{linear_program, orca, sfm, Neighbour, OrcaParams, SfmParams};
 
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
@@ -39,17 +36,6 @@ pub enum OnGoal {
     Return,
     /// Never done: keep closing in on the goal, slowing down (CrowdNav's humans).
     KeepWalking,
-}
-
-/// Another body a pedestrian reacts to.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Neighbour {
-    /// Position, m.
-    pub position: Vec2,
-    /// Velocity, m/s.
-    pub velocity: Vec2,
-    /// Radius, m.
-    pub radius_m: f64,
 }
 
 /// One simulated pedestrian.

@@ -2,8 +2,7 @@
 //! clearance to static obstacles (Felzenszwalb & Huttenlocher
 //! 2012, separable 1-D lower envelopes of parabolas), into preallocated buffers.
 
-use crate::geometry::Vec2;
-use crate::messages::{OccupancyImage, MAX_IMAGE_SIDE};
+use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
 
 const CELLS: usize = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE;
 const FAR: f64 = 1e20;

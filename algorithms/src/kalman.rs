@@ -2,7 +2,7 @@
 //! acceleration process model, position measurements): the estimator under track-based
 //! perception and forecasting. Plain data, no allocation.
 
-use crate::geometry::Vec2;
+use socnav_core::Vec2;
 
 /// 4 × 4 matrix, row-major.
 pub type Mat4 = [[f64; 4]; 4];

@@ -9,8 +9,8 @@
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
-use super::linear_program::{lp2, lp3, Line};
-use super::Neighbour;
+use crate::linear_program::{lp2, lp3, Line};
+use crate::Neighbour;
 
 /// ORCA parameters; defaults are CrowdNav's.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]

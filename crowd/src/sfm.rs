@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
-use super::Neighbour;
+use crate::Neighbour;
 
 /// Social force parameters (Helbing & Molnár 1995 defaults).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]

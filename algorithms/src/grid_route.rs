@@ -8,7 +8,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use socnav_core::distance_field::DistanceField;
+use crate::distance_field::DistanceField;
 use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
 
 const CELLS: usize = MAX_IMAGE_SIDE * MAX_IMAGE_SIDE;
