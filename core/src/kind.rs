@@ -40,6 +40,17 @@ impl StageKind {
     pub const ALL: [StageKind; 4] =
         [StageKind::Perception, StageKind::Forecaster, StageKind::Social, StageKind::Kinematic];
 
+    /// Position in [`Self::ALL`] (execution order): the slot of this kind in every per-stage
+    /// array, such as the executor's timings.
+    pub const fn index(self) -> usize {
+        match self {
+            StageKind::Perception => 0,
+            StageKind::Forecaster => 1,
+            StageKind::Social => 2,
+            StageKind::Kinematic => 3,
+        }
+    }
+
     /// The TOML table name of this stage in a pipeline file.
     pub fn table_name(self) -> &'static str {
         match self {

@@ -14,7 +14,7 @@
 //!
 //! A stage fault stops the robot for that step and is recorded, as in `socnav run`.
 
-use socnav_core::executor::{run_stage, Pipeline, Slots, StageTiming};
+use socnav_core::executor::{run_stage_timed, Pipeline, Slots, StageTiming};
 use socnav_core::{Board, Observation, PipelineConfig, StageFault, VelocityCmd};
 use socnav_sim::metrics::SocialMetrics;
 use socnav_sim::world::Sensors;
@@ -172,7 +172,7 @@ impl GymEnv {
                 subgoal_plan(&self.obs.robot, action, plan);
                 let board =
                     Board::new(&self.obs).with_perceived(perceived).with_forecast(forecast).with_plan(plan);
-                match run_stage(&mut *p.kinematic, &mut self.timings[3], &board, cmd) {
+                match run_stage_timed(&mut *p.kinematic, &mut self.timings, &board, cmd) {
                     Ok(()) => *cmd,
                     Err(f) => {
                         fault = Some(f);
@@ -289,12 +289,12 @@ fn front_stages(
 ) -> Result<(), StageFault> {
     let Slots { perceived, forecast, plan, .. } = slots;
     let board = Board::new(obs);
-    run_stage(&mut *p.perception, &mut timings[0], &board, perceived)?;
+    run_stage_timed(&mut *p.perception, timings, &board, perceived)?;
     let board = board.with_perceived(perceived);
-    run_stage(&mut *p.forecaster, &mut timings[1], &board, forecast)?;
+    run_stage_timed(&mut *p.forecaster, timings, &board, forecast)?;
     if agent == AgentRole::Kinematic {
         let board = board.with_forecast(forecast).with_simulation(Some(stepper.world()));
-        run_stage(&mut *p.social, &mut timings[2], &board, plan)?;
+        run_stage_timed(&mut *p.social, timings, &board, plan)?;
     }
     Ok(())
 }

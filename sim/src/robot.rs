@@ -8,20 +8,8 @@ use socnav_core::{Kinematics, Pose2, RobotState, Vec2, VelocityCmd};
 
 use crate::scenario::RobotSpec;
 
-/// Speed and acceleration limits of the base.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BaseLimits {
-    /// Largest forward speed, m/s.
-    pub max_speed_mps: f64,
-    /// Largest reverse speed (≥ 0), m/s.
-    pub max_reverse_mps: f64,
-    /// Largest turn rate, rad/s.
-    pub max_omega_rad_s: f64,
-    /// Largest linear acceleration, m/s².
-    pub max_accel_mps2: f64,
-    /// Largest angular acceleration, rad/s².
-    pub max_alpha_rad_s2: f64,
-}
+/// Speed and acceleration limits of the base: the core message every planner reads.
+pub use socnav_core::BaseLimits;
 
 impl From<&RobotSpec> for BaseLimits {
     fn from(s: &RobotSpec) -> Self {
@@ -116,6 +104,7 @@ impl RobotBody {
             goal,
             radius_m: self.radius_m,
             kinematics: self.kinematics,
+            limits: self.limits,
         }
     }
 }

@@ -6,8 +6,11 @@ use socnav_core::{
     FaultKind, Forecast, LocalPlan, Observation, Perceived, StageError, StageFault, StageKind, VelocityCmd,
 };
 
-/// A core message that may travel in an envelope; `WIRE_NAME` is its iceoryx2 type name
-/// (versioned, so incompatible peers fail to open the service instead of misreading it).
+/// A core message that may travel in an envelope; [`Self::wire_name`] is its iceoryx2 type
+/// name: the message's name and the layout hash of the envelope around it
+/// (`socnav_core::abi::LAYOUT_HASH`, mixed with the envelope's size), so peers built from
+/// differing messages fail to open the service instead of misreading it — with no version
+/// number to bump by hand.
 ///
 /// Sealed: implementing it is what makes [`Envelope<T>`] shareable as raw bytes between
 /// processes, which is sound only for the pointer-free `#[repr(C)]` core messages listed
@@ -17,12 +20,17 @@ use socnav_core::{
 /// #[derive(Clone, Copy, Default, Debug)]
 /// struct Borrowed(&'static str);
 /// impl socnav_transport::WirePayload for Borrowed {
-///     const WIRE_NAME: &'static str = "borrowed";
+///     const MESSAGE: &'static str = "Borrowed";
+///     fn wire_name() -> &'static str {
+///         "borrowed"
+///     }
 /// }
 /// ```
 pub trait WirePayload: sealed::Sealed + Copy + Default + std::fmt::Debug + 'static {
-    /// The iceoryx2 type name.
-    const WIRE_NAME: &'static str;
+    /// The message's name.
+    const MESSAGE: &'static str;
+    /// The iceoryx2 type name: `socnav::Envelope<MESSAGE>/<layout hash>`.
+    fn wire_name() -> &'static str;
 }
 
 mod sealed {
@@ -36,23 +44,63 @@ mod sealed {
     impl Sealed for socnav_core::VelocityCmd {}
 }
 
-impl WirePayload for socnav_core::LaserScan {
-    const WIRE_NAME: &'static str = "socnav::Envelope<LaserScan>/1";
+/// The wire name of `T`'s envelope (see [`WirePayload`]).
+fn wire_name_of<T: WirePayload>() -> String {
+    let hash = socnav_core::abi::LAYOUT_HASH ^ (std::mem::size_of::<Envelope<T>>() as u64).rotate_left(32);
+    format!("socnav::Envelope<{}>/{hash:016x}", T::MESSAGE)
 }
-impl WirePayload for Observation {
-    const WIRE_NAME: &'static str = "socnav::Envelope<Observation>/1";
+
+macro_rules! wire_payload {
+    ($($t:ty => $name:literal),* $(,)?) => {$(
+        impl WirePayload for $t {
+            const MESSAGE: &'static str = $name;
+            fn wire_name() -> &'static str {
+                static NAME: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+                NAME.get_or_init(wire_name_of::<$t>)
+            }
+        }
+    )*};
 }
-impl WirePayload for Perceived {
-    const WIRE_NAME: &'static str = "socnav::Envelope<Perceived>/1";
+
+wire_payload! {
+    socnav_core::LaserScan => "LaserScan",
+    Observation => "Observation",
+    Perceived => "Perceived",
+    Forecast => "Forecast",
+    LocalPlan => "LocalPlan",
+    VelocityCmd => "VelocityCmd",
 }
-impl WirePayload for Forecast {
-    const WIRE_NAME: &'static str = "socnav::Envelope<Forecast>/1";
+
+/// The kind of fault a [`FaultWire`] carries, as the number on the wire.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaultCode {
+    /// The stage returned an error.
+    Error = 1,
+    /// The stage panicked.
+    Panic = 2,
+    /// The stage's output was invalid.
+    InvalidOutput = 3,
+    /// No command within the watchdog time.
+    Watchdog = 4,
+    /// The stage was handed an invalid observation.
+    InvalidInput = 5,
 }
-impl WirePayload for LocalPlan {
-    const WIRE_NAME: &'static str = "socnav::Envelope<LocalPlan>/1";
-}
-impl WirePayload for VelocityCmd {
-    const WIRE_NAME: &'static str = "socnav::Envelope<VelocityCmd>/1";
+
+impl FaultCode {
+    /// Every code.
+    pub const ALL: [FaultCode; 5] = [
+        FaultCode::Error,
+        FaultCode::Panic,
+        FaultCode::InvalidOutput,
+        FaultCode::Watchdog,
+        FaultCode::InvalidInput,
+    ];
+
+    /// The code of a wire number.
+    pub fn of(number: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| *c as u32 == number)
+    }
 }
 
 /// Longest fault message carried, bytes.
@@ -64,7 +112,7 @@ pub const FAULT_CAPACITY: usize = 480;
 pub struct FaultWire {
     /// 0: no fault; else `socnav_core::abi::kind_code` of the faulty stage.
     pub stage: u32,
-    /// 1 error, 2 panic, 3 invalid output, 4 watchdog, 5 invalid input.
+    /// Which fault: a [`FaultCode`] as a number (0: none).
     pub kind: u32,
     /// Bytes used in `message`.
     pub len: u32,
@@ -91,14 +139,15 @@ impl FaultWire {
 
     /// Encodes a fault.
     pub fn from_fault(f: &StageFault) -> Self {
-        let (kind, text) = match &f.kind {
-            FaultKind::Error(e) => (1, e.to_string()),
-            FaultKind::Panic(m) => (2, m.clone()),
-            FaultKind::InvalidOutput(what) => (3, what.clone()),
-            FaultKind::Watchdog(ms) => (4, ms.to_string()),
-            FaultKind::InvalidInput(what) => (5, what.clone()),
+        let (code, text) = match &f.kind {
+            FaultKind::Error(e) => (FaultCode::Error, e.to_string()),
+            FaultKind::Panic(m) => (FaultCode::Panic, m.clone()),
+            FaultKind::InvalidOutput(what) => (FaultCode::InvalidOutput, what.clone()),
+            FaultKind::Watchdog(ms) => (FaultCode::Watchdog, ms.to_string()),
+            FaultKind::InvalidInput(what) => (FaultCode::InvalidInput, what.clone()),
         };
-        let mut w = Self { stage: socnav_core::abi::kind_code(f.stage), kind, ..Self::default() };
+        let mut w =
+            Self { stage: socnav_core::abi::kind_code(f.stage), kind: code as u32, ..Self::default() };
         let mut end = text.len().min(FAULT_CAPACITY);
         while !text.is_char_boundary(end) {
             end -= 1;
@@ -113,12 +162,12 @@ impl FaultWire {
         let stage: StageKind = socnav_core::abi::kind_from_code(self.stage)?;
         let text =
             String::from_utf8_lossy(&self.message[..(self.len as usize).min(FAULT_CAPACITY)]).into_owned();
-        let kind = match self.kind {
-            2 => FaultKind::Panic(text),
-            3 => FaultKind::InvalidOutput(text),
-            4 => FaultKind::Watchdog(text.parse().unwrap_or(0)),
-            5 => FaultKind::InvalidInput(text),
-            _ => FaultKind::Error(StageError::Failed(text)),
+        let kind = match FaultCode::of(self.kind) {
+            Some(FaultCode::Panic) => FaultKind::Panic(text),
+            Some(FaultCode::InvalidOutput) => FaultKind::InvalidOutput(text),
+            Some(FaultCode::Watchdog) => FaultKind::Watchdog(text.parse().unwrap_or(0)),
+            Some(FaultCode::InvalidInput) => FaultKind::InvalidInput(text),
+            Some(FaultCode::Error) | None => FaultKind::Error(StageError::Failed(text)),
         };
         Some(StageFault { stage, kind })
     }
@@ -143,7 +192,7 @@ pub struct Envelope<T: WirePayload> {
 // processes as raw bytes.
 unsafe impl<T: WirePayload> ZeroCopySend for Envelope<T> {
     unsafe fn type_name() -> &'static str {
-        T::WIRE_NAME
+        T::wire_name()
     }
 }
 
@@ -176,5 +225,14 @@ mod tests {
             assert_eq!(back.to_string(), f.to_string());
         }
         assert!(FaultWire::none().to_fault().is_none());
+    }
+
+    #[test]
+    fn wire_names_carry_the_layout_hash_and_differ_by_message() {
+        let hash = format!("{:016x}", socnav_core::abi::LAYOUT_HASH);
+        assert!(Forecast::wire_name().starts_with("socnav::Envelope<Forecast>/"));
+        assert_ne!(Forecast::wire_name(), LocalPlan::wire_name());
+        assert_ne!(&Forecast::wire_name()[27..], hash, "the envelope's size is mixed in");
+        assert_eq!(Forecast::wire_name(), Forecast::wire_name());
     }
 }

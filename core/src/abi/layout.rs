@@ -83,6 +83,15 @@ pub const LAYOUT_HASH: u64 = {
     h = layout!(h, Kinematics);
     h = layout!(
         h,
+        BaseLimits,
+        max_speed_mps: f64,
+        max_reverse_mps: f64,
+        max_omega_rad_s: f64,
+        max_accel_mps2: f64,
+        max_alpha_rad_s2: f64
+    );
+    h = layout!(
+        h,
         RobotState,
         time_s: f64,
         pose: Pose2,
@@ -90,7 +99,8 @@ pub const LAYOUT_HASH: u64 = {
         omega_rad_s: f64,
         goal: Vec2,
         radius_m: f64,
-        kinematics: Kinematics
+        kinematics: Kinematics,
+        limits: BaseLimits
     );
     h = layout!(
         h,

@@ -250,12 +250,7 @@ unsafe impl Sync for PluginDeclaration {}
 
 /// The ABI code of a stage kind.
 pub const fn kind_code(kind: StageKind) -> u32 {
-    match kind {
-        StageKind::Perception => 1,
-        StageKind::Forecaster => 2,
-        StageKind::Social => 3,
-        StageKind::Kinematic => 4,
-    }
+    kind.index() as u32 + 1
 }
 
 /// The stage kind of an ABI code.

@@ -240,13 +240,23 @@ impl Executor {
         let Self { pipeline, slots, timings, .. } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
         let board = Board::new(obs);
-        run_stage(&mut *pipeline.perception, &mut timings[0], &board, perceived)?;
+        run_stage_timed(&mut *pipeline.perception, timings, &board, perceived)?;
         let board = board.with_perceived(perceived);
-        run_stage(&mut *pipeline.forecaster, &mut timings[1], &board, forecast)?;
+        run_stage_timed(&mut *pipeline.forecaster, timings, &board, forecast)?;
         let board = board.with_forecast(forecast);
-        run_stage(&mut *pipeline.social, &mut timings[2], &board.with_simulation(simulation), plan)?;
-        run_stage(&mut *pipeline.kinematic, &mut timings[3], &board.with_plan(plan), cmd)
+        run_stage_timed(&mut *pipeline.social, timings, &board.with_simulation(simulation), plan)?;
+        run_stage_timed(&mut *pipeline.kinematic, timings, &board.with_plan(plan), cmd)
     }
+}
+
+/// [`run_stage`], timed into its kind's slot of `timings` ([`StageKind::index`]).
+pub fn run_stage_timed<K: Kind>(
+    stage: &mut dyn StageOf<K>,
+    timings: &mut [StageTiming; 4],
+    board: &Board<'_>,
+    out: &mut K::Output,
+) -> Result<(), StageFault> {
+    run_stage(stage, &mut timings[K::KIND.index()], board, out)
 }
 
 /// Runs one stage as the executor does: refuses a board its kind must not run on (an invalid

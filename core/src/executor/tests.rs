@@ -85,7 +85,7 @@ fn healthy_pipeline_passes_the_command_through() {
     let r = e.tick(&obs());
     assert_eq!(r.fault, None);
     assert_eq!(r.cmd, VelocityCmd::unicycle(0.5, 0.1));
-    assert_eq!(e.timings()[3].calls, 1);
+    assert_eq!(e.timings()[StageKind::Kinematic.index()].calls, 1);
 }
 
 #[test]
@@ -121,7 +121,7 @@ fn non_finite_robot_state_is_refused_before_any_stage_runs() {
     let r = e.tick(&o);
     assert_eq!(r.cmd, VelocityCmd::ZERO);
     assert_eq!(r.fault.unwrap().to_string(), "perception stage was given a non-finite value in `robot.pose`");
-    assert_eq!(e.timings()[0].calls, 0);
+    assert_eq!(e.timings()[StageKind::Perception.index()].calls, 0);
 }
 
 #[test]

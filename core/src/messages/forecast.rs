@@ -117,6 +117,25 @@ impl Forecast {
         self.count = 0;
     }
 
+    /// How long before `now_s` (the reader's clock) this forecast was made, s: 0 when the
+    /// forecast is of the same tick (lockstep), more when it was made earlier (a real-time
+    /// pipeline whose forecaster lags the robot's state).
+    pub fn age_s(&self, now_s: f64) -> f64 {
+        (now_s - self.time_s).max(0.0)
+    }
+
+    /// Where agent `index` is predicted `ahead_s` after `now_s` (the reader's clock: its
+    /// robot state's time), with σ: read at `ahead_s` plus the forecast's [`age_s`](Self::age_s)
+    /// along its points, `dt_s` apart. For a forecast of the same tick this is
+    /// `agents[index].at(ahead_s, dt_s)` exactly. An index past the valid agents reads as no
+    /// forecast: the start of an empty one.
+    pub fn at_time(&self, index: usize, now_s: f64, ahead_s: f64) -> ForecastPoint {
+        match self.as_slice().get(index) {
+            Some(agent) => agent.at(ahead_s + self.age_s(now_s), self.dt_s),
+            None => AgentForecast::EMPTY.at(0.0, self.dt_s),
+        }
+    }
+
     /// Appends an agent and returns it for filling in, or fails when full.
     pub fn push_agent(
         &mut self,
@@ -248,5 +267,26 @@ mod tests {
             f.push_agent(i as u32, Vec2::ZERO, 0.3).unwrap();
         }
         assert!(f.push_agent(99, Vec2::ZERO, 0.3).is_err());
+    }
+
+    #[test]
+    fn a_forecast_is_read_at_the_readers_time_not_its_own() {
+        let mut f = Forecast { time_s: 10.0, dt_s: 0.5, ..Forecast::EMPTY };
+        let a = f.push_agent(4, Vec2::ZERO, 0.3).unwrap();
+        for k in 1..=4 {
+            a.push(ForecastPoint { position: Vec2::new(k as f64 * 0.5, 0.0), sigma_m: 0.1 * k as f64 })
+                .unwrap();
+        }
+        // Of the same tick: exactly the agent's own reading.
+        for ahead in [0.0, 0.3, 0.75, 1.9, 5.0] {
+            assert_eq!(f.at_time(0, 10.0, ahead), f.agents[0].at(ahead, 0.5));
+        }
+        // Made 0.4 s before the reader's now (a lagging real-time forecaster): 0.5 s ahead of
+        // now is 0.9 s into the forecast, not 0.5.
+        let late = f.at_time(0, 10.4, 0.5);
+        assert!((late.position.x - 0.9).abs() < 1e-12, "{late:?}");
+        assert_eq!(f.age_s(10.4), 10.4 - 10.0);
+        // An index past the valid agents is no forecast, not a panic.
+        assert_eq!(f.at_time(7, 10.0, 1.0).position, Vec2::ZERO);
     }
 }

@@ -24,7 +24,7 @@ pub use laser_scan::LaserScan;
 pub use local_plan::{LocalPlan, PlanPoint};
 pub use observation::{Observation, Perceived};
 pub use occupancy_image::OccupancyImage;
-pub use robot_state::{Kinematics, RobotState};
+pub use robot_state::{BaseLimits, Kinematics, RobotState};
 pub use tracks::{TrackedAgent, Tracks};
 pub use velocity_cmd::VelocityCmd;
 

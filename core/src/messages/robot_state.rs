@@ -15,6 +15,55 @@ pub enum Kinematics {
     Holonomic = 1,
 }
 
+/// What the robot's base can do: the limits every planner plans within. The base states them
+/// (the simulator from the scenario's `[robot]`, a robot's driver from its configuration); a
+/// pipeline's planner parameters may only narrow them. A limit not stated is `+∞`
+/// ([`Self::UNSTATED`]): then the planner's own parameter alone applies.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BaseLimits {
+    /// Largest forward speed, m/s.
+    pub max_speed_mps: f64,
+    /// Largest reverse speed (≥ 0), m/s.
+    pub max_reverse_mps: f64,
+    /// Largest turn rate, rad/s.
+    pub max_omega_rad_s: f64,
+    /// Largest linear acceleration, m/s².
+    pub max_accel_mps2: f64,
+    /// Largest angular acceleration, rad/s².
+    pub max_alpha_rad_s2: f64,
+}
+
+impl BaseLimits {
+    /// No limit stated.
+    pub const UNSTATED: Self = Self {
+        max_speed_mps: f64::INFINITY,
+        max_reverse_mps: f64::INFINITY,
+        max_omega_rad_s: f64::INFINITY,
+        max_accel_mps2: f64::INFINITY,
+        max_alpha_rad_s2: f64::INFINITY,
+    };
+
+    /// The first limit that is NaN or negative (+∞ is a limit not stated), with its value.
+    fn first_invalid(&self) -> Option<(&'static str, f64)> {
+        [
+            ("robot.limits.max_speed_mps", self.max_speed_mps),
+            ("robot.limits.max_reverse_mps", self.max_reverse_mps),
+            ("robot.limits.max_omega_rad_s", self.max_omega_rad_s),
+            ("robot.limits.max_accel_mps2", self.max_accel_mps2),
+            ("robot.limits.max_alpha_rad_s2", self.max_alpha_rad_s2),
+        ]
+        .into_iter()
+        .find(|(_, v)| v.is_nan() || *v < 0.0)
+    }
+}
+
+impl Default for BaseLimits {
+    fn default() -> Self {
+        Self::UNSTATED
+    }
+}
+
 /// The robot's state, goal and footprint at `time_s`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -33,6 +82,8 @@ pub struct RobotState {
     pub radius_m: f64,
     /// Base kinematics.
     pub kinematics: Kinematics,
+    /// What the base can do.
+    pub limits: BaseLimits,
 }
 
 impl RobotState {
@@ -59,6 +110,8 @@ impl CheckMessage for RobotState {
             "robot.goal"
         } else if !self.radius_m.is_finite() {
             "robot.radius_m"
+        } else if let Some((field, value)) = self.limits.first_invalid() {
+            return Err(MessageFault::OutOfRange { field, value, expected: "≥ 0 (+∞: not stated)" });
         } else {
             return Ok(());
         };

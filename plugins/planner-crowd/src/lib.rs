@@ -14,8 +14,7 @@ use socnav_core::{
     normalize_angle, ConfigError, KinematicInput, KinematicPlanner, Kinematics, OccupancyImage, PluginInfo,
     Registry, StageConfig, StageError, Vec2, VelocityCmd,
 };
-use socnav_crowd::orca::{orca_velocity, OrcaParams, OrcaScratch};
-use socnav_crowd::{Neighbour, SfmParams};
+use socnav_crowd::{CrowdModel, Neighbour, OrcaParams, OrcaScratch, SfmParams, Walker};
 
 /// Parameters shared by both baselines.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -141,7 +140,11 @@ impl CrowdModelRobot {
 impl KinematicPlanner for CrowdModelRobot {
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
         let robot = input.robot;
-        let p = &self.params;
+        // Within the base: its speed caps the preferred speed, its turn rate the heading loop.
+        let mut narrowed = self.params.clone();
+        narrowed.preferred_speed_mps = narrowed.preferred_speed_mps.min(robot.limits.max_speed_mps);
+        narrowed.max_vel_theta = narrowed.max_vel_theta.min(robot.limits.max_omega_rad_s);
+        let p = &narrowed;
         let to_goal = robot.goal - robot.pose.position;
         if to_goal.norm() <= p.xy_goal_tolerance {
             *out = VelocityCmd::ZERO;
@@ -162,30 +165,18 @@ impl KinematicPlanner for CrowdModelRobot {
         }));
         self.field.update(input.image, 128);
         self.collect_obstacles(input.image, robot.pose.position);
-        let p = &self.params;
-        let u = match self.model {
-            Model::Orca => orca_velocity(
-                &p.orca,
-                robot.pose.position,
-                robot.velocity,
-                robot.radius_m,
-                preferred,
-                p.preferred_speed_mps,
-                &self.neighbours,
-                &self.obstacles,
-                self.period_s,
-                &mut self.scratch,
-            ),
-            Model::Sfm => p.sfm.step_velocity(
-                robot.pose.position,
-                robot.velocity,
-                preferred,
-                p.preferred_speed_mps,
-                &self.neighbours,
-                &self.obstacles,
-                self.period_s,
-            ),
+        let model = match self.model {
+            Model::Orca => CrowdModel::Orca(&p.orca),
+            Model::Sfm => CrowdModel::Sfm(&p.sfm),
         };
+        let walker = Walker {
+            position: robot.pose.position,
+            velocity: robot.velocity,
+            radius_m: robot.radius_m,
+            preferred_velocity: preferred,
+            preferred_speed_mps: p.preferred_speed_mps,
+        };
+        let u = model.velocity(&walker, &self.neighbours, &self.obstacles, self.period_s, &mut self.scratch);
         let speed = u.norm().min(p.preferred_speed_mps);
         let heading = if speed > 1e-6 { u.angle() } else { to_goal.angle() };
         let error = normalize_angle(heading - robot.pose.theta_rad);

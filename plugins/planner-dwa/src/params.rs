@@ -2,27 +2,29 @@
 //! and `costmap_2d`'s inflation layer; the pedestrian terms are socnav's.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::{ConfigError, StageConfig};
+use socnav_core::config::show_value;
+use socnav_core::{BaseLimits, ConfigError, StageConfig, StageError};
 
 /// Parameters of [`DwaPlanner`](crate::DwaPlanner).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct DwaParams {
-    /// Largest forward speed, m/s.
+    /// Largest forward speed, m/s; by default (`inf`) the base's (`RobotState::limits`), which
+    /// a value here may only narrow.
     pub max_vel_x: f64,
-    /// Smallest forward speed (negative allows reversing), m/s.
+    /// Smallest forward speed (negative allows reversing, as far as the base reverses), m/s.
     pub min_vel_x: f64,
-    /// Largest lateral speed (holonomic bases), m/s.
+    /// Largest lateral speed (holonomic bases, within the base's speed), m/s.
     pub max_vel_y: f64,
-    /// Smallest lateral speed (holonomic bases), m/s.
+    /// Smallest lateral speed (holonomic bases, within the base's speed), m/s.
     pub min_vel_y: f64,
-    /// Largest turn rate, rad/s.
+    /// Largest turn rate, rad/s; by default the base's.
     pub max_vel_theta: f64,
-    /// Forward acceleration limit, m/s².
+    /// Forward acceleration limit, m/s²; by default the base's.
     pub acc_lim_x: f64,
-    /// Lateral acceleration limit, m/s².
+    /// Lateral acceleration limit, m/s²; by default the base's.
     pub acc_lim_y: f64,
-    /// Angular acceleration limit, rad/s².
+    /// Angular acceleration limit, rad/s²; by default the base's.
     pub acc_lim_theta: f64,
     /// Forward-simulation time of each sample, s.
     pub sim_time: f64,
@@ -78,14 +80,14 @@ pub struct DwaParams {
 impl Default for DwaParams {
     fn default() -> Self {
         Self {
-            max_vel_x: 0.55,
+            max_vel_x: f64::INFINITY,
             min_vel_x: 0.0,
             max_vel_y: 0.0,
             min_vel_y: 0.0,
-            max_vel_theta: 1.0,
-            acc_lim_x: 2.5,
-            acc_lim_y: 2.5,
-            acc_lim_theta: 3.2,
+            max_vel_theta: f64::INFINITY,
+            acc_lim_x: f64::INFINITY,
+            acc_lim_y: f64::INFINITY,
+            acc_lim_theta: f64::INFINITY,
             sim_time: 1.7,
             sim_granularity: 0.025,
             angular_sim_granularity: 0.1,
@@ -131,12 +133,13 @@ impl DwaParams {
     /// Parses and validates the stage table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: DwaParams = cfg.parse()?;
+        for (key, v) in p.base_limits() {
+            if v.is_nan() || v <= 0.0 {
+                let why = format!("must be > 0 (or left out: the base's limit), got {}", show_value(v));
+                return Err(cfg.invalid(key, why));
+            }
+        }
         let positive = [
-            ("max_vel_x", p.max_vel_x),
-            ("max_vel_theta", p.max_vel_theta),
-            ("acc_lim_x", p.acc_lim_x),
-            ("acc_lim_y", p.acc_lim_y),
-            ("acc_lim_theta", p.acc_lim_theta),
             ("sim_time", p.sim_time),
             ("sim_granularity", p.sim_granularity),
             ("angular_sim_granularity", p.angular_sim_granularity),
@@ -168,7 +171,7 @@ impl DwaParams {
             ("min_vel_y", p.min_vel_y.abs()),
             ("max_vel_theta", p.max_vel_theta),
         ] {
-            if v > MAX_SPEED {
+            if v > MAX_SPEED && v.is_finite() {
                 return Err(cfg.invalid(
                     key,
                     format!("magnitude must be ≤ {MAX_SPEED}, got {}", socnav_core::config::show_value(v)),
@@ -211,18 +214,60 @@ impl DwaParams {
                 return Err(cfg.invalid(key, format!("must be in 1..={MAX_SAMPLES_PER_AXIS}, got {n}")));
             }
         }
-        let steps = (p.max_vel_x.max(-p.min_vel_x) * p.sim_time / p.sim_granularity)
-            .max(p.max_vel_theta * p.sim_time / p.angular_sim_granularity);
-        if steps > MAX_SIM_STEPS as f64 {
-            return Err(cfg.invalid(
-                "sim_granularity",
-                format!(
-                    "sim_time / granularity needs {} points per trajectory; at most {MAX_SIM_STEPS}",
-                    socnav_core::config::show_value(steps.ceil())
-                ),
-            ));
+        if let Some(why) = p.too_many_steps() {
+            return Err(cfg.invalid("sim_granularity", why));
         }
         Ok(p)
+    }
+
+    /// The limits a base states, by key (`+∞`: the base's).
+    fn base_limits(&self) -> [(&'static str, f64); 5] {
+        [
+            ("max_vel_x", self.max_vel_x),
+            ("max_vel_theta", self.max_vel_theta),
+            ("acc_lim_x", self.acc_lim_x),
+            ("acc_lim_y", self.acc_lim_y),
+            ("acc_lim_theta", self.acc_lim_theta),
+        ]
+    }
+
+    /// Why a trajectory would need more than [`MAX_SIM_STEPS`] points (limits left to the base
+    /// are checked once the base states them).
+    fn too_many_steps(&self) -> Option<String> {
+        let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+        let steps = (finite(self.max_vel_x).max(-self.min_vel_x) * self.sim_time / self.sim_granularity)
+            .max(finite(self.max_vel_theta) * self.sim_time / self.angular_sim_granularity);
+        (steps > MAX_SIM_STEPS as f64).then(|| {
+            format!(
+                "sim_time / granularity needs {} points per trajectory; at most {MAX_SIM_STEPS}",
+                show_value(steps.ceil())
+            )
+        })
+    }
+
+    /// These parameters within what the base can do: every limit narrowed to the base's
+    /// (`RobotState::limits`). An error when a limit is left to a base that states none, or
+    /// when the base's limits need more trajectory points than allowed. No allocation unless
+    /// it fails.
+    pub fn within(&self, base: &BaseLimits) -> Result<DwaParams, StageError> {
+        let mut p = self.clone();
+        p.max_vel_x = p.max_vel_x.min(base.max_speed_mps);
+        p.min_vel_x = p.min_vel_x.max(-base.max_reverse_mps).min(p.max_vel_x);
+        p.max_vel_y = p.max_vel_y.min(base.max_speed_mps);
+        p.min_vel_y = p.min_vel_y.max(-base.max_speed_mps).min(p.max_vel_y);
+        p.max_vel_theta = p.max_vel_theta.min(base.max_omega_rad_s);
+        p.acc_lim_x = p.acc_lim_x.min(base.max_accel_mps2);
+        p.acc_lim_y = p.acc_lim_y.min(base.max_accel_mps2);
+        p.acc_lim_theta = p.acc_lim_theta.min(base.max_alpha_rad_s2);
+        if let Some((key, _)) = p.base_limits().into_iter().find(|(_, v)| !v.is_finite()) {
+            return Err(StageError::InvalidInput(format!(
+                "`{key}` is left to the base, and the robot states no such limit (RobotState::limits)"
+            )));
+        }
+        match p.too_many_steps() {
+            Some(why) => Err(StageError::InvalidInput(format!("within the base's limits, {why}"))),
+            None => Ok(p),
+        }
     }
 }
 

@@ -60,6 +60,8 @@ pub struct PeopleSamples {
     samples: Vec<PersonSample>,
     /// Where the robot starts this tick.
     start: Vec2,
+    /// The robot state's time this tick, s.
+    now_s: f64,
     /// The fastest any trajectory of this tick moves, m/s.
     reach_mps: f64,
 }
@@ -72,6 +74,7 @@ impl Default for PeopleSamples {
             times: Vec::new(),
             samples: Vec::new(),
             start: Vec2::ZERO,
+            now_s: 0.0,
             reach_mps: f64::INFINITY,
         }
     }
@@ -86,11 +89,18 @@ pub fn braking_times(p: &DwaParams, simulated: usize, dt: f64) -> (f64, f64, usi
     (end_time, extra, extra_steps)
 }
 
-/// Where person `a` of the forecast is at `t`, and the squared distance beyond which it costs
-/// nothing for a robot of `radius_m`.
-pub fn sample(p: &DwaParams, forecast: &Forecast, a: usize, radius_m: f64, t: f64) -> PersonSample {
+/// Where person `a` of the forecast is `t` after `now_s` (the robot state's time), and the
+/// squared distance beyond which it costs nothing for a robot of `radius_m`.
+pub fn sample(
+    p: &DwaParams,
+    forecast: &Forecast,
+    a: usize,
+    radius_m: f64,
+    now_s: f64,
+    t: f64,
+) -> PersonSample {
     let agent = &forecast.agents[a];
-    let at = agent.at(t, forecast.dt_s);
+    let at = forecast.at_time(a, now_s, t);
     let free = radius_m
         + agent.radius_m
         + p.ped_margin_m
@@ -101,9 +111,10 @@ pub fn sample(p: &DwaParams, forecast: &Forecast, a: usize, radius_m: f64, t: f6
 }
 
 impl PeopleSamples {
-    /// Forgets the last tick's grids (keeping their memory), for a robot at `start` whose
-    /// trajectories move at most `reach_mps`.
-    pub fn begin_tick(&mut self, start: Vec2, reach_mps: f64) {
+    /// Forgets the last tick's grids (keeping their memory), for a robot at `start` at time
+    /// `now_s` whose trajectories move at most `reach_mps`.
+    pub fn begin_tick(&mut self, start: Vec2, now_s: f64, reach_mps: f64) {
+        self.now_s = now_s;
         for g in &self.grids {
             self.grid_of_steps[g.steps] = u32::MAX;
         }
@@ -134,7 +145,7 @@ impl PeopleSamples {
             let first = s.samples.len() as u32;
             let reach_m = s.reach_mps * t + 1e-6;
             for &i in relevant {
-                let person = sample(p, forecast, i as usize, radius_m, t);
+                let person = sample(p, forecast, i as usize, radius_m, s.now_s, t);
                 let d = person.at.position - s.start;
                 let bound = reach_m + person.free_beyond_m;
                 if d.x * d.x + d.y * d.y <= bound * bound {

@@ -71,7 +71,8 @@ impl KinematicPlanner for DwaPlanner {
 
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
         let robot = input.robot;
-        let p = &self.params;
+        let within = self.params.within(&robot.limits)?;
+        let p = &within;
         if robot.distance_to_goal_m() <= p.xy_goal_tolerance {
             *out = VelocityCmd::ZERO;
             self.last_score = None;
@@ -94,6 +95,7 @@ impl KinematicPlanner for DwaPlanner {
         let scene = Scene {
             p,
             start: robot.pose,
+            now_s: robot.time_s,
             radius_m: robot.radius_m,
             field: &self.field,
             start_clearance_m: self.field.distance_m(robot.pose.position),
@@ -106,7 +108,7 @@ impl KinematicPlanner for DwaPlanner {
 
         // No sample moves faster than the window's corner (a conservative bound for the cull).
         let reach_mps = vx_lo.abs().max(vx_hi.abs()).hypot(vy_lo.abs().max(vy_hi.abs())) * (1.0 + 1e-9);
-        self.people.begin_tick(robot.pose.position, reach_mps);
+        self.people.begin_tick(robot.pose.position, robot.time_s, reach_mps);
         let people = &mut self.people;
         let mut best: Option<(Score, VelocityCmd)> = None;
         let mut consider = |vx: f64, vy: f64, w: f64| {
@@ -167,7 +169,10 @@ mod tests {
 
     fn planner(extra: &str) -> DwaPlanner {
         let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-        let body = format!("plugin = \"dwa\"\nmax_vel_x = 1.0\nvx_samples = 6\n{extra}");
+        // Every limit set here (ROS's defaults, 1 m/s forward): the robots below state none.
+        let limits =
+            "max_vel_x = 1.0\nmax_vel_theta = 1.0\nacc_lim_x = 2.5\nacc_lim_y = 2.5\nacc_lim_theta = 3.2";
+        let body = format!("plugin = \"dwa\"\n{limits}\nvx_samples = 6\n{extra}");
         DwaPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap())
             .unwrap()
     }
@@ -297,5 +302,51 @@ mod tests {
         assert_eq!(window(0.0, 2.5, 0.1, 0.0, 1.0), (0.0, 0.25));
         let (lo, hi) = window(2.0, 1.0, 0.1, 0.0, 1.0);
         assert!(lo <= hi && hi <= 1.0);
+    }
+
+    #[test]
+    fn the_base_limits_what_the_parameters_leave_open_and_narrows_what_they_set() {
+        let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+        let body = "plugin = \"dwa\"\nmax_vel_x = 2.0\nvx_samples = 6";
+        let mut dwa =
+            DwaPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap())
+                .unwrap();
+        let mut robot = RobotState {
+            pose: Pose2::new(0.0, 0.0, 0.0),
+            velocity: Vec2::new(0.5, 0.0),
+            goal: Vec2::new(5.0, 0.0),
+            radius_m: 0.3,
+            ..Default::default()
+        };
+        let (plan, forecast) = (straight_plan(robot.pose.position, robot.goal), Forecast::EMPTY);
+        let (tracks, scan, image) = (Tracks::EMPTY, LaserScan::EMPTY, OccupancyImage::EMPTY);
+        let input = |robot: &RobotState| {
+            let robot = *robot;
+            move |dwa: &mut DwaPlanner| {
+                let i = KinematicInput {
+                    robot: &robot,
+                    plan: &plan,
+                    tracks: &tracks,
+                    forecast: &forecast,
+                    image: &image,
+                    scan: &scan,
+                };
+                let mut out = VelocityCmd::ZERO;
+                dwa.command(&i, &mut out).map(|()| out)
+            }
+        };
+        // The turn rate and accelerations are left to the base, which states none: a clear error.
+        let err = input(&robot)(&mut dwa).unwrap_err().to_string();
+        assert!(err.contains("`max_vel_theta` is left to the base"), "{err}");
+        // A slow base: the command stays within its 0.6 m/s although the parameters allow 2.
+        robot.limits = socnav_core::BaseLimits {
+            max_speed_mps: 0.6,
+            max_reverse_mps: 0.0,
+            max_omega_rad_s: 2.0,
+            max_accel_mps2: 1.5,
+            max_alpha_rad_s2: 4.0,
+        };
+        let cmd = input(&robot)(&mut dwa).unwrap();
+        assert!(cmd.vx_mps > 0.5 && cmd.vx_mps <= 0.6 + 1e-12, "{cmd:?}");
     }
 }

@@ -85,6 +85,8 @@ pub struct Scene<'a> {
     pub p: &'a DwaParams,
     /// Start pose.
     pub start: Pose2,
+    /// The robot state's time, s (forecasts are read relative to it).
+    pub now_s: f64,
     /// Robot radius, m.
     pub radius_m: f64,
     /// Static distance field.
@@ -233,8 +235,10 @@ impl Scene<'_> {
                     // Stopped at the goal early: times no other trajectory shares.
                     let t = end_time + tau;
                     let discount = (-t / p.ped_time_constant_s).exp();
-                    let at_t =
-                        self.relevant.iter().map(|&a| sample(p, self.forecast, a as usize, self.radius_m, t));
+                    let at_t = self
+                        .relevant
+                        .iter()
+                        .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, self.now_s, t));
                     self.pedestrian_costs(q, discount, at_t)
                 };
                 intrusion = intrusion.max(i);
@@ -370,7 +374,7 @@ mod people_pruning_tests {
             }
             let radius_m = 0.3;
             let mut samples = PeopleSamples::default();
-            samples.begin_tick(Vec2::ZERO, reach_mps);
+            samples.begin_tick(Vec2::ZERO, 0.0, reach_mps);
             let grid = samples.grid(&p, &forecast, &[0], radius_m, steps);
             let dt = p.sim_time / steps as f64;
             let (_, _, brake_steps) = braking_times(&p, steps, dt);
@@ -384,7 +388,7 @@ mod people_pruning_tests {
             // Somewhere the robot can be at t: at most reach × t from its start.
             let (angle, fraction) = robot;
             let q = Vec2::new(angle.cos(), angle.sin()) * (reach_mps * t * fraction);
-            let full = sample(&p, &forecast, 0, radius_m, t);
+            let full = sample(&p, &forecast, 0, radius_m, 0.0, t);
             let kept = samples.at(grid, k).people;
             if kept.is_empty() || free_of(q, &kept[0]) {
                 prop_assert_eq!(costs(&p, radius_m, q, &full), (0.0, 0.0));

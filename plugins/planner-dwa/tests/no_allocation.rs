@@ -52,6 +52,14 @@ fn dwa_allocates_nothing_per_tick_after_warm_up() {
             velocity: Vec2::new(0.2 + 0.02 * tick as f64, 0.0),
             goal: Vec2::new(6.0, 0.0),
             radius_m: 0.3,
+            // The simulated base's limits: the planner narrows its own to them every tick.
+            limits: socnav_core::BaseLimits {
+                max_speed_mps: 1.0,
+                max_reverse_mps: 0.0,
+                max_omega_rad_s: 2.0,
+                max_accel_mps2: 1.5,
+                max_alpha_rad_s2: 4.0,
+            },
             ..Default::default()
         };
         let input = KinematicInput {

@@ -23,6 +23,7 @@ pub fn plan_candidates(
     fresh: &Band,
     p: &TebParams,
     forecast: &Forecast,
+    now_s: f64,
     field: &DistanceField,
     robot_radius_m: f64,
     anyone_relevant: bool,
@@ -36,7 +37,7 @@ pub fn plan_candidates(
         yielding.dts.iter_mut().for_each(|dt| *dt *= 3.0);
         out.push(yielding);
     }
-    if let Some((at_m, clearance_m)) = nearest_threat(fresh, forecast, field) {
+    if let Some((at_m, clearance_m)) = nearest_threat(fresh, forecast, now_s, field) {
         let offset_m = clearance_m + p.dynamic_obstacle_dist + 2.0 * robot_radius_m;
         out.push(fresh.bent(at_m, offset_m, 1.0));
         out.push(fresh.bent(at_m, -offset_m, 1.0));
@@ -83,7 +84,7 @@ pub fn escape_bands(robot: Pose2, previous_rad: Option<f64>, p: &TebParams) -> V
 
 /// Arc length along `band` of the closest person (at the band's time) or obstacle, and its
 /// clearance there, if closer than 1.5 m.
-fn nearest_threat(band: &Band, forecast: &Forecast, field: &DistanceField) -> Option<(f64, f64)> {
+fn nearest_threat(band: &Band, forecast: &Forecast, now_s: f64, field: &DistanceField) -> Option<(f64, f64)> {
     let mut best: Option<(f64, f64)> = None;
     let mut s_m = 0.0;
     for (i, pose) in band.poses.iter().enumerate() {
@@ -92,8 +93,8 @@ fn nearest_threat(band: &Band, forecast: &Forecast, field: &DistanceField) -> Op
         }
         let t_s = band.time_of(i);
         let mut d_m = field.distance_m(pose.position);
-        for a in forecast.as_slice() {
-            d_m = d_m.min(pose.position.distance(a.at(t_s, forecast.dt_s).position) - a.radius_m);
+        for (j, a) in forecast.as_slice().iter().enumerate() {
+            d_m = d_m.min(pose.position.distance(forecast.at_time(j, now_s, t_s).position) - a.radius_m);
         }
         if d_m.is_finite() && best.is_none_or(|(_, bd)| d_m < bd) {
             best = Some((s_m, d_m));

@@ -18,6 +18,8 @@ pub struct Feasibility<'a> {
     pub field: &'a DistanceField,
     /// People.
     pub forecast: &'a Forecast,
+    /// The robot state's time, s: the band's times count from it.
+    pub now_s: f64,
     /// A person's disc grows by this many σ of their forecast.
     pub sigma_scale: f64,
 }
@@ -25,7 +27,7 @@ pub struct Feasibility<'a> {
 /// When, within the first `lookahead_s` of `band` (sampled every 5 cm and every 50 ms), the
 /// robot's disc first touches an obstacle or a forecast person; `None` when it never does.
 pub fn first_collision_s(band: &Band, check: &Feasibility<'_>) -> Option<f64> {
-    let Feasibility { lookahead_s, radius_m, field, forecast, sigma_scale } = *check;
+    let Feasibility { lookahead_s, radius_m, field, forecast, now_s, sigma_scale } = *check;
     let mut t0_s = 0.0;
     for (k, &dt_s) in band.dts.iter().enumerate() {
         if t0_s >= lookahead_s {
@@ -39,8 +41,8 @@ pub fn first_collision_s(band: &Band, check: &Feasibility<'_>) -> Option<f64> {
             if t_s > lookahead_s + 1e-9 {
                 return None;
             }
-            let hits_person = forecast.as_slice().iter().any(|q| {
-                let f = q.at(t_s, forecast.dt_s);
+            let hits_person = forecast.as_slice().iter().enumerate().any(|(j, q)| {
+                let f = forecast.at_time(j, now_s, t_s);
                 p.distance(f.position) < radius_m + q.radius_m + sigma_scale * f.sigma_m
             });
             if field.distance_m(p) < radius_m || hits_person {
@@ -75,7 +77,7 @@ mod tests {
 
     /// The check over 4 s, people's discs not widened.
     fn four_seconds_of<'a>(field: &'a DistanceField, forecast: &'a Forecast) -> Feasibility<'a> {
-        Feasibility { lookahead_s: 4.0, radius_m: 0.3, field, forecast, sigma_scale: 0.0 }
+        Feasibility { lookahead_s: 4.0, radius_m: 0.3, field, forecast, now_s: 0.0, sigma_scale: 0.0 }
     }
 
     #[test]

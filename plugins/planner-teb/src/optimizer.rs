@@ -33,6 +33,8 @@ pub struct Scene<'a> {
     pub field: &'a DistanceField,
     /// Pedestrians.
     pub forecast: &'a Forecast,
+    /// The robot state's time, s: the band's times count from it.
+    pub now_s: f64,
     /// Indices of the pedestrians worth considering.
     pub relevant: &'a [usize],
     /// Robot radius, m.
@@ -178,8 +180,8 @@ impl Scene<'_> {
             Term::Pedestrian(k, j) => {
                 let a = &self.forecast.agents[j];
                 let t0 = b.time_of(k);
-                let q0 = a.at(t0, self.forecast.dt_s).position;
-                let q1 = a.at(t0 + b.dts[k], self.forecast.dt_s).position;
+                let q0 = self.forecast.at_time(j, self.now_s, t0).position;
+                let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
                 let closest = closest_approach_m(b.poses[k].position, b.poses[k + 1].position, q0, q1);
                 let gap = closest - self.radius_m - a.radius_m;
                 r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);

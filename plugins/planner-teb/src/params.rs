@@ -1,7 +1,8 @@
 //! TEB parameters; names and defaults follow ROS `teb_local_planner`.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::{ConfigError, StageConfig};
+use socnav_core::config::show_value;
+use socnav_core::{BaseLimits, ConfigError, StageConfig, StageError};
 
 /// Parameters of [`TebPlanner`](crate::TebPlanner).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -11,15 +12,16 @@ pub struct TebParams {
     pub dt_ref: f64,
     /// Band resizing hysteresis around `dt_ref`, s.
     pub dt_hysteresis: f64,
-    /// Largest forward speed, m/s.
+    /// Largest forward speed, m/s; by default (`inf`) the base's (`RobotState::limits`), which
+    /// a value here may only narrow.
     pub max_vel_x: f64,
-    /// Largest reverse speed, m/s.
+    /// Largest reverse speed (within the base's), m/s.
     pub max_vel_x_backwards: f64,
-    /// Largest turn rate, rad/s.
+    /// Largest turn rate, rad/s; by default the base's.
     pub max_vel_theta: f64,
-    /// Forward acceleration limit, m/s².
+    /// Forward acceleration limit, m/s²; by default the base's.
     pub acc_lim_x: f64,
-    /// Angular acceleration limit, rad/s².
+    /// Angular acceleration limit, rad/s²; by default the base's.
     pub acc_lim_theta: f64,
     /// Clearance kept from static obstacles (beyond the robot's radius), m.
     pub min_obstacle_dist: f64,
@@ -75,11 +77,11 @@ impl Default for TebParams {
         Self {
             dt_ref: 0.3,
             dt_hysteresis: 0.1,
-            max_vel_x: 0.4,
+            max_vel_x: f64::INFINITY,
             max_vel_x_backwards: 0.2,
-            max_vel_theta: 0.3,
-            acc_lim_x: 0.5,
-            acc_lim_theta: 0.5,
+            max_vel_theta: f64::INFINITY,
+            acc_lim_x: f64::INFINITY,
+            acc_lim_theta: f64::INFINITY,
             min_obstacle_dist: 0.5,
             dynamic_obstacle_dist: 0.6,
             weight_kinematics_nh: 1000.0,
@@ -110,12 +112,14 @@ impl TebParams {
     /// Parses and validates the stage table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: TebParams = cfg.parse()?;
+        for (key, v) in p.base_limits() {
+            if v.is_nan() || v <= 0.0 {
+                let why = format!("must be > 0 (or left out: the base's limit), got {}", show_value(v));
+                return Err(cfg.invalid(key, why));
+            }
+        }
         cfg.require_positive(&[
             ("dt_ref", p.dt_ref),
-            ("max_vel_x", p.max_vel_x),
-            ("max_vel_theta", p.max_vel_theta),
-            ("acc_lim_x", p.acc_lim_x),
-            ("acc_lim_theta", p.acc_lim_theta),
             ("max_global_plan_lookahead_dist", p.max_global_plan_lookahead_dist),
         ])?;
         cfg.require_non_negative(&[
@@ -152,6 +156,33 @@ impl TebParams {
             }
         }
         Ok(p)
+    }
+
+    /// The limits a base states, by key (`+∞`: the base's).
+    fn base_limits(&self) -> [(&'static str, f64); 4] {
+        [
+            ("max_vel_x", self.max_vel_x),
+            ("max_vel_theta", self.max_vel_theta),
+            ("acc_lim_x", self.acc_lim_x),
+            ("acc_lim_theta", self.acc_lim_theta),
+        ]
+    }
+
+    /// These parameters within what the base can do (`RobotState::limits`): every limit
+    /// narrowed to the base's; an error when one is left to a base that states none.
+    pub fn within(&self, base: &BaseLimits) -> Result<TebParams, StageError> {
+        let mut p = self.clone();
+        p.max_vel_x = p.max_vel_x.min(base.max_speed_mps);
+        p.max_vel_x_backwards = p.max_vel_x_backwards.min(base.max_reverse_mps);
+        p.max_vel_theta = p.max_vel_theta.min(base.max_omega_rad_s);
+        p.acc_lim_x = p.acc_lim_x.min(base.max_accel_mps2);
+        p.acc_lim_theta = p.acc_lim_theta.min(base.max_alpha_rad_s2);
+        match p.base_limits().into_iter().find(|(_, v)| !v.is_finite()) {
+            Some((key, _)) => Err(StageError::InvalidInput(format!(
+                "`{key}` is left to the base, and the robot states no such limit (RobotState::limits)"
+            ))),
+            None => Ok(p),
+        }
     }
 }
 

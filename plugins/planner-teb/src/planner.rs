@@ -65,7 +65,7 @@ impl KinematicPlanner for TebPlanner {
 
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
         let robot = input.robot;
-        let p = self.params.clone();
+        let p = self.params.within(&robot.limits)?;
         let start = robot.pose.position;
         *out = VelocityCmd::ZERO;
         if robot.distance_to_goal_m() <= p.xy_goal_tolerance || !robot.pose.is_finite() {
@@ -92,12 +92,13 @@ impl KinematicPlanner for TebPlanner {
             p.min_samples,
             p.max_samples,
         );
-        self.find_relevant_people(input, length_m, fresh.duration());
+        self.find_relevant_people(input, length_m, fresh.duration(), p.max_vel_x);
 
         let mut candidates = plan_candidates(
             &fresh,
             &p,
             input.forecast,
+            robot.time_s,
             &self.field,
             robot.radius_m,
             !self.relevant.is_empty(),
@@ -132,6 +133,7 @@ impl KinematicPlanner for TebPlanner {
                 radius_m: robot.radius_m,
                 field,
                 forecast: input.forecast,
+                now_s: robot.time_s,
                 sigma_scale: p.feasibility_check_sigma_scale,
             };
             first_collision_s(band, &check)
@@ -163,6 +165,7 @@ impl KinematicPlanner for TebPlanner {
                     radius_m: robot.radius_m,
                     field: &self.field,
                     forecast: &NO_PEOPLE,
+                    now_s: robot.time_s,
                     sigma_scale: 0.0,
                 };
                 first_collision_s(band, &walls).is_some()
@@ -201,7 +204,7 @@ impl KinematicPlanner for TebPlanner {
             let n = band.poses.len();
             (band.poses[n - 1].position - band.poses[0].position).angle()
         });
-        self.command_from_first_segment(&band, robot, out)?;
+        self.command_from_first_segment(&p, &band, robot, out)?;
 
         // An escape band is not a plan to the goal, and a band that leaves a robot at rest
         // standing (its first segment collapsed onto the robot, or pointing backwards where
@@ -216,9 +219,15 @@ impl KinematicPlanner for TebPlanner {
 
 impl TebPlanner {
     /// The people who can come near the band within (twice) its duration.
-    fn find_relevant_people(&mut self, input: &KinematicInput<'_>, length_m: f64, duration_s: f64) {
+    fn find_relevant_people(
+        &mut self,
+        input: &KinematicInput<'_>,
+        length_m: f64,
+        duration_s: f64,
+        max_vel_x: f64,
+    ) {
         let start = input.robot.pose.position;
-        let reach_m = length_m + self.params.max_vel_x * (2.0 * duration_s + 1.0) + 1.5;
+        let reach_m = length_m + max_vel_x * (2.0 * duration_s + 1.0) + 1.5;
         self.relevant.clear();
         for (j, a) in input.forecast.as_slice().iter().enumerate() {
             let near = std::iter::once(a.start)
@@ -246,6 +255,7 @@ impl TebPlanner {
                 p,
                 field,
                 forecast: input.forecast,
+                now_s: robot.time_s,
                 relevant,
                 radius_m: robot.radius_m,
                 start_velocity: (robot.forward_speed_mps(), robot.omega_rad_s),
@@ -261,11 +271,11 @@ impl TebPlanner {
     /// acceleration limit reaches in one period.
     fn command_from_first_segment(
         &self,
+        p: &TebParams,
         band: &Band,
         robot: &socnav_core::RobotState,
         out: &mut VelocityCmd,
     ) -> Result<(), StageError> {
-        let p = &self.params;
         let (a, b) = (band.poses[0], band.poses[1]);
         let dt = band.dts[0].max(1e-3);
         let d = (b.position - a.position).rotated(-a.theta_rad);
@@ -334,7 +344,7 @@ mod tests {
         };
         let robot = RobotState { pose: Pose2::new(0.0, 0.0, 0.0), ..Default::default() };
         let mut out = VelocityCmd::ZERO;
-        planner.command_from_first_segment(&band, &robot, &mut out).unwrap();
+        planner.command_from_first_segment(&planner.params, &band, &robot, &mut out).unwrap();
         assert!(out.vx_mps.abs() < 1e-12, "{out:?}");
         assert!(out.omega_rad_s > 1.0, "turns left, towards the band: {out:?}");
     }

@@ -207,6 +207,7 @@ fn optimisation_lowers_the_cost() {
         p: &p,
         field: &field,
         forecast: &Forecast::EMPTY,
+        now_s: 0.0,
         relevant: &[],
         radius_m: 0.3,
         start_velocity: (0.0, 0.0),

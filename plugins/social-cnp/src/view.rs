@@ -107,13 +107,15 @@ impl CnpView {
         });
         let step_s = self.horizon_s / FORECAST_MARKS as f64;
         let horizon_s = self.horizon_s;
-        let dt_s = input.forecast.dt_s;
-        let predicted = input.forecast.as_slice().iter().filter(|_| self.forecasts).flat_map(|f| {
-            (1..=FORECAST_MARKS).map(move |k| {
-                let t = k as f64 * step_s;
-                Mark { position: f.at(t, dt_s).position, radius_m: f.radius_m, intensity: fade(t, horizon_s) }
-            })
-        });
+        let (forecast, now_s) = (input.forecast, input.robot.time_s);
+        let predicted =
+            forecast.as_slice().iter().enumerate().filter(|_| self.forecasts).flat_map(move |(i, f)| {
+                (1..=FORECAST_MARKS).map(move |k| {
+                    let t = k as f64 * step_s;
+                    let position = forecast.at_time(i, now_s, t).position;
+                    Mark { position, radius_m: f.radius_m, intensity: fade(t, horizon_s) }
+                })
+            });
         render(&self.geometry, frame, Some(input.image), people, predicted, &mut self.image);
         &self.image
     }

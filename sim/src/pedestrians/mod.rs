@@ -8,6 +8,7 @@
 pub mod replay;
 
 pub use socnav_crowd::{linear_program, orca, sfm, Neighbour, OrcaParams, SfmParams};
+use socnav_crowd::{CrowdModel, Walker};
 
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
@@ -255,29 +256,24 @@ impl Crowd {
             }
             map.nearby_points(me.position, obstacle_range, &mut self.obstacle_points);
             let preferred = me.preferred_velocity(self.arrival.goal_slowdown_m);
-            let v = match self.model {
-                PedestrianModelKind::Orca => orca::orca_velocity(
-                    &self.orca,
-                    me.position,
-                    me.velocity,
-                    me.radius_m,
-                    preferred,
-                    me.preferred_speed_mps * self.orca.max_speed_factor,
-                    &self.neighbours,
-                    &self.obstacle_points,
-                    dt_s,
-                    &mut self.orca_scratch,
-                ),
-                PedestrianModelKind::Sfm => self.sfm.step_velocity(
-                    me.position,
-                    me.velocity,
-                    preferred,
-                    me.preferred_speed_mps,
-                    &self.neighbours,
-                    &self.obstacle_points,
-                    dt_s,
-                ),
+            let model = match self.model {
+                PedestrianModelKind::Orca => CrowdModel::Orca(&self.orca),
+                PedestrianModelKind::Sfm => CrowdModel::Sfm(&self.sfm),
             };
+            let walker = Walker {
+                position: me.position,
+                velocity: me.velocity,
+                radius_m: me.radius_m,
+                preferred_velocity: preferred,
+                preferred_speed_mps: me.preferred_speed_mps,
+            };
+            let v = model.velocity(
+                &walker,
+                &self.neighbours,
+                &self.obstacle_points,
+                dt_s,
+                &mut self.orca_scratch,
+            );
             self.next_velocity.push(if v.is_finite() { v } else { Vec2::ZERO });
         }
         for (p, v) in self.pedestrians.iter_mut().zip(&self.next_velocity) {
