@@ -12,10 +12,20 @@
 //! `<scene>.onnx` per fold (the default `models/lstm`): each scene is then scored by the model
 //! that never saw it. The model is run through the `socnav-forecast/1` contract, one window's
 //! pedestrians per call (as the plugin calls it with one tick's tracks).
+//!
+//! Or the model is a forecaster stage — any plugin, a third party's library included — built
+//! through the registry from a pipeline's `[forecaster]` table (`--pipeline FILE`,
+//! [`ModelChoice::Stage`]): each group of windows that share their frames is fed to it as the
+//! 8 observed ticks of tracks (positions, velocities by finite differences, 0.4 s apart), and
+//! its forecast at the last one is read 0.4 … 4.8 s ahead (`Forecast::at_time`).
 
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
+use socnav_core::{
+    kind, Board, ConfigError, Forecast, Observation, Perceived, StageConfig, TrackedAgent, Vec2, MAX_AGENTS,
+};
+use socnav_datasets::STEP_S;
 use socnav_datasets::{
     damped_constant_velocity, fit_damping, DisplacementErrors, LinearSigma, Window, WindowSet, OBS_LEN,
     PRED_LEN, SCENES,
@@ -33,6 +43,17 @@ pub enum ForecastEvalError {
     /// The model could not be loaded or run.
     #[error(transparent)]
     Model(#[from] OnnxError),
+    /// The forecaster stage could not be built.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The forecaster stage failed on a window.
+    #[error("the forecaster stage failed on {scene}: {message}")]
+    Stage {
+        /// The scene.
+        scene: String,
+        /// Its error.
+        message: String,
+    },
     /// The model does not predict the protocol's horizon.
     #[error("{path}: the protocol needs {OBS_LEN} observed and {PRED_LEN} predicted steps; the model has {obs} and {pred}")]
     Horizon {
@@ -133,6 +154,8 @@ pub enum ModelChoice {
     File(PathBuf),
     /// `<dir>/<scene>.onnx` for each scene.
     PerScene(PathBuf),
+    /// A forecaster stage (a pipeline's `[forecaster]` table), the same for every scene.
+    Stage(StageConfig),
 }
 
 impl ModelChoice {
@@ -150,6 +173,7 @@ impl ModelChoice {
             Self::None => None,
             Self::File(p) => Some(p.clone()),
             Self::PerScene(dir) => Some(dir.join(format!("{scene}.onnx"))),
+            Self::Stage(_) => None,
         }
     }
 }
@@ -175,9 +199,14 @@ pub fn evaluate(
         let (constant_velocity, damped_constant_velocity, damping_factor) =
             baselines(&val.tracks, &windows.tracks);
         let file = model.for_scene(scene);
-        let learned = match &file {
-            Some(path) => Some(score_model(path, &windows)?),
-            None => None,
+        let learned = match (&file, model) {
+            (Some(path), _) => Some(score_model(path, &windows)?),
+            (None, ModelChoice::Stage(cfg)) => Some(score_stage(cfg, scene, &windows)?),
+            (None, _) => None,
+        };
+        let file = match model {
+            ModelChoice::Stage(cfg) => Some(stage_name(cfg)),
+            _ => file.map(|p| p.display().to_string()),
         };
         rows.push(SceneRow {
             scene: scene.clone(),
@@ -186,7 +215,7 @@ pub fn evaluate(
             damped_constant_velocity,
             damping_factor,
             model: learned,
-            model_file: file.map(|p| p.display().to_string()),
+            model_file: file,
         });
     }
     let n = rows.len() as f64;
@@ -250,6 +279,63 @@ pub fn score_model(path: &Path, windows: &WindowSet) -> Result<Errors, ForecastE
                 [pred_xy[j] as f64, pred_xy[j + 1] as f64]
             });
             let sigmas: [f64; PRED_LEN] = std::array::from_fn(|k| pred_sigma[i * PRED_LEN + k] as f64);
+            errors.add_with_sigma(&predicted, &sigmas, &w[OBS_LEN..]);
+        }
+    }
+    Ok(Errors::of(&errors))
+}
+
+/// How the report names a stage: its plugin or library.
+fn stage_name(cfg: &StageConfig) -> String {
+    match cfg.library() {
+        Some(lib) => format!("forecaster library {}", lib.display()),
+        None => format!("forecaster plugin \"{}\"", cfg.plugin()),
+    }
+}
+
+/// ADE/FDE and coverage of the forecaster stage `cfg` on `windows`: each group of windows
+/// sharing their frames (at most a `Tracks` message's worth at a time) is one episode of 8
+/// ticks for the stage, reset first; its forecast at the last observed tick is compared with
+/// the 12 true future positions.
+pub fn score_stage(cfg: &StageConfig, scene: &str, windows: &WindowSet) -> Result<Errors, ForecastEvalError> {
+    let mut stage = crate::builtin_registry().build::<kind::Forecaster>(cfg)?;
+    let failed = |e: socnav_core::StageError| ForecastEvalError::Stage {
+        scene: scene.to_owned(),
+        message: e.to_string(),
+    };
+    let (mut obs, mut perceived, mut forecast) =
+        (Box::<Observation>::default(), Box::<Perceived>::default(), Box::<Forecast>::default());
+    let mut errors = DisplacementErrors::default();
+    for group in windows.scenes().flat_map(|chunk| chunk.chunks(MAX_AGENTS)) {
+        stage.reset();
+        for t in 0..OBS_LEN {
+            let now_s = t as f64 * STEP_S;
+            obs.robot.time_s = now_s;
+            let tracks = &mut perceived.tracks;
+            tracks.clear();
+            tracks.time_s = now_s;
+            for (i, w) in group.iter().enumerate() {
+                let (a, b) = if t == 0 { (w[0], w[1]) } else { (w[t - 1], w[t]) };
+                let agent = TrackedAgent {
+                    id: i as u32,
+                    position: Vec2::new(w[t][0], w[t][1]),
+                    velocity: Vec2::new(b[0] - a[0], b[1] - a[1]) / STEP_S,
+                    radius_m: 0.3,
+                    ..Default::default()
+                };
+                tracks.push(agent).map_err(|e| failed(e.into()))?;
+            }
+            forecast.clear();
+            stage.step(&Board::new(&obs).with_perceived(&perceived), &mut forecast).map_err(failed)?;
+        }
+        let now_s = obs.robot.time_s;
+        for (i, w) in group.iter().enumerate() {
+            let at = |k: usize| forecast.at_time(i, now_s, (k + 1) as f64 * STEP_S);
+            let predicted: [[f64; 2]; PRED_LEN] = std::array::from_fn(|k| {
+                let p = at(k).position;
+                [p.x, p.y]
+            });
+            let sigmas: [f64; PRED_LEN] = std::array::from_fn(|k| at(k).sigma_m);
             errors.add_with_sigma(&predicted, &sigmas, &w[OBS_LEN..]);
         }
     }

@@ -61,6 +61,34 @@ fn forecast_eval_prints_a_table_for_one_scene() {
 }
 
 #[test]
+fn forecast_eval_scores_any_forecaster_stage_through_the_registry() {
+    // The default pipeline's constant-velocity plugin, fed the windows tick by tick, must score
+    // exactly what the constant-velocity baseline scores on the same windows.
+    let out = socnav()
+        .args([
+            "forecast-eval",
+            "--json",
+            "--scene",
+            "hotel",
+            "--pipeline",
+            "configs/pipelines/default.toml",
+            "--data",
+        ])
+        .arg(eth_ucy())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let row = &v["scenes"][0];
+    assert_eq!(row["model_file"], "forecaster plugin \"constant-velocity\"");
+    for key in ["ade_m", "fde_m"] {
+        let (stage, baseline) =
+            (row["model"][key].as_f64().unwrap(), row["constant_velocity"][key].as_f64().unwrap());
+        assert!((stage - baseline).abs() < 1e-9, "{key}: stage {stage} vs baseline {baseline}");
+    }
+}
+
+#[test]
 fn lstm_dwa_pipeline_runs_an_episode() {
     let v = run_seed_one("configs/pipelines/lstm_dwa.toml", "configs/scenarios/crossing.toml");
     assert_eq!(v["success"], true, "{v}");

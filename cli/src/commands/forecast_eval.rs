@@ -21,6 +21,10 @@ pub struct ForecastEvalArgs {
     /// Constant velocity only (no model).
     #[arg(long, conflicts_with = "model")]
     pub no_model: bool,
+    /// Score this pipeline's `[forecaster]` stage instead of an ONNX model: any registered
+    /// plugin or `library = "…"`, through the registry.
+    #[arg(long, conflicts_with_all = ["model", "no_model"])]
+    pub pipeline: Option<PathBuf>,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
@@ -28,7 +32,11 @@ pub struct ForecastEvalArgs {
 
 /// Runs `socnav forecast-eval`.
 pub fn run(a: ForecastEvalArgs) -> anyhow::Result<ExitCode> {
-    let choice = if a.no_model { ModelChoice::None } else { ModelChoice::from_path(&a.model) };
+    let choice = match (&a.pipeline, a.no_model) {
+        (Some(p), _) => ModelChoice::Stage(socnav_core::PipelineConfig::load(p)?.forecaster),
+        (None, true) => ModelChoice::None,
+        (None, false) => ModelChoice::from_path(&a.model),
+    };
     let report = evaluate(&a.data, &a.scene, &choice)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

@@ -111,7 +111,7 @@ impl KinematicPlanner for TebPlanner {
         let path = std::mem::take(&mut self.path);
         let mut optimised: Vec<(f64, Band)> = Vec::with_capacity(candidates.len());
         for (i, mut band) in candidates.into_iter().enumerate() {
-            let mut cost = self.optimise(&mut band, &path, input);
+            let mut cost = self.optimise(&p, &mut band, &path, input);
             // Staying in last cycle's class wins unless another is clearly cheaper (teb's
             // selection_cost_hysteresis): switching sides every cycle is worse than either side.
             if Some(i) == warm_index {
@@ -149,7 +149,7 @@ impl KinematicPlanner for TebPlanner {
             let previous_escape = self.escape_heading_rad;
             for mut band in escape_bands(robot.pose, previous_escape, &p) {
                 let own_line = [band.poses[0].position, band.poses[band.poses.len() - 1].position];
-                let cost = self.optimise(&mut band, &own_line, input);
+                let cost = self.optimise(&p, &mut band, &own_line, input);
                 if cost.is_finite() {
                     optimised.push((cost, band));
                 }
@@ -241,8 +241,14 @@ impl TebPlanner {
 
     /// teb's outer loop on `band`: resize, spread the via-points along `via_path`, run
     /// Levenberg–Marquardt. Returns the final cost.
-    fn optimise(&mut self, band: &mut Band, via_path: &[Vec2], input: &KinematicInput<'_>) -> f64 {
-        let Self { params: p, field, via, relevant, workspace, .. } = self;
+    fn optimise(
+        &mut self,
+        p: &TebParams,
+        band: &mut Band,
+        via_path: &[Vec2],
+        input: &KinematicInput<'_>,
+    ) -> f64 {
+        let Self { field, via, relevant, workspace, .. } = self;
         let robot = input.robot;
         let length_m = polyline_length_m(via_path);
         let mut cost = f64::INFINITY;

@@ -290,3 +290,29 @@ fn iteration_counts_that_would_hang_are_refused() {
         assert!(err.contains(&format!("`kinematic.{key}`")) && err.contains("1..=100"), "{err}");
     }
 }
+
+#[test]
+fn a_band_left_to_the_base_keeps_the_bases_speed_limit() {
+    // No limit in the parameters: the base's 0.5 m/s holds in the optimised band itself (its
+    // speed terms read the narrowed limits), not only in the command taken from it.
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, "plugin = \"teb\"", info).unwrap();
+    let mut teb = TebPlanner::from_config(&cfg).unwrap();
+    let goal = Vec2::new(6.0, 0.0);
+    let mut r = robot(0.0, 0.0, goal, 0.5);
+    r.limits = socnav_core::BaseLimits {
+        max_speed_mps: 0.5,
+        max_reverse_mps: 0.0,
+        max_omega_rad_s: 2.0,
+        max_accel_mps2: 1.5,
+        max_alpha_rad_s2: 4.0,
+    };
+    let cmd =
+        command(&mut teb, &r, &plan_to(r.pose.position, goal), &Forecast::EMPTY, &OccupancyImage::EMPTY);
+    assert!(cmd.vx_mps <= 0.5 + 1e-9, "{cmd:?}");
+    let band = teb.band().expect("a band was kept");
+    let fastest = (0..band.dts.len())
+        .map(|k| band.poses[k].position.distance(band.poses[k + 1].position) / band.dts[k])
+        .fold(0.0, f64::max);
+    assert!(fastest < 0.55, "the band plans {fastest} m/s on a 0.5 m/s base");
+}
