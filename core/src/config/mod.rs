@@ -5,6 +5,7 @@
 //! - [`PipelineConfig`] / [`StageConfig`]: the pipeline file — a `[pipeline]` table (name,
 //!   rate_hz) and one table per stage with `plugin = "name"` plus that plugin's parameters.
 
+pub mod checks;
 mod document;
 mod error;
 mod pipeline;

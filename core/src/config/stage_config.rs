@@ -165,16 +165,16 @@ impl StageConfig {
     /// Every value finite and > 0, or an error naming the first that is not (`must be > 0,
     /// got -1`): the check nearly every plugin makes of its rates, lengths and weights.
     pub fn require_positive(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
-        match values.iter().find(|(_, v)| !(v.is_finite() && *v > 0.0)) {
-            Some((key, v)) => Err(self.invalid(key, format!("must be > 0, got {}", super::show_value(*v)))),
+        match values.iter().find_map(|(key, v)| Some((key, super::checks::not_positive(*v)?))) {
+            Some((key, why)) => Err(self.invalid(key, why)),
             None => Ok(()),
         }
     }
 
     /// Every value finite and ≥ 0, or an error naming the first that is not (`must be ≥ 0, got …`).
     pub fn require_non_negative(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
-        match values.iter().find(|(_, v)| !(v.is_finite() && *v >= 0.0)) {
-            Some((key, v)) => Err(self.invalid(key, format!("must be ≥ 0, got {}", super::show_value(*v)))),
+        match values.iter().find_map(|(key, v)| Some((key, super::checks::not_non_negative(*v)?))) {
+            Some((key, why)) => Err(self.invalid(key, why)),
             None => Ok(()),
         }
     }

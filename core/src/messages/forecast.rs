@@ -56,6 +56,15 @@ impl AgentForecast {
         self.len() == 0
     }
 
+    /// Whether the agent, where it is now or at any forecast point, comes within `distance_m`
+    /// of `point`: how the kinematic planners tell who can matter this tick (each with its
+    /// own reach).
+    pub fn comes_within(&self, point: Vec2, distance_m: f64) -> bool {
+        std::iter::once(self.start)
+            .chain(self.points().iter().map(|q| q.position))
+            .any(|q| q.distance(point) <= distance_m)
+    }
+
     /// Predicted position and σ at `t_s` after the forecast time, linearly interpolated
     /// between points (`dt_s` apart) and held constant after the last one.
     pub fn at(&self, t_s: f64, dt_s: f64) -> ForecastPoint {

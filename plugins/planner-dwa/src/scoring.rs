@@ -68,10 +68,7 @@ pub fn relevant_agents(
             + p.ped_margin_m
             + p.ped_sigma_scale * p.ped_sigma_cap_m
             + p.ped_inflation_radius;
-        let near = std::iter::once(a.start)
-            .chain(a.points().iter().map(|f| f.position))
-            .any(|q| q.distance(start) <= keep_out);
-        if near && n < out.len() {
+        if a.comes_within(start, keep_out) && n < out.len() {
             out[n] = i as u8;
             n += 1;
         }

@@ -230,10 +230,7 @@ impl TebPlanner {
         let reach_m = length_m + max_vel_x * (2.0 * duration_s + 1.0) + 1.5;
         self.relevant.clear();
         for (j, a) in input.forecast.as_slice().iter().enumerate() {
-            let near = std::iter::once(a.start)
-                .chain(a.points().iter().map(|q| q.position))
-                .any(|q| q.distance(start) <= reach_m);
-            if near {
+            if a.comes_within(start, reach_m) {
                 self.relevant.push(j);
             }
         }

@@ -1,7 +1,8 @@
-//! The value checks every scenario spec validates with. Each names the dotted key and says
-//! what was expected and what was found: `robot.radius_m: must be > 0, got -1`.
+//! The scenario specs' checks: `socnav_core::config::checks` (the rules every configuration
+//! shares) with the dotted key located in the scenario file: `robot.radius_m: must be > 0,
+//! got -1`.
 
-use socnav_core::config::{show_value, Section};
+use socnav_core::config::{checks, Section};
 use socnav_core::ConfigError;
 
 use super::MAX_COORDINATE_M;
@@ -21,63 +22,38 @@ impl<'a> Checks<'a> {
         self.root.error(key, message)
     }
 
+    /// `Err` at `key` with `why`, if there is one.
+    fn at(&self, key: &str, why: Option<String>) -> Result<(), ConfigError> {
+        why.map_or(Ok(()), |why| Err(self.error(key, why)))
+    }
+
     /// Finite and > 0.
     pub(crate) fn positive(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(self.error(key, format!("must be > 0, got {}", show_value(v))))
-        }
+        self.at(key, checks::not_positive(v))
     }
 
     /// Finite and ≥ 0.
     pub(crate) fn non_negative(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(self.error(key, format!("must be ≥ 0, got {}", show_value(v))))
-        }
+        self.at(key, checks::not_non_negative(v))
     }
 
     /// A distance > 0 within [`MAX_COORDINATE_M`] (the map raster's indices).
     pub(crate) fn positive_length(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        self.positive(key, v).and_then(|()| self.bounded(key, v))
+        self.positive(key, v).and_then(|()| self.at(key, checks::beyond_m(v, MAX_COORDINATE_M)))
     }
 
     /// A distance ≥ 0 within [`MAX_COORDINATE_M`].
     pub(crate) fn length(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        self.non_negative(key, v).and_then(|()| self.bounded(key, v))
+        self.non_negative(key, v).and_then(|()| self.at(key, checks::beyond_m(v, MAX_COORDINATE_M)))
     }
 
     /// A probability, in [0, 1].
     pub(crate) fn probability(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        if (0.0..=1.0).contains(&v) {
-            Ok(())
-        } else {
-            Err(self.error(key, "must be in [0, 1]"))
-        }
+        self.at(key, checks::not_probability(v))
     }
 
     /// A finite position within [`MAX_COORDINATE_M`] of the origin.
     pub(crate) fn point(&self, key: &str, p: &[f64; 2]) -> Result<(), ConfigError> {
-        if p.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_M) {
-            Ok(())
-        } else {
-            Err(self.error(
-                key,
-                format!(
-                    "must be a finite position within {MAX_COORDINATE_M} m of the origin, got [{:e}, {:e}]",
-                    p[0], p[1]
-                ),
-            ))
-        }
-    }
-
-    fn bounded(&self, key: &str, v: f64) -> Result<(), ConfigError> {
-        if v <= MAX_COORDINATE_M {
-            Ok(())
-        } else {
-            Err(self.error(key, format!("must be ≤ {MAX_COORDINATE_M} m, got {v:e}")))
-        }
+        self.at(key, checks::not_a_position(p, MAX_COORDINATE_M))
     }
 }
