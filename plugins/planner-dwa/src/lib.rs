@@ -28,6 +28,7 @@ mod params;
 mod people;
 mod planner;
 mod scoring;
+mod sight;
 
 pub use params::DwaParams;
 pub use planner::DwaPlanner;

@@ -75,6 +75,16 @@ pub struct DwaParams {
     pub ped_time_constant_s: f64,
     /// Within this distance of the goal the robot stops, m.
     pub xy_goal_tolerance: f64,
+    /// Speed within sight (`crate::sight`): the robot keeps the speed from which it stops
+    /// this far short of the first point of its plan hidden behind an obstacle, m; negative
+    /// (the default): off.
+    pub sight_stop_margin_m: f64,
+    /// The slowest speed within sight, m/s (so the robot still moves to where it can see).
+    pub sight_creep_mps: f64,
+    /// How fast someone hidden may come out towards the robot, m/s.
+    pub sight_person_speed_mps: f64,
+    /// The robot's reaction time within sight, s.
+    pub sight_reaction_s: f64,
 }
 
 impl Default for DwaParams {
@@ -112,6 +122,10 @@ impl Default for DwaParams {
             ped_sigma_cap_m: 1.0,
             ped_time_constant_s: 1.0,
             xy_goal_tolerance: 0.1,
+            sight_stop_margin_m: -1.0,
+            sight_creep_mps: 0.3,
+            sight_person_speed_mps: 1.3,
+            sight_reaction_s: 0.3,
         }
     }
 }
@@ -193,6 +207,9 @@ impl DwaParams {
             ("ped_sigma_scale", p.ped_sigma_scale),
             ("ped_sigma_cap_m", p.ped_sigma_cap_m),
             ("xy_goal_tolerance", p.xy_goal_tolerance),
+            ("sight_creep_mps", p.sight_creep_mps),
+            ("sight_person_speed_mps", p.sight_person_speed_mps),
+            ("sight_reaction_s", p.sight_reaction_s),
         ];
         cfg.require_non_negative(&non_negative)?;
         if !(p.min_vel_x <= p.max_vel_x && p.min_vel_x.is_finite()) {

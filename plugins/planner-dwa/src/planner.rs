@@ -8,6 +8,7 @@ use socnav_core::{
 use crate::params::DwaParams;
 use crate::people::PeopleSamples;
 use crate::scoring::{relevant_agents, Scene, Score};
+use crate::sight::{visible_along_plan_m, SightRule};
 use socnav_algorithms::distance_field::DistanceField;
 
 /// The Dynamic Window Approach local planner.
@@ -71,7 +72,21 @@ impl KinematicPlanner for DwaPlanner {
 
     fn command(&mut self, input: &KinematicInput<'_>, out: &mut VelocityCmd) -> Result<(), StageError> {
         let robot = input.robot;
-        let within = self.params.within(&robot.limits)?;
+        let mut within = self.params.within(&robot.limits)?;
+        if within.sight_stop_margin_m >= 0.0 {
+            let visible_m = visible_along_plan_m(robot, input.plan, input.scan, input.tracks);
+            let p = &within;
+            let rule = SightRule {
+                margin_m: p.sight_stop_margin_m,
+                accel_mps2: p.acc_lim_x,
+                reaction_s: p.sight_reaction_s,
+                person_speed_mps: p.sight_person_speed_mps,
+                creep_mps: p.sight_creep_mps,
+            };
+            let cap = rule.speed_mps(visible_m);
+            within.max_vel_x = within.max_vel_x.min(cap);
+            within.min_vel_x = within.min_vel_x.min(within.max_vel_x);
+        }
         let p = &within;
         if robot.distance_to_goal_m() <= p.xy_goal_tolerance {
             *out = VelocityCmd::ZERO;
