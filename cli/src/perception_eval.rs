@@ -83,22 +83,10 @@ pub struct PerceptionScores {
     pub scan_p99_us: f64,
 }
 
-/// Evaluates `lidar` perception (default parameters, told the sensor's noise) on `scenario`
-/// over `seeds`.
+/// Evaluates a perception stage on `scenario` over `seeds`: `perception` is a stage table (a
+/// built-in plugin, a third party's, or a `library = "…"`), built through the registry;
+/// `None` is the `lidar` plugin with default parameters, told the sensor's noise.
 pub fn evaluate(
-    base: &Scenario,
-    people: Option<usize>,
-    noise_std_m: f64,
-    beams: Option<usize>,
-    seeds: &[u64],
-    match_m: f64,
-) -> Result<PerceptionScores, RunError> {
-    evaluate_stage(None, base, people, noise_std_m, beams, seeds, match_m)
-}
-
-/// [`evaluate`] for any perception stage: `perception` is a stage table (a built-in plugin, a
-/// third party's, or a `library = "…"`), built through the registry; `None` is the lidar.
-pub fn evaluate_stage(
     perception: Option<&StageConfig>,
     base: &Scenario,
     people: Option<usize>,

@@ -131,12 +131,10 @@ impl Registry {
     /// Whether a stage of `pipeline` reads the laser scan: its perception or its kinematic
     /// planner (the two stages given it), unless both are built-ins that say they do not.
     pub fn reads_scan(&self, pipeline: &crate::PipelineConfig) -> bool {
-        let reads = |cfg: &StageConfig, entries: &dyn Fn(&str) -> Option<bool>| {
-            cfg.library().is_some() || entries(cfg.plugin()).unwrap_or(true)
+        let reads = |cfg: &StageConfig| {
+            cfg.library().is_some() || self.info(cfg.kind(), cfg.plugin()).is_none_or(|i| i.reads_scan)
         };
-        let info = |kind: StageKind| move |n: &str| self.info(kind, n).map(|i| i.reads_scan);
-        reads(&pipeline.perception, &info(StageKind::Perception))
-            || reads(&pipeline.kinematic, &info(StageKind::Kinematic))
+        reads(&pipeline.perception) || reads(&pipeline.kinematic)
     }
 
     /// The registered plugin `name` of `kind`.

@@ -18,12 +18,13 @@ fn lidar_pipeline_reaches_the_goal_on_the_crossing() {
 #[test]
 fn tracking_scores_on_the_crossing() {
     let scenario = socnav_sim::Scenario::load(&config("scenarios/crossing.toml")).unwrap();
-    let s = socnav_cli::perception_eval::evaluate(&scenario, None, 0.0, None, &[1, 2], 0.5).unwrap();
+    let s = socnav_cli::perception_eval::evaluate(None, &scenario, None, 0.0, None, &[1, 2], 0.5).unwrap();
     assert!(s.precision > 0.95 && s.recall > 0.9 && s.mota > 0.9, "{s:?}");
     assert!(s.position_rmse_m < 0.15 && s.velocity_rmse_mps < 0.3, "{s:?}");
     assert!(s.id_switches <= 2, "{s:?}");
     // Noise costs some accuracy but the tracker holds.
-    let noisy = socnav_cli::perception_eval::evaluate(&scenario, None, 0.03, None, &[1, 2], 0.5).unwrap();
+    let noisy =
+        socnav_cli::perception_eval::evaluate(None, &scenario, None, 0.03, None, &[1, 2], 0.5).unwrap();
     assert!(noisy.mota > 0.8, "{noisy:?}");
 }
 
@@ -33,7 +34,7 @@ fn people_walking_abreast_are_each_tracked_from_afar() {
     // nearly the whole episode (it was 0.23 of the time when the gaps between them, seen
     // through by the beams, did not split the segment).
     let scenario = socnav_sim::Scenario::load(&config("scenarios/walking_group.toml")).unwrap();
-    let s = socnav_cli::perception_eval::evaluate(&scenario, None, 0.0, None, &[1, 2], 0.5).unwrap();
+    let s = socnav_cli::perception_eval::evaluate(None, &scenario, None, 0.0, None, &[1, 2], 0.5).unwrap();
     assert!(s.recall > 0.95 && s.precision > 0.95, "{s:?}");
     assert!(s.fragmentations <= 2 && s.id_switches <= 2, "{s:?}");
 }
@@ -41,7 +42,8 @@ fn people_walking_abreast_are_each_tracked_from_afar() {
 #[test]
 fn twenty_people_crossing_visible_ones_are_found_and_occluded_ones_coast() {
     let scenario = socnav_sim::Scenario::load(&config("scenarios/circle_crossing.toml")).unwrap();
-    let s = socnav_cli::perception_eval::evaluate(&scenario, Some(20), 0.03, None, &[1, 2], 0.5).unwrap();
+    let s =
+        socnav_cli::perception_eval::evaluate(None, &scenario, Some(20), 0.03, None, &[1, 2], 0.5).unwrap();
     assert_eq!(s.people, 20);
     assert_eq!(s.visible_people_ticks + s.occluded_people_ticks, s.people_ticks);
     assert!(s.occluded_people_ticks > 0, "a crowd hides some of itself: {s:?}");
@@ -82,7 +84,7 @@ fn perception_eval_scores_any_perception_stage_through_the_registry() {
     let scenario = socnav_sim::Scenario::load(&config("scenarios/circle_crossing.toml")).unwrap();
     let cfg = PipelineConfig::load(&config("pipelines/default.toml")).unwrap();
     assert_eq!(cfg.perception.plugin(), "groundtruth");
-    let s = socnav_cli::perception_eval::evaluate_stage(
+    let s = socnav_cli::perception_eval::evaluate(
         Some(&cfg.perception),
         &scenario,
         Some(20),
@@ -95,6 +97,7 @@ fn perception_eval_scores_any_perception_stage_through_the_registry() {
     assert!(s.recall_visible > 0.999 && s.recall_occluded > 0.999, "{s:?}");
     assert!(s.position_rmse_m < 1e-9, "{s:?}");
     // The lidar on the same episodes is not perfect, so the two really are different stages.
-    let lidar = socnav_cli::perception_eval::evaluate(&scenario, Some(20), 0.03, None, &[1], 0.5).unwrap();
+    let lidar =
+        socnav_cli::perception_eval::evaluate(None, &scenario, Some(20), 0.03, None, &[1], 0.5).unwrap();
     assert!(lidar.recall_occluded < s.recall_occluded, "{lidar:?}");
 }

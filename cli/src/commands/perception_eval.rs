@@ -66,7 +66,7 @@ pub fn run(a: PerceptionEvalArgs) -> anyhow::Result<ExitCode> {
     let mut rows = Vec::new();
     for n in &people {
         for &noise in &a.noise {
-            rows.push(socnav_cli::perception_eval::evaluate_stage(
+            rows.push(socnav_cli::perception_eval::evaluate(
                 stage, &scenario, *n, noise, a.beams, &seeds, a.match_m,
             )?);
         }

@@ -15,6 +15,13 @@ pub fn not_non_negative(v: f64) -> Option<String> {
     (!(v.is_finite() && v >= 0.0)).then(|| format!("must be ≥ 0, got {}", show_value(v)))
 }
 
+/// Why `v` is not a planner's limit that narrows the base's: > 0, or `+∞` (left out: the
+/// base's limit, `RobotState::limits`), if it is not.
+pub fn not_a_limit(v: f64) -> Option<String> {
+    (v.is_nan() || v <= 0.0)
+        .then(|| format!("must be > 0 (or left out: the base's limit), got {}", show_value(v)))
+}
+
 /// Why `v` is not a probability in [0, 1], if it is not.
 pub fn not_probability(v: f64) -> Option<String> {
     (!(0.0..=1.0).contains(&v)).then(|| "must be in [0, 1]".to_owned())
@@ -44,6 +51,8 @@ mod tests {
         assert_eq!(not_non_negative(0.0), None);
         assert!(not_non_negative(f64::NAN).is_some());
         assert_eq!(not_probability(1.5).as_deref(), Some("must be in [0, 1]"));
+        assert_eq!(not_a_limit(f64::INFINITY), None);
+        assert_eq!(not_a_limit(-1.0).as_deref(), Some("must be > 0 (or left out: the base's limit), got -1"));
         assert_eq!(beyond_m(2e5, 1e5).as_deref(), Some("must be ≤ 100000 m, got 2e5"));
         assert!(not_a_position(&[0.0, f64::NAN], 1e5).is_some());
         assert_eq!(not_a_position(&[3.0, -4.0], 1e5), None);

@@ -171,6 +171,15 @@ impl StageConfig {
         }
     }
 
+    /// Every value a limit that narrows the base's (> 0, or `+∞`: left to the base), or an
+    /// error naming the first that is not ([`checks::not_a_limit`](super::checks::not_a_limit)).
+    pub fn require_limits(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
+        match values.iter().find_map(|(key, v)| Some((key, super::checks::not_a_limit(*v)?))) {
+            Some((key, why)) => Err(self.invalid(key, why)),
+            None => Ok(()),
+        }
+    }
+
     /// Every value finite and ≥ 0, or an error naming the first that is not (`must be ≥ 0, got …`).
     pub fn require_non_negative(&self, values: &[(&str, f64)]) -> Result<(), ConfigError> {
         match values.iter().find_map(|(key, v)| Some((key, super::checks::not_non_negative(*v)?))) {

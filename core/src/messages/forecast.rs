@@ -141,7 +141,7 @@ impl Forecast {
     pub fn at_time(&self, index: usize, now_s: f64, ahead_s: f64) -> ForecastPoint {
         match self.as_slice().get(index) {
             Some(agent) => agent.at(ahead_s + self.age_s(now_s), self.dt_s),
-            None => AgentForecast::EMPTY.at(0.0, self.dt_s),
+            None => ForecastPoint::default(),
         }
     }
 

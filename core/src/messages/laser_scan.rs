@@ -63,6 +63,22 @@ impl LaserScan {
     pub fn beam_angle_rad(&self, i: usize) -> f64 {
         self.angle_min_rad + self.angle_increment_rad * i as f64
     }
+
+    /// The beam whose direction is nearest the body-frame `bearing_rad`, if the scan has one
+    /// there (a scan of less than a full turn says nothing outside its arc; a scan without
+    /// beams or with an unusable increment says nothing at all).
+    pub fn beam_towards(&self, bearing_rad: f64) -> Option<usize> {
+        let inc = self.angle_increment_rad;
+        let beams = self.ranges().len();
+        if beams == 0 || !(inc > 0.0 && inc.is_finite()) || !bearing_rad.is_finite() {
+            return None;
+        }
+        let tau = std::f64::consts::TAU;
+        let per_turn = ((tau / inc).round() as i64).max(1);
+        let step = ((bearing_rad - self.angle_min_rad).rem_euclid(tau) / inc).round() as i64;
+        let i = step.rem_euclid(per_turn) as usize;
+        (i < beams).then_some(i)
+    }
 }
 
 impl CheckMessage for LaserScan {
@@ -91,5 +107,22 @@ mod tests {
         scan.ranges_m[0] = f32::NAN;
         scan.ranges_m[1] = f32::INFINITY;
         assert_eq!(scan.first_fault(), None);
+    }
+
+    #[test]
+    fn the_beam_towards_a_bearing_is_the_nearest_one_and_none_outside_a_partial_scan() {
+        let mut full = LaserScan { angle_min_rad: -std::f64::consts::PI, ..LaserScan::EMPTY };
+        full.angle_increment_rad = std::f64::consts::TAU / 360.0;
+        full.set_count(360).unwrap();
+        assert_eq!(full.beam_towards(0.0), Some(180));
+        assert_eq!(full.beam_towards(std::f64::consts::PI), Some(0));
+        assert_eq!(full.beam_towards(-std::f64::consts::PI + 1e-9), Some(0));
+        assert_eq!(full.beam_towards(3.0 * std::f64::consts::PI), Some(0)); // any turn
+                                                                            // A 90° scan ahead says nothing behind.
+        let mut ahead = LaserScan { angle_min_rad: -0.25 * std::f64::consts::PI, ..full };
+        ahead.set_count(90).unwrap();
+        assert_eq!(ahead.beam_towards(0.0), Some(45));
+        assert_eq!(ahead.beam_towards(std::f64::consts::PI), None);
+        assert_eq!(LaserScan::EMPTY.beam_towards(0.0), None);
     }
 }

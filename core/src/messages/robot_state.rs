@@ -58,6 +58,19 @@ impl BaseLimits {
     }
 }
 
+impl BaseLimits {
+    /// `Err` naming the first of a planner's limits, narrowed to the base's, that is still
+    /// `+∞`: left to a base that states no such limit.
+    pub fn require_stated(narrowed: &[(&str, f64)]) -> Result<(), crate::StageError> {
+        match narrowed.iter().find(|(_, v)| !v.is_finite()) {
+            Some((key, _)) => Err(crate::StageError::InvalidInput(format!(
+                "`{key}` is left to the base, and the robot states no such limit (RobotState::limits)"
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
 impl Default for BaseLimits {
     fn default() -> Self {
         Self::UNSTATED

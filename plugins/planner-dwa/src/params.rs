@@ -147,12 +147,7 @@ impl DwaParams {
     /// Parses and validates the stage table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: DwaParams = cfg.parse()?;
-        for (key, v) in p.base_limits() {
-            if v.is_nan() || v <= 0.0 {
-                let why = format!("must be > 0 (or left out: the base's limit), got {}", show_value(v));
-                return Err(cfg.invalid(key, why));
-            }
-        }
+        cfg.require_limits(&p.base_limits())?;
         let positive = [
             ("sim_time", p.sim_time),
             ("sim_granularity", p.sim_granularity),
@@ -276,11 +271,7 @@ impl DwaParams {
         p.acc_lim_x = p.acc_lim_x.min(base.max_accel_mps2);
         p.acc_lim_y = p.acc_lim_y.min(base.max_accel_mps2);
         p.acc_lim_theta = p.acc_lim_theta.min(base.max_alpha_rad_s2);
-        if let Some((key, _)) = p.base_limits().into_iter().find(|(_, v)| !v.is_finite()) {
-            return Err(StageError::InvalidInput(format!(
-                "`{key}` is left to the base, and the robot states no such limit (RobotState::limits)"
-            )));
-        }
+        BaseLimits::require_stated(&p.base_limits())?;
         match p.too_many_steps() {
             Some(why) => Err(StageError::InvalidInput(format!("within the base's limits, {why}"))),
             None => Ok(p),

@@ -3,8 +3,8 @@
 //! at `sight_person_speed_mps` towards it, from the first point of its local plan that the
 //! scan shows hidden behind something other than a tracked person — a wall's corner, a door
 //! jamb — with `sight_stop_margin_m` to spare. So it rounds a blind corner slowly enough to
-//! stop for whoever comes round it, and drives a long straight hallway at full speed. A speed
-//! floor, `sight_creep_mps`, keeps it moving to where it can see.
+//! stop for whoever comes round it; where the whole plan is in sight (a straight hallway) it is
+//! not slowed at all. A speed floor, `sight_creep_mps`, keeps it moving to where it can see.
 //!
 //! With the robot at `v` (braking `a`, reacting after `t`) and the person at `u`, the two
 //! close `v·t + v²/(2a)` and `u·(t + v/a)` before the robot stands: the largest `v` for which
@@ -16,7 +16,7 @@
 //! their radius plus `PERSON_MARGIN_M`). A beam without a return (NaN, or at the range
 //! limit) sees everything along it.
 
-use socnav_core::{normalize_angle, LaserScan, LocalPlan, RobotState, Tracks, Vec2};
+use socnav_core::{LaserScan, LocalPlan, RobotState, Tracks, Vec2};
 
 /// A return this much short of a plan point still counts as reaching it, m (the beam's
 /// spacing and the footprint of what it hits).
@@ -29,10 +29,6 @@ const STEP_M: f64 = 0.2;
 /// Length along the plan (from the robot) to its first hidden point, m; `∞` when every
 /// checked point is in sight (or there is no scan).
 pub fn visible_along_plan_m(robot: &RobotState, plan: &LocalPlan, scan: &LaserScan, tracks: &Tracks) -> f64 {
-    let ranges = scan.ranges();
-    if ranges.is_empty() || scan.angle_increment_rad == 0.0 {
-        return f64::INFINITY;
-    }
     let from = robot.pose.position;
     let mut walked_m = 0.0;
     let mut last = from;
@@ -41,7 +37,7 @@ pub fn visible_along_plan_m(robot: &RobotState, plan: &LocalPlan, scan: &LaserSc
         let steps = (segment_m / STEP_M).ceil().max(1.0) as usize;
         for k in 1..=steps {
             let q = last.lerp(point.position, k as f64 / steps as f64);
-            if hidden(robot, scan, ranges, tracks, q) {
+            if hidden(robot, scan, tracks, q) {
                 return walked_m + segment_m * (k - 1) as f64 / steps as f64;
             }
         }
@@ -51,16 +47,16 @@ pub fn visible_along_plan_m(robot: &RobotState, plan: &LocalPlan, scan: &LaserSc
     f64::INFINITY
 }
 
-fn hidden(robot: &RobotState, scan: &LaserScan, ranges: &[f32], tracks: &Tracks, q: Vec2) -> bool {
+fn hidden(robot: &RobotState, scan: &LaserScan, tracks: &Tracks, q: Vec2) -> bool {
     let to = q - robot.pose.position;
     let d = to.norm();
     if d <= SEE_PAST_M {
         return false;
     }
-    let bearing = normalize_angle(to.y.atan2(to.x) - robot.pose.theta_rad);
-    let index = ((bearing - scan.angle_min_rad) / scan.angle_increment_rad).round() as i64;
-    let n = ranges.len() as i64;
-    let r = f64::from(ranges[index.rem_euclid(n) as usize]);
+    let Some(beam) = scan.beam_towards(to.y.atan2(to.x) - robot.pose.theta_rad) else {
+        return false; // no beam that way: nothing seen to hide it
+    };
+    let r = f64::from(scan.ranges_m[beam]);
     if !r.is_finite() || r >= scan.range_max_m || r + SEE_PAST_M >= d {
         return false;
     }

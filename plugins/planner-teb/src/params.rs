@@ -1,7 +1,6 @@
 //! TEB parameters; names and defaults follow ROS `teb_local_planner`.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::config::show_value;
 use socnav_core::{BaseLimits, ConfigError, StageConfig, StageError};
 
 /// Parameters of [`TebPlanner`](crate::TebPlanner).
@@ -112,12 +111,7 @@ impl TebParams {
     /// Parses and validates the stage table.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
         let p: TebParams = cfg.parse()?;
-        for (key, v) in p.base_limits() {
-            if v.is_nan() || v <= 0.0 {
-                let why = format!("must be > 0 (or left out: the base's limit), got {}", show_value(v));
-                return Err(cfg.invalid(key, why));
-            }
-        }
+        cfg.require_limits(&p.base_limits())?;
         cfg.require_positive(&[
             ("dt_ref", p.dt_ref),
             ("max_global_plan_lookahead_dist", p.max_global_plan_lookahead_dist),
@@ -177,12 +171,8 @@ impl TebParams {
         p.max_vel_theta = p.max_vel_theta.min(base.max_omega_rad_s);
         p.acc_lim_x = p.acc_lim_x.min(base.max_accel_mps2);
         p.acc_lim_theta = p.acc_lim_theta.min(base.max_alpha_rad_s2);
-        match p.base_limits().into_iter().find(|(_, v)| !v.is_finite()) {
-            Some((key, _)) => Err(StageError::InvalidInput(format!(
-                "`{key}` is left to the base, and the robot states no such limit (RobotState::limits)"
-            ))),
-            None => Ok(p),
-        }
+        BaseLimits::require_stated(&p.base_limits())?;
+        Ok(p)
     }
 }
 
