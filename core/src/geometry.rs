@@ -32,9 +32,11 @@ impl Vec2 {
         Self::new(c, s)
     }
 
-    /// Euclidean length.
+    /// Euclidean length, `√(x² + y²)`: not `f64::hypot`, whose guard against overflow (for
+    /// lengths near 1e154, which no position or velocity here comes near) was a fifth of a
+    /// crowd episode's time (`perf` on `socnav eval` of the CrowdNav suite).
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 
     /// Squared length.

@@ -97,6 +97,8 @@ impl Default for SfmParams {
 }
 
 impl SfmParams {
+    /// `V0·exp(−b/σ)` at `r_ab` (the expression [`Self::pedestrian_force`] differentiates).
+    #[cfg(test)]
     fn potential(&self, r_ab: Vec2, step: Vec2) -> f64 {
         let s = step.norm();
         let a = r_ab.norm() + (r_ab - step).norm();
@@ -104,16 +106,25 @@ impl SfmParams {
         self.v0_m2_s2 * (-b / self.sigma_m).exp()
     }
 
-    /// Repulsive force on an agent at `r_a` from neighbour `n`, `−∇V`, by central differences.
+    /// Repulsive force on an agent at `r_a` from neighbour `n`, `−∇V`, analytically: with
+    /// `a = |r_ab| + |r_ab − s_b|`, `b = ½√(a² − s²)`, `−∇V = (V/σ)·a/(4b)·(r̂_ab + (r_ab − s_b)^)`.
+    /// Zero where the ellipse degenerates (`b = 0`: the agent exactly on the neighbour's next
+    /// step, where `b` has no gradient).
     pub fn pedestrian_force(&self, r_a: Vec2, n: &Neighbour) -> Vec2 {
         let r_ab = r_a - n.position;
         let step = n.velocity * self.step_time_s;
-        let h = 1e-4;
-        let dx = Vec2::new(h, 0.0);
-        let dy = Vec2::new(0.0, h);
-        let gx = (self.potential(r_ab + dx, step) - self.potential(r_ab - dx, step)) / (2.0 * h);
-        let gy = (self.potential(r_ab + dy, step) - self.potential(r_ab - dy, step)) / (2.0 * h);
-        Vec2::new(-gx, -gy)
+        let ahead = r_ab - step;
+        let (d_now, d_ahead) = (r_ab.norm(), ahead.norm());
+        let a = d_now + d_ahead;
+        let s2 = step.norm_squared();
+        let b = 0.5 * (a * a - s2).max(0.0).sqrt();
+        if b < 1e-12 {
+            return Vec2::ZERO;
+        }
+        let unit = |v: Vec2, d: f64| if d > 1e-12 { v / d } else { Vec2::ZERO };
+        let grad_a = unit(r_ab, d_now) + unit(ahead, d_ahead);
+        let v = self.v0_m2_s2 * (-b / self.sigma_m).exp();
+        grad_a * (v / self.sigma_m * a / (4.0 * b))
     }
 
     /// Repulsive force on an agent at `r_a` from an obstacle's closest point `c`.
@@ -130,12 +141,16 @@ impl SfmParams {
     /// `heading`, a unit vector (zero: no heading, which sees only what a field of view of
     /// 180° or more takes in, as the force model weighs it).
     pub fn in_view(&self, heading: Vec2, to_other: Vec2) -> bool {
-        let cos_phi = (self.field_of_view_deg.to_radians() * 0.5).cos();
-        heading.dot(to_other) >= to_other.norm() * cos_phi
+        in_view(heading, to_other, self.cos_half_view())
     }
 
-    fn view_weight(&self, heading: Vec2, force: Vec2) -> f64 {
-        if self.in_view(heading, -force) {
+    /// cos φ, half the field of view's cosine.
+    fn cos_half_view(&self) -> f64 {
+        (self.field_of_view_deg.to_radians() * 0.5).cos()
+    }
+
+    fn view_weight(&self, heading: Vec2, force: Vec2, cos_half_view: f64) -> f64 {
+        if in_view(heading, -force, cos_half_view) {
             1.0
         } else {
             self.outside_view_weight
@@ -159,17 +174,19 @@ impl SfmParams {
         } else {
             preferred.normalized_or_zero()
         };
+        let cos_half_view = self.cos_half_view();
+        let cutoff_sq = self.cutoff_m * self.cutoff_m;
         let mut force = (preferred - velocity) / self.tau_s;
         for n in neighbours {
-            if n.position.distance(position) > self.cutoff_m {
+            if (n.position - position).norm_squared() > cutoff_sq {
                 continue;
             }
             let f = self.pedestrian_force(position, n);
-            force += f * self.view_weight(heading, f);
+            force += f * self.view_weight(heading, f, cos_half_view);
         }
         for &c in obstacle_points {
             let f = self.obstacle_force(position, c);
-            force += f * self.view_weight(heading, f);
+            force += f * self.view_weight(heading, f, cos_half_view);
         }
         let v = velocity + force * dt_s;
         let cap = self.max_speed_factor * preferred_speed;
@@ -180,6 +197,12 @@ impl SfmParams {
             v
         }
     }
+}
+
+/// Whether `to_other` lies within the field of view of half-angle cosine `cos_half_view`
+/// around `heading`.
+fn in_view(heading: Vec2, to_other: Vec2, cos_half_view: f64) -> bool {
+    heading.dot(to_other) >= to_other.norm() * cos_half_view
 }
 
 #[cfg(test)]
@@ -197,6 +220,44 @@ mod tests {
         // For a static neighbour b = |r|, so |f| = V0/σ · exp(−|r|/σ).
         let expected = 2.1 / 0.3 * (-1.0f64 / 0.3).exp();
         assert!((f1.x - expected).abs() < 1e-4, "{} vs {expected}", f1.x);
+    }
+
+    /// `−∇V` by central differences, what the analytic force must equal.
+    fn numeric_force(p: &SfmParams, r_a: Vec2, n: &Neighbour) -> Vec2 {
+        let (r_ab, step, h) = (r_a - n.position, n.velocity * p.step_time_s, 1e-5);
+        let (dx, dy) = (Vec2::new(h, 0.0), Vec2::new(0.0, h));
+        let gx = (p.potential(r_ab + dx, step) - p.potential(r_ab - dx, step)) / (2.0 * h);
+        let gy = (p.potential(r_ab + dy, step) - p.potential(r_ab - dy, step)) / (2.0 * h);
+        Vec2::new(-gx, -gy)
+    }
+
+    #[test]
+    fn the_analytic_force_is_the_potentials_gradient() {
+        let p = SfmParams::default();
+        // A deterministic spread of positions and walking neighbours around the agent.
+        let mut worst = 0.0f64;
+        for i in 0..400 {
+            let k = i as f64;
+            let r_a = Vec2::new((k * 0.37).sin() * 3.0, (k * 0.61).cos() * 3.0);
+            let n = Neighbour {
+                position: Vec2::new((k * 0.13).cos(), (k * 0.29).sin()),
+                velocity: Vec2::new((k * 0.71).sin() * 1.4, (k * 0.53).cos() * 1.4),
+                radius_m: 0.3,
+            };
+            let (exact, numeric) = (p.pedestrian_force(r_a, &n), numeric_force(&p, r_a, &n));
+            let error = (exact - numeric).norm() / numeric.norm().max(1e-3);
+            worst = worst.max(error);
+        }
+        assert!(worst < 1e-5, "largest relative error {worst}");
+    }
+
+    #[test]
+    fn on_the_neighbours_next_step_the_force_is_zero_not_nan() {
+        let p = SfmParams::default();
+        let n = Neighbour { position: Vec2::ZERO, velocity: Vec2::new(1.0, 0.0), radius_m: 0.3 };
+        // r_ab on the segment from the neighbour to its next step: b = 0.
+        assert_eq!(p.pedestrian_force(Vec2::new(1.0, 0.0), &n), Vec2::ZERO);
+        assert_eq!(p.pedestrian_force(Vec2::ZERO, &n), Vec2::ZERO);
     }
 
     #[test]

@@ -71,6 +71,8 @@ pub fn convex_polygon(points: &[[f64; 2]]) -> Option<SharedShape> {
 pub struct StaticMap {
     specs: Vec<ObstacleSpec>,
     shapes: Vec<(Isometry<Real>, SharedShape)>,
+    /// Each shape's axis-aligned bounds `(min, max)`, for skipping the far ones cheaply.
+    bounds: Vec<(Vec2, Vec2)>,
 }
 
 impl std::fmt::Debug for StaticMap {
@@ -98,8 +100,18 @@ impl StaticMap {
                     SharedShape::ball(*radius_m as Real),
                 )),
             })
+            .collect::<Vec<_>>();
+        let bounds = shapes
+            .iter()
+            .map(|(iso, s)| {
+                let aabb = s.compute_aabb(iso);
+                (
+                    Vec2::new(aabb.mins.x as f64, aabb.mins.y as f64),
+                    Vec2::new(aabb.maxs.x as f64, aabb.maxs.y as f64),
+                )
+            })
             .collect();
-        Self { specs: specs.to_vec(), shapes }
+        Self { specs: specs.to_vec(), shapes, bounds }
     }
 
     /// The obstacles as specified.
@@ -136,10 +148,19 @@ impl StaticMap {
     }
 
     /// Closest points on every obstacle within `range_m` of `p`, written into `out`.
+    /// Shapes whose bounds lie farther than `range_m` are skipped before projecting (the
+    /// bounds are never farther than the shape, so the points are the same).
     pub fn nearby_points(&self, p: Vec2, range_m: f64, out: &mut Vec<Vec2>) {
         out.clear();
         let pt = Point::new(p.x as Real, p.y as Real);
-        for (iso, s) in &self.shapes {
+        // A millimetre to spare for the shapes' single-precision bounds.
+        let reach_sq = (range_m + 1e-3) * (range_m + 1e-3);
+        for ((iso, s), (lo, hi)) in self.shapes.iter().zip(&self.bounds) {
+            let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
+            let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
+            if dx * dx + dy * dy > reach_sq {
+                continue;
+            }
             let proj = s.project_point(iso, &pt, false);
             let c = Vec2::new(proj.point.x as f64, proj.point.y as f64);
             if c.distance(p) <= range_m {
@@ -255,6 +276,27 @@ mod tests {
             ObstacleSpec::Circle { center: [5.0, 0.0], radius_m: 1.0 },
             ObstacleSpec::Polygon { points: vec![[-3.0, -1.0], [-2.0, -1.0], [-2.0, 1.0], [-3.0, 1.0]] },
         ])
+    }
+
+    #[test]
+    fn nearby_points_skipping_far_bounds_are_every_close_projection() {
+        let m = wall_map();
+        let mut got = Vec::new();
+        for i in 0..400 {
+            let k = i as f64;
+            let p = Vec2::new((k * 0.37).sin() * 7.0, (k * 0.61).cos() * 4.0);
+            let range_m = 0.5 + (k * 0.17).sin().abs() * 2.5;
+            m.nearby_points(p, range_m, &mut got);
+            let pt = Point::new(p.x as Real, p.y as Real);
+            let every: Vec<Vec2> = m
+                .shapes
+                .iter()
+                .map(|(iso, s)| s.project_point(iso, &pt, false).point)
+                .map(|c| Vec2::new(c.x as f64, c.y as f64))
+                .filter(|c| c.distance(p) <= range_m)
+                .collect();
+            assert_eq!(got, every, "at {p:?}, range {range_m}");
+        }
     }
 
     #[test]
