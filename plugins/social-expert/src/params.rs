@@ -19,7 +19,8 @@ pub struct ExpertParams {
     pub offsets_m: Vec<f64>,
     /// Cruise speeds of the candidates as fractions of `max_speed_mps` (1–16 values in 0–1).
     pub speed_fractions: Vec<f64>,
-    /// Desired (and largest) speed, m/s (0–5).
+    /// Desired (and largest) speed, m/s (0–5); each tick narrowed to the base's
+    /// (`RobotState::limits`), as are the two below.
     pub max_speed_mps: f64,
     /// Acceleration of the candidates' speed profiles, m/s² (0–10).
     pub max_accel_mps2: f64,

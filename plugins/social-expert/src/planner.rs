@@ -113,7 +113,9 @@ impl SocialPlanner for ExpertPlanner {
         let mut fork = sim.fork();
         let dt = fork.dt_s();
         self.counterfactual.record(&self.params, &mut *fork, &mut self.people);
-        let law = self.params.tracking_law();
+        // Within the base: its speed caps the cruise speeds, its turn rate the tracking law.
+        let law = self.params.tracking_law().within(&robot.limits);
+        let max_speed_mps = law.max_speed_mps;
         let mut best_cost = f64::INFINITY;
         let mut best_offset_m = 0.0;
         let p = &self.params;
@@ -121,12 +123,12 @@ impl SocialPlanner for ExpertPlanner {
         let candidates = p.offsets_m.iter().flat_map(|&offset_m| {
             let cruise = p.speed_fractions.iter().map(move |&f| Candidate {
                 offset_m,
-                speed_mps: f * p.max_speed_mps,
+                speed_mps: f * max_speed_mps,
                 pull_over: false,
             });
             let pull_over = (offset_m != 0.0).then_some(Candidate {
                 offset_m,
-                speed_mps: 0.5 * p.max_speed_mps,
+                speed_mps: 0.5 * max_speed_mps,
                 pull_over: true,
             });
             cruise.chain(pull_over)

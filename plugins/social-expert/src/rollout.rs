@@ -134,10 +134,12 @@ pub fn candidate_reference(
     let start = fork.robot();
     let ramp_m = candidate.ramp_m();
     let mut path_speed = start.forward_speed_mps().max(0.0);
+    // The speed profile's acceleration within the base's.
+    let accel_mps2 = p.max_accel_mps2.min(start.limits.max_accel_mps2);
     let mut s = 0.0;
     for _ in 0..steps + lookahead_steps {
         let cruise = if candidate.pull_over && s >= ramp_m { 0.0 } else { candidate.speed_mps };
-        path_speed = approach(path_speed, cruise, p.max_accel_mps2 * dt);
+        path_speed = approach(path_speed, cruise, accel_mps2 * dt);
         s = (s + path_speed * dt).min(route.length_m());
         reference.push(clear_carrot(fork, route, s, candidate.offset_m, ramp_m, start.radius_m));
     }

@@ -14,9 +14,9 @@ use crate::tracking::{plan_position_at, TrackingLaw};
 pub struct TrackerParams {
     /// How far ahead on the timed plan the tracker aims, s (0.1–3).
     pub lookahead_s: f64,
-    /// Largest speed, m/s (0.01–5).
+    /// Largest speed, m/s (0.01–5), narrowed each tick to the base's (`RobotState::limits`).
     pub max_speed_mps: f64,
-    /// Largest turn rate, rad/s (0.01–10).
+    /// Largest turn rate, rad/s (0.01–10), narrowed each tick to the base's.
     pub max_omega_rad_s: f64,
 }
 
@@ -67,7 +67,7 @@ impl KinematicPlanner for PlanTracker {
         let robot = input.robot;
         let since_plan_s = (robot.time_s - input.plan.time_s).max(0.0);
         *out = match plan_position_at(input.plan.as_slice(), since_plan_s + self.law.lookahead_s) {
-            Some(carrot) => self.law.command(robot.kinematics, robot.pose, carrot),
+            Some(carrot) => self.law.within(&robot.limits).command(robot.kinematics, robot.pose, carrot),
             None => VelocityCmd::ZERO,
         };
         Ok(())
@@ -112,5 +112,33 @@ mod tests {
         // 0.5 s ahead the plan is at 0.4 m: 0.8 m/s straight on.
         let cmd = input(&plan);
         assert!((cmd.vx_mps - 0.8).abs() < 1e-9 && cmd.omega_rad_s.abs() < 1e-12, "{cmd:?}");
+    }
+
+    #[test]
+    fn a_base_slower_than_the_plan_caps_the_command() {
+        let mut t =
+            PlanTracker { law: TrackingLaw { lookahead_s: 0.5, max_speed_mps: 1.0, max_omega_rad_s: 2.0 } };
+        let mut robot = RobotState { time_s: 0.0, pose: Pose2::new(0.0, 0.0, 0.0), ..Default::default() };
+        robot.limits.max_speed_mps = 0.5;
+        let mut plan = LocalPlan::EMPTY;
+        for k in 1..=10 {
+            let t_s = k as f64 * 0.1;
+            plan.push(PlanPoint { t_s, position: Vec2::new(0.9 * t_s, 0.0), heading_rad: 0.0, sigma_m: 0.1 })
+                .unwrap();
+        }
+        let (tracks, forecast, image, scan) =
+            (Tracks::EMPTY, Forecast::EMPTY, OccupancyImage::EMPTY, LaserScan::EMPTY);
+        let input = KinematicInput {
+            robot: &robot,
+            plan: &plan,
+            tracks: &tracks,
+            forecast: &forecast,
+            image: &image,
+            scan: &scan,
+        };
+        let mut out = VelocityCmd::ZERO;
+        t.command(&input, &mut out).unwrap();
+        // The plan asks 0.9 m/s; the base allows 0.5.
+        assert!((out.vx_mps - 0.5).abs() < 1e-12, "{out:?}");
     }
 }

@@ -3,7 +3,7 @@
 //! and drive there within the base's limits. Because the roll-outs and the executed robot use
 //! the same law, what the expert predicted for the first tick is what happens.
 
-use socnav_core::{normalize_angle, Kinematics, PlanPoint, Pose2, Vec2, VelocityCmd};
+use socnav_core::{normalize_angle, BaseLimits, Kinematics, PlanPoint, Pose2, Vec2, VelocityCmd};
 
 /// Limits and gain of the tracking law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +20,16 @@ pub struct TrackingLaw {
 const HEADING_GAIN: f64 = 3.0;
 
 impl TrackingLaw {
+    /// The law within `limits`, the base's (`RobotState::limits`; unstated ones are `+inf`):
+    /// its speed and turn rate may only be narrowed by them, never widened.
+    pub fn within(&self, limits: &BaseLimits) -> TrackingLaw {
+        TrackingLaw {
+            max_speed_mps: self.max_speed_mps.min(limits.max_speed_mps),
+            max_omega_rad_s: self.max_omega_rad_s.min(limits.max_omega_rad_s),
+            ..*self
+        }
+    }
+
     /// The command that drives a base at `pose` towards `carrot`, to arrive in `lookahead_s`.
     pub fn command(&self, kinematics: Kinematics, pose: Pose2, carrot: Vec2) -> VelocityCmd {
         let to = carrot - pose.position;
@@ -73,6 +83,17 @@ mod tests {
         assert_eq!(plan_position_at(&plan, 0.75), Some(Vec2::new(1.5, 0.0)));
         assert_eq!(plan_position_at(&plan, 9.0), Some(Vec2::new(2.0, 0.0)));
         assert_eq!(plan_position_at(&[], 1.0), None);
+    }
+
+    #[test]
+    fn a_slower_base_narrows_the_law_and_an_unstated_one_leaves_it() {
+        let law = TrackingLaw { lookahead_s: 0.5, max_speed_mps: 1.0, max_omega_rad_s: 2.0 };
+        assert_eq!(law.within(&BaseLimits::UNSTATED), law);
+        let slow = BaseLimits { max_speed_mps: 0.4, max_omega_rad_s: 3.0, ..BaseLimits::UNSTATED };
+        let narrowed = law.within(&slow);
+        assert_eq!((narrowed.max_speed_mps, narrowed.max_omega_rad_s), (0.4, 2.0));
+        let cmd = narrowed.command(Kinematics::Unicycle, Pose2::new(0.0, 0.0, 0.0), Vec2::new(2.0, 0.0));
+        assert!((cmd.vx_mps - 0.4).abs() < 1e-12, "{cmd:?}");
     }
 
     #[test]
