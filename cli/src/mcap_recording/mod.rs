@@ -6,8 +6,9 @@
 //! Channels, in world time (the episode's `t_s`):
 //! - `/scene` (`foxglove.SceneUpdate`): the static map (walls as lines, discs as cylinders), each
 //!   person as a cylinder with an id label (blue when the crowd model lets them react to the
-//!   robot, orange when not: an invisible robot, a replayed track, behind them), the robot's
-//!   footprint with a heading arrow, the goal; a person who leaves is deleted;
+//!   robot, orange when not: an invisible robot, a replayed track, behind them), the goal, and
+//!   once the robot's footprint with a heading arrow, locked to the `robot` frame that `/tf`
+//!   moves; a person who leaves is deleted;
 //! - `/forecast` (`foxglove.SceneUpdate`): at each pipeline tick, each person's forecast as a
 //!   line with its ±σ band (a triangle strip), both within 5 mm of every forecast point;
 //!   `/plan` likewise for the local plan

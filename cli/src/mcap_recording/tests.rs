@@ -1,4 +1,4 @@
-//! What `/scene` draws, read back from a written MCAP: people coloured by whether they react to the robot, departed people deleted.
+//! What `/scene` draws, read back from a written MCAP: people coloured by whether they react to the robot, departed people deleted, the robot once, locked to its frame.
 
 use super::*;
 use socnav_sim::recording::{Frame, PedestrianFrame, RecordingHeader, RobotFrame, FORMAT};
@@ -26,9 +26,8 @@ fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
         .collect()
 }
 
-#[test]
-fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is_drawn_apart() {
-    let header = RecordingHeader {
+fn header() -> RecordingHeader {
+    RecordingHeader {
         format: FORMAT.into(),
         scenario: "s".into(),
         pipeline: "p".into(),
@@ -41,7 +40,12 @@ fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is
         goal_tolerance_m: 0.2,
         obstacles: Vec::new(),
         scoring: Default::default(),
-    };
+    }
+}
+
+#[test]
+fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is_drawn_apart() {
+    let header = header();
     let frames = vec![
         frame(0.0, vec![person(1, true), person(2, false)]),
         frame(0.1, vec![person(1, true), person(2, false)]),
@@ -58,4 +62,25 @@ fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is
         e["cylinders"][0]["color"].clone()
     };
     assert_ne!(colour("person-1"), colour("person-2"));
+}
+
+#[test]
+fn the_robot_is_drawn_once_in_its_own_frame_which_tf_moves() {
+    let mut frames = vec![frame(0.0, vec![person(1, true)]), frame(0.1, vec![person(1, true)])];
+    frames[1].robot.x = 0.5;
+    let scenes = scenes(&Recording { header: header(), frames }, "robot");
+    let robots: Vec<Vec<Value>> = scenes
+        .iter()
+        .map(|s| s["entities"].as_array().unwrap().iter().filter(|e| e["id"] == "robot").cloned().collect())
+        .collect();
+    assert_eq!(robots[0].len(), 1, "the first message draws the robot");
+    assert!(robots[1].is_empty(), "later ones leave it to /tf");
+    let robot = &robots[0][0];
+    assert_eq!((robot["frame_id"].as_str(), robot["frame_locked"].as_bool()), (Some("robot"), Some(true)));
+    // At the frame's origin: where /tf puts the robot.
+    let at = &robot["cylinders"][0]["pose"]["position"];
+    assert_eq!((at["x"].as_f64(), at["y"].as_f64()), (Some(0.0), Some(0.0)));
+    // A person's entity is in the world frame, and not frame-locked.
+    let person = &scenes[1]["entities"][0];
+    assert_eq!((person["frame_id"].as_str(), person.get("frame_locked")), (Some("world"), None));
 }

@@ -229,11 +229,14 @@ struct Triangles {
 /// Lichtblick read a partial message, an absent list as empty, `frame_locked` as false), which
 /// keeps every tick's messages short: an eval that records pays for its bytes.
 #[derive(Debug, Serialize)]
+/// `lifetime` is left at its default (0: until replaced or deleted).
 struct Entity {
     timestamp: Time,
     frame_id: &'static str,
     id: String,
-    lifetime: Time,
+    /// Drawn in its frame as that frame moves (the robot's footprint, in `robot`).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    frame_locked: bool,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     arrows: Vec<Arrow>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -260,6 +263,7 @@ struct Deletion {
 /// `foxglove.SceneUpdate`.
 #[derive(Debug, Serialize)]
 pub(super) struct SceneUpdate {
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     deletions: Vec<Deletion>,
     entities: Vec<Entity>,
 }
@@ -338,7 +342,7 @@ fn entity(id: String, t_s: f64) -> Entity {
         timestamp: stamp(t_s),
         frame_id: "world",
         id,
-        lifetime: Time { sec: 0, nsec: 0 },
+        frame_locked: false,
         arrows: Vec::new(),
         spheres: Vec::new(),
         cylinders: Vec::new(),
@@ -386,9 +390,10 @@ fn person_id(id: u32) -> String {
     format!("person-{id}")
 }
 
-/// `/scene`: the map and the goal in the first message, then the people (coloured by whether
-/// they react to the robot) and the robot; `gone`: the people in the last frame and not in this
-/// one, whose entities are deleted (an entity lives until it is replaced or deleted).
+/// `/scene`: the map, the goal and the robot (locked to the `robot` frame, which `/tf` moves)
+/// in the first message, then every step the people (coloured by whether they react to the
+/// robot); `gone`: the people in the last frame and not in this one, whose entities are
+/// deleted (an entity lives until it is replaced or deleted).
 pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u32]) -> SceneUpdate {
     let mut entities = Vec::new();
     if first {
@@ -416,21 +421,30 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u3
         });
         entities.push(e);
     }
-    let r = &f.robot;
-    let mut robot = entity("robot".into(), f.t_s);
-    robot.cylinders.push(cylinder(r.x, r.y, header.robot_radius_m, 0.4, ROBOT));
+    if first {
+        entities.push(robot_entity(header, f.t_s));
+    }
+    let deletions =
+        gone.iter().map(|id| Deletion { timestamp: stamp(f.t_s), kind: 0, id: person_id(*id) }).collect();
+    SceneUpdate { deletions, entities }
+}
+
+/// The robot's footprint and heading arrow, once: in the `robot` frame and locked to it, so
+/// the viewer moves it with `/tf` instead of every `/scene` message carrying it again.
+fn robot_entity(header: &RecordingHeader, t_s: f64) -> Entity {
+    let mut robot = entity("robot".into(), t_s);
+    robot.frame_id = "robot";
+    robot.frame_locked = true;
+    robot.cylinders.push(cylinder(0.0, 0.0, header.robot_radius_m, 0.4, ROBOT));
     robot.arrows.push(Arrow {
-        pose: Pose { position: point(r.x, r.y, 0.45), orientation: Orientation::Turned(yaw(r.theta)) },
+        pose: at(0.0, 0.0, 0.45),
         shaft_length: header.robot_radius_m,
         shaft_diameter: 0.05,
         head_length: 0.15,
         head_diameter: 0.12,
         color: HEADING,
     });
-    entities.push(robot);
-    let deletions =
-        gone.iter().map(|id| Deletion { timestamp: stamp(f.t_s), kind: 0, id: person_id(*id) }).collect();
-    SceneUpdate { deletions, entities }
+    robot
 }
 
 /// How far a drawn forecast or plan may stray from its points, m: its centre line and the
