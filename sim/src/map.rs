@@ -187,12 +187,9 @@ impl StaticMap {
     pub fn bounds(&self) -> Option<(Vec2, Vec2)> {
         let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
         let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-        for (iso, s) in &self.shapes {
-            let aabb = s.compute_aabb(iso);
-            lo.x = lo.x.min(aabb.mins.x as f64);
-            lo.y = lo.y.min(aabb.mins.y as f64);
-            hi.x = hi.x.max(aabb.maxs.x as f64);
-            hi.y = hi.y.max(aabb.maxs.y as f64);
+        for (a, b) in &self.bounds {
+            lo = Vec2::new(lo.x.min(a.x), lo.y.min(a.y));
+            hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
         }
         lo.x.is_finite().then_some((lo, hi))
     }
