@@ -19,6 +19,10 @@ pub struct TrackingLaw {
 /// Turn-rate gain per radian of heading error, 1/s.
 const HEADING_GAIN: f64 = 3.0;
 
+/// A unicycle whose carrot is behind it and nearer than this has overshot a stop (braking
+/// within the base's deceleration): it holds still rather than turning round to drive back, m.
+const OVERSHOOT_TOLERANCE_M: f64 = 0.15;
+
 impl TrackingLaw {
     /// The law within `limits`, the base's (`RobotState::limits`; unstated ones are `+inf`):
     /// its speed and turn rate may only be narrowed by them, never widened.
@@ -42,6 +46,9 @@ impl TrackingLaw {
         let omega = (HEADING_GAIN * err).clamp(-self.max_omega_rad_s, self.max_omega_rad_s);
         match kinematics {
             Kinematics::Unicycle => {
+                if err.abs() >= std::f64::consts::FRAC_PI_2 && dist < OVERSHOOT_TOLERANCE_M {
+                    return VelocityCmd::ZERO;
+                }
                 let forward = if err.abs() < std::f64::consts::FRAC_PI_2 { v * err.cos() } else { 0.0 };
                 VelocityCmd::unicycle(forward, omega)
             }
@@ -83,6 +90,20 @@ mod tests {
         assert_eq!(plan_position_at(&plan, 0.75), Some(Vec2::new(1.5, 0.0)));
         assert_eq!(plan_position_at(&plan, 9.0), Some(Vec2::new(2.0, 0.0)));
         assert_eq!(plan_position_at(&[], 1.0), None);
+    }
+
+    #[test]
+    fn a_unicycle_just_past_its_carrot_holds_still_instead_of_turning_round() {
+        let law = TrackingLaw { lookahead_s: 0.5, max_speed_mps: 1.0, max_omega_rad_s: 2.0 };
+        let pose = Pose2::new(0.0, 0.0, 0.0);
+        // 7 cm past a stop: hold still.
+        assert_eq!(law.command(Kinematics::Unicycle, pose, Vec2::new(-0.07, 0.01)), VelocityCmd::ZERO);
+        // Far behind: turn towards it.
+        let cmd = law.command(Kinematics::Unicycle, pose, Vec2::new(-1.0, 0.1));
+        assert!(cmd.vx_mps == 0.0 && cmd.omega_rad_s.abs() == 2.0, "{cmd:?}");
+        // A holonomic base steps back.
+        let cmd = law.command(Kinematics::Holonomic, pose, Vec2::new(-0.07, 0.0));
+        assert!(cmd.vx_mps < 0.0, "{cmd:?}");
     }
 
     #[test]
