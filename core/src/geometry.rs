@@ -32,11 +32,11 @@ impl Vec2 {
         Self::new(c, s)
     }
 
-    /// Euclidean length, `√(x² + y²)`: not `f64::hypot`, whose guard against overflow (for
-    /// lengths near 1e154, which no position or velocity here comes near) was a fifth of a
-    /// crowd episode's time (`perf` on `socnav eval` of the CrowdNav suite).
+    /// Euclidean length (`f64::hypot`). A plain `√(x² + y²)` is faster, but it differs in the
+    /// last bit, and that alone turned TEB's seed-1 doorway episode into a collision (a robot
+    /// standing in the door, dithering, walked into); it stays out until TEB is robust to it.
     pub fn norm(self) -> f64 {
-        (self.x * self.x + self.y * self.y).sqrt()
+        self.x.hypot(self.y)
     }
 
     /// Squared length.

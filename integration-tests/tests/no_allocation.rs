@@ -26,7 +26,7 @@ static GLOBAL: socnav_alloc_count::Counting = socnav_alloc_count::Counting;
 const KNOWN_TO_ALLOCATE: [(&str, &str); 4] = [
     ("lstm", "the `ort` crate's Session::run allocates (tensor handles, output map); the stage adds none (plugins/forecast-lstm/tests/no_allocation.rs)"),
     ("cnn-cnp", "runs ONNX Runtime each tick, and the `ort` crate's Session::run allocates"),
-    ("teb", "the band's sparse system is assembled and factorised anew each cycle"),
+    ("teb", "candidate bands are built anew each cycle, and a sparsity pattern not among the 16 kept gets a new symbolic factorisation"),
     ("expert", "the privileged expert forks the world to roll its candidates forward"),
 ];
 

@@ -1,5 +1,6 @@
 //! The TEB optimisation: weighted least-squares soft constraints over the band, solved by
-//! Levenberg–Marquardt on the normal equations with faer's sparse Cholesky (the Jacobian is
+//! Levenberg–Marquardt on the normal equations with faer's sparse Cholesky
+//! (`normal_solver.rs`: each sparsity pattern's symbolic factorisation kept; the Jacobian is
 //! banded: every term touches at most three consecutive poses and their intervals, except
 //! the time of a segment, which the pedestrian terms read).
 //!
@@ -15,13 +16,12 @@
 //! goal) are fixed. Derivatives are central differences of each term over the few variables
 //! it touches.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
+use crate::normal_solver::NormalSolver;
 use crate::params::TebParams;
 use crate::variables::{dt_var, get, pose_var, pose_vars, set};
 
@@ -94,7 +94,8 @@ pub struct Workspace {
     jac: Vec<(usize, [f64; 2])>,
     grad: Vec<f64>,
     hess: Vec<f64>,
-    triplets: Vec<Triplet<usize, usize, f64>>,
+    solver: NormalSolver,
+    step: Vec<f64>,
     trial: Band,
 }
 
@@ -249,7 +250,7 @@ impl Scene<'_> {
     /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
     /// final cost.
     pub fn optimize(&self, band: &mut Band, iterations: usize, ws: &mut Workspace) -> f64 {
-        let Workspace { list, jac, grad, hess, triplets, trial } = ws;
+        let Workspace { list, jac, grad, hess, solver, step, trial } = ws;
         let n = band.poses.len();
         self.terms(n, list);
         let terms = &list.terms;
@@ -317,30 +318,19 @@ impl Scene<'_> {
                 }
             }
             let mut accepted = false;
+            // The pattern is the same for every λ tried: the diagonal is always stored.
+            solver.set_pattern(hess, nv);
             for _ in 0..12 {
-                triplets.clear();
-                for i in 0..nv {
-                    for j in 0..i {
-                        let v = hess[i * nv + j];
-                        if v != 0.0 {
-                            triplets.push(Triplet::new(i, j, v));
-                        }
-                    }
-                    let diag = hess[i * nv + i];
-                    triplets.push(Triplet::new(i, i, diag + lambda * (diag + 1e-6) + 1e-9));
-                }
-                let Ok(h) = SparseColMat::<usize, f64>::try_new_from_triplets(nv, nv, triplets) else {
-                    break;
-                };
-                let Ok(llt) = h.sp_cholesky(Side::Lower) else {
+                step.clear();
+                step.extend(grad.iter().map(|g| -g));
+                let damped = |diag: f64| diag + lambda * (diag + 1e-6) + 1e-9;
+                let rhs = MatMut::from_column_major_slice_mut(step, nv, 1);
+                if solver.solve(hess, nv, damped, rhs).is_err() {
                     lambda *= 10.0;
                     continue;
-                };
-                let mut step = Mat::<f64>::from_fn(nv, 1, |i, _| -grad[i]);
-                llt.solve_in_place(step.as_mut());
+                }
                 trial.clone_from(band);
-                for v in 0..nv {
-                    let s = step[(v, 0)];
+                for (v, &s) in step.iter().enumerate() {
                     if s.is_finite() {
                         let x = get(trial, v);
                         set(trial, v, x + s);
