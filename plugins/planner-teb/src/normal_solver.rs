@@ -38,6 +38,7 @@ pub struct NormalSolver {
     cache: Vec<Cached>,
     clock: u64,
     factor_values: Vec<f64>,
+    /// One workspace, as large as the largest kept pattern's.
     scratch: Option<(StackReq, MemBuffer)>,
     /// Symbolic factorisations computed and reused (for the profile note and the tests).
     pub computed: u64,
@@ -104,6 +105,16 @@ impl NormalSolver {
         let symbolic =
             factorize_symbolic_cholesky(pattern, Side::Lower, Default::default(), Default::default()).ok()?;
         self.computed += 1;
+        let scratch = symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let fits = self.scratch.as_ref().is_some_and(|(have, _)| {
+            have.size_bytes() >= scratch.size_bytes() && have.align_bytes() >= scratch.align_bytes()
+        });
+        if !fits {
+            let req = self.scratch.as_ref().map_or(scratch, |(have, _)| have.or(scratch));
+            self.scratch = Some((req, MemBuffer::new(req)));
+        }
         let entry = Cached {
             col_ptr: self.col_ptr.clone(),
             row_idx: self.row_idx.clone(),
@@ -140,19 +151,7 @@ impl NormalSolver {
         }
         let symbolic = &self.cache[k].symbolic;
         let par = Par::Seq;
-        let need = symbolic
-            .factorize_numeric_llt_scratch::<f64>(par, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-        let grow = match &self.scratch {
-            Some((have, _)) => {
-                have.size_bytes() < need.size_bytes() || have.align_bytes() < need.align_bytes()
-            }
-            None => true,
-        };
-        if grow {
-            let req = self.scratch.as_ref().map_or(need, |(have, _)| have.or(need));
-            self.scratch = Some((req, MemBuffer::new(req)));
-        }
+        // Grown to every kept pattern's needs when that pattern was added.
         let Some((_, buffer)) = self.scratch.as_mut() else { return Err(NotPositiveDefinite) };
         self.factor_values.resize(symbolic.len_val(), 0.0);
         let matrix = SparseColMatRef::new(

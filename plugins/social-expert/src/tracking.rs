@@ -46,10 +46,11 @@ impl TrackingLaw {
         let omega = (HEADING_GAIN * err).clamp(-self.max_omega_rad_s, self.max_omega_rad_s);
         match kinematics {
             Kinematics::Unicycle => {
-                if err.abs() >= std::f64::consts::FRAC_PI_2 && dist < OVERSHOOT_TOLERANCE_M {
+                let behind = err.abs() >= std::f64::consts::FRAC_PI_2;
+                if behind && dist < OVERSHOOT_TOLERANCE_M {
                     return VelocityCmd::ZERO;
                 }
-                let forward = if err.abs() < std::f64::consts::FRAC_PI_2 { v * err.cos() } else { 0.0 };
+                let forward = if behind { 0.0 } else { v * err.cos() };
                 VelocityCmd::unicycle(forward, omega)
             }
             Kinematics::Holonomic => {
