@@ -224,37 +224,71 @@ pub fn normalize_angle(angle_rad: f64) -> f64 {
     if !angle_rad.is_finite() {
         return angle_rad;
     }
-    let mut a = angle_rad.rem_euclid(TAU);
+    // `angle_rad.rem_euclid(TAU)` written out, so that an angle within one turn (nearly every
+    // one: a heading plus a step's turn) skips the floating-point remainder, a library call:
+    // there `angle_rad % TAU` is `angle_rad` exactly, so the result is bit for bit the same.
+    let r = if angle_rad.abs() < TAU { angle_rad } else { angle_rad % TAU };
+    let mut a = if r < 0.0 { r + TAU } else { r };
     if a > PI {
         a -= TAU;
     }
     a
 }
 
+/// One step of a constant body velocity and turn rate, its arc computed once: a roll-out that
+/// steps a pose many times with the same velocity and step (DWA's) takes the arc's sine and
+/// cosine once instead of at every step. `BodyStep::new(v, ω, dt).apply(pose)` is bit for bit
+/// [`integrate_body_velocity`]`(pose, v, ω, dt)`, which is defined by it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyStep {
+    /// The displacement over the step in the frame of its start pose, m.
+    local: Vec2,
+    /// The turn over the step, rad.
+    dth: f64,
+}
+
+impl BodyStep {
+    /// The step of `body_velocity` (in the body frame) and `omega_rad_s` over `dt_s`.
+    pub fn new(body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Self {
+        let dth = omega_rad_s * dt_s;
+        // Displacement in the start frame of a body moving at constant (vx, vy, w):
+        // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
+        let (a, b) = if dth.abs() < 1e-9 {
+            (dt_s, 0.0)
+        } else {
+            (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
+        };
+        let local =
+            Vec2::new(a * body_velocity.x - b * body_velocity.y, b * body_velocity.x + a * body_velocity.y);
+        Self { local, dth }
+    }
+
+    /// `pose` after the step.
+    pub fn apply(self, pose: Pose2) -> Pose2 {
+        let th = pose.theta_rad;
+        let d = self.local.rotated(th);
+        Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + self.dth) }
+    }
+}
+
 /// Integrates a constant body velocity and turn rate for `dt_s`, exactly (along the arc).
 pub fn integrate_body_velocity(pose: Pose2, body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Pose2 {
-    let th = pose.theta_rad;
-    let dth = omega_rad_s * dt_s;
-    // Displacement in the start frame of a body moving at constant (vx, vy, w):
-    // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
-    let (a, b) = if dth.abs() < 1e-9 {
-        (dt_s, 0.0)
-    } else {
-        (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
-    };
-    let local =
-        Vec2::new(a * body_velocity.x - b * body_velocity.y, b * body_velocity.x + a * body_velocity.y);
-    let d = local.rotated(th);
-    Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + dth) }
+    BodyStep::new(body_velocity, omega_rad_s, dt_s).apply(pose)
 }
 
 /// Distance from point `p` to the segment `a`–`b`, and the closest point on it.
 pub fn closest_point_on_segment(p: Vec2, a: Vec2, b: Vec2) -> (f64, Vec2) {
+    let c = nearest_point_on_segment(p, a, b);
+    (p.distance(c), c)
+}
+
+/// The point of the segment `a`–`b` closest to `p` (the point [`closest_point_on_segment`]
+/// gives, without the distance's square root).
+pub fn nearest_point_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
     let ab = b - a;
     let len_sq = ab.norm_squared();
     let t = if len_sq > 0.0 { ((p - a).dot(ab) / len_sq).clamp(0.0, 1.0) } else { 0.0 };
-    let c = a + ab * t;
-    (p.distance(c), c)
+    a + ab * t
 }
 
 /// Time until two discs at relative position `dp` closing at relative velocity `dv` touch,
@@ -279,6 +313,34 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
     use std::f64::consts::PI;
+
+    /// The wrap as it was written before its fast path: `rem_euclid`.
+    fn normalize_angle_by_rem_euclid(angle_rad: f64) -> f64 {
+        use std::f64::consts::TAU;
+        if !angle_rad.is_finite() {
+            return angle_rad;
+        }
+        let mut a = angle_rad.rem_euclid(TAU);
+        if a > PI {
+            a -= TAU;
+        }
+        a
+    }
+
+    proptest! {
+        /// The fast path changes no bit: any finite angle (small ones, ones of many turns, any bit
+        /// pattern) wraps exactly as `rem_euclid` wraps it.
+        #[test]
+        fn normalize_angle_is_bit_for_bit_the_rem_euclid_wrap(
+            small in -7.0..7.0f64,
+            turns in -1e6..1e6f64,
+            bits in any::<u64>(),
+        ) {
+            for a in [small, turns, f64::from_bits(bits), -0.0, PI, -PI, 2.0 * PI, -2.0 * PI] {
+                prop_assert_eq!(normalize_angle(a).to_bits(), normalize_angle_by_rem_euclid(a).to_bits(), "{}", a);
+            }
+        }
+    }
 
     #[test]
     fn normalize_angle_wraps_into_half_open_interval() {

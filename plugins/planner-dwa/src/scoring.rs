@@ -1,6 +1,6 @@
 //! Forward simulation and scoring of one DWA velocity sample.
 
-use socnav_core::geometry::{closest_point_on_segment, integrate_body_velocity};
+use socnav_core::geometry::{closest_point_on_segment, nearest_point_on_segment, BodyStep};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::params::DwaParams;
@@ -142,6 +142,7 @@ impl Scene<'_> {
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
         let people = &*people;
         let body = Vec2::new(vx, vy);
+        let step = BodyStep::new(body, w, dt);
         let mut pose = self.start;
         let mut obstacle: f64 = 0.0;
         let mut intrusion: f64 = 0.0;
@@ -177,7 +178,7 @@ impl Scene<'_> {
         let mut closest_point = self.start.position;
         let goal_tolerance_sq = (p.xy_goal_tolerance + 1e-9).powi(2);
         for k in 1..=steps {
-            pose = integrate_body_velocity(pose, body, w, dt);
+            pose = step.apply(pose);
             simulated = k;
             let d = self.field.distance_m(pose.position);
             if already_inside {
@@ -294,17 +295,35 @@ impl Scene<'_> {
 
     /// Distance from `q` to the plan polyline (starting at the robot), less the σ of the
     /// nearest waypoint, never negative.
+    ///
+    /// The nearest segment is the first whose distance is least. Squared distances (no root)
+    /// find the few that can be: a segment whose square exceeds the least square by more than a
+    /// relative 1e-9 (and an absolute `f64::MIN_POSITIVE`, for squares that underflow) is
+    /// farther by far more than the distances' rounding; only the others get their distance,
+    /// in order, compared as before — the same segment, distance and σ, bit for bit, as taking
+    /// every segment's distance (`plan_deviation_is_the_nearest_segments_bit_for_bit`).
     fn plan_deviation(&self, q: Vec2) -> f64 {
         let pts = self.plan.as_slice();
         if pts.is_empty() {
             return 0.0;
         }
+        let mut squares = [0.0f64; socnav_core::MAX_PLAN_POINTS];
+        let mut least = f64::INFINITY;
+        let mut prev = self.start.position;
+        for (square, wp) in squares.iter_mut().zip(pts) {
+            *square = (q - nearest_point_on_segment(q, prev, wp.position)).norm_squared();
+            least = least.min(*square);
+            prev = wp.position;
+        }
+        let candidate = least * (1.0 + 1e-9) + f64::MIN_POSITIVE;
         let mut best = (f64::INFINITY, 0.0);
         let mut prev = self.start.position;
-        for wp in pts {
-            let (d, _) = closest_point_on_segment(q, prev, wp.position);
-            if d < best.0 {
-                best = (d, wp.sigma_m);
+        for (square, wp) in squares.iter().zip(pts) {
+            if *square <= candidate {
+                let (d, _) = closest_point_on_segment(q, prev, wp.position);
+                if d < best.0 {
+                    best = (d, wp.sigma_m);
+                }
             }
             prev = wp.position;
         }
@@ -313,22 +332,7 @@ impl Scene<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn inflation_curve_matches_ros() {
-        assert_eq!(inflation_cost(0.0, 0.3, 10.0, 0.55), LETHAL);
-        assert_eq!(inflation_cost(0.2, 0.3, 10.0, 0.55), INSCRIBED);
-        assert!((inflation_cost(0.4, 0.3, 10.0, 0.55) - 252.0 * (-1.0f64).exp()).abs() < 1e-9);
-        assert_eq!(inflation_cost(0.6, 0.3, 10.0, 0.55), 0.0);
-        assert!(intrusion_cost(-0.1) > intrusion_cost(0.0));
-        assert_eq!(intrusion_cost(0.0), INSCRIBED);
-        assert_eq!(intrusion_cost(0.1), 0.0);
-        assert!((comfort_cost(0.1, 3.0, 1.2) - 252.0 * (-0.3f64).exp()).abs() < 1e-9);
-        assert_eq!(comfort_cost(1.5, 3.0, 1.2), 0.0);
-    }
-}
+mod tests;
 
 /// The people grid's pruning, checked against this module's costs (it lives here, above both).
 #[cfg(test)]
