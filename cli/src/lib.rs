@@ -21,6 +21,7 @@ pub mod report;
 pub mod shard;
 pub mod sharded_runs;
 pub mod slurm;
+pub mod status_line;
 pub mod threads;
 
 use std::path::Path;

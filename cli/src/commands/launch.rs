@@ -59,7 +59,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let cfg = PipelineConfig::load(&a.pipeline)?;
     let cleaned = cleanup_dead_nodes();
     if cleaned > 0 {
-        eprintln!("launcher: removed the shared memory of {cleaned} dead node(s) from an earlier run");
+        socnav_cli::say!("launcher: removed the shared memory of {cleaned} dead node(s) from an earlier run");
     }
     let namespace = match cfg.transport.namespace.as_str() {
         "" => format!("launch-{}", std::process::id()),
@@ -68,7 +68,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let mut stages = Vec::new();
     for kind in StageKind::ALL {
         let child = spawn_stage(&a.pipeline, kind, &namespace)?;
-        eprintln!("launcher: started {kind} (pid {})", child.id());
+        socnav_cli::say!("launcher: started {kind} (pid {})", child.id());
         stages.push(StageProcess { kind, child, restarts: 0 });
     }
     let mut sim = Command::new(std::env::current_exe()?);
@@ -88,7 +88,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         sim.arg("--json");
     }
     let mut sim = sim.stdin(Stdio::null()).spawn().context("starting the simulator process")?;
-    eprintln!("launcher: started simulator (pid {}), services namespace `{namespace}`", sim.id());
+    socnav_cli::say!("launcher: started simulator (pid {}), services namespace `{namespace}`", sim.id());
     let mut stages_lost = Vec::new();
 
     let status = loop {
@@ -97,12 +97,12 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         }
         for s in &mut stages {
             let Some(status) = s.child.try_wait()? else { continue };
-            eprintln!("launcher: stage `{}` (pid {}) died: {status}", s.kind, s.child.id());
+            socnav_cli::say!("launcher: stage `{}` (pid {}) died: {status}", s.kind, s.child.id());
             cleanup_dead_nodes();
             if cfg.transport.restart == RestartPolicy::OnFailure && s.restarts < cfg.transport.max_restarts {
                 s.child = spawn_stage(&a.pipeline, s.kind, &namespace)?;
                 s.restarts += 1;
-                eprintln!(
+                socnav_cli::say!(
                     "launcher: restarted `{}` (pid {}, restart {} of {})",
                     s.kind,
                     s.child.id(),
@@ -123,12 +123,12 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     }
     cleanup_dead_nodes();
     if !status.success() {
-        eprintln!("launcher: the simulator (pid {}) failed: {status}", sim.id());
+        socnav_cli::say!("launcher: the simulator (pid {}) failed: {status}", sim.id());
         return Ok(ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255)) as u8));
     }
     if !stages_lost.is_empty() {
         let names: Vec<_> = stages_lost.iter().map(|k| k.table_name()).collect();
-        eprintln!("launcher: the episode ran without the {} stage(s), which died", names.join(", "));
+        socnav_cli::say!("launcher: the episode ran without the {} stage(s), which died", names.join(", "));
         return Ok(ExitCode::from(2));
     }
     Ok(ExitCode::SUCCESS)

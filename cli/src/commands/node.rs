@@ -69,13 +69,13 @@ pub fn run(a: NodeArgs) -> anyhow::Result<ExitCode> {
     cleanup_dead_nodes();
     let mut node = StageNode::new(&cfg, &socnav_cli::builtin_registry(), a.stage)
         .with_context(|| format!("starting the {} stage of pipeline {}", a.stage, cfg.pipeline.name))?;
-    eprintln!("node {}/{}: ready (pid {})", cfg.pipeline.name, a.stage, std::process::id());
+    socnav_cli::say!("node {}/{}: ready (pid {})", cfg.pipeline.name, a.stage, std::process::id());
     node.run(|| a.process.orphaned())?;
     if a.process.orphaned() {
-        eprintln!("node {}/{}: the launcher is gone; stopping", cfg.pipeline.name, a.stage);
+        socnav_cli::say!("node {}/{}: the launcher is gone; stopping", cfg.pipeline.name, a.stage);
     }
     let t = node.timing();
-    eprintln!(
+    socnav_cli::say!(
         "node {}/{}: stopped after {} calls, mean {:.3} ms",
         cfg.pipeline.name,
         a.stage,

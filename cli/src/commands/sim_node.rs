@@ -43,7 +43,7 @@ impl<C: Controller> Controller for TimedController<C> {
     }
     fn tick(&mut self, obs: &socnav_core::Observation) -> socnav_core::TickReport {
         if self.process.orphaned() {
-            eprintln!("sim-node: the launcher is gone; stopping without results");
+            socnav_cli::say!("sim-node: the launcher is gone; stopping without results");
             std::process::exit(3);
         }
         let t = std::time::Instant::now();
@@ -77,7 +77,7 @@ pub fn run(args: SimNodeArgs) -> anyhow::Result<ExitCode> {
     ns.sort_unstable();
     if !ns.is_empty() {
         let mean = ns.iter().sum::<u64>() as f64 / ns.len() as f64;
-        eprintln!(
+        socnav_cli::say!(
             "sim-node: {} ticks; observation → 4 stage processes → command: mean {:.3} ms, p50 {:.3} ms, p99 {:.3} ms",
             ns.len(),
             mean / 1e6,
