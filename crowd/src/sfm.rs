@@ -169,11 +169,9 @@ impl SfmParams {
         obstacle_points: &[Vec2],
         dt_s: f64,
     ) -> Vec2 {
-        let heading = if velocity.norm() > 1e-6 {
-            velocity.normalized_or_zero()
-        } else {
-            preferred.normalized_or_zero()
-        };
+        // `velocity.normalized_or_zero()` once moving, with the length taken once.
+        let speed_now = velocity.norm();
+        let heading = if speed_now > 1e-6 { velocity / speed_now } else { preferred.normalized_or_zero() };
         let cos_half_view = self.cos_half_view();
         let cutoff_sq = self.cutoff_m * self.cutoff_m;
         let mut force = (preferred - velocity) / self.tau_s;
@@ -202,12 +200,38 @@ impl SfmParams {
 /// Whether `to_other` lies within the field of view of half-angle cosine `cos_half_view`
 /// around `heading`.
 fn in_view(heading: Vec2, to_other: Vec2, cos_half_view: f64) -> bool {
-    heading.dot(to_other) >= to_other.norm() * cos_half_view
+    let along = heading.dot(to_other);
+    // A field of view wider than 180° (cos φ < 0, as the default 200°) sees whatever is not
+    // behind without its length: `along ≥ 0 ≥ |to_other|·cos φ` (the length is never negative,
+    // and an infinite one makes the right side −∞), so the answer is the full test's, and one
+    // square root per pair is saved.
+    if cos_half_view < 0.0 && along >= 0.0 {
+        return true;
+    }
+    along >= to_other.norm() * cos_half_view
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        /// The shortcut answers as the full test for any direction, field of view (180° and
+        /// 360° included) and distance, near and far.
+        #[test]
+        fn in_view_is_the_full_field_of_view_test(
+            heading_rad in -4.0..4.0f64,
+            to in (-50.0..50.0f64, -50.0..50.0f64),
+            view in proptest::prop_oneof![0.0..360.0f64, proptest::strategy::Just(180.0), proptest::strategy::Just(360.0)],
+            scale in proptest::prop_oneof![proptest::strategy::Just(1.0), proptest::strategy::Just(1e-300), proptest::strategy::Just(1e300)],
+        ) {
+            let heading = Vec2::from_angle(heading_rad);
+            let to_other = Vec2::new(to.0, to.1) * scale;
+            let cos_half_view = (view.to_radians() * 0.5).cos();
+            let full = heading.dot(to_other) >= to_other.norm() * cos_half_view;
+            proptest::prop_assert_eq!(in_view(heading, to_other, cos_half_view), full);
+        }
+    }
 
     #[test]
     fn static_neighbour_force_is_radial_and_decays() {
