@@ -92,7 +92,8 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // One write: a stage process shares its stderr pipe with the launcher and the others.
+            socnav_cli::say!("error: {e:#}");
             std::process::ExitCode::from(2)
         }
     }
