@@ -1,6 +1,6 @@
 //! Forward simulation and scoring of one DWA velocity sample.
 
-use socnav_core::geometry::{closest_point_on_segment, nearest_point_on_segment, BodyStep};
+use socnav_core::geometry::{nearest_point_on_segment, BodyStep};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::params::DwaParams;
@@ -307,25 +307,25 @@ impl Scene<'_> {
         if pts.is_empty() {
             return 0.0;
         }
-        let mut squares = [0.0f64; socnav_core::MAX_PLAN_POINTS];
+        // From `q` to each segment's nearest point: its square picks the candidates, its
+        // length (`closest_point_on_segment`'s distance, the same expression) decides.
+        let mut offsets = [Vec2::ZERO; socnav_core::MAX_PLAN_POINTS];
         let mut least = f64::INFINITY;
         let mut prev = self.start.position;
-        for (square, wp) in squares.iter_mut().zip(pts) {
-            *square = (q - nearest_point_on_segment(q, prev, wp.position)).norm_squared();
-            least = least.min(*square);
+        for (offset, wp) in offsets.iter_mut().zip(pts) {
+            *offset = q - nearest_point_on_segment(q, prev, wp.position);
+            least = least.min(offset.norm_squared());
             prev = wp.position;
         }
         let candidate = least * (1.0 + 1e-9) + f64::MIN_POSITIVE;
         let mut best = (f64::INFINITY, 0.0);
-        let mut prev = self.start.position;
-        for (square, wp) in squares.iter().zip(pts) {
-            if *square <= candidate {
-                let (d, _) = closest_point_on_segment(q, prev, wp.position);
+        for (offset, wp) in offsets.iter().zip(pts) {
+            if offset.norm_squared() <= candidate {
+                let d = offset.norm();
                 if d < best.0 {
                     best = (d, wp.sigma_m);
                 }
             }
-            prev = wp.position;
         }
         (best.0 - best.1).max(0.0)
     }

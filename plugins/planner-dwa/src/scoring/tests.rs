@@ -3,6 +3,7 @@
 
 use super::*;
 use proptest::prelude::*;
+use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::PlanPoint;
 
 /// [`Scene::plan_deviation`] as it was: every segment's distance.
