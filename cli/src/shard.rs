@@ -241,7 +241,7 @@ fn read_rows(path: &Path) -> Result<Vec<SavedEpisode>, RunError> {
         let off = first_metric - 3;
         let seed = field(off + 1).parse::<u64>().map_err(|e| line(format!("seed: {e}")))?;
         let faults = field(off + 2).parse::<usize>().map_err(|e| line(format!("faults: {e}")))?;
-        let mut values = [0.0; 25];
+        let mut values = [0.0; SocialMetrics::NAMES.len()];
         for (j, v) in values.iter_mut().enumerate() {
             *v = field(first_metric + j).parse::<f64>().map_err(|e| line(format!("{}: {e}", expected[j])))?;
         }

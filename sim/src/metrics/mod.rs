@@ -7,6 +7,10 @@
 //! - `collisions`: number of collision onsets (a contact that was not present the frame
 //!   before), with pedestrians (edge-to-edge distance < 0) plus with obstacles (distance
 //!   from the robot's centre to an obstacle < its radius).
+//! - `human_collisions_robot_moving`: the human collision onsets at which the robot was moving
+//!   towards the person (its velocity along the line to them above
+//!   [`MOVING_TOWARDS_MPS`]); the others are people walking into a robot that stands or
+//!   draws away.
 //! - `time_to_goal_s`: time of the first frame at the goal; `None` if never reached.
 //! - `path_length_m`: Σ‖p_{k+1} − p_k‖ over the robot's frames.
 //! - `min_ped_dist_m`: min over frames and pedestrians of ‖p_robot − p_ped‖ − r_robot − r_ped
@@ -24,6 +28,11 @@ use crate::map::StaticMap;
 use crate::recording::Recording;
 use crate::scoring::contacts;
 
+/// A robot moving towards a person faster than this when contact begins is counted in
+/// `human_collisions_robot_moving`, m/s: slower is standing (a unicycle's creep, a turn on the
+/// spot), and the person walked into it.
+pub const MOVING_TOWARDS_MPS: f64 = 0.1;
+
 /// The headline metrics of one episode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeMetrics {
@@ -33,6 +42,9 @@ pub struct EpisodeMetrics {
     pub collisions: u32,
     /// Collision onsets with people.
     pub human_collisions: u32,
+    /// Of those, the ones at which the robot was moving towards the person.
+    #[serde(default)]
+    pub human_collisions_robot_moving: u32,
     /// Collision onsets with obstacles.
     pub obstacle_collisions: u32,
     /// The goal was not reached within the time limit.
@@ -53,6 +65,7 @@ impl EpisodeMetrics {
         let goal = Vec2::from(h.goal);
         let r = h.robot_radius_m;
         let mut human_collisions = 0;
+        let mut human_collisions_robot_moving = 0;
         let mut obstacle_collisions = 0;
         let mut touching_humans: Vec<u32> = Vec::new();
         let mut touching_obstacle = false;
@@ -74,7 +87,17 @@ impl EpisodeMetrics {
             }
             // A contact counts once, when it begins (see `crate::scoring` for the rule).
             let hit_obstacle = contacts(h.scoring.collision, &map, r, previous_frame, f, &mut now_touching);
-            human_collisions += now_touching.iter().filter(|id| !touching_humans.contains(id)).count() as u32;
+            let robot_velocity = Vec2::new(f.robot.vx, f.robot.vy);
+            for id in now_touching.iter().filter(|id| !touching_humans.contains(id)) {
+                human_collisions += 1;
+                let towards = f.pedestrians.iter().find(|q| q.id == *id).map_or(0.0, |q| {
+                    let to_person = Vec2::new(q.x, q.y) - p;
+                    robot_velocity.dot(to_person.normalized_or_zero())
+                });
+                if towards > MOVING_TOWARDS_MPS {
+                    human_collisions_robot_moving += 1;
+                }
+            }
             std::mem::swap(&mut touching_humans, &mut now_touching);
             previous_frame = Some(f);
             if hit_obstacle && !touching_obstacle {
@@ -90,6 +113,7 @@ impl EpisodeMetrics {
             success: time_to_goal_s.is_some() && collisions == 0,
             collisions,
             human_collisions,
+            human_collisions_robot_moving,
             obstacle_collisions,
             // An episode ended by its first collision did not run out of time.
             timeout: time_to_goal_s.is_none() && !(h.scoring.terminate_on_collision && collisions > 0),
@@ -153,6 +177,43 @@ mod tests {
         assert!((m.min_ped_dist_m.unwrap() + 0.1).abs() < 1e-12);
         assert_eq!(m.human_collisions, 1);
         assert!(!m.success && !m.timeout);
+    }
+
+    #[test]
+    fn a_person_walking_into_a_standing_robot_is_not_the_robot_moving_into_them() {
+        let standing = |t: f64, px: f64| Frame {
+            robot: RobotFrame { x: 0.0, y: 0.0, theta: 0.0, vx: 0.0, vy: 0.0, omega: 0.0 },
+            ..frame(t, 0.0, &[(3, px, 0.0)])
+        };
+        // The person comes from 2 m ahead to 0.4 m (edge −0.1): the robot stood still.
+        let walked_into = Recording {
+            header: header(vec![]),
+            frames: vec![standing(0.0, 2.0), standing(1.0, 1.2), standing(2.0, 0.4)],
+        };
+        let m = EpisodeMetrics::compute(&walked_into);
+        assert_eq!((m.human_collisions, m.human_collisions_robot_moving), (1, 0));
+        // The robot drives at 1 m/s into a person standing 0.4 m ahead of where it ends.
+        let drove_into = Recording {
+            header: header(vec![]),
+            frames: vec![
+                frame(0.0, 0.0, &[(3, 2.4, 0.0)]),
+                frame(1.0, 1.0, &[(3, 2.4, 0.0)]),
+                frame(2.0, 2.0, &[(3, 2.4, 0.0)]),
+            ],
+        };
+        let m = EpisodeMetrics::compute(&drove_into);
+        assert_eq!((m.human_collisions, m.human_collisions_robot_moving), (1, 1));
+        // Driving away from someone who catches up is not moving into them either.
+        let reversing = |t: f64, x: f64, px: f64| Frame {
+            robot: RobotFrame { x, y: 0.0, theta: 0.0, vx: -0.5, vy: 0.0, omega: 0.0 },
+            ..frame(t, x, &[(3, px, 0.0)])
+        };
+        let caught = Recording {
+            header: header(vec![]),
+            frames: vec![reversing(0.0, 0.0, 2.0), reversing(1.0, -0.5, 0.5), reversing(2.0, -1.0, -0.6)],
+        };
+        let m = EpisodeMetrics::compute(&caught);
+        assert_eq!((m.human_collisions, m.human_collisions_robot_moving), (1, 0));
     }
 
     #[test]

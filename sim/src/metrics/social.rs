@@ -25,6 +25,7 @@
 //! | `ped_deceleration_mps2` | mean over frames and people within 2 m of the robot of max(0, −d‖u_j‖/dt) |
 //! | `angular_jerk_rad_s3` | mean of |ω_{k+1} − 2ω_k + ω_{k−1}| / dt² |
 //! | `early_deviation_m`, `maneuver_lead_s` | early maneuvers, see [`super::maneuver`] |
+//! | `human_collision_robot_moving` | 1 if a contact with a person began while the robot moved towards them faster than [`super::MOVING_TOWARDS_MPS`] (the rest of `human_collision` is people walking into a robot that stood or drew away) |
 //!
 //! Every metric is computed on every episode, collisions and timeouts included; where one is
 //! undefined it is NaN and left out of a summary's mean ([`SocialMetrics::AVERAGED_OVER`]
@@ -89,6 +90,8 @@ pub struct SocialMetrics {
     pub early_deviation_m: f64,
     /// See [`super::maneuver`].
     pub maneuver_lead_s: f64,
+    /// See the module table.
+    pub human_collision_robot_moving: f64,
 }
 
 /// Hall's intimate-space radius, m.
@@ -112,7 +115,7 @@ pub use socnav_core::geometry::time_to_collision;
 
 impl SocialMetrics {
     /// Column names, in field order.
-    pub const NAMES: [&'static str; 25] = [
+    pub const NAMES: [&'static str; 26] = [
         "success",
         "human_collision",
         "obstacle_collision",
@@ -138,11 +141,12 @@ impl SocialMetrics {
         "angular_jerk_rad_s3",
         "early_deviation_m",
         "maneuver_lead_s",
+        "human_collision_robot_moving",
     ];
 
     /// Over which episodes a summary averages each metric (in [`Self::NAMES`] order): those
     /// where it is defined.
-    pub const AVERAGED_OVER: [&'static str; 25] = {
+    pub const AVERAGED_OVER: [&'static str; 26] = {
         const ALL: &str = "all episodes";
         const PEOPLE: &str = "episodes with people";
         [
@@ -171,11 +175,12 @@ impl SocialMetrics {
             ALL,
             "episodes where someone came within 4 s time to collision of the straight path",
             PEOPLE,
+            ALL,
         ]
     };
 
     /// The values, in [`Self::NAMES`] order.
-    pub fn values(&self) -> [f64; 25] {
+    pub fn values(&self) -> [f64; 26] {
         [
             self.success,
             self.human_collision,
@@ -202,12 +207,13 @@ impl SocialMetrics {
             self.angular_jerk_rad_s3,
             self.early_deviation_m,
             self.maneuver_lead_s,
+            self.human_collision_robot_moving,
         ]
     }
 
     /// The metrics from their values in [`Self::NAMES`] order (the inverse of [`Self::values`]:
     /// a saved row read back).
-    pub fn from_values(v: [f64; 25]) -> Self {
+    pub fn from_values(v: [f64; 26]) -> Self {
         Self {
             success: v[0],
             human_collision: v[1],
@@ -234,6 +240,7 @@ impl SocialMetrics {
             angular_jerk_rad_s3: v[22],
             early_deviation_m: v[23],
             maneuver_lead_s: v[24],
+            human_collision_robot_moving: v[25],
         }
     }
 
@@ -335,6 +342,7 @@ impl SocialMetrics {
             angular_jerk_rad_s3: mean(&ang_jerk),
             early_deviation_m,
             maneuver_lead_s,
+            human_collision_robot_moving: (head.human_collisions_robot_moving > 0) as u8 as f64,
         }
     }
 }

@@ -161,6 +161,7 @@ fn collisions_and_path_ratio() {
     let obstacles = vec![ObstacleSpec::Circle { center: [4.0, 3.1], radius_m: 0.05 }];
     let m = SocialMetrics::compute(&Recording { header: header([4.0, 0.0], obstacles), frames });
     assert_eq!((m.human_collision, m.obstacle_collision, m.success), (1.0, 1.0, 0.0));
+    assert_eq!(m.human_collision_robot_moving, 0.0, "recorded at rest: the person touched a standing robot");
     assert_eq!(m.path_length_m, 10.0);
     assert!((m.path_length_ratio - 10.0 / 3.75).abs() < 1e-12);
     assert_eq!(m.spl, 0.0, "no success, no SPL");
