@@ -7,8 +7,9 @@
 //! - `/scene` (`foxglove.SceneUpdate`): the static map (walls as lines, discs as cylinders), each
 //!   person as a cylinder with an id label (blue when the crowd model lets them react to the
 //!   robot, orange when not: an invisible robot, a replayed track, behind them), the goal, and
-//!   once the robot's footprint with a heading arrow, locked to the `robot` frame that `/tf`
-//!   moves; a person who leaves is deleted;
+//!   the robot's footprint with a heading arrow. The robot and each person are drawn once,
+//!   locked to their own frame (`robot`, `person-<id>`) that `/tf` moves, and a person again
+//!   only when their colour changes; a person who leaves is deleted;
 //! - `/forecast` (`foxglove.SceneUpdate`): at each pipeline tick, each person's forecast as a
 //!   line with its ±σ band (a triangle strip), both within 5 mm of every forecast point;
 //!   `/plan` likewise for the local plan
@@ -18,7 +19,8 @@
 //! - `/robot/path` (`foxglove.PosesInFrame`): the robot's path so far, once a second and at
 //!   the end, thinned to at most [`PATH_POSES`] poses; `/person/<id>/path`: each person's trail
 //!   over the last [`TRAIL_S`] seconds (a pose every [`TRAIL_STEP_S`]), as often (so a long episode's file grows linearly);
-//! - `/tf` (`foxglove.FrameTransforms`): `world` → `robot`;
+//! - `/tf` (`foxglove.FrameTransforms`): `world` → `robot` and `world` → `person-<id>` for
+//!   everyone present, every step;
 //! - `/cmd_vel` (`socnav.VelocityCmd`), `/metrics` (`socnav.Metrics`: each step the speed, the
 //!   distance to the nearest person and the time to collision, `ttc_s`, `null` when none is
 //!   coming; at the end every episode metric), `/faults` (`socnav.Fault`);
@@ -249,6 +251,7 @@ fn write_mcap_parts(
     let every_s = 1.0;
     let mut next_path_s = 0.0;
     let mut gone = Vec::new();
+    let mut people_drawn = foxglove::PeopleDrawn::default();
     for (k, f) in rec.frames.iter().enumerate() {
         put(&mut w, FRAME_TOPIC, f.t_s, &lossless::FrameRecord::of(f))?;
         // Who was in the last frame and is not in this one.
@@ -257,7 +260,7 @@ fn write_mcap_parts(
             let here = |id: u32| f.pedestrians.iter().any(|p| p.id == id);
             gone.extend(before.pedestrians.iter().map(|p| p.id).filter(|id| !here(*id)));
         }
-        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &gone))?;
+        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &gone, &mut people_drawn))?;
         if let Some(stages) = &f.stages {
             put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
             put(&mut w, "/plan", f.t_s, &foxglove::plan(f.t_s, &stages.plan))?;
@@ -276,7 +279,7 @@ fn write_mcap_parts(
             }
         }
         let r = &f.robot;
-        put(&mut w, "/tf", f.t_s, &foxglove::robot_transform(f))?;
+        put(&mut w, "/tf", f.t_s, &foxglove::transforms(f, &people_drawn))?;
         put(
             &mut w,
             "/cmd_vel",

@@ -1,4 +1,6 @@
-//! What `/scene` draws, read back from a written MCAP: people coloured by whether they react to the robot, departed people deleted, the robot once, locked to its frame.
+//! What `/scene` and `/tf` draw, read back from a written MCAP: people coloured by whether they
+//! react to the robot, each drawn once in their own frame and moved by `/tf`, drawn again when
+//! their colour changes, departed people deleted; the robot once, locked to its frame.
 
 use super::*;
 use socnav_sim::recording::{Frame, PedestrianFrame, RecordingHeader, RobotFrame, FORMAT};
@@ -12,8 +14,8 @@ fn frame(t_s: f64, pedestrians: Vec<PedestrianFrame>) -> Frame {
     Frame { t_s, robot, cmd: [0.0; 3], pedestrians, fault: None, stages: None }
 }
 
-/// The `/scene` messages of `rec` written as MCAP.
-fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
+/// The messages on `topic` of `rec` written as MCAP.
+fn messages(rec: &Recording, name: &str, topic: &str) -> Vec<Value> {
     let path = std::env::temp_dir().join(format!("socnav-mcap-{}-{name}.mcap", std::process::id()));
     write_mcap(rec, &[], &path).unwrap();
     let bytes = std::fs::read(&path).unwrap();
@@ -21,9 +23,19 @@ fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
     mcap::MessageStream::new(&bytes)
         .unwrap()
         .map(|m| m.unwrap())
-        .filter(|m| m.channel.topic == "/scene")
+        .filter(|m| m.channel.topic == topic)
         .map(|m| serde_json::from_slice(&m.data).unwrap())
         .collect()
+}
+
+/// The `/scene` messages of `rec` written as MCAP.
+fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
+    messages(rec, name, "/scene")
+}
+
+/// The ids of the entities of a `/scene` message.
+fn ids(scene: &Value) -> Vec<&str> {
+    scene["entities"].as_array().unwrap().iter().map(|e| e["id"].as_str().unwrap()).collect()
 }
 
 fn header() -> RecordingHeader {
@@ -50,15 +62,17 @@ fn a_person_who_leaves_is_deleted_from_the_scene_and_one_unaware_of_the_robot_is
         frame(0.0, vec![person(1, true), person(2, false)]),
         frame(0.1, vec![person(1, true), person(2, false)]),
         frame(0.2, vec![person(1, true)]),
+        frame(0.3, vec![person(1, true), person(2, false)]),
     ];
     let scenes = scenes(&Recording { header, frames }, "leave");
+    assert_eq!(ids(&scenes[3]), ["person-2"], "one who comes back is drawn again");
     let deleted: Vec<Vec<Value>> =
         scenes.iter().map(|s| s["deletions"].as_array().cloned().unwrap_or_default()).collect();
     assert!(deleted[0].is_empty() && deleted[1].is_empty());
     assert_eq!(deleted[2].len(), 1);
     assert_eq!((deleted[2][0]["type"].as_u64(), deleted[2][0]["id"].as_str()), (Some(0), Some("person-2")));
     let colour = |id: &str| {
-        let e = scenes[1]["entities"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap().clone();
+        let e = scenes[0]["entities"].as_array().unwrap().iter().find(|e| e["id"] == id).unwrap().clone();
         e["cylinders"][0]["color"].clone()
     };
     assert_ne!(colour("person-1"), colour("person-2"));
@@ -80,7 +94,44 @@ fn the_robot_is_drawn_once_in_its_own_frame_which_tf_moves() {
     // At the frame's origin: where /tf puts the robot.
     let at = &robot["cylinders"][0]["pose"]["position"];
     assert_eq!((at["x"].as_f64(), at["y"].as_f64()), (Some(0.0), Some(0.0)));
-    // A person's entity is in the world frame, and not frame-locked.
-    let person = &scenes[1]["entities"][0];
-    assert_eq!((person["frame_id"].as_str(), person.get("frame_locked")), (Some("world"), None));
+}
+
+#[test]
+fn a_person_is_drawn_once_in_their_own_frame_which_tf_moves_and_again_when_their_colour_changes() {
+    let mut frames: Vec<Frame> = (0..4).map(|k| frame(0.1 * k as f64, vec![person(1, true)])).collect();
+    frames[1].pedestrians[0].x = 1.5;
+    frames[2].pedestrians[0].x = 2.0;
+    frames[3].pedestrians[0].sees_robot = false;
+    frames[3].pedestrians.push(person(4, true));
+    let rec = Recording { header: header(), frames };
+    let scenes = scenes(&rec, "person-frame");
+    fn person_ids(s: &Value) -> Vec<&str> {
+        ids(s).into_iter().filter(|id| id.starts_with("person-")).collect()
+    }
+    assert_eq!(person_ids(&scenes[0]), ["person-1"]);
+    assert!(person_ids(&scenes[1]).is_empty() && person_ids(&scenes[2]).is_empty(), "moving is /tf's");
+    assert_eq!(person_ids(&scenes[3]), ["person-1", "person-4"], "a new colour, a newcomer");
+    let first = &scenes[0]["entities"].as_array().unwrap().iter().find(|e| e["id"] == "person-1").unwrap();
+    assert_eq!((first["frame_id"].as_str(), first["frame_locked"].as_bool()), (Some("person-1"), Some(true)));
+    let at = &first["cylinders"][0]["pose"]["position"];
+    assert_eq!((at["x"].as_f64(), at["y"].as_f64()), (Some(0.0), Some(0.0)));
+    let recoloured = &scenes[3]["entities"][0];
+    assert_ne!(recoloured["cylinders"][0]["color"], first["cylinders"][0]["color"]);
+    // /tf: the robot, then each person at their position, every step.
+    let tf = messages(&rec, "person-tf", "/tf");
+    assert_eq!(tf.len(), 4);
+    let frames_of = |m: &Value| -> Vec<(String, f64)> {
+        m["transforms"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| {
+                (t["child_frame_id"].as_str().unwrap().to_owned(), t["translation"]["x"].as_f64().unwrap())
+            })
+            .collect()
+    };
+    assert_eq!(frames_of(&tf[0]), [("robot".to_owned(), 0.0), ("person-1".to_owned(), 1.0)]);
+    assert_eq!(frames_of(&tf[2]), [("robot".to_owned(), 0.0), ("person-1".to_owned(), 2.0)]);
+    assert_eq!(frames_of(&tf[3]).len(), 3);
+    assert_eq!(tf[1]["transforms"][1]["parent_frame_id"], "world");
 }

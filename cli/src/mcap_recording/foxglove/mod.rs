@@ -8,6 +8,9 @@
 //! viewer's default is left out, every number rounded once); split across files, each field
 //! would have to be opened to the whole writer.
 
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 use serde_json::{json, Value};
 use socnav_sim::recording::{Frame, RecordingHeader};
@@ -232,7 +235,7 @@ struct Triangles {
 /// `lifetime` is left at its default (0: until replaced or deleted).
 struct Entity {
     timestamp: Time,
-    frame_id: &'static str,
+    frame_id: Cow<'static, str>,
     id: String,
     /// Drawn in its frame as that frame moves (the robot's footprint, in `robot`).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
@@ -278,18 +281,18 @@ pub(super) struct PosesInFrame<'a> {
 
 /// `foxglove.FrameTransform`.
 #[derive(Debug, Serialize)]
-struct FrameTransform {
+struct FrameTransform<'a> {
     timestamp: Time,
     parent_frame_id: &'static str,
-    child_frame_id: &'static str,
+    child_frame_id: &'a str,
     translation: Vector3,
-    rotation: Quaternion,
+    rotation: Orientation,
 }
 
 /// `foxglove.FrameTransforms`.
 #[derive(Debug, Serialize)]
-pub(super) struct FrameTransforms {
-    transforms: [FrameTransform; 1],
+pub(super) struct FrameTransforms<'a> {
+    transforms: Vec<FrameTransform<'a>>,
 }
 
 /// `foxglove.LaserScan`.
@@ -340,7 +343,7 @@ fn at(x: f64, y: f64, z: f64) -> Pose {
 fn entity(id: String, t_s: f64) -> Entity {
     Entity {
         timestamp: stamp(t_s),
-        frame_id: "world",
+        frame_id: Cow::Borrowed("world"),
         id,
         frame_locked: false,
         arrows: Vec::new(),
@@ -390,11 +393,28 @@ fn person_id(id: u32) -> String {
     format!("person-{id}")
 }
 
+/// The people drawn so far: each person's entity and frame name (`person-<id>`, the same
+/// string) and whether it was last drawn as reacting to the robot. A person's cylinder and
+/// label are sent once, in their own frame and locked to it, and again only when their
+/// colour changes; `/tf` moves them every step (a transform is a third of the bytes of a
+/// cylinder and a label, and `/scene` was the largest viewer channel).
+#[derive(Debug, Default)]
+pub(super) struct PeopleDrawn {
+    drawn: BTreeMap<u32, (String, bool)>,
+}
+
 /// `/scene`: the map, the goal and the robot (locked to the `robot` frame, which `/tf` moves)
-/// in the first message, then every step the people (coloured by whether they react to the
-/// robot); `gone`: the people in the last frame and not in this one, whose entities are
-/// deleted (an entity lives until it is replaced or deleted).
-pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u32]) -> SceneUpdate {
+/// in the first message; each person when they first appear and whenever their colour
+/// (whether they react to the robot) changes, locked to their own frame, which `/tf` moves;
+/// `gone`: the people in the last frame and not in this one, whose entities are deleted (an
+/// entity lives until it is replaced or deleted). A step with nothing new is an empty update.
+pub(super) fn scene(
+    header: &RecordingHeader,
+    f: &Frame,
+    first: bool,
+    gone: &[u32],
+    people: &mut PeopleDrawn,
+) -> SceneUpdate {
     let mut entities = Vec::new();
     if first {
         entities.push(map_entity(&header.obstacles));
@@ -407,12 +427,22 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u3
         });
         entities.push(goal);
     }
+    for id in gone {
+        people.drawn.remove(id);
+    }
     for p in &f.pedestrians {
-        let mut e = entity(person_id(p.id), f.t_s);
+        let drawn = people.drawn.entry(p.id).or_insert_with(|| (person_id(p.id), !p.sees_robot));
+        if drawn.1 == p.sees_robot {
+            continue;
+        }
+        drawn.1 = p.sees_robot;
+        let mut e = entity(drawn.0.clone(), f.t_s);
+        e.frame_id = Cow::Owned(drawn.0.clone());
+        e.frame_locked = true;
         let colour = if p.sees_robot { PERSON } else { PERSON_UNAWARE };
-        e.cylinders.push(cylinder(p.x, p.y, p.radius_m, 1.7, colour));
+        e.cylinders.push(cylinder(0.0, 0.0, p.radius_m, 1.7, colour));
         e.texts.push(Text {
-            pose: at(p.x, p.y, 1.9),
+            pose: at(0.0, 0.0, 1.9),
             billboard: true,
             font_size: 12.0,
             scale_invariant: true,
@@ -433,7 +463,7 @@ pub(super) fn scene(header: &RecordingHeader, f: &Frame, first: bool, gone: &[u3
 /// the viewer moves it with `/tf` instead of every `/scene` message carrying it again.
 fn robot_entity(header: &RecordingHeader, t_s: f64) -> Entity {
     let mut robot = entity("robot".into(), t_s);
-    robot.frame_id = "robot";
+    robot.frame_id = Cow::Borrowed("robot");
     robot.frame_locked = true;
     robot.cylinders.push(cylinder(0.0, 0.0, header.robot_radius_m, 0.4, ROBOT));
     robot.arrows.push(Arrow {
@@ -586,17 +616,29 @@ pub(super) fn poses_in_world(t_s: f64, poses: &[Pose]) -> PosesInFrame<'_> {
     PosesInFrame { timestamp: stamp(t_s), frame_id: "world", poses }
 }
 
-/// `/tf`: `world` → `robot`.
-pub(super) fn robot_transform(f: &Frame) -> FrameTransforms {
-    FrameTransforms {
-        transforms: [FrameTransform {
-            timestamp: stamp(f.t_s),
+/// `/tf`: `world` → `robot`, and `world` → `person-<id>` for each person of the frame (drawn
+/// by [`scene`] first: call it before this on the same frame).
+pub(super) fn transforms<'a>(f: &Frame, people: &'a PeopleDrawn) -> FrameTransforms<'a> {
+    let t = stamp(f.t_s);
+    let mut transforms = Vec::with_capacity(1 + f.pedestrians.len());
+    transforms.push(FrameTransform {
+        timestamp: t,
+        parent_frame_id: "world",
+        child_frame_id: "robot",
+        translation: point(f.robot.x, f.robot.y, 0.0),
+        rotation: Orientation::Turned(yaw(f.robot.theta)),
+    });
+    for p in &f.pedestrians {
+        let Some((frame, _)) = people.drawn.get(&p.id) else { continue };
+        transforms.push(FrameTransform {
+            timestamp: t,
             parent_frame_id: "world",
-            child_frame_id: "robot",
-            translation: point(f.robot.x, f.robot.y, 0.0),
-            rotation: yaw(f.robot.theta),
-        }],
+            child_frame_id: frame,
+            translation: point(p.x, p.y, 0.0),
+            rotation: Orientation::Identity,
+        });
     }
+    FrameTransforms { transforms }
 }
 
 #[cfg(test)]
