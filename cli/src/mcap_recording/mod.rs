@@ -11,16 +11,14 @@
 //!   locked to their own frame (`robot`, `person-<id>`) that `/tf` moves, and a person again
 //!   only when their colour changes; a person who leaves is deleted;
 //! - `/forecast` (`foxglove.SceneUpdate`): at each pipeline tick, each person's forecast as a
-//!   line with its ±σ band (a triangle strip), both within 5 mm of every forecast point;
-//!   `/plan` likewise for the local plan
-//!   (both from recordings made with the stages' outputs, as `--record` makes them);
+//!   line with its ±σ band (a triangle strip), both within 5 mm of every forecast point; `/plan`
+//!   likewise for the local plan (both where the recording kept the stages' outputs);
 //! - `/scan` (`foxglove.LaserScan`, in the `robot` frame): the lidar scan at each tick (a beam
 //!   that returned nothing is `null`);
 //! - `/robot/path` (`foxglove.PosesInFrame`): the robot's path so far, once a second and at
 //!   the end, thinned to at most [`PATH_POSES`] poses; `/person/<id>/path`: each person's trail
-//!   over the last [`TRAIL_S`] seconds (a pose every [`TRAIL_STEP_S`]), as often (so a long episode's file grows linearly);
-//! - `/tf` (`foxglove.FrameTransforms`): `world` → `robot` and `world` → `person-<id>` for
-//!   everyone present, every step;
+//!   over the last [`TRAIL_S`] s (a pose every [`TRAIL_STEP_S`]), as often (a file grows linearly);
+//! - `/tf` (`foxglove.FrameTransforms`): every step, `world` → `robot` and → each `person-<id>`;
 //! - `/cmd_vel` (`socnav.VelocityCmd`), `/metrics` (`socnav.Metrics`: each step the speed, the
 //!   distance to the nearest person and the time to collision, `ttc_s`, `null` when none is
 //!   coming; at the end every episode metric), `/faults` (`socnav.Fault`);
@@ -29,8 +27,7 @@
 //!   recording that was written (a scan's ranges are read from `/scan`, which holds the same
 //!   numbers: see [`lossless`]). CBOR because the frame is for programs, not eyes: at 20 people
 //!   printing its ~1 000 full-precision `f64` a tick as text took 370 ms of a 10 000-frame
-//!   file's 2.4 s, CBOR 184 ms (`socnav bench --recording`); files whose frames are JSON
-//!   (written before) read back as well.
+//!   file's 2.4 s, CBOR 184 ms (`socnav bench --recording`); older JSON frames read back too.
 //!
 //! Attachments: the pipeline and scenario files when known; metadata `socnav`: seed, scenario,
 //! pipeline, git commit. The Foxglove schemas are JSON Schemas of the fields written here,
