@@ -247,17 +247,10 @@ fn write_mcap_parts(
     let mut person_poses: BTreeMap<u32, std::collections::VecDeque<(f64, Pose)>> = BTreeMap::new();
     let every_s = 1.0;
     let mut next_path_s = 0.0;
-    let mut gone = Vec::new();
     let mut people_drawn = foxglove::PeopleDrawn::default();
     for (k, f) in rec.frames.iter().enumerate() {
         put(&mut w, FRAME_TOPIC, f.t_s, &lossless::FrameRecord::of(f))?;
-        // Who was in the last frame and is not in this one.
-        gone.clear();
-        if let Some(before) = k.checked_sub(1).map(|j| &rec.frames[j]) {
-            let here = |id: u32| f.pedestrians.iter().any(|p| p.id == id);
-            gone.extend(before.pedestrians.iter().map(|p| p.id).filter(|id| !here(*id)));
-        }
-        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &gone, &mut people_drawn))?;
+        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &mut people_drawn))?;
         if let Some(stages) = &f.stages {
             put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
             put(&mut w, "/plan", f.t_s, &foxglove::plan(f.t_s, &stages.plan))?;

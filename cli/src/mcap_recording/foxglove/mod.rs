@@ -393,26 +393,33 @@ fn person_id(id: u32) -> String {
     format!("person-{id}")
 }
 
-/// The people drawn so far: each person's entity and frame name (`person-<id>`, the same
-/// string) and whether it was last drawn as reacting to the robot. A person's cylinder and
-/// label are sent once, in their own frame and locked to it, and again only when their
-/// colour changes; `/tf` moves them every step (a transform is a third of the bytes of a
-/// cylinder and a label, and `/scene` was the largest viewer channel).
+/// The people on the viewer's scene: after [`scene`] on a frame, exactly that frame's people.
+/// A person's cylinder and label are sent once, in their own frame and locked to it, and
+/// again only when their colour changes; `/tf` moves them every step (a transform is a third
+/// of the bytes of a cylinder and a label, and `/scene` was the largest viewer channel).
 #[derive(Debug, Default)]
 pub(super) struct PeopleDrawn {
-    drawn: BTreeMap<u32, (String, bool)>,
+    drawn: BTreeMap<u32, Drawn>,
+}
+
+/// One person on the viewer's scene.
+#[derive(Debug)]
+struct Drawn {
+    /// Their entity id and frame name, `person-<id>` (kept: `/tf` names it every step).
+    frame: String,
+    /// Whether they were last drawn as reacting to the robot.
+    sees_robot: bool,
 }
 
 /// `/scene`: the map, the goal and the robot (locked to the `robot` frame, which `/tf` moves)
 /// in the first message; each person when they first appear and whenever their colour
 /// (whether they react to the robot) changes, locked to their own frame, which `/tf` moves;
-/// `gone`: the people in the last frame and not in this one, whose entities are deleted (an
-/// entity lives until it is replaced or deleted). A step with nothing new is an empty update.
+/// the people drawn before and not in `f` are deleted (an entity lives until it is replaced
+/// or deleted). A step with nothing new is an empty update.
 pub(super) fn scene(
     header: &RecordingHeader,
     f: &Frame,
     first: bool,
-    gone: &[u32],
     people: &mut PeopleDrawn,
 ) -> SceneUpdate {
     let mut entities = Vec::new();
@@ -427,17 +434,29 @@ pub(super) fn scene(
         });
         entities.push(goal);
     }
-    for id in gone {
-        people.drawn.remove(id);
-    }
+    let mut deletions = Vec::new();
+    people.drawn.retain(|id, drawn| {
+        let here = f.pedestrians.iter().any(|p| p.id == *id);
+        if !here {
+            deletions.push(Deletion {
+                timestamp: stamp(f.t_s),
+                kind: 0,
+                id: std::mem::take(&mut drawn.frame),
+            });
+        }
+        here
+    });
     for p in &f.pedestrians {
-        let drawn = people.drawn.entry(p.id).or_insert_with(|| (person_id(p.id), !p.sees_robot));
-        if drawn.1 == p.sees_robot {
+        let drawn = people
+            .drawn
+            .entry(p.id)
+            .or_insert_with(|| Drawn { frame: person_id(p.id), sees_robot: !p.sees_robot });
+        if drawn.sees_robot == p.sees_robot {
             continue;
         }
-        drawn.1 = p.sees_robot;
-        let mut e = entity(drawn.0.clone(), f.t_s);
-        e.frame_id = Cow::Owned(drawn.0.clone());
+        drawn.sees_robot = p.sees_robot;
+        let mut e = entity(drawn.frame.clone(), f.t_s);
+        e.frame_id = Cow::Owned(drawn.frame.clone());
         e.frame_locked = true;
         let colour = if p.sees_robot { PERSON } else { PERSON_UNAWARE };
         e.cylinders.push(cylinder(0.0, 0.0, p.radius_m, 1.7, colour));
@@ -454,8 +473,6 @@ pub(super) fn scene(
     if first {
         entities.push(robot_entity(header, f.t_s));
     }
-    let deletions =
-        gone.iter().map(|id| Deletion { timestamp: stamp(f.t_s), kind: 0, id: person_id(*id) }).collect();
     SceneUpdate { deletions, entities }
 }
 
@@ -629,11 +646,11 @@ pub(super) fn transforms<'a>(f: &Frame, people: &'a PeopleDrawn) -> FrameTransfo
         rotation: Orientation::Turned(yaw(f.robot.theta)),
     });
     for p in &f.pedestrians {
-        let Some((frame, _)) = people.drawn.get(&p.id) else { continue };
+        let Some(drawn) = people.drawn.get(&p.id) else { continue };
         transforms.push(FrameTransform {
             timestamp: t,
             parent_frame_id: "world",
-            child_frame_id: frame,
+            child_frame_id: &drawn.frame,
             translation: point(p.x, p.y, 0.0),
             rotation: Orientation::Identity,
         });
