@@ -73,6 +73,11 @@ pub struct DwaParams {
     pub ped_sigma_cap_m: f64,
     /// Later pedestrian costs are discounted by exp(−t / ped_time_constant_s).
     pub ped_time_constant_s: f64,
+    /// After `sim_time`, people are checked against the robot braking to a stop (Fox et al.'s
+    /// admissibility) and, with this on, also against it keeping its arc: a trajectory is
+    /// admissible when either way out stays clear, so a swerve around someone coming the
+    /// other way is not judged as if the robot would stop in their path. Off: braking only.
+    pub ped_arc_escape: bool,
     /// Within this distance of the goal the robot stops, m.
     pub xy_goal_tolerance: f64,
     /// Speed within sight (`crate::sight`): the robot keeps the speed from which it stops
@@ -121,6 +126,7 @@ impl Default for DwaParams {
             ped_horizon_s: 3.0,
             ped_sigma_cap_m: 1.0,
             ped_time_constant_s: 1.0,
+            ped_arc_escape: false,
             xy_goal_tolerance: 0.1,
             sight_stop_margin_m: -1.0,
             sight_creep_mps: 0.3,

@@ -220,6 +220,15 @@ impl Scene<'_> {
             let v_world = body.rotated(pose.theta_rad);
             let speed = v_world.norm();
             let dir = v_world.normalized_or_zero();
+            // With `ped_arc_escape`, the robot may instead keep its arc after sim_time: the end
+            // state is admissible if either way out stays clear (a swerve that would be run
+            // into were the robot to brake, but not were it to keep swerving). Not when it
+            // stopped at the goal, and not through a wall.
+            let arc_step = (p.ped_arc_escape && simulated == steps)
+                .then(|| BodyStep::new(body, w, extra / extra_steps as f64));
+            let mut arc_pose = pose;
+            let (mut brake_intrusion, mut arc_intrusion) =
+                (0.0f64, if arc_step.is_some() { 0.0f64 } else { f64::INFINITY });
             for k in 1..=extra_steps {
                 let tau = k as f64 * extra / extra_steps as f64;
                 let t_stop = speed / p.acc_lim_x;
@@ -228,6 +237,25 @@ impl Scene<'_> {
                 let q = pose.position + dir * travelled;
                 let (i, _) = if simulated == steps {
                     let at = people.at(grid, steps + k);
+                    if let (Some(arc_step), true) = (arc_step, arc_intrusion.is_finite()) {
+                        arc_pose = arc_step.apply(arc_pose);
+                        let blocked = inflation_cost(
+                            self.field.distance_m(arc_pose.position),
+                            self.radius_m,
+                            p.cost_scaling_factor,
+                            p.inflation_radius,
+                        ) >= INSCRIBED;
+                        arc_intrusion = if blocked {
+                            f64::INFINITY
+                        } else {
+                            let (a, _) = self.pedestrian_costs(
+                                arc_pose.position,
+                                at.discount,
+                                at.people.iter().copied(),
+                            );
+                            arc_intrusion.max(a)
+                        };
+                    }
                     self.pedestrian_costs(q, at.discount, at.people.iter().copied())
                 } else {
                     // Stopped at the goal early: times no other trajectory shares.
@@ -239,11 +267,13 @@ impl Scene<'_> {
                         .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, self.now_s, t));
                     self.pedestrian_costs(q, discount, at_t)
                 };
-                intrusion = intrusion.max(i);
-                if cannot_win(obstacle, intrusion) {
+                brake_intrusion = brake_intrusion.max(i);
+                // Each way out's intrusion only grows, so the lesser of them is a lower bound.
+                if cannot_win(obstacle, intrusion.max(brake_intrusion.min(arc_intrusion))) {
                     return None;
                 }
             }
+            intrusion = intrusion.max(brake_intrusion.min(arc_intrusion));
         }
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
@@ -336,64 +366,4 @@ mod tests;
 
 /// The people grid's pruning, checked against this module's costs (it lives here, above both).
 #[cfg(test)]
-mod people_pruning_tests {
-    use super::{comfort_cost, intrusion_cost};
-    use crate::params::DwaParams;
-    use crate::people::{braking_times, free_of, sample, PeopleSamples, PersonSample};
-    use proptest::prelude::*;
-    use socnav_core::{Forecast, ForecastPoint, Vec2};
-
-    /// The costs of a robot at `q` for `s`, by the scoring loop's formula, with no skipping.
-    fn costs(p: &DwaParams, radius_m: f64, q: Vec2, s: &PersonSample) -> (f64, f64) {
-        let gap = q.distance(s.at.position)
-            - radius_m
-            - s.radius_m
-            - p.ped_margin_m
-            - p.ped_sigma_scale * s.at.sigma_m.min(p.ped_sigma_cap_m);
-        (intrusion_cost(gap), comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius))
-    }
-
-    proptest! {
-        /// Whoever the grid leaves out at a time, or the loop skips as clear, would have cost
-        /// nothing — for any robot position a trajectory can reach by then.
-        #[test]
-        fn a_person_left_out_or_skipped_costs_nothing(
-            person in (-6.0..6.0f64, -6.0..6.0f64, -1.5..1.5f64, -1.5..1.5f64, 0.0..1.5f64),
-            robot in (0.0..std::f64::consts::TAU, 0.0..1.0f64),
-            steps in 1usize..40,
-            k_frac in 0.0..1.0f64,
-            reach_mps in 0.0..1.5f64,
-        ) {
-            let p = DwaParams::default();
-            let (x, y, vx, vy, sigma_growth) = person;
-            let mut forecast = Forecast::EMPTY;
-            forecast.dt_s = 0.4;
-            let a = forecast.push_agent(3, Vec2::new(x, y), 0.3).unwrap();
-            for j in 1..=12 {
-                let t = j as f64 * 0.4;
-                a.push(ForecastPoint { position: Vec2::new(x + vx * t, y + vy * t), sigma_m: sigma_growth * t }).unwrap();
-            }
-            let radius_m = 0.3;
-            let mut samples = PeopleSamples::default();
-            samples.begin_tick(Vec2::ZERO, 0.0, reach_mps);
-            let grid = samples.grid(&p, &forecast, &[0], radius_m, steps);
-            let dt = p.sim_time / steps as f64;
-            let (_, _, brake_steps) = braking_times(&p, steps, dt);
-            let k = 1 + ((steps + brake_steps - 1) as f64 * k_frac) as usize;
-            let t = if k <= steps {
-                k as f64 * dt
-            } else {
-                let (end_time, extra, n) = braking_times(&p, steps, dt);
-                end_time + (k - steps) as f64 * extra / n as f64
-            };
-            // Somewhere the robot can be at t: at most reach × t from its start.
-            let (angle, fraction) = robot;
-            let q = Vec2::new(angle.cos(), angle.sin()) * (reach_mps * t * fraction);
-            let full = sample(&p, &forecast, 0, radius_m, 0.0, t);
-            let kept = samples.at(grid, k).people;
-            if kept.is_empty() || free_of(q, &kept[0]) {
-                prop_assert_eq!(costs(&p, radius_m, q, &full), (0.0, 0.0));
-            }
-        }
-    }
-}
+mod people_pruning_tests;

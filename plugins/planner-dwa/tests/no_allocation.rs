@@ -33,7 +33,7 @@ fn dwa_allocates_nothing_per_tick_after_warm_up() {
     let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
     let cfg = StageConfig::from_toml_str(
         StageKind::Kinematic,
-        "plugin = \"dwa\"\nmax_vel_x = 1.0\nvx_samples = 6\nvth_samples = 21\nsim_granularity = 0.05\n",
+        "plugin = \"dwa\"\nmax_vel_x = 1.0\nvx_samples = 6\nvth_samples = 21\nsim_granularity = 0.05\nped_arc_escape = true\n",
         info,
     )
     .unwrap();

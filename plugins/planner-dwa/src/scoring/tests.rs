@@ -69,3 +69,75 @@ fn inflation_curve_matches_ros() {
     assert!((comfort_cost(0.1, 3.0, 1.2) - 252.0 * (-0.3f64).exp()).abs() < 1e-9);
     assert_eq!(comfort_cost(1.5, 3.0, 1.2), 0.0);
 }
+
+/// A person walking head-on along y = 0 from 4 m ahead at 1 m/s, the robot at the origin facing
+/// them: scores `(vx, w)` with `ped_arc_escape` set to `arc_escape`, in open space or with a
+/// wall (an occupied row) at `wall_y`.
+fn head_on_intrusion(vx: f64, w: f64, arc_escape: bool, wall_y: Option<f64>) -> f64 {
+    let p = DwaParams {
+        max_vel_x: 1.0,
+        max_vel_theta: 2.0,
+        acc_lim_x: 1.5,
+        acc_lim_theta: 4.0,
+        ped_arc_escape: arc_escape,
+        ..DwaParams::default()
+    };
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    let person = forecast.push_agent(1, Vec2::new(4.0, 0.0), 0.3).unwrap();
+    for k in 1..=12 {
+        let x = 4.0 - 0.4 * k as f64;
+        person.push(socnav_core::ForecastPoint { position: Vec2::new(x, 0.0), sigma_m: 0.05 }).unwrap();
+    }
+    let mut field = DistanceField::default();
+    if let Some(y) = wall_y {
+        let mut image = socnav_core::OccupancyImage::EMPTY;
+        image.width = 100;
+        image.height = 100;
+        image.resolution_m = 0.1;
+        image.origin = Vec2::new(-5.0, -5.0);
+        let row = ((y + 5.0) / 0.1) as usize;
+        for ix in 0..100 {
+            image.cells[row * 100 + ix] = socnav_core::OccupancyImage::OCCUPIED;
+        }
+        field.update(&image, socnav_core::OccupancyImage::OCCUPIED);
+    }
+    let mut plan = LocalPlan::EMPTY;
+    plan.push(PlanPoint { position: Vec2::new(3.0, 0.0), ..PlanPoint::default() }).unwrap();
+    let start = Pose2::new(0.0, 0.0, 0.0);
+    let scene = Scene {
+        p: &p,
+        start,
+        now_s: 0.0,
+        radius_m: 0.3,
+        field: &field,
+        start_clearance_m: f64::INFINITY,
+        forecast: &forecast,
+        relevant: &[0],
+        plan: &plan,
+        local_goal: Vec2::new(3.0, 0.0),
+        goal: Vec2::new(12.0, 0.0),
+    };
+    let mut people = crate::people::PeopleSamples::default();
+    people.begin_tick(start.position, 0.0, 1.0);
+    scene.score(&mut people, f64::INFINITY, vx, 0.0, w).expect("no wall on the way").intrusion
+}
+
+#[test]
+fn a_swerve_that_braking_would_leave_in_someones_path_is_admissible_when_keeping_its_arc_clears_them() {
+    let (vx, w) = (0.8, 0.5);
+    let braking_only = head_on_intrusion(vx, w, false, None);
+    let either = head_on_intrusion(vx, w, true, None);
+    assert!(braking_only > 10.0, "braking after the swerve meets them: {braking_only}");
+    assert_eq!(either, 0.0, "keeping the arc is the way out");
+    // Straight at them, neither way out helps: keeping on is worse than braking.
+    assert_eq!(head_on_intrusion(0.8, 0.0, true, None), head_on_intrusion(0.8, 0.0, false, None));
+}
+
+#[test]
+fn a_way_out_through_a_wall_is_no_way_out() {
+    let (vx, w) = (0.8, 0.5);
+    // The arc's continuation runs into a wall 1.3 m to the left; braking stays short of it.
+    let braking_only = head_on_intrusion(vx, w, false, Some(1.3));
+    assert_eq!(head_on_intrusion(vx, w, true, Some(1.3)), braking_only);
+}
