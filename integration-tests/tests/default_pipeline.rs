@@ -45,3 +45,15 @@ fn embedded_default_matches_the_files() {
         "embedded configs drifted from configs/"
     );
 }
+
+#[test]
+fn the_doorway_jamb_dwa_once_slid_into_is_cleared() {
+    // Beside the door DWA reads 0.25 m of clearance on its 0.1 m cells where the wall is
+    // 0.30 m away, so it takes itself for inside the wall, where a trajectory need only not get
+    // deeper; read per cell, it slid into the jamb's corner through cells that all read the
+    // same (0.9 cm deep at 0.6 m/s). It reads "deeper" on the interpolated field now.
+    let o = socnav_cli::run_files(&config("pipelines/default.toml"), &config("scenarios/doorway.toml"), 65)
+        .unwrap();
+    assert_eq!(o.metrics.obstacle_collisions, 0, "{:?}", o.metrics);
+    assert!(o.metrics.success, "{:?}", o.metrics);
+}

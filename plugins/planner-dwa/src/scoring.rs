@@ -148,6 +148,11 @@ impl Scene<'_> {
         let mut intrusion: f64 = 0.0;
         let mut comfort: f64 = 0.0;
         let already_inside = self.start_clearance_m < self.radius_m;
+        // Inside, "not deeper" is read on the field interpolated between cell centres: the field
+        // itself is constant across each 0.1 m cell, so a trajectory could slide deeper into a
+        // wall's corner through cells that all read the same (a door jamb, doorway seed 65).
+        let inside_start_m =
+            if already_inside { self.field.interpolated_distance_m(self.start.position) } else { 0.0 };
         let mut simulated = 0;
         let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
         let scales_non_negative = [
@@ -180,12 +185,12 @@ impl Scene<'_> {
         for k in 1..=steps {
             pose = step.apply(pose);
             simulated = k;
-            let d = self.field.distance_m(pose.position);
             if already_inside {
-                if d + 1e-3 < self.start_clearance_m {
+                if self.field.interpolated_distance_m(pose.position) + 1e-3 < inside_start_m {
                     return None;
                 }
             } else {
+                let d = self.field.distance_m(pose.position);
                 let c = inflation_cost(d, self.radius_m, p.cost_scaling_factor, p.inflation_radius);
                 if c >= INSCRIBED {
                     return None;
