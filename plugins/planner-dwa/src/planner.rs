@@ -114,6 +114,7 @@ impl KinematicPlanner for DwaPlanner {
             radius_m: robot.radius_m,
             field: &self.field,
             start_clearance_m: self.field.distance_m(robot.pose.position),
+            start_clearance_interpolated_m: self.field.interpolated_distance_m(robot.pose.position),
             forecast: input.forecast,
             relevant: &self.relevant[..n_relevant],
             plan: input.plan,

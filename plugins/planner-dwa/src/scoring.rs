@@ -4,7 +4,7 @@ use socnav_core::geometry::{nearest_point_on_segment, BodyStep};
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::params::DwaParams;
-use crate::people::{braking_times, free_of, sample, PeopleSamples, PersonSample};
+use crate::people::{braking_times, free_of, sample, AtTime, PeopleSamples, PersonSample};
 use socnav_algorithms::distance_field::DistanceField;
 
 /// ROS costmap value inside an obstacle.
@@ -91,6 +91,11 @@ pub struct Scene<'a> {
     /// Clearance at the start (when already inside the radius, trajectories only need not
     /// get deeper).
     pub start_clearance_m: f64,
+    /// The start's clearance on the field interpolated between cell centres: what "not
+    /// deeper" is measured on when already inside. The field itself is constant across each
+    /// 0.1 m cell, so a trajectory could slide deeper into a wall's corner through cells that
+    /// all read the same (a door jamb, doorway seed 65).
+    pub start_clearance_interpolated_m: f64,
     /// Pedestrian forecasts.
     pub forecast: &'a Forecast,
     /// Indices into `forecast` of the agents that can matter this tick (see
@@ -103,6 +108,21 @@ pub struct Scene<'a> {
     /// The navigation goal: a trajectory that reaches it (within `xy_goal_tolerance`) ends
     /// there, because the robot stops at its goal.
     pub goal: Vec2,
+}
+
+/// The robot keeping its arc after `sim_time` (`ped_arc_escape`): where it is at the latest
+/// braking check and the worst intrusion on the way.
+#[derive(Clone, Copy, Debug)]
+struct ArcWayOut {
+    step: BodyStep,
+    pose: Pose2,
+    intrusion: f64,
+}
+
+/// The intrusion of the better way out: braking (`brake_intrusion`) or keeping the arc while
+/// it is still open.
+fn way_out(brake_intrusion: f64, arc: Option<ArcWayOut>) -> f64 {
+    arc.map_or(brake_intrusion, |a| brake_intrusion.min(a.intrusion))
 }
 
 /// The terms of one scored trajectory.
@@ -148,11 +168,6 @@ impl Scene<'_> {
         let mut intrusion: f64 = 0.0;
         let mut comfort: f64 = 0.0;
         let already_inside = self.start_clearance_m < self.radius_m;
-        // Inside, "not deeper" is read on the field interpolated between cell centres: the field
-        // itself is constant across each 0.1 m cell, so a trajectory could slide deeper into a
-        // wall's corner through cells that all read the same (a door jamb, doorway seed 65).
-        let inside_start_m =
-            if already_inside { self.field.interpolated_distance_m(self.start.position) } else { 0.0 };
         let mut simulated = 0;
         let slowness = if p.max_vel_x > 0.0 { (1.0 - vx / p.max_vel_x).max(0.0) } else { 0.0 };
         let scales_non_negative = [
@@ -186,12 +201,13 @@ impl Scene<'_> {
             pose = step.apply(pose);
             simulated = k;
             if already_inside {
-                if self.field.interpolated_distance_m(pose.position) + 1e-3 < inside_start_m {
+                if self.field.interpolated_distance_m(pose.position) + 1e-3
+                    < self.start_clearance_interpolated_m
+                {
                     return None;
                 }
             } else {
-                let d = self.field.distance_m(pose.position);
-                let c = inflation_cost(d, self.radius_m, p.cost_scaling_factor, p.inflation_radius);
+                let c = self.wall_cost(pose.position);
                 if c >= INSCRIBED {
                     return None;
                 }
@@ -229,11 +245,12 @@ impl Scene<'_> {
             // state is admissible if either way out stays clear (a swerve that would be run
             // into were the robot to brake, but not were it to keep swerving). Not when it
             // stopped at the goal, and not through a wall.
-            let arc_step = (p.ped_arc_escape && simulated == steps)
-                .then(|| BodyStep::new(body, w, extra / extra_steps as f64));
-            let mut arc_pose = pose;
-            let (mut brake_intrusion, mut arc_intrusion) =
-                (0.0f64, if arc_step.is_some() { 0.0f64 } else { f64::INFINITY });
+            let mut arc = (p.ped_arc_escape && simulated == steps).then(|| ArcWayOut {
+                step: BodyStep::new(body, w, extra / extra_steps as f64),
+                pose,
+                intrusion: 0.0,
+            });
+            let mut brake_intrusion = 0.0f64;
             for k in 1..=extra_steps {
                 let tau = k as f64 * extra / extra_steps as f64;
                 let t_stop = speed / p.acc_lim_x;
@@ -242,25 +259,7 @@ impl Scene<'_> {
                 let q = pose.position + dir * travelled;
                 let (i, _) = if simulated == steps {
                     let at = people.at(grid, steps + k);
-                    if let (Some(arc_step), true) = (arc_step, arc_intrusion.is_finite()) {
-                        arc_pose = arc_step.apply(arc_pose);
-                        let blocked = inflation_cost(
-                            self.field.distance_m(arc_pose.position),
-                            self.radius_m,
-                            p.cost_scaling_factor,
-                            p.inflation_radius,
-                        ) >= INSCRIBED;
-                        arc_intrusion = if blocked {
-                            f64::INFINITY
-                        } else {
-                            let (a, _) = self.pedestrian_costs(
-                                arc_pose.position,
-                                at.discount,
-                                at.people.iter().copied(),
-                            );
-                            arc_intrusion.max(a)
-                        };
-                    }
+                    arc = arc.and_then(|a| self.keep_arc(a, &at));
                     self.pedestrian_costs(q, at.discount, at.people.iter().copied())
                 } else {
                     // Stopped at the goal early: times no other trajectory shares.
@@ -274,11 +273,11 @@ impl Scene<'_> {
                 };
                 brake_intrusion = brake_intrusion.max(i);
                 // Each way out's intrusion only grows, so the lesser of them is a lower bound.
-                if cannot_win(obstacle, intrusion.max(brake_intrusion.min(arc_intrusion))) {
+                if cannot_win(obstacle, intrusion.max(way_out(brake_intrusion, arc))) {
                     return None;
                 }
             }
-            intrusion = intrusion.max(brake_intrusion.min(arc_intrusion));
+            intrusion = intrusion.max(way_out(brake_intrusion, arc));
         }
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
@@ -300,6 +299,23 @@ impl Scene<'_> {
             + p.speed_bias * slowness
             + p.twirling_scale * w.abs();
         Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
+    }
+
+    /// The static obstacle cost of the robot at `q` (the ROS curve; ≥ [`INSCRIBED`]: blocked).
+    fn wall_cost(&self, q: Vec2) -> f64 {
+        let p = self.p;
+        inflation_cost(self.field.distance_m(q), self.radius_m, p.cost_scaling_factor, p.inflation_radius)
+    }
+
+    /// `arc` one braking check further on (its people at `at`), or `None` once it meets a wall.
+    fn keep_arc(&self, mut arc: ArcWayOut, at: &AtTime<'_>) -> Option<ArcWayOut> {
+        arc.pose = arc.step.apply(arc.pose);
+        if self.wall_cost(arc.pose.position) >= INSCRIBED {
+            return None;
+        }
+        let (i, _) = self.pedestrian_costs(arc.pose.position, at.discount, at.people.iter().copied());
+        arc.intrusion = arc.intrusion.max(i);
+        Some(arc)
     }
 
     /// The discounted intrusion cost and the comfort cost of the robot at `q` among `people`

@@ -6,6 +6,33 @@ use proptest::prelude::*;
 use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::PlanPoint;
 
+/// A scene for a robot of radius 0.3 m at the origin facing +x at time 0, clear of walls at
+/// its start.
+fn scene_at_origin<'a>(
+    p: &'a DwaParams,
+    field: &'a DistanceField,
+    forecast: &'a Forecast,
+    relevant: &'a [u8],
+    plan: &'a LocalPlan,
+    local_goal: Vec2,
+    goal: Vec2,
+) -> Scene<'a> {
+    Scene {
+        p,
+        start: Pose2::new(0.0, 0.0, 0.0),
+        now_s: 0.0,
+        radius_m: 0.3,
+        field,
+        start_clearance_m: f64::INFINITY,
+        start_clearance_interpolated_m: f64::INFINITY,
+        forecast,
+        relevant,
+        plan,
+        local_goal,
+        goal,
+    }
+}
+
 /// [`Scene::plan_deviation`] as it was: every segment's distance.
 fn plan_deviation_of_every_segment(start: Vec2, plan: &LocalPlan, q: Vec2) -> f64 {
     let mut best = (f64::INFINITY, 0.0);
@@ -38,21 +65,8 @@ proptest! {
         let q = if on_grid { Vec2::new((q.0 * 2.0).round() * 0.25, (q.1 * 2.0).round() * 0.25) } else { Vec2::new(q.0, q.1) };
         let p = DwaParams::default();
         let field = DistanceField::default();
-        let start = Pose2::new(0.0, 0.0, 0.0);
-        let scene = Scene {
-            p: &p,
-            start,
-            now_s: 0.0,
-            radius_m: 0.3,
-            field: &field,
-            start_clearance_m: f64::INFINITY,
-            forecast: &Forecast::EMPTY,
-            relevant: &[],
-            plan: &plan,
-            local_goal: Vec2::ZERO,
-            goal: Vec2::ZERO,
-        };
-        let expected = plan_deviation_of_every_segment(start.position, &plan, q);
+        let scene = scene_at_origin(&p, &field, &Forecast::EMPTY, &[], &plan, Vec2::ZERO, Vec2::ZERO);
+        let expected = plan_deviation_of_every_segment(Vec2::ZERO, &plan, q);
         prop_assert_eq!(scene.plan_deviation(q).to_bits(), expected.to_bits());
     }
 }
@@ -104,22 +118,10 @@ fn head_on_intrusion(vx: f64, w: f64, arc_escape: bool, wall_y: Option<f64>) -> 
     }
     let mut plan = LocalPlan::EMPTY;
     plan.push(PlanPoint { position: Vec2::new(3.0, 0.0), ..PlanPoint::default() }).unwrap();
-    let start = Pose2::new(0.0, 0.0, 0.0);
-    let scene = Scene {
-        p: &p,
-        start,
-        now_s: 0.0,
-        radius_m: 0.3,
-        field: &field,
-        start_clearance_m: f64::INFINITY,
-        forecast: &forecast,
-        relevant: &[0],
-        plan: &plan,
-        local_goal: Vec2::new(3.0, 0.0),
-        goal: Vec2::new(12.0, 0.0),
-    };
+    let scene =
+        scene_at_origin(&p, &field, &forecast, &[0], &plan, Vec2::new(3.0, 0.0), Vec2::new(12.0, 0.0));
     let mut people = crate::people::PeopleSamples::default();
-    people.begin_tick(start.position, 0.0, 1.0);
+    people.begin_tick(Vec2::ZERO, 0.0, 1.0);
     scene.score(&mut people, f64::INFINITY, vx, 0.0, w).expect("no wall on the way").intrusion
 }
 
