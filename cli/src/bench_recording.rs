@@ -14,6 +14,7 @@ use std::time::Instant;
 use serde::Serialize;
 use socnav_core::PipelineConfig;
 use socnav_sim::episode::{run_episode_recorded, EpisodeOptions, RecordDetail};
+use socnav_sim::metrics::SocialMetrics;
 use socnav_sim::{Recording, Scenario};
 
 use crate::bench::circle_crossing_with;
@@ -162,7 +163,8 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
 
 /// Each episode of `jobs` run with its stages kept and written as MCAP under `dir`, on every
 /// core as `socnav eval` runs them, `rounds` times: the time writing as a share of the time
-/// running, %.
+/// running, %. The write is timed as `socnav eval --record-dir` pays for it: its metrics are
+/// computed beforehand, as every evaluated episode's are, and handed to the writer.
 fn write_share_pct(
     cfg: &PipelineConfig,
     scenario: &Scenario,
@@ -184,10 +186,14 @@ fn write_share_pct(
                     let t = Instant::now();
                     let o =
                         run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Stages)?;
+                    // The metrics as `socnav eval` computes them, recording or not: part of the
+                    // run, not of the write.
+                    let metrics = SocialMetrics::with_episode_metrics(&o.recording, &o.metrics);
                     let ran = t.elapsed().as_secs_f64();
                     let t = Instant::now();
-                    crate::mcap_recording::write_mcap(
+                    crate::mcap_recording::write_mcap_with_metrics(
                         &o.recording,
+                        &metrics,
                         &[],
                         &dir.join(format!("share_{seed}.mcap")),
                     )

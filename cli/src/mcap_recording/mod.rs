@@ -15,8 +15,9 @@
 //!   likewise for the local plan (both where the recording kept the stages' outputs);
 //! - `/scan` (`foxglove.LaserScan`, in the `robot` frame): the lidar scan at each tick (a beam
 //!   that returned nothing is `null`);
-//! - `/robot/path` (`foxglove.PosesInFrame`): the robot's path so far, once a second and at
-//!   the end, thinned to at most [`PATH_POSES`] poses; `/person/<id>/path`: each person's trail
+//! - `/robot/path` (`foxglove.PosesInFrame`): the robot's path so far (a pose every
+//!   [`PATH_STEP_S`], and where it is now), once a second and at the end, thinned to at most
+//!   [`PATH_POSES`] poses; `/person/<id>/path`: each person's trail
 //!   over the last [`TRAIL_S`] s (a pose every [`TRAIL_STEP_S`]), as often (a file grows linearly);
 //! - `/tf` (`foxglove.FrameTransforms`): every step, `world` → `robot` and → each `person-<id>`;
 //! - `/cmd_vel` (`socnav.VelocityCmd`), `/metrics` (`socnav.Metrics`: each step the speed, the
@@ -91,6 +92,18 @@ impl<T: serde::Serialize> ErasedMessage for T {
     }
 }
 
+/// A Foxglove message, written by its own JSON writer ([`foxglove::WriteJson`]: the bytes
+/// `serde_json` would write, at a fraction of the cost).
+struct Fast<T>(T);
+
+impl<T: foxglove::WriteJson> ErasedMessage for Fast<T> {
+    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String> {
+        debug_assert_eq!(encoding, Encoding::Json, "the Foxglove channels are JSON");
+        self.0.write_json(out);
+        Ok(())
+    }
+}
+
 /// `/cmd_vel`.
 #[derive(serde::Serialize)]
 struct CmdVel {
@@ -110,6 +123,9 @@ struct TickMetrics {
 
 /// Most poses in one `/robot/path` message (a long path is thinned evenly, its end kept).
 pub const PATH_POSES: usize = 100;
+/// Time between the poses of `/robot/path`, s: 20 cm at a walking pace, finer than the
+/// footprint drawn over it (every step, 10 cm, doubled the channel for no visible gain).
+pub const PATH_STEP_S: f64 = 0.2;
 /// The span of a person's trail on `/person/<id>/path`, s.
 pub const TRAIL_S: f64 = 10.0;
 /// Time between the poses of a person's trail, s.
@@ -129,6 +145,12 @@ fn thinned(poses: &[Pose], most: usize) -> Vec<Pose> {
 /// zstd's level for the chunks: its fastest regular level, which on socnav's recordings
 /// compresses as well as the default (3) at about a fifth less write time (`socnav bench --recording`).
 pub const ZSTD_LEVEL: u32 = 1;
+
+/// Uncompressed bytes of a chunk: zstd's window at level 1 (512 KiB), which is all the
+/// context its compression can use; a longer chunk (the `mcap` crate's default is 1 MiB)
+/// compresses no better and makes zstd's stream wrap around its window, where compressing
+/// costs more per byte (`ZSTD_compressBlock_fast_extDict`, measured with `perf`).
+pub const CHUNK_BYTES: u64 = 512 * 1024;
 
 /// The JSON topics written, with their schema names (and one `/person/<id>/path`,
 /// `foxglove.PosesInFrame`, per person; and [`FRAME_TOPIC`], CBOR without a schema).
@@ -191,6 +213,7 @@ fn write_mcap_parts(
         // In the calling thread: `socnav eval` already keeps every core busy with episodes, and
         // zstd's worker threads (one per core by default) would only compete with them.
         .compression_threads(0)
+        .chunk_size(Some(CHUNK_BYTES))
         .profile("")
         .create(BufWriter::new(file))
         .map_err(|e| err(e.to_string()))?;
@@ -244,18 +267,19 @@ fn write_mcap_parts(
     let h = &rec.header;
     put(&mut w, "/socnav/header", 0.0, h)?;
     let mut path_poses = Vec::new();
+    let mut path_last_s: Option<f64> = None;
     let mut person_poses: BTreeMap<u32, std::collections::VecDeque<(f64, Pose)>> = BTreeMap::new();
     let every_s = 1.0;
     let mut next_path_s = 0.0;
     let mut people_drawn = foxglove::PeopleDrawn::default();
     for (k, f) in rec.frames.iter().enumerate() {
         put(&mut w, FRAME_TOPIC, f.t_s, &lossless::FrameRecord::of(f))?;
-        put(&mut w, "/scene", f.t_s, &foxglove::scene(h, f, k == 0, &mut people_drawn))?;
+        put(&mut w, "/scene", f.t_s, &Fast(foxglove::scene(h, f, k == 0, &mut people_drawn)))?;
         if let Some(stages) = &f.stages {
-            put(&mut w, "/forecast", f.t_s, &foxglove::forecast(f.t_s, &stages.forecast))?;
-            put(&mut w, "/plan", f.t_s, &foxglove::plan(f.t_s, &stages.plan))?;
+            put(&mut w, "/forecast", f.t_s, &Fast(foxglove::forecast(f.t_s, &stages.forecast)))?;
+            put(&mut w, "/plan", f.t_s, &Fast(foxglove::plan(f.t_s, &stages.plan)))?;
             if let Some(scan) = &stages.scan {
-                put(&mut w, "/scan", f.t_s, &foxglove::laser_scan(f.t_s, scan))?;
+                put(&mut w, "/scan", f.t_s, &Fast(foxglove::laser_scan(f.t_s, scan)))?;
             }
         }
         for p in &f.pedestrians {
@@ -269,7 +293,7 @@ fn write_mcap_parts(
             }
         }
         let r = &f.robot;
-        put(&mut w, "/tf", f.t_s, &foxglove::transforms(f, &people_drawn))?;
+        put(&mut w, "/tf", f.t_s, &Fast(foxglove::transforms(f, &people_drawn)))?;
         put(
             &mut w,
             "/cmd_vel",
@@ -308,18 +332,22 @@ fn write_mcap_parts(
         if let Some(fault) = &f.fault {
             put(&mut w, "/faults", f.t_s, &json!({"message": fault}))?;
         }
-        path_poses.push(pose(r.x, r.y, r.theta));
+        let now = pose(r.x, r.y, r.theta);
+        if path_last_s.is_none_or(|t| f.t_s - t >= PATH_STEP_S - 1e-9) {
+            path_poses.push(now);
+            path_last_s = Some(f.t_s);
+        }
         let last = k + 1 == rec.frames.len();
         if f.t_s + 1e-9 >= next_path_s || last {
-            put(
-                &mut w,
-                "/robot/path",
-                f.t_s,
-                &foxglove::poses_in_world(f.t_s, &thinned(&path_poses, PATH_POSES)),
-            )?;
+            // The path up to the robot where it is now, whether or not this step was sampled.
+            let mut poses = thinned(&path_poses, PATH_POSES - 1);
+            if path_last_s != Some(f.t_s) {
+                poses.push(now);
+            }
+            put(&mut w, "/robot/path", f.t_s, &Fast(foxglove::poses_in_world(f.t_s, &poses)))?;
             for (id, trail) in &person_poses {
                 let poses: Vec<Pose> = trail.iter().map(|(_, pose)| *pose).collect();
-                put(&mut w, &person_topics[id], f.t_s, &foxglove::poses_in_world(f.t_s, &poses))?;
+                put(&mut w, &person_topics[id], f.t_s, &Fast(foxglove::poses_in_world(f.t_s, &poses)))?;
             }
             next_path_s += every_s;
         }

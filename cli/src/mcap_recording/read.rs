@@ -28,7 +28,9 @@ pub fn read_mcap(path: &Path) -> Result<Recording, McapError> {
             }
             FRAME_TOPIC => frames.push(
                 match message.channel.message_encoding.as_str() {
-                    "cbor" => ciborium::from_reader(message.data.as_ref()).map_err(|e| e.to_string()),
+                    "cbor" => ciborium::from_reader::<lossless::FrameWire, _>(message.data.as_ref())
+                        .map_err(|e| e.to_string())
+                        .and_then(lossless::FrameWire::into_frame),
                     _ => serde_json::from_slice(&message.data).map_err(|e| e.to_string()),
                 }
                 .map_err(|e| err(format!("{FRAME_TOPIC}: {e}")))?,

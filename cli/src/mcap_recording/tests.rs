@@ -33,6 +33,15 @@ fn scenes(rec: &Recording, name: &str) -> Vec<Value> {
     messages(rec, name, "/scene")
 }
 
+/// A number as the viewer reads it: absent (the writer leaves out what is at its default) is 0.
+fn viewer_number(v: &Value) -> f64 {
+    if v.is_null() {
+        0.0
+    } else {
+        v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+    }
+}
+
 /// The ids of the entities of a `/scene` message.
 fn ids(scene: &Value) -> Vec<&str> {
     scene["entities"].as_array().unwrap().iter().map(|e| e["id"].as_str().unwrap()).collect()
@@ -93,7 +102,7 @@ fn the_robot_is_drawn_once_in_its_own_frame_which_tf_moves() {
     assert_eq!((robot["frame_id"].as_str(), robot["frame_locked"].as_bool()), (Some("robot"), Some(true)));
     // At the frame's origin: where /tf puts the robot.
     let at = &robot["cylinders"][0]["pose"]["position"];
-    assert_eq!((at["x"].as_f64(), at["y"].as_f64()), (Some(0.0), Some(0.0)));
+    assert_eq!((viewer_number(&at["x"]), viewer_number(&at["y"])), (0.0, 0.0));
 }
 
 #[test]
@@ -114,7 +123,7 @@ fn a_person_is_drawn_once_in_their_own_frame_which_tf_moves_and_again_when_their
     let first = &scenes[0]["entities"].as_array().unwrap().iter().find(|e| e["id"] == "person-1").unwrap();
     assert_eq!((first["frame_id"].as_str(), first["frame_locked"].as_bool()), (Some("person-1"), Some(true)));
     let at = &first["cylinders"][0]["pose"]["position"];
-    assert_eq!((at["x"].as_f64(), at["y"].as_f64()), (Some(0.0), Some(0.0)));
+    assert_eq!((viewer_number(&at["x"]), viewer_number(&at["y"])), (0.0, 0.0));
     let recoloured = &scenes[3]["entities"][0];
     assert_ne!(recoloured["cylinders"][0]["color"], first["cylinders"][0]["color"]);
     // /tf: the robot, then each person at their position, every step.
@@ -126,7 +135,7 @@ fn a_person_is_drawn_once_in_their_own_frame_which_tf_moves_and_again_when_their
             .unwrap()
             .iter()
             .map(|t| {
-                (t["child_frame_id"].as_str().unwrap().to_owned(), t["translation"]["x"].as_f64().unwrap())
+                (t["child_frame_id"].as_str().unwrap().to_owned(), viewer_number(&t["translation"]["x"]))
             })
             .collect()
     };
@@ -134,4 +143,28 @@ fn a_person_is_drawn_once_in_their_own_frame_which_tf_moves_and_again_when_their
     assert_eq!(frames_of(&tf[2]), [("robot".to_owned(), 0.0), ("person-1".to_owned(), 2.0)]);
     assert_eq!(frames_of(&tf[3]).len(), 3);
     assert_eq!(tf[1]["transforms"][1]["parent_frame_id"], "world");
+}
+
+#[test]
+fn the_robot_path_has_a_pose_every_fifth_of_a_second_and_ends_where_the_robot_is() {
+    for steps in [25, 24] {
+        let frames: Vec<Frame> = (0..steps)
+            .map(|k| {
+                let mut f = frame(0.1 * k as f64, Vec::new());
+                f.robot.x = 0.1 * k as f64;
+                f
+            })
+            .collect();
+        let paths =
+            messages(&Recording { header: header(), frames }, &format!("path-{steps}"), "/robot/path");
+        let xs = |m: &Value| -> Vec<f64> {
+            m["poses"].as_array().unwrap().iter().map(|p| viewer_number(&p["position"]["x"])).collect()
+        };
+        assert_eq!(paths.len(), 4, "at 0, 1 and 2 s and at the end");
+        assert_eq!(xs(&paths[1]), [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]);
+        let end = xs(&paths[3]);
+        let last_x = 0.1 * (steps - 1) as f64;
+        assert!((end[end.len() - 1] - last_x).abs() < 1e-6, "{end:?} ends where the robot is, {last_x}");
+        assert_eq!(end.len(), 13, "{end:?}");
+    }
 }

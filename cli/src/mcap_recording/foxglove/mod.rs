@@ -17,6 +17,9 @@ use socnav_sim::recording::{Frame, RecordingHeader};
 use socnav_sim::scenario::ObstacleSpec;
 use socnav_sim::stage_frame::{ForecastFrame, ScanFrame};
 
+mod json;
+pub(super) use json::WriteJson;
+
 pub(super) fn schema(name: &str) -> Value {
     let vec3 = json!({"type": "object", "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}}});
     let quat = json!({"type": "object", "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}, "w": {"type": "number"}}});
@@ -61,15 +64,33 @@ pub(super) struct Time {
 
 /// A point or a size. The viewer channels' numbers are `f32`, already rounded (see
 /// [`rounded`]): the same digits in the file, at a fraction of the cost of printing an `f64`.
-#[derive(Clone, Copy, Debug, Serialize)]
+/// A component at zero is left out: the viewer reads an absent component as 0 (Foxglove's
+/// and Lichtblick's `normalizeVector3`), and most points lie on the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Vector3 {
-    x: f32,
-    y: f32,
-    z: f32,
+    pub(super) x: f32,
+    pub(super) y: f32,
+    pub(super) z: f32,
 }
 
-/// A rotation.
-#[derive(Clone, Copy, Debug, Serialize)]
+impl Serialize for Vector3 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut out = s.serialize_struct("Vector3", 3)?;
+        for (key, v) in [("x", self.x), ("y", self.y), ("z", self.z)] {
+            if v == 0.0 {
+                out.skip_field(key)?;
+            } else {
+                out.serialize_field(key, &v)?;
+            }
+        }
+        out.end()
+    }
+}
+
+/// A rotation. `x`, `y` and `z` at zero are left out (read as 0), `w` never: the viewer reads
+/// a quaternion that is there with no `w` as `w` = 0, and only an absent one as the identity.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Quaternion {
     x: f32,
     y: f32,
@@ -77,29 +98,48 @@ pub(super) struct Quaternion {
     w: f32,
 }
 
-/// A position and an orientation.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub(super) struct Pose {
-    position: Vector3,
-    orientation: Orientation,
-}
-
-/// A pose's orientation: most primitives are upright and unturned, and that one is written
-/// as a constant fragment rather than four numbers printed every time.
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Orientation {
-    Identity,
-    Turned(Quaternion),
-}
-
-impl Serialize for Orientation {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            Orientation::Identity => IDENTITY.serialize(s),
-            Orientation::Turned(q) => q.serialize(s),
-        }
+impl Quaternion {
+    fn is_identity(&self) -> bool {
+        *self == Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }
     }
 }
+
+impl Serialize for Quaternion {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut out = s.serialize_struct("Quaternion", 4)?;
+        for (key, v) in [("x", self.x), ("y", self.y), ("z", self.z)] {
+            if v == 0.0 {
+                out.skip_field(key)?;
+            } else {
+                out.serialize_field(key, &v)?;
+            }
+        }
+        out.serialize_field("w", &self.w)?;
+        out.end()
+    }
+}
+
+/// A position and an orientation. An unturned orientation is left out (the viewer reads an
+/// absent one as the identity), and a primitive's pose at the origin, unturned, altogether.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub(super) struct Pose {
+    position: Vector3,
+    #[serde(skip_serializing_if = "Quaternion::is_identity")]
+    orientation: Quaternion,
+}
+
+impl Pose {
+    fn is_origin(&self) -> bool {
+        *self == ORIGIN
+    }
+}
+
+/// The unturned pose at the origin, which the viewer assumes where a pose is absent.
+const ORIGIN: Pose = Pose { position: Vector3 { x: 0.0, y: 0.0, z: 0.0 }, orientation: UNTURNED };
+
+/// The identity rotation.
+const UNTURNED: Quaternion = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
 
 /// A constant piece of JSON, written as it is (checked once, on first use).
 #[derive(Debug)]
@@ -123,8 +163,6 @@ impl Serialize for Fragment {
         raw.serialize(s)
     }
 }
-
-static IDENTITY: Fragment = Fragment::new(r#"{"x":0.0,"y":0.0,"z":0.0,"w":1.0}"#);
 
 /// A colour of the fixed palette below, as Foxglove's `Color` object (r, g, b, a in 0..=1).
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -175,6 +213,7 @@ const PALETTE: [Color; 12] = [
 /// A cylinder (`bottom_scale` and `top_scale` left at the viewer's default, 1: a straight one).
 #[derive(Debug, Serialize)]
 struct Cylinder {
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     size: Vector3,
     color: Color,
@@ -182,6 +221,7 @@ struct Cylinder {
 
 #[derive(Debug, Serialize)]
 struct Sphere {
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     size: Vector3,
     color: Color,
@@ -189,6 +229,7 @@ struct Sphere {
 
 #[derive(Debug, Serialize)]
 struct Arrow {
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     shaft_length: f64,
     shaft_diameter: f64,
@@ -203,6 +244,7 @@ struct Arrow {
 struct Line {
     #[serde(rename = "type")]
     kind: u8,
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     thickness: f64,
     points: Vec<Vector3>,
@@ -211,6 +253,7 @@ struct Line {
 
 #[derive(Debug, Serialize)]
 struct Text {
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     billboard: bool,
     font_size: f64,
@@ -222,6 +265,7 @@ struct Text {
 /// A triangle list (`TrianglePrimitive`): each three of `indices` a triangle of `points`.
 #[derive(Debug, Serialize)]
 struct Triangles {
+    #[serde(skip_serializing_if = "Pose::is_origin")]
     pose: Pose,
     points: Vec<Vector3>,
     color: Color,
@@ -286,7 +330,8 @@ struct FrameTransform<'a> {
     parent_frame_id: &'static str,
     child_frame_id: &'a str,
     translation: Vector3,
-    rotation: Orientation,
+    #[serde(skip_serializing_if = "Quaternion::is_identity")]
+    rotation: Quaternion,
 }
 
 /// `foxglove.FrameTransforms`.
@@ -333,11 +378,11 @@ pub(super) fn yaw(theta: f64) -> Quaternion {
 
 /// A pose on the floor at (x, y), heading `theta`.
 pub(super) fn pose(x: f64, y: f64, theta: f64) -> Pose {
-    Pose { position: point(x, y, 0.0), orientation: Orientation::Turned(yaw(theta)) }
+    Pose { position: point(x, y, 0.0), orientation: yaw(theta) }
 }
 
 fn at(x: f64, y: f64, z: f64) -> Pose {
-    Pose { position: point(x, y, z), orientation: Orientation::Identity }
+    Pose { position: point(x, y, z), orientation: UNTURNED }
 }
 
 fn entity(id: String, t_s: f64) -> Entity {
@@ -520,7 +565,10 @@ pub(super) fn simplified(points: &[[f64; 4]], tolerance_m: f64) -> Vec<usize> {
             let p = points[k];
             let (ex, ey) = (p[1] - pa[1], p[2] - pa[2]);
             let along = if length2 > 0.0 { ((ex * dx + ey * dy) / length2).clamp(0.0, 1.0) } else { 0.0 };
-            let sideways = (ex - along * dx).hypot(ey - along * dy);
+            // √(x² + y²) rather than `hypot`, whose overflow-safe exactness a drawing to the
+            // millimetre does not need, at a fraction of its cost (every point, every tick).
+            let (sx, sy) = (ex - along * dx, ey - along * dy);
+            let sideways = (sx * sx + sy * sy).sqrt();
             let share = (k - a) as f64 / (b - a) as f64;
             sideways.max((p[3] - (pa[3] + share * (pb[3] - pa[3]))).abs())
         };
@@ -533,6 +581,11 @@ pub(super) fn simplified(points: &[[f64; 4]], tolerance_m: f64) -> Vec<usize> {
     }
     (0..n).filter(|k| keep[*k]).collect()
 }
+
+/// Heights of a drawn path's centre line and of its σ band over the floor, m: given once, in
+/// their primitive's pose, rather than with every point.
+const CENTRE_Z_M: f64 = 0.05;
+const BAND_Z_M: f64 = 0.02;
 
 /// Lines and σ bands of several paths, drawn as one entity: the centre lines as one line list,
 /// the bands (a strip of ±σ either side of the centre line, two triangles a segment, vertices
@@ -550,7 +603,7 @@ impl Bands {
         let kept: Vec<[f64; 4]> =
             simplified(points, LINE_TOLERANCE_M).into_iter().map(|k| points[k]).collect();
         for w in kept.windows(2) {
-            self.centre.extend([point(w[0][1], w[0][2], 0.05), point(w[1][1], w[1][2], 0.05)]);
+            self.centre.extend([point(w[0][1], w[0][2], 0.0), point(w[1][1], w[1][2], 0.0)]);
         }
         if kept.len() < 2 {
             return;
@@ -560,13 +613,11 @@ impl Bands {
             // The normal at a point: of the direction from its neighbour before to its neighbour after.
             let (before, after) = (kept[k.saturating_sub(1)], kept[(k + 1).min(kept.len() - 1)]);
             let (dx, dy) = (after[1] - before[1], after[2] - before[2]);
-            let norm = dx.hypot(dy);
+            let norm = (dx * dx + dy * dy).sqrt();
             let (nx, ny) = if norm > 1e-12 { (-dy / norm, dx / norm) } else { (0.0, 0.0) };
             let s = p[3].max(0.0);
-            self.band.extend([
-                point(p[1] + nx * s, p[2] + ny * s, 0.02),
-                point(p[1] - nx * s, p[2] - ny * s, 0.02),
-            ]);
+            self.band
+                .extend([point(p[1] + nx * s, p[2] + ny * s, 0.0), point(p[1] - nx * s, p[2] - ny * s, 0.0)]);
         }
         for k in 0..kept.len() as u32 - 1 {
             let (l0, r0, l1, r1) = (first + 2 * k, first + 2 * k + 1, first + 2 * k + 2, first + 2 * k + 3);
@@ -577,12 +628,14 @@ impl Bands {
     fn entity(self, id: &str, t_s: f64, line_colour: Color, band_colour: Color) -> Entity {
         let mut e = entity(id.into(), t_s);
         e.triangles.push(Triangles {
-            pose: at(0.0, 0.0, 0.0),
+            pose: at(0.0, 0.0, BAND_Z_M),
             points: self.band,
             color: band_colour,
             indices: self.indices,
         });
-        e.lines.push(line(2, 0.04, self.centre, line_colour));
+        let mut centre = line(2, 0.04, self.centre, line_colour);
+        centre.pose = at(0.0, 0.0, CENTRE_Z_M);
+        e.lines.push(centre);
         e
     }
 }
@@ -643,7 +696,7 @@ pub(super) fn transforms<'a>(f: &Frame, people: &'a PeopleDrawn) -> FrameTransfo
         parent_frame_id: "world",
         child_frame_id: "robot",
         translation: point(f.robot.x, f.robot.y, 0.0),
-        rotation: Orientation::Turned(yaw(f.robot.theta)),
+        rotation: yaw(f.robot.theta),
     });
     for p in &f.pedestrians {
         let Some(drawn) = people.drawn.get(&p.id) else { continue };
@@ -652,7 +705,7 @@ pub(super) fn transforms<'a>(f: &Frame, people: &'a PeopleDrawn) -> FrameTransfo
             parent_frame_id: "world",
             child_frame_id: &drawn.frame,
             translation: point(p.x, p.y, 0.0),
-            rotation: Orientation::Identity,
+            rotation: UNTURNED,
         });
     }
     FrameTransforms { transforms }
