@@ -24,7 +24,9 @@ pub(super) struct FrameRecord<'a> {
     t_s: f64,
     robot: &'a RobotFrame,
     cmd: &'a [f64; 3],
-    pedestrians: &'a [PedestrianFrame],
+    /// Each person as an array, `[id, x, y, vx, vy, radius_m, sees_robot]`: a fifth fewer
+    /// bytes than a map of those names.
+    pedestrians_packed: Packed<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
     fault: Option<&'a String>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -50,6 +52,18 @@ struct ScanHeader {
     angle_increment_rad: f64,
     range_min_m: f64,
     range_max_m: f64,
+}
+
+/// The people of a frame, each as a [`PackedPerson`].
+struct Packed<'a>(&'a [PedestrianFrame]);
+
+/// A person as `/socnav/frame` holds them: `[id, x, y, vx, vy, radius_m, sees_robot]`.
+type PackedPerson = (u32, f64, f64, f64, f64, f64, bool);
+
+impl Serialize for Packed<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|p| (p.id, p.x, p.y, p.vx, p.vy, p.radius_m, p.sees_robot)))
+    }
 }
 
 /// The units a stage point's components are kept in, per unit of the value: t in ns; x, y
@@ -232,7 +246,7 @@ impl<'a> FrameRecord<'a> {
             t_s: f.t_s,
             robot: &f.robot,
             cmd: &f.cmd,
-            pedestrians: &f.pedestrians,
+            pedestrians_packed: Packed(&f.pedestrians),
             fault: f.fault.as_ref(),
             stages: f.stages.as_deref().map(|s| {
                 let plan_kept = if s.plan.is_empty() { None } else { KeptPath::of(&s.plan) };
@@ -259,7 +273,11 @@ pub(super) struct FrameWire {
     t_s: f64,
     robot: RobotFrame,
     cmd: [f64; 3],
+    /// Files written before: each person as a map.
+    #[serde(default)]
     pedestrians: Vec<PedestrianFrame>,
+    #[serde(default)]
+    pedestrians_packed: Option<Vec<PackedPerson>>,
     #[serde(default)]
     fault: Option<String>,
     #[serde(default)]
@@ -314,7 +332,21 @@ impl FrameWire {
             t_s: self.t_s,
             robot: self.robot,
             cmd: self.cmd,
-            pedestrians: self.pedestrians,
+            pedestrians: match self.pedestrians_packed {
+                Some(packed) => packed
+                    .into_iter()
+                    .map(|(id, x, y, vx, vy, radius_m, sees_robot)| PedestrianFrame {
+                        id,
+                        x,
+                        y,
+                        vx,
+                        vy,
+                        radius_m,
+                        sees_robot,
+                    })
+                    .collect(),
+                None => self.pedestrians,
+            },
             fault: self.fault,
             stages,
         })
@@ -412,6 +444,8 @@ mod tests {
         let (stages, forecast) = keys(&bytes);
         assert_eq!(stages, ["forecast", "plan_kept", "scan"]);
         assert_eq!(forecast, ["id", "kept"]);
+        let top: ciborium::Value = ciborium::from_reader(bytes.as_slice()).unwrap();
+        assert_eq!(names(&top), ["t_s", "robot", "cmd", "pedestrians_packed", "fault", "stages"]);
         // Smaller than the frame written field for field.
         let mut plain = Vec::new();
         ciborium::into_writer(&f, &mut plain).unwrap();

@@ -11,6 +11,13 @@ use super::{
     PosesInFrame, Quaternion, SceneUpdate, Sphere, Text, Time, Triangles, Vector3,
 };
 
+/// A key as [`Object::key`] takes it: a plain name (nothing in it to escape), quoted, with its colon.
+macro_rules! key {
+    ($name:literal) => {
+        concat!("\"", $name, "\":")
+    };
+}
+
 /// A message that writes itself as JSON.
 pub(in crate::mcap_recording) trait WriteJson {
     /// Appends the JSON text to `out`.
@@ -29,16 +36,14 @@ impl<'a> Object<'a> {
         Object { out, empty: true }
     }
 
-    /// Starts the entry `key` (a plain name, nothing in it to escape) and returns where its
-    /// value goes.
-    fn key(&mut self, key: &str) -> &mut Vec<u8> {
+    /// Starts an entry and returns where its value goes. `quoted` is the key as written, quotes
+    /// and colon included (`key!("x")` is `"x":`), so that it goes in with one copy.
+    fn key(&mut self, quoted: &str) -> &mut Vec<u8> {
         if !self.empty {
             self.out.push(b',');
         }
         self.empty = false;
-        self.out.push(b'"');
-        self.out.extend_from_slice(key.as_bytes());
-        self.out.extend_from_slice(b"\":");
+        self.out.extend_from_slice(quoted.as_bytes());
         self.out
     }
 
@@ -134,18 +139,65 @@ impl<T: WriteJson> WriteJson for [T] {
 impl WriteJson for Time {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("sec", &self.sec);
-        o.field("nsec", &self.nsec);
+        o.field(key!("sec"), &self.sec);
+        o.field(key!("nsec"), &self.nsec);
         o.close();
     }
+}
+
+/// Below this many millimetres an `f32` holds every millimetre apart, and `serde_json` prints
+/// the `f32` nearest `m` mm as `m`'s own decimal digits (checked for every `m` to 9 000 000
+/// against `zmij`, and by the test below at random).
+const MM_EXACT_BELOW: u32 = 1 << 23;
+
+/// A component of `mm` millimetres as `serde_json` prints the `f32` it stands for.
+fn write_mm(out: &mut Vec<u8>, mm: i32) {
+    let a = mm.unsigned_abs();
+    if a >= MM_EXACT_BELOW {
+        super::mm_f32(mm).write_json(out);
+        return;
+    }
+    // Sign, metres (at most 4 digits below 2^23 mm), point, millimetres less their trailing
+    // zeros ("0" for none: serde_json writes 2.0, not 2), put together before one copy.
+    let mut text = [0u8; 12];
+    let mut n = 0;
+    if mm < 0 {
+        text[0] = b'-';
+        n = 1;
+    }
+    let (mut metres, mut from) = (a / 1000, 4);
+    let mut metre_digits = [0u8; 4];
+    loop {
+        from -= 1;
+        metre_digits[from] = b'0' + (metres % 10) as u8;
+        metres /= 10;
+        if metres == 0 {
+            break;
+        }
+    }
+    text[n..n + 4 - from].copy_from_slice(&metre_digits[from..]);
+    n += 4 - from;
+    let fraction = a % 1000;
+    let digits =
+        [(fraction / 100) as u8, (fraction / 10 % 10) as u8, (fraction % 10) as u8].map(|d| b'0' + d);
+    let kept = if !fraction.is_multiple_of(10) {
+        3
+    } else if !fraction.is_multiple_of(100) {
+        2
+    } else {
+        1
+    };
+    text[n] = b'.';
+    text[n + 1..n + 1 + kept].copy_from_slice(&digits[..kept]);
+    out.extend_from_slice(&text[..n + 1 + kept]);
 }
 
 impl WriteJson for Vector3 {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        for (key, v) in [("x", self.x), ("y", self.y), ("z", self.z)] {
-            if v != 0.0 {
-                o.field(key, &v);
+        for (key, mm) in [(key!("x"), self.x_mm), (key!("y"), self.y_mm), (key!("z"), self.z_mm)] {
+            if mm != 0 {
+                write_mm(o.key(key), mm);
             }
         }
         o.close();
@@ -155,12 +207,12 @@ impl WriteJson for Vector3 {
 impl WriteJson for Quaternion {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        for (key, v) in [("x", self.x), ("y", self.y), ("z", self.z)] {
+        for (key, v) in [(key!("x"), self.x), (key!("y"), self.y), (key!("z"), self.z)] {
             if v != 0.0 {
                 o.field(key, &v);
             }
         }
-        o.field("w", &self.w);
+        o.field(key!("w"), &self.w);
         o.close();
     }
 }
@@ -168,9 +220,9 @@ impl WriteJson for Quaternion {
 impl WriteJson for Pose {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("position", &self.position);
+        o.field(key!("position"), &self.position);
         if !self.orientation.is_identity() {
-            o.field("orientation", &self.orientation);
+            o.field(key!("orientation"), &self.orientation);
         }
         o.close();
     }
@@ -185,7 +237,7 @@ impl WriteJson for Color {
 /// A primitive's pose, left out at the origin.
 fn pose_unless_origin(o: &mut Object, pose: &Pose) {
     if !pose.is_origin() {
-        o.field("pose", pose);
+        o.field(key!("pose"), pose);
     }
 }
 
@@ -193,8 +245,8 @@ impl WriteJson for Cylinder {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("size", &self.size);
-        o.field("color", &self.color);
+        o.field(key!("size"), &self.size);
+        o.field(key!("color"), &self.color);
         o.close();
     }
 }
@@ -203,8 +255,8 @@ impl WriteJson for Sphere {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("size", &self.size);
-        o.field("color", &self.color);
+        o.field(key!("size"), &self.size);
+        o.field(key!("color"), &self.color);
         o.close();
     }
 }
@@ -213,11 +265,11 @@ impl WriteJson for Arrow {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("shaft_length", &self.shaft_length);
-        o.field("shaft_diameter", &self.shaft_diameter);
-        o.field("head_length", &self.head_length);
-        o.field("head_diameter", &self.head_diameter);
-        o.field("color", &self.color);
+        o.field(key!("shaft_length"), &self.shaft_length);
+        o.field(key!("shaft_diameter"), &self.shaft_diameter);
+        o.field(key!("head_length"), &self.head_length);
+        o.field(key!("head_diameter"), &self.head_diameter);
+        o.field(key!("color"), &self.color);
         o.close();
     }
 }
@@ -225,11 +277,11 @@ impl WriteJson for Arrow {
 impl WriteJson for Line {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("type", &self.kind);
+        o.field(key!("type"), &self.kind);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("thickness", &self.thickness);
-        o.field("points", &self.points[..]);
-        o.field("color", &self.color);
+        o.field(key!("thickness"), &self.thickness);
+        o.field(key!("points"), &self.points[..]);
+        o.field(key!("color"), &self.color);
         o.close();
     }
 }
@@ -238,11 +290,11 @@ impl WriteJson for Text {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("billboard", &self.billboard);
-        o.field("font_size", &self.font_size);
-        o.field("scale_invariant", &self.scale_invariant);
-        o.field("color", &self.color);
-        o.field("text", &self.text[..]);
+        o.field(key!("billboard"), &self.billboard);
+        o.field(key!("font_size"), &self.font_size);
+        o.field(key!("scale_invariant"), &self.scale_invariant);
+        o.field(key!("color"), &self.color);
+        o.field(key!("text"), &self.text[..]);
         o.close();
     }
 }
@@ -251,9 +303,9 @@ impl WriteJson for Triangles {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
         pose_unless_origin(&mut o, &self.pose);
-        o.field("points", &self.points[..]);
-        o.field("color", &self.color);
-        o.field("indices", &self.indices[..]);
+        o.field(key!("points"), &self.points[..]);
+        o.field(key!("color"), &self.color);
+        o.field(key!("indices"), &self.indices[..]);
         o.close();
     }
 }
@@ -261,18 +313,18 @@ impl WriteJson for Triangles {
 impl WriteJson for Entity {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("timestamp", &self.timestamp);
-        o.field("frame_id", &self.frame_id[..]);
-        o.field("id", &self.id[..]);
+        o.field(key!("timestamp"), &self.timestamp);
+        o.field(key!("frame_id"), &self.frame_id[..]);
+        o.field(key!("id"), &self.id[..]);
         if self.frame_locked {
-            o.field("frame_locked", &true);
+            o.field(key!("frame_locked"), &true);
         }
-        o.list_unless_empty("arrows", &self.arrows);
-        o.list_unless_empty("spheres", &self.spheres);
-        o.list_unless_empty("cylinders", &self.cylinders);
-        o.list_unless_empty("lines", &self.lines);
-        o.list_unless_empty("triangles", &self.triangles);
-        o.list_unless_empty("texts", &self.texts);
+        o.list_unless_empty(key!("arrows"), &self.arrows);
+        o.list_unless_empty(key!("spheres"), &self.spheres);
+        o.list_unless_empty(key!("cylinders"), &self.cylinders);
+        o.list_unless_empty(key!("lines"), &self.lines);
+        o.list_unless_empty(key!("triangles"), &self.triangles);
+        o.list_unless_empty(key!("texts"), &self.texts);
         o.close();
     }
 }
@@ -280,9 +332,9 @@ impl WriteJson for Entity {
 impl WriteJson for Deletion {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("timestamp", &self.timestamp);
-        o.field("type", &self.kind);
-        o.field("id", &self.id[..]);
+        o.field(key!("timestamp"), &self.timestamp);
+        o.field(key!("type"), &self.kind);
+        o.field(key!("id"), &self.id[..]);
         o.close();
     }
 }
@@ -290,8 +342,8 @@ impl WriteJson for Deletion {
 impl WriteJson for SceneUpdate {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.list_unless_empty("deletions", &self.deletions);
-        o.field("entities", &self.entities[..]);
+        o.list_unless_empty(key!("deletions"), &self.deletions);
+        o.field(key!("entities"), &self.entities[..]);
         o.close();
     }
 }
@@ -299,9 +351,9 @@ impl WriteJson for SceneUpdate {
 impl WriteJson for PosesInFrame<'_> {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("timestamp", &self.timestamp);
-        o.field("frame_id", self.frame_id);
-        o.field("poses", self.poses);
+        o.field(key!("timestamp"), &self.timestamp);
+        o.field(key!("frame_id"), self.frame_id);
+        o.field(key!("poses"), self.poses);
         o.close();
     }
 }
@@ -309,12 +361,12 @@ impl WriteJson for PosesInFrame<'_> {
 impl WriteJson for FrameTransform<'_> {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("timestamp", &self.timestamp);
-        o.field("parent_frame_id", self.parent_frame_id);
-        o.field("child_frame_id", self.child_frame_id);
-        o.field("translation", &self.translation);
+        o.field(key!("timestamp"), &self.timestamp);
+        o.field(key!("parent_frame_id"), self.parent_frame_id);
+        o.field(key!("child_frame_id"), self.child_frame_id);
+        o.field(key!("translation"), &self.translation);
         if !self.rotation.is_identity() {
-            o.field("rotation", &self.rotation);
+            o.field(key!("rotation"), &self.rotation);
         }
         o.close();
     }
@@ -323,7 +375,7 @@ impl WriteJson for FrameTransform<'_> {
 impl WriteJson for FrameTransforms<'_> {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("transforms", &self.transforms[..]);
+        o.field(key!("transforms"), &self.transforms[..]);
         o.close();
     }
 }
@@ -331,13 +383,54 @@ impl WriteJson for FrameTransforms<'_> {
 impl WriteJson for LaserScan<'_> {
     fn write_json(&self, out: &mut Vec<u8>) {
         let mut o = Object::open(out);
-        o.field("timestamp", &self.timestamp);
-        o.field("frame_id", self.frame_id);
-        o.field("pose", &self.pose);
-        o.field("start_angle", &self.start_angle);
-        o.field("end_angle", &self.end_angle);
-        o.field("ranges", self.ranges);
-        o.field("intensities", &[0u8; 0][..]);
+        o.field(key!("timestamp"), &self.timestamp);
+        o.field(key!("frame_id"), self.frame_id);
+        o.field(key!("pose"), &self.pose);
+        o.field(key!("start_angle"), &self.start_angle);
+        o.field(key!("end_angle"), &self.end_angle);
+        o.field(key!("ranges"), self.ranges);
+        o.field(key!("intensities"), &[0u8; 0][..]);
         o.close();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    proptest::proptest! {
+        /// Millimetres printed from the integer are the digits serde_json prints for their `f32`.
+        #[test]
+        fn millimetres_print_as_serde_json_prints_their_f32(mm in -9_000_000i32..9_000_000) {
+            let mut fast = Vec::new();
+            write_mm(&mut fast, mm);
+            let serde = serde_json::to_string(&super::super::mm_f32(mm)).unwrap();
+            proptest::prop_assert_eq!(String::from_utf8(fast).unwrap(), serde);
+        }
+    }
+
+    #[test]
+    fn far_off_millimetres_print_as_their_f32() {
+        for mm in [
+            i32::MIN,
+            -16_777_217,
+            -8_388_608,
+            -1,
+            1,
+            999,
+            1000,
+            1001,
+            8_388_607,
+            8_388_608,
+            123_456_789,
+            i32::MAX,
+        ] {
+            let mut fast = Vec::new();
+            write_mm(&mut fast, mm);
+            assert_eq!(
+                String::from_utf8(fast).unwrap(),
+                serde_json::to_string(&super::super::mm_f32(mm)).unwrap()
+            );
+        }
     }
 }

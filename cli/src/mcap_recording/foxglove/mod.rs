@@ -62,26 +62,40 @@ pub(super) struct Time {
     nsec: u64,
 }
 
-/// A point or a size. The viewer channels' numbers are `f32`, already rounded (see
-/// [`rounded`]): the same digits in the file, at a fraction of the cost of printing an `f64`.
-/// A component at zero is left out: the viewer reads an absent component as 0 (Foxglove's
-/// and Lichtblick's `normalizeVector3`), and most points lie on the floor.
+/// A point or a size, in whole millimetres: the viewer channels carry positions to 1 mm (the
+/// lossless `/socnav/frame` keeps the recording's digits). In the JSON a component is the `f32`
+/// nearest its millimetres, as `serde_json` prints it (the shortest digits that read back as
+/// that `f32`, which below 2^23 mm are the millimetres' own: [`json`] prints them from the
+/// integer). A component at zero is left out: the viewer reads an absent component as 0
+/// (Foxglove's and Lichtblick's `normalizeVector3`), and most points lie on the floor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Vector3 {
-    pub(super) x: f32,
-    pub(super) y: f32,
-    pub(super) z: f32,
+    pub(super) x_mm: i32,
+    pub(super) y_mm: i32,
+    pub(super) z_mm: i32,
+}
+
+impl Vector3 {
+    /// The components as the JSON holds them.
+    fn components(&self) -> [(&'static str, i32); 3] {
+        [("x", self.x_mm), ("y", self.y_mm), ("z", self.z_mm)]
+    }
+}
+
+/// The `f32` a component of `mm` millimetres is written as.
+fn mm_f32(mm: i32) -> f32 {
+    (f64::from(mm) / 1e3) as f32
 }
 
 impl Serialize for Vector3 {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         let mut out = s.serialize_struct("Vector3", 3)?;
-        for (key, v) in [("x", self.x), ("y", self.y), ("z", self.z)] {
-            if v == 0.0 {
+        for (key, mm) in self.components() {
+            if mm == 0 {
                 out.skip_field(key)?;
             } else {
-                out.serialize_field(key, &v)?;
+                out.serialize_field(key, &mm_f32(mm))?;
             }
         }
         out.end()
@@ -136,7 +150,7 @@ impl Pose {
 }
 
 /// The unturned pose at the origin, which the viewer assumes where a pose is absent.
-const ORIGIN: Pose = Pose { position: Vector3 { x: 0.0, y: 0.0, z: 0.0 }, orientation: UNTURNED };
+const ORIGIN: Pose = Pose { position: Vector3 { x_mm: 0, y_mm: 0, z_mm: 0 }, orientation: UNTURNED };
 
 /// The identity rotation.
 const UNTURNED: Quaternion = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
@@ -361,15 +375,21 @@ pub(super) fn ns(t_s: f64) -> u64 {
     (t_s.max(0.0) * 1e9).round() as u64
 }
 
-/// `x` rounded to `1 / scale`: the viewer channels carry positions to 1 mm and rotations to
-/// 1e-5 (a heading to 2e-5 rad), so that their JSON stays short (the lossless `/socnav/frame`
+/// `x` rounded to `1 / scale`: the viewer channels carry rotations to 1e-5 (a heading to
+/// 2e-5 rad), as positions to 1 mm, so that their JSON stays short (the lossless `/socnav/frame`
 /// keeps the recording's digits).
 fn rounded(x: f64, scale: f64) -> f32 {
     ((x * scale).round() / scale) as f32
 }
 
+/// `x` m in whole millimetres (NaN as 0, which is also how the viewer read the `null` that a
+/// NaN used to be written as).
+fn mm(x: f64) -> i32 {
+    (x * 1e3).round() as i32
+}
+
 pub(super) fn point(x: f64, y: f64, z: f64) -> Vector3 {
-    Vector3 { x: rounded(x, 1e3), y: rounded(y, 1e3), z: rounded(z, 1e3) }
+    Vector3 { x_mm: mm(x), y_mm: mm(y), z_mm: mm(z) }
 }
 
 pub(super) fn yaw(theta: f64) -> Quaternion {
@@ -598,6 +618,16 @@ struct Bands {
 }
 
 impl Bands {
+    /// Room for paths of `points` points in all (at most what they draw), so that adding them
+    /// grows nothing.
+    fn with_room(points: usize) -> Self {
+        Bands {
+            centre: Vec::with_capacity(2 * points),
+            band: Vec::with_capacity(2 * points),
+            indices: Vec::with_capacity(6 * points),
+        }
+    }
+
     /// Adds the path through `points` ([t, x, y, σ]).
     fn add(&mut self, points: &[[f64; 4]]) {
         let kept: Vec<[f64; 4]> =
@@ -640,31 +670,32 @@ impl Bands {
     }
 }
 
-fn replace_all(t_s: f64, entities: Vec<Entity>) -> SceneUpdate {
-    SceneUpdate { deletions: vec![Deletion { timestamp: stamp(t_s), kind: 1, id: String::new() }], entities }
+/// An update that replaces the entity `id` (an entity lives until one with its id replaces it,
+/// so no deletion is needed): with `bands`, or with nothing drawn when there are none.
+fn replacing(id: &str, t_s: f64, bands: Bands, line_colour: Color, band_colour: Color) -> SceneUpdate {
+    let entity = if bands.centre.is_empty() {
+        entity(id.into(), t_s)
+    } else {
+        bands.entity(id, t_s, line_colour, band_colour)
+    };
+    SceneUpdate { deletions: Vec::new(), entities: vec![entity] }
 }
 
-/// `/forecast`: every person's forecast — a line each and its ±σ band — as one entity
-/// replacing the last tick's (a deletion of all first).
+/// `/forecast`: every person's forecast — a line each and its ±σ band — as one entity,
+/// `forecasts`, replacing the last tick's.
 pub(super) fn forecast(t_s: f64, people: &[ForecastFrame]) -> SceneUpdate {
-    if people.is_empty() {
-        return replace_all(t_s, Vec::new());
-    }
-    let mut bands = Bands::default();
+    let mut bands = Bands::with_room(people.iter().map(|p| p.points.len()).sum());
     for p in people {
         bands.add(&p.points);
     }
-    replace_all(t_s, vec![bands.entity("forecasts", t_s, FORECAST, FORECAST_SIGMA)])
+    replacing("forecasts", t_s, bands, FORECAST, FORECAST_SIGMA)
 }
 
-/// `/plan`: the local plan, a line and its ±σ band, replacing the last tick's.
+/// `/plan`: the local plan, a line and its ±σ band, as the entity `plan`, replacing the last tick's.
 pub(super) fn plan(t_s: f64, points: &[[f64; 4]]) -> SceneUpdate {
-    if points.is_empty() {
-        return replace_all(t_s, Vec::new());
-    }
-    let mut bands = Bands::default();
+    let mut bands = Bands::with_room(points.len());
     bands.add(points);
-    replace_all(t_s, vec![bands.entity("plan", t_s, PLAN, PLAN_SIGMA)])
+    replacing("plan", t_s, bands, PLAN, PLAN_SIGMA)
 }
 
 /// `/scan`: the scan in the `robot` frame.

@@ -168,15 +168,25 @@ fn a_forecast_is_a_centre_line_and_a_band_of_plus_minus_sigma() {
     bands.add(&straight);
     bands.add(&[[0.0, 5.0, 5.0, 0.1]]);
     assert_eq!(bands.centre.len(), 2, "one segment: the line is straight");
-    let ys: Vec<f32> = bands.band.iter().map(|p| p.y).collect();
-    assert_eq!(ys, vec![0.1, -0.1, 0.3, -0.3]);
+    let ys: Vec<i32> = bands.band.iter().map(|p| p.y_mm).collect();
+    assert_eq!(ys, vec![100, -100, 300, -300]);
     assert_eq!(bands.indices, vec![0, 1, 2, 1, 3, 2]);
     let json =
         serde_json::to_value(forecast(1.0, &[ForecastFrame { id: 3, points: straight.to_vec() }])).unwrap();
     let e = &json["entities"][0];
     assert_eq!(e["lines"][0]["type"], 2);
     assert_eq!(e["triangles"][0]["indices"].as_array().unwrap().len(), 6);
-    assert_eq!(json["deletions"][0]["type"], 1);
+    // It replaces the last tick's entity of the same id: no deletion needed.
+    assert_eq!(e["id"], "forecasts");
+    assert!(json.get("deletions").is_none());
+    // No forecast: the entity, with nothing drawn, replaces the last one.
+    let none = serde_json::to_value(forecast(1.1, &[])).unwrap();
+    let e = &none["entities"][0];
+    assert_eq!(e["id"], "forecasts");
+    assert!(e.get("lines").is_none() && e.get("triangles").is_none(), "{e}");
+    // A single point has no line to draw either.
+    let single = serde_json::to_value(plan(1.1, &[[0.0, 1.0, 1.0, 0.1]])).unwrap();
+    assert!(single["entities"][0].get("lines").is_none(), "{single}");
 }
 
 /// `msg` as its own JSON writer writes it, and as `serde_json` writes it from its `Serialize`.
