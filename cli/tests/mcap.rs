@@ -44,7 +44,7 @@ fn an_mcap_recording_has_foxglove_channels_attachments_and_converts_losslessly()
             let frame: ciborium::Value = ciborium::from_reader(m.data.as_ref()).expect("a CBOR frame");
             assert!(frame
                 .as_map()
-                .is_some_and(|f| f.iter().any(|(k, _)| k.as_text() == Some("pedestrians"))));
+                .is_some_and(|f| f.iter().any(|(k, _)| k.as_text() == Some("pedestrians_packed"))));
         } else {
             assert_eq!(m.channel.message_encoding, "json", "{}", m.channel.topic);
             serde_json::from_slice::<serde_json::Value>(&m.data).expect("every other message is JSON");

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import glob
 import importlib.util
+import json
 import os
 
 
@@ -47,6 +48,14 @@ def eval(pipeline, suite, episodes: int | None = None, seed: int = 1) -> dict:  
     """A suite, as `socnav eval PIPELINE --suite SUITE`: a dictionary of arrays, one entry per
     episode: "scenario" (names), "seed", "faults" and every metric of `METRIC_NAMES`."""
     return _native.eval(os.fspath(pipeline), os.fspath(suite), episodes, seed)
+
+
+def read_recording(path) -> dict:
+    """A recording written by `socnav run --record`, `socnav eval --record-dir` or
+    `SocNavEnv.record` (`.mcap`, else JSON Lines): `{"header": {...}, "frames": [...]}`, each
+    frame as JSON Lines writes it (`t_s`, `robot`, `cmd`, `pedestrians`, and `stages` with the
+    forecasts, plan and scan when kept), whatever compact form the MCAP holds it in."""
+    return json.loads(_native.read_recording(os.fspath(path)))
 
 
 # `gymnasium.utils.env_checker.check_env(env)`, the check this package's README and tests use,

@@ -1,5 +1,5 @@
 //! `run` and `eval`: the CLI's `socnav run` and `socnav eval` results as Python values, with
-//! the GIL released while the episodes run.
+//! the GIL released while the episodes run; `read_recording`: a recording file read back.
 
 use std::path::PathBuf;
 
@@ -76,4 +76,23 @@ pub fn eval<'py>(
         d.set_item(*name, PyArray1::from_vec(py, rows.iter().map(|r| r.metrics.values()[k]).collect()))?;
     }
     Ok(d)
+}
+
+/// The recording in `path` (`.mcap`, else JSON Lines) as `socnav render` reads it, as JSON
+/// text of `{"header", "frames"}`: frames exactly as JSON Lines writes them, whatever compact
+/// form an MCAP's `/socnav/frame` holds them in. A missing file is a `FileNotFoundError`, a
+/// damaged or foreign one a `ValueError` naming it.
+#[pyfunction]
+pub fn read_recording(py: Python<'_>, path: PathBuf) -> PyResult<String> {
+    if !path.exists() {
+        return Err(pyo3::exceptions::PyFileNotFoundError::new_err(format!(
+            "{}: no such file",
+            path.display()
+        )));
+    }
+    let rec = py
+        .detach(|| socnav_cli::mcap_recording::read_any(&path))
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    serde_json::to_string(&rec)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("{}: {e}", path.display())))
 }

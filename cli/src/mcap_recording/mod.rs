@@ -40,7 +40,9 @@ use std::io::BufWriter;
 use std::path::Path;
 
 mod foxglove;
+mod kept;
 mod lossless;
+mod message;
 mod read;
 
 pub use read::read_mcap;
@@ -50,6 +52,7 @@ use socnav_sim::metrics::{time_to_collision, SocialMetrics};
 use socnav_sim::Recording;
 
 use foxglove::{ns, pose, schema, Pose};
+use message::{Encoding, ErasedMessage, Fast};
 
 /// Why an MCAP recording could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -59,49 +62,6 @@ pub struct McapError {
     pub path: String,
     /// What went wrong.
     pub message: String,
-}
-
-/// How a channel's messages are encoded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Encoding {
-    Json,
-    Cbor,
-}
-
-impl Encoding {
-    /// MCAP's name for it.
-    fn name(self) -> &'static str {
-        match self {
-            Encoding::Json => "json",
-            Encoding::Cbor => "cbor",
-        }
-    }
-}
-
-/// Anything serialisable as one message, behind a `dyn` (so one closure writes them all).
-trait ErasedMessage {
-    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String>;
-}
-
-impl<T: serde::Serialize> ErasedMessage for T {
-    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String> {
-        match encoding {
-            Encoding::Json => serde_json::to_writer(out, self).map_err(|e| e.to_string()),
-            Encoding::Cbor => ciborium::into_writer(self, out).map_err(|e| e.to_string()),
-        }
-    }
-}
-
-/// A Foxglove message, written by its own JSON writer ([`foxglove::WriteJson`]: the bytes
-/// `serde_json` would write, at a fraction of the cost).
-struct Fast<T>(T);
-
-impl<T: foxglove::WriteJson> ErasedMessage for Fast<T> {
-    fn write(&self, encoding: Encoding, out: &mut Vec<u8>) -> Result<(), String> {
-        debug_assert_eq!(encoding, Encoding::Json, "the Foxglove channels are JSON");
-        self.0.write_json(out);
-        Ok(())
-    }
 }
 
 /// `/cmd_vel`.
@@ -145,12 +105,6 @@ fn thinned(poses: &[Pose], most: usize) -> Vec<Pose> {
 /// zstd's level for the chunks: its fastest regular level, which on socnav's recordings
 /// compresses as well as the default (3) at about a fifth less write time (`socnav bench --recording`).
 pub const ZSTD_LEVEL: u32 = 1;
-
-/// Uncompressed bytes of a chunk: zstd's window at level 1 (512 KiB), which is all the
-/// context its compression can use; a longer chunk (the `mcap` crate's default is 1 MiB)
-/// compresses no better and makes zstd's stream wrap around its window, where compressing
-/// costs more per byte (`ZSTD_compressBlock_fast_extDict`, measured with `perf`).
-pub const CHUNK_BYTES: u64 = 512 * 1024;
 
 /// The JSON topics written, with their schema names (and one `/person/<id>/path`,
 /// `foxglove.PosesInFrame`, per person; and [`FRAME_TOPIC`], CBOR without a schema).
@@ -213,7 +167,6 @@ fn write_mcap_parts(
         // In the calling thread: `socnav eval` already keeps every core busy with episodes, and
         // zstd's worker threads (one per core by default) would only compete with them.
         .compression_threads(0)
-        .chunk_size(Some(CHUNK_BYTES))
         .profile("")
         .create(BufWriter::new(file))
         .map_err(|e| err(e.to_string()))?;

@@ -37,6 +37,24 @@ fn viewer_pose(p: Option<&Value>) -> ([f64; 3], [f64; 4]) {
     )
 }
 
+/// A 10 s episode's header, the goal at (5, 0), with `obstacles`.
+fn header_with(obstacles: Vec<socnav_sim::scenario::ObstacleSpec>) -> RecordingHeader {
+    RecordingHeader {
+        format: socnav_sim::recording::FORMAT.into(),
+        scenario: "s".into(),
+        pipeline: "p".into(),
+        seed: 1,
+        dt_s: 0.1,
+        duration_s: 10.0,
+        robot_radius_m: 0.3,
+        robot_start: [0.0, 0.0],
+        goal: [5.0, 0.0],
+        goal_tolerance_m: 0.3,
+        obstacles,
+        scoring: Default::default(),
+    }
+}
+
 fn assert_close<const N: usize>(got: [f64; N], want: [f64; N], what: &str) {
     for (g, w) in got.iter().zip(want) {
         assert!((g - w).abs() <= 2e-5, "{what}: {got:?}, not {want:?}");
@@ -90,20 +108,7 @@ fn a_transform_reads_back_as_the_robots_and_each_persons_position() {
         fault: None,
         stages: None,
     };
-    let header = RecordingHeader {
-        format: socnav_sim::recording::FORMAT.into(),
-        scenario: "s".into(),
-        pipeline: "p".into(),
-        seed: 1,
-        dt_s: 0.1,
-        duration_s: 10.0,
-        robot_radius_m: 0.3,
-        robot_start: [0.0, 0.0],
-        goal: [5.0, 0.0],
-        goal_tolerance_m: 0.3,
-        obstacles: Vec::new(),
-        scoring: Default::default(),
-    };
+    let header = header_with(Vec::new());
     let mut drawn = PeopleDrawn::default();
     scene(&header, &f, true, &mut drawn);
     let json = serde_json::to_value(transforms(&f, &drawn)).unwrap();
@@ -200,24 +205,11 @@ fn both_ways<T: WriteJson + Serialize + ?Sized>(msg: &T) -> (String, String) {
 fn every_message_is_written_byte_for_byte_as_serde_json_writes_it() {
     use socnav_sim::recording::{PedestrianFrame, RobotFrame};
     use socnav_sim::scenario::ObstacleSpec;
-    let header = RecordingHeader {
-        format: socnav_sim::recording::FORMAT.into(),
-        scenario: "s".into(),
-        pipeline: "p".into(),
-        seed: 1,
-        dt_s: 0.1,
-        duration_s: 10.0,
-        robot_radius_m: 0.3,
-        robot_start: [0.0, 0.0],
-        goal: [5.0, -1.25],
-        goal_tolerance_m: 0.3,
-        obstacles: vec![
-            ObstacleSpec::Segment { a: [0.0, 2.0], b: [6.0, 2.0] },
-            ObstacleSpec::Polygon { points: vec![[1.0, 1.0], [2.0, 1.0], [2.0, 1.5]] },
-            ObstacleSpec::Circle { center: [3.0, -1.0], radius_m: 0.25 },
-        ],
-        scoring: Default::default(),
-    };
+    let header = header_with(vec![
+        ObstacleSpec::Segment { a: [0.0, 2.0], b: [6.0, 2.0] },
+        ObstacleSpec::Polygon { points: vec![[1.0, 1.0], [2.0, 1.0], [2.0, 1.5]] },
+        ObstacleSpec::Circle { center: [3.0, -1.0], radius_m: 0.25 },
+    ]);
     let walker = |id, x: f64, sees_robot| PedestrianFrame {
         id,
         x,
