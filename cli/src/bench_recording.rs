@@ -56,6 +56,10 @@ pub struct RecordingBench {
     /// Both are timed moments apart on one thread, so a slow spell of this machine, which
     /// moves the A/B figure above by ±10 %, hits both alike.
     pub eval_write_share_pct: f64,
+    /// How much longer running an episode takes when it keeps its stages' outputs at every tick
+    /// (as a recorded one does) than when it keeps only the motion, %: timed in the same thread,
+    /// the two runs of each episode moments apart.
+    pub eval_stages_kept_pct: f64,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -144,7 +148,8 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
         recorded.push(r);
         ratios.push(p / r);
     }
-    let write_share_pct = write_share_pct(&cfg, &suite.scenarios[0].0, &jobs, rounds, &record_dir)?;
+    let (write_share_pct, stages_kept_pct) =
+        write_share_pct(&cfg, &suite.scenarios[0].0, &jobs, rounds, &record_dir)?;
     let pairs_pct: Vec<f64> = ratios.iter().map(|r| (r - 1.0) * 100.0).collect();
     let overhead_pct = (median(ratios) - 1.0) * 100.0;
     let (plain, recorded) = (median(plain), median(recorded));
@@ -158,12 +163,14 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
         eval_overhead_pct: overhead_pct,
         eval_overhead_pct_pairs: pairs_pct,
         eval_write_share_pct: write_share_pct,
+        eval_stages_kept_pct: stages_kept_pct,
     })
 }
 
 /// Each episode of `jobs` run with its stages kept and written as MCAP under `dir`, on every
 /// core as `socnav eval` runs them, `rounds` times: the time writing as a share of the time
-/// running, %. The write is timed as `socnav eval --record-dir` pays for it: its metrics are
+/// running, %; and, each episode also run unrecorded just before, how much longer keeping the
+/// stages makes running it, %. The write is timed as `socnav eval --record-dir` pays for it: its metrics are
 /// computed beforehand, as every evaluated episode's are, and handed to the writer.
 fn write_share_pct(
     cfg: &PipelineConfig,
@@ -171,18 +178,23 @@ fn write_share_pct(
     jobs: &[(usize, u64)],
     rounds: usize,
     dir: &Path,
-) -> Result<f64, RunError> {
+) -> Result<(f64, f64), RunError> {
     use rayon::prelude::*;
     let registry = builtin_registry();
-    let mut run_s = 0.0;
-    let mut write_s = 0.0;
+    let (mut run_s, mut write_s, mut motion_s) = (0.0, 0.0, 0.0);
     for _ in 0..rounds.max(1) {
-        let times: Result<Vec<(f64, f64)>, RunError> = jobs
+        let times: Result<Vec<(f64, f64, f64)>, RunError> = jobs
             .par_iter()
             .map_init(
                 || socnav_core::Executor::from_config(cfg, &registry),
                 |exec, &(_, seed)| {
                     let exec = exec.as_mut().map_err(|e| RunError::Arguments(e.to_string()))?;
+                    // The same episode as `socnav eval` runs it unrecorded (the motion only).
+                    let t = Instant::now();
+                    let plain =
+                        run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Motion)?;
+                    SocialMetrics::with_episode_metrics(&plain.recording, &plain.metrics);
+                    let motion = t.elapsed().as_secs_f64();
                     let t = Instant::now();
                     let o =
                         run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Stages)?;
@@ -198,16 +210,17 @@ fn write_share_pct(
                         &dir.join(format!("share_{seed}.mcap")),
                     )
                     .map_err(|e| RunError::Arguments(e.to_string()))?;
-                    Ok((ran, t.elapsed().as_secs_f64()))
+                    Ok((ran, t.elapsed().as_secs_f64(), motion))
                 },
             )
             .collect();
-        for (r, w) in times? {
+        for (r, w, m) in times? {
             run_s += r;
             write_s += w;
+            motion_s += m;
         }
     }
-    Ok(write_s / run_s * 100.0)
+    Ok((write_s / run_s * 100.0, (run_s / motion_s - 1.0) * 100.0))
 }
 
 /// The figures as text.
@@ -226,6 +239,10 @@ pub fn to_text(b: &RecordingBench) -> String {
     s += &format!(
         "  timed inside each episode's thread: writing its MCAP takes {:.1} % of the time running it\n",
         b.eval_write_share_pct
+    );
+    s += &format!(
+        "  and keeping its stages' outputs at every tick makes running it {:+.1} % longer\n",
+        b.eval_stages_kept_pct
     );
     s
 }
