@@ -26,9 +26,10 @@
 //! - `/socnav/header` (JSON) and `/socnav/frame` (CBOR, MCAP's well-known `cbor` encoding,
 //!   schemaless): the recording itself, losslessly, so that reading an MCAP back gives the very
 //!   recording that was written (a scan's ranges are read from `/scan`, which holds the same
-//!   numbers: see [`lossless`]). CBOR because the frame is for programs, not eyes: at 20 people
-//!   printing its ~1 000 full-precision `f64` a tick as text took 370 ms of a 10 000-frame
-//!   file's 2.4 s, CBOR 184 ms (`socnav bench --recording`); older JSON frames read back too.
+//!   numbers; the stages' points as whole units, [`kept`]; see [`lossless`]). CBOR because the
+//!   frame is for programs, not eyes: at 20 people printing its ~1 000 full-precision `f64` a
+//!   tick as text took 370 ms of a 10 000-frame file's 2.4 s, CBOR 184 ms (`socnav bench
+//!   --recording`); older JSON frames read back too.
 //!
 //! Attachments: the pipeline and scenario files when known; metadata `socnav`: seed, scenario,
 //! pipeline, git commit. The Foxglove schemas are JSON Schemas of the fields written here,
