@@ -170,8 +170,9 @@ pub fn run(rounds: usize, dir: &Path) -> Result<RecordingBench, RunError> {
 /// Each episode of `jobs` run with its stages kept and written as MCAP under `dir`, on every
 /// core as `socnav eval` runs them, `rounds` times: the time writing as a share of the time
 /// running, %; and, each episode also run unrecorded just before, how much longer keeping the
-/// stages makes running it, %. The write is timed as `socnav eval --record-dir` pays for it: its metrics are
-/// computed beforehand, as every evaluated episode's are, and handed to the writer.
+/// stages makes running it, %. The write is timed as `socnav eval --record-dir` pays for it:
+/// its metrics are computed beforehand, as every evaluated episode's are, and handed to the
+/// writer.
 fn write_share_pct(
     cfg: &PipelineConfig,
     scenario: &Scenario,
@@ -193,7 +194,7 @@ fn write_share_pct(
                     let t = Instant::now();
                     let plain =
                         run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Motion)?;
-                    SocialMetrics::with_episode_metrics(&plain.recording, &plain.metrics);
+                    let _metrics = SocialMetrics::with_episode_metrics(&plain.recording, &plain.metrics);
                     let motion = t.elapsed().as_secs_f64();
                     let t = Instant::now();
                     let o =

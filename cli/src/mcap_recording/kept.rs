@@ -30,7 +30,7 @@ fn kept_units(value: f64, per_unit: f64) -> Option<i64> {
 /// forecast at constant velocity with σ growing linearly has second differences of 0 or ±1 from
 /// its third point on: a byte each. Made only for a path whose every value is such a number
 /// ([`Self::of`]).
-pub(in crate::mcap_recording) struct KeptPath(Vec<u8>);
+pub(super) struct KeptPath(Vec<u8>);
 
 impl KeptPath {
     /// The path as kept units, or `None` when one of its values is not a whole number of them.

@@ -85,7 +85,8 @@ struct TickMetrics {
 /// Most poses in one `/robot/path` message (a long path is thinned evenly, its end kept).
 pub const PATH_POSES: usize = 100;
 /// Time between the poses of `/robot/path`, s: 20 cm at a walking pace, finer than the
-/// footprint drawn over it (every step, 10 cm, doubled the channel for no visible gain).
+/// footprint drawn over it (a pose every 0.1 s step made its messages 4.7 kB on average rather
+/// than 3.8 kB, the 5-person circle crossing, seed 3).
 pub const PATH_STEP_S: f64 = 0.2;
 /// The span of a person's trail on `/person/<id>/path`, s.
 pub const TRAIL_S: f64 = 10.0;

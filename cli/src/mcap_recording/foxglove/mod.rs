@@ -1,7 +1,9 @@
 //! Foxglove's messages for the MCAP writer: the JSON Schemas under Foxglove's schema names
-//! (what Foxglove matches to draw a channel), and the messages themselves as typed structs
-//! serialised straight to JSON — the scene, the forecasts, the plan, the laser scan, paths and
-//! transforms — built from a recording's frames.
+//! (what Foxglove matches to draw a channel), and the messages themselves as typed structs —
+//! the scene, the forecasts, the plan, the laser scan, paths and transforms — built from a
+//! recording's frames. Their `Serialize` impls say what each message's JSON is; the writer
+//! writes that JSON with [`json`]'s faster writer, which the tests hold to `serde_json`'s output
+//! of those impls byte for byte.
 //!
 //! Over 400 lines: one concern, Foxglove's wire format. The message structs keep their fields
 //! private to this module so that only the builders below can make them (every field at the
@@ -114,7 +116,7 @@ pub(super) struct Quaternion {
 
 impl Quaternion {
     fn is_identity(&self) -> bool {
-        *self == Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }
+        *self == UNTURNED
     }
 }
 

@@ -1,24 +1,26 @@
 //! `/socnav/frame`, the lossless copy of each frame inside an MCAP (CBOR): the frame exactly as
-//! JSON Lines writes it, except in two ways that read back to the very same numbers.
+//! JSON Lines writes it, except in three ways that read back to the very same numbers.
 //! - A scan's ranges are left out, because `/scan` (Foxglove's `LaserScan`, written for the
 //!   same frame) already carries them, the very same `f32` numbers; reading back puts them in
 //!   again ([`ScanRanges::fill`]).
 //! - The forecasts' and the plan's points, which the recording keeps to the nanosecond and the
-//!   millimetre ([`socnav_sim::stage_frame`]), are written as those whole numbers, each the
-//!   change from the point before ([`KeptPath`]: a point of a forecast takes about 10 bytes
-//!   instead of 37 as four `f64`, and the forecasts were three quarters of the frame). A path
-//!   with a value that is not such a whole number (a recording from elsewhere, a `-0.0`) is
-//!   written as floats, as before.
+//!   millimetre ([`socnav_sim::stage_frame`]), are written as those whole numbers
+//!   ([`KeptPath`]); a path with a value that is not such a whole number (a recording from
+//!   elsewhere, a `-0.0`) is written as floats, as before.
+//! - Each person is an array rather than a map of field names.
+//!
+//! At 5 people (the circle crossing, seed 3, 5 s in) that makes the forecasts 345 bytes instead
+//! of 2 286 and the people 241 instead of 406: the frame 809 bytes instead of 3 066.
 //!
 //! So an MCAP still gives back the very recording that was written. [`FrameRecord`] is a
 //! borrowed view of a [`Frame`] for writing, [`FrameWire`] what reads it (and the frames of
-//! older files) back; the tests below hold both to `Frame`, field for field.
+//! older files) back; the tests hold both to `Frame`, field for field.
 
 use serde::{Deserialize, Serialize};
 use socnav_sim::recording::{Frame, PedestrianFrame, RobotFrame};
+use socnav_sim::stage_frame::{ForecastFrame, ScanFrame, StageFrame};
 
 use super::kept::{KeptBytes, KeptPath};
-use socnav_sim::stage_frame::{ForecastFrame, ScanFrame, StageFrame};
 
 /// A frame as `/socnav/frame` holds it.
 #[derive(Serialize)]
@@ -68,6 +70,19 @@ impl Serialize for Packed<'_> {
     }
 }
 
+/// A path as `/socnav/frame` writes it: `(floats, kept)`, exactly one of them for a path with
+/// points — its kept units ([`KeptPath`]) when every value is a whole number of them, else its
+/// floats — and neither for an empty one.
+fn path_record(points: &[[f64; 4]]) -> (Option<&[[f64; 4]]>, Option<KeptPath>) {
+    if points.is_empty() {
+        return (None, None);
+    }
+    match KeptPath::of(points) {
+        Some(kept) => (None, Some(kept)),
+        None => (Some(points), None),
+    }
+}
+
 /// Every person's forecast, each as `{id, kept}` or, when not kept, `{id, points}`.
 struct Forecasts<'a>(&'a [ForecastFrame]);
 
@@ -77,26 +92,22 @@ impl Forecasts<'_> {
     }
 }
 
+/// One person's forecast as written.
+#[derive(Serialize)]
+struct ForecastRecord<'a> {
+    id: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    points: Option<&'a [[f64; 4]]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kept: Option<KeptPath>,
+}
+
 impl Serialize for Forecasts<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::{SerializeMap, SerializeSeq};
-        struct One<'a>(&'a ForecastFrame);
-        impl Serialize for One<'_> {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                let mut map = s.serialize_map(Some(2))?;
-                map.serialize_entry("id", &self.0.id)?;
-                match KeptPath::of(&self.0.points) {
-                    Some(kept) => map.serialize_entry("kept", &kept)?,
-                    None => map.serialize_entry("points", &self.0.points)?,
-                }
-                map.end()
-            }
-        }
-        let mut seq = s.serialize_seq(Some(self.0.len()))?;
-        for f in self.0 {
-            seq.serialize_element(&One(f))?;
-        }
-        seq.end()
+        s.collect_seq(self.0.iter().map(|f| {
+            let (points, kept) = path_record(&f.points);
+            ForecastRecord { id: f.id, points, kept }
+        }))
     }
 }
 
@@ -110,10 +121,10 @@ impl<'a> FrameRecord<'a> {
             pedestrians_packed: Packed(&f.pedestrians),
             fault: f.fault.as_ref(),
             stages: f.stages.as_deref().map(|s| {
-                let plan_kept = if s.plan.is_empty() { None } else { KeptPath::of(&s.plan) };
+                let (plan, plan_kept) = path_record(&s.plan);
                 StagesRecord {
                     forecast: Forecasts(&s.forecast),
-                    plan: (!s.plan.is_empty() && plan_kept.is_none()).then_some(&s.plan[..]),
+                    plan,
                     plan_kept,
                     scan: s.scan.as_ref().map(|scan| ScanHeader {
                         angle_min_rad: scan.angle_min_rad,

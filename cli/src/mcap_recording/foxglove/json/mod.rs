@@ -61,43 +61,28 @@ impl<'a> Object<'a> {
     }
 }
 
-impl WriteJson for f32 {
-    fn write_json(&self, out: &mut Vec<u8>) {
-        if self.is_finite() {
-            out.extend_from_slice(zmij::Buffer::new().format_finite(*self).as_bytes());
-        } else {
-            out.extend_from_slice(b"null");
-        }
-    }
+/// `WriteJson` for numbers, printed as `serde_json` prints them: floats by `zmij` (a
+/// non-finite one as `null`), integers by `itoa`.
+macro_rules! numbers {
+    (floats: $($float:ty),*; integers: $($integer:ty),*) => {
+        $(impl WriteJson for $float {
+            fn write_json(&self, out: &mut Vec<u8>) {
+                if self.is_finite() {
+                    out.extend_from_slice(zmij::Buffer::new().format_finite(*self).as_bytes());
+                } else {
+                    out.extend_from_slice(b"null");
+                }
+            }
+        })*
+        $(impl WriteJson for $integer {
+            fn write_json(&self, out: &mut Vec<u8>) {
+                out.extend_from_slice(itoa::Buffer::new().format(*self).as_bytes());
+            }
+        })*
+    };
 }
 
-impl WriteJson for f64 {
-    fn write_json(&self, out: &mut Vec<u8>) {
-        if self.is_finite() {
-            out.extend_from_slice(zmij::Buffer::new().format_finite(*self).as_bytes());
-        } else {
-            out.extend_from_slice(b"null");
-        }
-    }
-}
-
-impl WriteJson for u64 {
-    fn write_json(&self, out: &mut Vec<u8>) {
-        out.extend_from_slice(itoa::Buffer::new().format(*self).as_bytes());
-    }
-}
-
-impl WriteJson for u32 {
-    fn write_json(&self, out: &mut Vec<u8>) {
-        out.extend_from_slice(itoa::Buffer::new().format(*self).as_bytes());
-    }
-}
-
-impl WriteJson for u8 {
-    fn write_json(&self, out: &mut Vec<u8>) {
-        out.extend_from_slice(itoa::Buffer::new().format(*self).as_bytes());
-    }
-}
+numbers!(floats: f32, f64; integers: u8, u32, u64);
 
 impl WriteJson for bool {
     fn write_json(&self, out: &mut Vec<u8>) {
@@ -135,8 +120,10 @@ impl<T: WriteJson> WriteJson for [T] {
 }
 
 /// Below this many millimetres an `f32` holds every millimetre apart, and `serde_json` prints
-/// the `f32` nearest `m` mm as `m`'s own decimal digits (checked for every `m` to 9 000 000
-/// against `zmij`, and by the test below at random).
+/// the `f32` nearest `m` mm as `m`'s own decimal digits: checked at random by the tests below,
+/// and for every `m` to ±9 000 000 by `every_millimetre_to_9_km_prints_as_serde_json_prints_it`
+/// (ignored, as it takes seconds in a release build and minutes in a debug one:
+/// `cargo test --release -p socnav-cli --lib -- --ignored every_millimetre`).
 const MM_EXACT_BELOW: u32 = 1 << 23;
 
 /// A component of `mm` millimetres as `serde_json` prints the `f32` it stands for.
@@ -154,18 +141,10 @@ fn write_mm(out: &mut Vec<u8>, mm: i32) {
         text[0] = b'-';
         n = 1;
     }
-    let (mut metres, mut from) = (a / 1000, 4);
-    let mut metre_digits = [0u8; 4];
-    loop {
-        from -= 1;
-        metre_digits[from] = b'0' + (metres % 10) as u8;
-        metres /= 10;
-        if metres == 0 {
-            break;
-        }
-    }
-    text[n..n + 4 - from].copy_from_slice(&metre_digits[from..]);
-    n += 4 - from;
+    let mut metres = itoa::Buffer::new();
+    let metres = metres.format(a / 1000).as_bytes();
+    text[n..n + metres.len()].copy_from_slice(metres);
+    n += metres.len();
     let fraction = a % 1000;
     let digits =
         [(fraction / 100) as u8, (fraction / 10 % 10) as u8, (fraction % 10) as u8].map(|d| b'0' + d);
@@ -193,6 +172,18 @@ mod tests {
             write_mm(&mut fast, mm);
             let serde = serde_json::to_string(&super::super::mm_f32(mm)).unwrap();
             proptest::prop_assert_eq!(String::from_utf8(fast).unwrap(), serde);
+        }
+    }
+
+    #[test]
+    #[ignore = "18 million numbers: run in a release build"]
+    fn every_millimetre_to_9_km_prints_as_serde_json_prints_it() {
+        let mut fast = Vec::new();
+        for mm in -9_000_000i32..=9_000_000 {
+            fast.clear();
+            write_mm(&mut fast, mm);
+            let serde = serde_json::to_vec(&super::super::mm_f32(mm)).unwrap();
+            assert_eq!(fast, serde, "{mm} mm");
         }
     }
 
