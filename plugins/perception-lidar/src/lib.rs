@@ -15,6 +15,7 @@
 //! [`LaserScan`]: socnav_core::LaserScan
 #![warn(missing_docs)]
 
+pub mod circle_fit;
 pub mod occlusion;
 pub mod params;
 pub mod segmentation;

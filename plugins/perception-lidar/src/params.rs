@@ -25,7 +25,7 @@ pub struct LidarParams {
     /// `round(width / (2·person_radius_m))` people along its length (0: never; wider clusters
     /// are dropped), m. Where unmapped furniture is, it too would be read as people.
     pub max_group_width_m: f64,
-    /// Radius of a person, used to move the visible arc's centroid to the body's centre, m.
+    /// Radius of a person: the circle fitted to a body's returns to find its centre, m.
     pub person_radius_m: f64,
     /// Detections farther than this from a track's prediction are not associated, m.
     pub gate_m: f64,

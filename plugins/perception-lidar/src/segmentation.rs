@@ -11,11 +11,14 @@
 //! `max_group_width_m`, is people side by side (in contact, their returns run together) and is
 //! cut into as many detections as person widths fit along it ([`people_in`]) when it bulges
 //! towards the lidar as bodies do (by a third of a person's radius; a flat one is a wall).
+//! Each body's centre is the centre of a circle of `person_radius_m` fitted to its returns
+//! ([`fit_centre`]).
 
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::{LaserScan, Pose2, Vec2, MAX_BEAMS};
 
+use crate::circle_fit::fit_centre;
 use crate::params::LidarParams;
 
 /// One valid return.
@@ -63,11 +66,17 @@ pub struct Segmenter {
     returns: Vec<Return>,
     /// Segment boundaries into `returns`: `[start, end)`.
     segments: Vec<(usize, usize)>,
+    /// One person's returns, for the circle fit.
+    person_points: Vec<Vec2>,
 }
 
 impl Default for Segmenter {
     fn default() -> Self {
-        Self { returns: Vec::with_capacity(MAX_BEAMS), segments: Vec::with_capacity(MAX_BEAMS) }
+        Self {
+            returns: Vec::with_capacity(MAX_BEAMS),
+            segments: Vec::with_capacity(MAX_BEAMS),
+            person_points: Vec::with_capacity(MAX_BEAMS),
+        }
     }
 }
 
@@ -190,7 +199,8 @@ impl Segmenter {
             for k in s + 1..s + len {
                 length += self.returns[idx(k - 1)].point.distance(self.returns[idx(k)].point);
             }
-            let (mut sums, mut counts) = ([Vec2::ZERO; MAX_GROUP], [0usize; MAX_GROUP]);
+            // Each person's returns are a run of the cluster's; `ends[i]` is where person i's ends.
+            let mut ends = [s; MAX_GROUP];
             let mut along = 0.0;
             for k in s..s + len {
                 if k > s {
@@ -201,18 +211,19 @@ impl Segmenter {
                 } else {
                     0
                 };
-                sums[person] += self.returns[idx(k)].point;
-                counts[person] += 1;
+                ends[person] = k + 1;
             }
-            for (sum, points) in sums.iter().zip(counts).take(people) {
-                if points < p.min_points {
-                    continue;
+            let mut from = s;
+            for &to in ends.iter().take(people) {
+                let to = to.max(from);
+                let points = to - from;
+                if points >= p.min_points {
+                    self.person_points.clear();
+                    self.person_points.extend((from..to).map(|k| self.returns[idx(k)].point));
+                    let position = fit_centre(&self.person_points, pose.position, p.person_radius_m);
+                    out.push(Detection { position, points });
                 }
-                let centroid = *sum / points as f64;
-                // The visible half of a circle has its centroid 2r/π in front of the centre.
-                let away = (centroid - pose.position).normalized_or_zero();
-                let position = centroid + away * (2.0 * p.person_radius_m / std::f64::consts::PI);
-                out.push(Detection { position, points });
+                from = to;
             }
         }
     }
@@ -260,7 +271,18 @@ mod tests {
             &mut out,
         );
         assert_eq!(out.len(), 1, "{out:?}");
-        assert!(out[0].position.distance(Vec2::new(3.0, 0.0)) < 0.08, "{:?}", out[0]);
+        assert!(out[0].position.distance(Vec2::new(3.0, 0.0)) < 0.01, "{:?}", out[0]);
+    }
+
+    #[test]
+    fn a_body_is_found_at_its_centre_near_and_far_not_in_front_of_it() {
+        // A fixed offset from the returns' centroid put bodies 4–9 cm nearer than they are
+        // (nearest at arm's length, where less than half the body is in sight).
+        for centre in [Vec2::new(0.8, 0.2), Vec2::new(-1.5, 1.0), Vec2::new(4.0, -2.5), Vec2::new(7.0, 0.0)] {
+            let out = detect(&people_scan(&[centre]));
+            assert_eq!(out.len(), 1, "{centre:?}: {out:?}");
+            assert!(out[0].position.distance(centre) < 0.01, "{centre:?}: {:?}", out[0]);
+        }
     }
 
     #[test]
