@@ -5,6 +5,7 @@ use socnav_core::geometry::time_to_collision;
 use socnav_core::{TrackedAgent, Vec2};
 
 use crate::params::ExpertParams;
+use crate::route::Route;
 
 /// Hall's intimate-space radius, m (edge to edge).
 pub const INTIMATE_M: f64 = 0.45;
@@ -53,6 +54,45 @@ pub fn person_cost_rate(p: &ExpertParams, robot: &RobotAt, person: &TrackedAgent
         rate += p.w_side;
     }
     (rate, edge_m)
+}
+
+/// Below this speed a person is taken to be standing (at their goal, waiting), m/s.
+pub const STANDING_MPS: f64 = 0.2;
+/// Spacing of the route points [`standing_cost_to_go`] scores, m.
+const COST_TO_GO_STEP_M: f64 = 0.1;
+
+/// What the rest of the way costs among the people standing at the end of a roll-out: Hall's
+/// intimate and personal space along the route from `from_arc_m` to the goal, each point for
+/// the time it takes at `speed_mps`. People who stand will still be there, so a roll-out that
+/// stops short of them has not avoided their cost, only put it off (the whole rest of the way
+/// counts: a window of fixed length would make every step forward look dearer):
+/// without this term waiting short of a goal beside someone standing looks cheaper than
+/// arriving, and the robot waits for ever (circle and square crossing, people at their goals).
+pub fn standing_cost_to_go(
+    p: &ExpertParams,
+    route: &Route,
+    from_arc_m: f64,
+    radius_m: f64,
+    speed_mps: f64,
+    people: &[TrackedAgent],
+) -> f64 {
+    if speed_mps <= 0.0 || !people.iter().any(|a| a.velocity.norm() < STANDING_MPS) {
+        return 0.0;
+    }
+    let end = route.length_m();
+    let dt = COST_TO_GO_STEP_M / speed_mps;
+    let mut cost = 0.0;
+    let mut s = from_arc_m + COST_TO_GO_STEP_M;
+    while s <= end + 1e-9 {
+        let at = route.at(s).0;
+        for person in people.iter().filter(|a| a.velocity.norm() < STANDING_MPS) {
+            let edge_m = person.position.distance(at) - radius_m - person.radius_m;
+            cost += dt
+                * (p.w_intimate * falloff(edge_m, INTIMATE_M) + p.w_personal * falloff(edge_m, PERSONAL_M));
+        }
+        s += COST_TO_GO_STEP_M;
+    }
+    cost
 }
 
 /// The cost rate of a wall at `clearance_m` from the robot's centre.
@@ -116,5 +156,30 @@ mod tests {
         let (aside, _) = person_cost_rate(&p, &robot(), &person(6.0, 3.0, -1.0, 0.0));
         assert!(near > far && far > aside, "{near} {far} {aside}");
         assert_eq!(aside, 0.0);
+    }
+
+    #[test]
+    fn waiting_short_of_someone_standing_by_the_route_does_not_avoid_their_cost() {
+        let p = ExpertParams::default();
+        let mut route = Route::default();
+        route.rebuild(Vec2::ZERO, &[Vec2::new(8.0, 0.0)]);
+        // Someone standing 0.9 m beside the route near its end (edge gap 0.3 m).
+        let standing = [person(7.0, 0.9, 0.0, 0.0)];
+        let from_start = standing_cost_to_go(&p, &route, 0.0, 0.3, 1.0, &standing);
+        let from_halfway = standing_cost_to_go(&p, &route, 4.0, 0.3, 1.0, &standing);
+        let from_past_them = standing_cost_to_go(&p, &route, 7.9, 0.3, 1.0, &standing);
+        assert!(from_start > 0.0, "{from_start}");
+        // Stopping earlier leaves the whole stretch beside them still to drive.
+        assert!((from_start - from_halfway).abs() < 1e-9, "{from_start} {from_halfway}");
+        assert!(from_past_them < 0.1 * from_start, "{from_past_them}");
+        // By hand at the point beside them: intimate and personal space for 0.1 s.
+        let beside = standing_cost_to_go(&p, &route, 6.9, 0.3, 1.0, &standing)
+            - standing_cost_to_go(&p, &route, 7.0, 0.3, 1.0, &standing);
+        let by_hand =
+            0.1 * (p.w_intimate * falloff(0.3, INTIMATE_M) + p.w_personal * falloff(0.3, PERSONAL_M));
+        assert!((beside - by_hand).abs() < 1e-9, "{beside} {by_hand}");
+        // People walking are the roll-out's business, not the cost to go's; and slower costs more.
+        assert_eq!(standing_cost_to_go(&p, &route, 0.0, 0.3, 1.0, &[person(7.0, 0.9, 1.0, 0.0)]), 0.0);
+        assert!((standing_cost_to_go(&p, &route, 0.0, 0.3, 0.5, &standing) - 2.0 * from_start).abs() < 1e-9);
     }
 }

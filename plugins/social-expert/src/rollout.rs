@@ -4,7 +4,7 @@
 
 use socnav_core::{SimulationFork, Tracks, Vec2, VelocityCmd};
 
-use crate::cost::{person_cost_rate, wall_cost_rate, RobotAt};
+use crate::cost::{person_cost_rate, standing_cost_to_go, wall_cost_rate, RobotAt};
 use crate::params::ExpertParams;
 use crate::route::Route;
 use crate::tracking::TrackingLaw;
@@ -172,6 +172,7 @@ pub fn roll_out(
     }
     let mut reached = start.pose.position.distance(goal) <= AT_GOAL_M;
     let mut end = start.pose.position;
+    let mut hit_any = false;
     for k in 0..steps {
         if reached {
             break;
@@ -204,6 +205,7 @@ pub fn roll_out(
         }
         out.cost += rate * dt;
         if hit {
+            hit_any = true;
             // The sooner the collision, the worse.
             let t = (k + 1) as f64 * dt;
             out.cost += p.w_collision * (2.0 - t / p.horizon_s);
@@ -213,4 +215,9 @@ pub fn roll_out(
     }
     let remaining = if reached { 0.0 } else { route.remaining_m(end, p.lateral_progress_weight) };
     out.cost += p.w_progress * remaining + p.w_offset * offset_m.abs();
+    if !reached && !hit_any && steps > 0 {
+        let arc_m = route.nearest_arc_m(end);
+        out.cost +=
+            standing_cost_to_go(p, route, arc_m, start.radius_m, law.max_speed_mps, people.as_slice());
+    }
 }

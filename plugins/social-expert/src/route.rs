@@ -61,6 +61,11 @@ impl Route {
         p + dir.perp() * (offset_m * ease)
     }
 
+    /// Arc length of the route point nearest to `p`, m.
+    pub fn nearest_arc_m(&self, p: Vec2) -> f64 {
+        self.length_m() - self.remaining_m(p, 0.0)
+    }
+
     /// Route length still to go from `p`: the route after the point nearest to `p`, plus
     /// `lateral_weight` times the distance to that point, m. (A robot 1 m beside the route
     /// has far less than 1 m more to drive: the way back is a gentle diagonal.)
@@ -98,6 +103,8 @@ mod tests {
         assert_eq!(r.length_m(), 7.0);
         assert_eq!(r.at(1.5).0, Vec2::new(1.5, 0.0));
         assert_eq!(r.at(5.0), (Vec2::new(3.0, 2.0), Vec2::new(0.0, 1.0)));
+        assert!((r.nearest_arc_m(Vec2::new(3.5, 2.0)) - 5.0).abs() < 1e-12);
+        assert!((r.nearest_arc_m(Vec2::new(1.0, -0.4)) - 1.0).abs() < 1e-12);
         assert_eq!(r.at(99.0).0, Vec2::new(3.0, 4.0));
         // 1 m left of the first leg, past the ramp: (x, 1).
         assert!((r.offset_point(2.0, 1.0, 1.0) - Vec2::new(2.0, 1.0)).norm() < 1e-12);
