@@ -194,7 +194,10 @@ fn write_share_pct(
                     let t = Instant::now();
                     let plain =
                         run_episode_recorded(scenario, exec, EpisodeOptions { seed }, RecordDetail::Motion)?;
-                    let _metrics = SocialMetrics::with_episode_metrics(&plain.recording, &plain.metrics);
+                    std::hint::black_box(SocialMetrics::with_episode_metrics(
+                        &plain.recording,
+                        &plain.metrics,
+                    ));
                     let motion = t.elapsed().as_secs_f64();
                     let t = Instant::now();
                     let o =

@@ -35,12 +35,17 @@ pub struct RobotAt {
     pub radius_m: f64,
 }
 
+/// The cost rate (per second) of Hall's intimate and personal space at edge distance `edge_m`.
+fn space_cost_rate(p: &ExpertParams, edge_m: f64) -> f64 {
+    p.w_intimate * falloff(edge_m, INTIMATE_M) + p.w_personal * falloff(edge_m, PERSONAL_M)
+}
+
 /// The social cost rate (per second) of one person: personal and intimate space, time to
 /// collision, and the passing side. Also returns the edge distance (negative: contact).
 pub fn person_cost_rate(p: &ExpertParams, robot: &RobotAt, person: &TrackedAgent) -> (f64, f64) {
     let rel = person.position - robot.position;
     let edge_m = rel.norm() - robot.radius_m - person.radius_m;
-    let mut rate = p.w_intimate * falloff(edge_m, INTIMATE_M) + p.w_personal * falloff(edge_m, PERSONAL_M);
+    let mut rate = space_cost_rate(p, edge_m);
     let radii = robot.radius_m + person.radius_m;
     if let Some(ttc) = time_to_collision(rel, person.velocity - robot.velocity, radii) {
         rate += p.w_ttc * falloff(ttc, p.ttc_threshold_s);
@@ -87,8 +92,7 @@ pub fn standing_cost_to_go(
         let at = route.at(s).0;
         for person in people.iter().filter(|a| a.velocity.norm() < STANDING_MPS) {
             let edge_m = person.position.distance(at) - radius_m - person.radius_m;
-            cost += dt
-                * (p.w_intimate * falloff(edge_m, INTIMATE_M) + p.w_personal * falloff(edge_m, PERSONAL_M));
+            cost += dt * space_cost_rate(p, edge_m);
         }
         s += COST_TO_GO_STEP_M;
     }

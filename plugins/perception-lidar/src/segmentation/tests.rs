@@ -30,15 +30,7 @@ fn a_person_sized_cluster_is_detected_at_its_centre() {
         }
     }
     let scan = scan_of(&pts, 360);
-    let mut seg = Segmenter::default();
-    let mut out = Vec::new();
-    seg.detect(
-        &LidarParams::default(),
-        &scan,
-        Pose2::new(0.0, 0.0, 0.0),
-        &DistanceField::default(),
-        &mut out,
-    );
+    let out = detect(&scan);
     assert_eq!(out.len(), 1, "{out:?}");
     assert!(out[0].position.distance(Vec2::new(3.0, 0.0)) < 0.01, "{:?}", out[0]);
 }
@@ -57,23 +49,9 @@ fn a_body_is_found_at_its_centre_near_and_far_not_in_front_of_it() {
 #[test]
 fn nan_inf_zero_and_empty_scans_are_harmless() {
     let scan = scan_of(&[(3, f32::NAN), (4, 0.0), (5, f32::NEG_INFINITY), (6, 1e9)], 360);
-    let mut seg = Segmenter::default();
-    let mut out = Vec::new();
-    seg.detect(
-        &LidarParams::default(),
-        &scan,
-        Pose2::new(0.0, 0.0, 0.0),
-        &DistanceField::default(),
-        &mut out,
-    );
+    let out = detect(&scan);
     assert!(out.is_empty());
-    seg.detect(
-        &LidarParams::default(),
-        &LaserScan::EMPTY,
-        Pose2::new(0.0, 0.0, 0.0),
-        &DistanceField::default(),
-        &mut out,
-    );
+    let out = detect(&LaserScan::EMPTY);
     assert!(out.is_empty());
 }
 
@@ -86,15 +64,7 @@ fn a_wall_is_not_a_person() {
         pts.push((i, (2.0 / a.cos()).abs() as f32));
     }
     let scan = scan_of(&pts, 360);
-    let mut seg = Segmenter::default();
-    let mut out = Vec::new();
-    seg.detect(
-        &LidarParams::default(),
-        &scan,
-        Pose2::new(0.0, 0.0, 0.0),
-        &DistanceField::default(),
-        &mut out,
-    );
+    let out = detect(&scan);
     assert!(out.is_empty(), "{out:?}");
 }
 
