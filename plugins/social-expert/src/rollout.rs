@@ -213,11 +213,11 @@ pub fn roll_out(
         }
         reached = at.position.distance(goal) <= AT_GOAL_M;
     }
-    let remaining = if reached { 0.0 } else { route.remaining_m(end, p.lateral_progress_weight) };
+    let nearest = (!reached).then(|| route.nearest(end));
+    let remaining = nearest.map_or(0.0, |n| route.remaining_from(n, p.lateral_progress_weight));
     out.cost += p.w_progress * remaining + p.w_offset * offset_m.abs();
-    if !reached && !hit_any && steps > 0 {
-        let arc_m = route.nearest_arc_m(end);
-        out.cost +=
-            standing_cost_to_go(p, route, arc_m, start.radius_m, law.max_speed_mps, people.as_slice());
+    if let Some((arc_m, _)) = nearest.filter(|_| !hit_any) {
+        let speed = law.max_speed_mps;
+        out.cost += standing_cost_to_go(p, route, arc_m, start.radius_m, speed, people.as_slice());
     }
 }

@@ -61,34 +61,44 @@ impl Route {
         p + dir.perp() * (offset_m * ease)
     }
 
-    /// Arc length of the route point nearest to `p`, m.
-    pub fn nearest_arc_m(&self, p: Vec2) -> f64 {
-        self.length_m() - self.remaining_m(p, 0.0)
-    }
-
-    /// Route length still to go from `p`: the route after the point nearest to `p`, plus
-    /// `lateral_weight` times the distance to that point, m. (A robot 1 m beside the route
-    /// has far less than 1 m more to drive: the way back is a gentle diagonal.)
-    pub fn remaining_m(&self, p: Vec2, lateral_weight: f64) -> f64 {
+    /// The route point nearest to `p`: its arc length and its distance from `p`, m.
+    pub fn nearest(&self, p: Vec2) -> (f64, f64) {
         if self.points.len() < 2 {
-            return self.points.first().map_or(0.0, |&q| p.distance(q));
+            return (0.0, self.points.first().map_or(0.0, |&q| p.distance(q)));
         }
-        let mut best = (f64::INFINITY, 0.0);
+        let mut best = (0.0, f64::INFINITY);
         for i in 1..self.points.len() {
             let (a, b) = (self.points[i - 1], self.points[i]);
             let ab = b - a;
             let len2 = ab.norm_squared();
             let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-            let q = a + ab * t;
-            let along = self.arc_m[i - 1] + t * (self.arc_m[i] - self.arc_m[i - 1]);
-            let d = p.distance(q);
-            // The nearest segment decides; its cost is lateral_weight · d + what follows it.
-            let score = (d, lateral_weight * d + self.length_m() - along);
-            if score.0 < best.0 {
-                best = score;
+            let d = p.distance(a + ab * t);
+            if d < best.1 {
+                best = (self.arc_m[i - 1] + t * (self.arc_m[i] - self.arc_m[i - 1]), d);
             }
         }
-        best.1
+        best
+    }
+
+    /// Arc length of the route point nearest to `p`, m.
+    pub fn nearest_arc_m(&self, p: Vec2) -> f64 {
+        self.nearest(p).0
+    }
+
+    /// Route length still to go from a point `lateral_m` from the route at arc length `arc_m`
+    /// ([`Self::nearest`]): the route after it, plus `lateral_weight` times the distance to it,
+    /// m. (A robot 1 m beside the route has far less than 1 m more to drive: the way back is a
+    /// gentle diagonal.)
+    pub fn remaining_from(&self, (arc_m, lateral_m): (f64, f64), lateral_weight: f64) -> f64 {
+        if self.points.len() < 2 {
+            return lateral_m;
+        }
+        lateral_weight * lateral_m + self.length_m() - arc_m
+    }
+
+    /// Route length still to go from `p` ([`Self::remaining_from`] its nearest point).
+    pub fn remaining_m(&self, p: Vec2, lateral_weight: f64) -> f64 {
+        self.remaining_from(self.nearest(p), lateral_weight)
     }
 }
 
