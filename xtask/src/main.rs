@@ -99,7 +99,14 @@ fn release_socnav() -> Result<std::path::PathBuf> {
         "building socnav (release)",
         cargo().args(["build", "--release", "--package", "socnav-cli", "--bin", "socnav"]),
     )?;
-    Ok(std::path::Path::new("target").join("release").join(format!("socnav{}", std::env::consts::EXE_SUFFIX)))
+    Ok(target_dir().join("release").join(format!("socnav{}", std::env::consts::EXE_SUFFIX)))
+}
+
+/// Where cargo puts what it builds: `$CARGO_TARGET_DIR` when set (relative to the workspace
+/// root, where the xtasks run), otherwise `target/`.
+fn target_dir() -> std::path::PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| std::path::PathBuf::from("target"), std::path::PathBuf::from)
 }
 
 fn demo(extra: &[String]) -> Result<()> {
