@@ -218,7 +218,8 @@ mod tests {
 
     #[test]
     fn an_array_larger_than_max_array_size_is_split_and_every_shard_runs_once() {
-        let dir = std::env::temp_dir().join(format!("socnav-slurm-unit-{}", std::process::id()));
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().to_path_buf();
         let s = spec(&dir, 7);
         let (parts, merge) = write_scripts(&s, 3).unwrap();
         assert_eq!(parts.len(), 3);

@@ -29,7 +29,7 @@ fn run_json_has_the_documented_keys() {
 
 #[test]
 fn run_writes_recording_and_picture() {
-    let dir = std::env::temp_dir().join(format!("socnav-cli-{}", std::process::id()));
+    let dir = common::temp_dir("cli", "run");
     let rec = dir.join("ep.jsonl");
     let svg = dir.join("ep.svg");
     let png = dir.join("ep.png");
@@ -115,7 +115,7 @@ fn plugins_lists_a_library_once_loaded_and_refuses_a_bad_one() {
 
 #[test]
 fn demo_prints_metrics_and_writes_pictures() {
-    let dir = std::env::temp_dir().join(format!("socnav-demo-{}", std::process::id()));
+    let dir = common::temp_dir("cli", "demo");
     let out = socnav().arg("demo").arg("--out").arg(&dir).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
@@ -171,7 +171,7 @@ fn perception_eval_prints_the_report() {
 
 #[test]
 fn render_draws_a_picture_and_an_animated_replay() {
-    let dir = std::env::temp_dir().join(format!("socnav-render-{}", std::process::id()));
+    let dir = common::temp_dir("cli", "render");
     std::fs::create_dir_all(&dir).unwrap();
     let rec = dir.join("ep.jsonl");
     let out = socnav()
@@ -204,7 +204,7 @@ fn render_draws_a_picture_and_an_animated_replay() {
 
 #[test]
 fn eval_writes_csv_json_and_summary() {
-    let dir = std::env::temp_dir().join(format!("socnav-eval-{}", std::process::id()));
+    let dir = common::temp_dir("cli", "eval");
     let out = socnav()
         .args([
             "eval",
@@ -228,7 +228,7 @@ fn eval_writes_csv_json_and_summary() {
 
 #[test]
 fn ctrl_c_during_eval_writes_the_episodes_done() {
-    let dir = std::env::temp_dir().join(format!("socnav-interrupt-{}", std::process::id()));
+    let dir = common::temp_dir("cli", "interrupt");
     let child = socnav()
         .args(["eval", "configs/pipelines/default.toml", "--suite", "configs/suites/default.toml"])
         .args(["--episodes", "5000", "--out"])

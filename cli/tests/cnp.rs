@@ -5,7 +5,7 @@ mod common;
 
 use common::{repo, run_seed_one, socnav, temp_dir};
 
-fn temp(name: &str) -> std::path::PathBuf {
+fn temp(name: &str) -> common::TempFolder {
     temp_dir("cnp", name)
 }
 

@@ -8,6 +8,7 @@ import argparse
 import socnav
 from socnav.sb3 import SB3VecEnv
 from stable_baselines3 import PPO
+from stable_baselines3.common.logger import Logger
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--steps", type=int, default=20_000)
@@ -17,6 +18,7 @@ scenario = "configs/scenarios/crowdnav_circle_crossing.toml"
 env = SB3VecEnv(4, scenario, observation="crowdnav")
 env.seed(0)
 model = PPO("MlpPolicy", env, n_steps=256, batch_size=256, seed=0, device="cpu", verbose=0)
+model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default leaves a folder in /tmp
 model.learn(total_timesteps=args.steps, progress_bar=False)
 test = socnav.VecEnv(8, scenario, observation="crowdnav")
 obs, _ = test.reset(seed=1000)

@@ -7,6 +7,7 @@ sb3 = pytest.importorskip("stable_baselines3")
 
 import socnav  # noqa: E402
 from socnav.sb3 import SB3VecEnv  # noqa: E402
+from stable_baselines3.common.logger import Logger  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
 
 from conftest import CROWDNAV  # noqa: E402
@@ -39,4 +40,6 @@ def test_sb3_vec_env_equals_dummy_vec_env(observation):
 def test_ppo_trains_on_sb3_vec_env():
     env = SB3VecEnv(4, CROWDNAV, observation="crowdnav")
     model = sb3.PPO("MlpPolicy", env, n_steps=128, batch_size=128, n_epochs=1, seed=0, device="cpu")
+    # A logger that writes nowhere: SB3's default makes a folder SB3-<time> in /tmp on every learn().
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(total_timesteps=1024)

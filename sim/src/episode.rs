@@ -200,7 +200,8 @@ mod tests {
         assert!((2.0..3.0).contains(&last.t_s), "ended at {} s", last.t_s);
         assert_eq!(ends.recording.header.scoring.collision, crate::scoring::CollisionCheck::Swept);
         // Its recording, ended by the collision, reads back (it is not a truncated file).
-        let file = std::env::temp_dir().join(format!("socnav-terminated-{}.jsonl", std::process::id()));
+        let tmp = tempfile::tempdir().unwrap();
+        let file = tmp.path().join("terminated.jsonl");
         ends.recording.write_jsonl(&file).unwrap();
         let back = crate::Recording::read_jsonl(&file).unwrap();
         assert_eq!(back.frames.len(), ends.recording.frames.len());

@@ -16,12 +16,13 @@ pub fn socnav() -> Command {
     c
 }
 
-/// A fresh temporary folder `socnav-<prefix>-<name>-<pid>`.
-pub fn temp_dir(prefix: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("socnav-{prefix}-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+#[path = "../../../integration-tests/support/temp_folder.rs"]
+mod temp_folder;
+pub use temp_folder::TempFolder;
+
+/// A fresh temporary folder `socnav-<prefix>-<name>-…`, removed when the test ends.
+pub fn temp_dir(prefix: &str, name: &str) -> TempFolder {
+    TempFolder::new(&format!("socnav-{prefix}-{name}-"))
 }
 
 /// `socnav run PIPELINE --scenario SCENARIO --seed 1 --json`, which must exit 0; its metrics.

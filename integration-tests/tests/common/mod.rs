@@ -13,12 +13,13 @@ pub fn config(rel: &str) -> PathBuf {
     repo().join("configs").join(rel)
 }
 
-/// A fresh temporary folder for one test.
-pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("socnav-it-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+#[path = "../../support/temp_folder.rs"]
+mod temp_folder;
+pub use temp_folder::TempFolder;
+
+/// A fresh temporary folder for one test, removed when it ends.
+pub fn temp_dir(name: &str) -> TempFolder {
+    TempFolder::new(&format!("socnav-it-{name}-"))
 }
 
 /// A plugin library built as a `cdylib` example of some workspace package (`cargo test`

@@ -239,11 +239,11 @@ mod tests {
 
     #[test]
     fn replayed_people_walk_their_tracks_exactly_and_leave_where_they_end() {
-        let dir = std::env::temp_dir().join(format!("socnav-replay-world-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         // Person 7 walks +x at 1 m/s for 0.8 s (frames 0.4 s apart), far from the robot.
         std::fs::write(dir.join("walk.txt"), "0 7 0.0 0.0\n10 7 0.4 0.0\n20 7 0.8 0.0\n").unwrap();
-        let s = scenario_in(&dir, "walk.txt", 0.0).unwrap();
+        let s = scenario_in(dir, "walk.txt", 0.0).unwrap();
         let mut world = crate::World::new(&s, 3).unwrap();
         assert_eq!(world.crowd.pedestrians.len(), 1);
         for k in 1..=8 {
@@ -261,22 +261,22 @@ mod tests {
         world.step(&socnav_core::VelocityCmd::ZERO);
         assert!(!world.crowd.pedestrians[0].active, "and stay gone");
         // Missing data: the scenario does not load, and the message names the file.
-        let err = scenario_in(&dir, "absent.txt", 0.0).unwrap_err().to_string();
+        let err = scenario_in(dir, "absent.txt", 0.0).unwrap_err().to_string();
         assert!(err.contains("absent.txt") && err.contains("pedestrians.replay.data"), "{err}");
     }
 
     #[test]
     fn reactive_replay_hands_a_person_near_the_robot_to_the_model() {
-        let dir = std::env::temp_dir().join(format!("socnav-replay-reactive-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         // Walking straight through where the robot stands (0, 5).
         std::fs::write(
             dir.join("through.txt"),
             "0 1 -1.0 5.0\n10 1 -0.6 5.0\n20 1 -0.2 5.0\n30 1 0.2 5.0\n40 1 0.6 5.0\n",
         )
         .unwrap();
-        let pure = scenario_in(&dir, "through.txt", 0.0).unwrap();
-        let reactive = scenario_in(&dir, "through.txt", 1.5).unwrap();
+        let pure = scenario_in(dir, "through.txt", 0.0).unwrap();
+        let reactive = scenario_in(dir, "through.txt", 1.5).unwrap();
         let walk = |s: &crate::Scenario| {
             let mut world = crate::World::new(s, 1).unwrap();
             for _ in 0..12 {
@@ -294,8 +294,8 @@ mod tests {
 
     #[test]
     fn a_recording_is_read_into_tracks_with_its_extent() {
-        let dir = std::env::temp_dir().join(format!("socnav-replay-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
         let file = dir.join("tiny.txt");
         // Person 1 walks 3 frames; person 2 appears once (not replayable).
         std::fs::write(&file, "0\t1\t0.0\t0.0\n0\t2\t5.0\t5.0\n10\t1\t0.4\t0.0\n20\t1\t0.8\t0.0\n").unwrap();
