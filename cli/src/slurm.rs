@@ -219,8 +219,7 @@ mod tests {
     #[test]
     fn an_array_larger_than_max_array_size_is_split_and_every_shard_runs_once() {
         let tmp = tempfile::tempdir().unwrap();
-        let dir = tmp.path().to_path_buf();
-        let s = spec(&dir, 7);
+        let s = spec(tmp.path(), 7);
         let (parts, merge) = write_scripts(&s, 3).unwrap();
         assert_eq!(parts.len(), 3);
         let texts: Vec<String> = parts.iter().map(|p| std::fs::read_to_string(p).unwrap()).collect();

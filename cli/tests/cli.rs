@@ -172,7 +172,6 @@ fn perception_eval_prints_the_report() {
 #[test]
 fn render_draws_a_picture_and_an_animated_replay() {
     let dir = common::temp_dir("cli", "render");
-    std::fs::create_dir_all(&dir).unwrap();
     let rec = dir.join("ep.jsonl");
     let out = socnav()
         .args([

@@ -6,57 +6,43 @@
 
 use std::ffi::OsStr;
 use std::ops::Deref;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// A fresh folder named `<prefix>…` in the temporary directory, deleted on drop.
-pub struct TempFolder {
-    dir: Option<tempfile::TempDir>,
-    path: PathBuf,
-}
+/// A fresh folder named `<prefix>…` in the temporary directory, deleted on drop
+/// (`tempfile::TempDir`), with the `Path` methods and `Command::arg` a path takes.
+pub struct TempFolder(tempfile::TempDir);
 
 impl TempFolder {
     /// Creates the folder; its name starts with `prefix`.
     pub fn new(prefix: &str) -> Self {
-        let dir = tempfile::Builder::new().prefix(prefix).tempdir().expect("creating a temporary folder");
-        let path = dir.path().to_path_buf();
-        if std::env::var_os("SOCNAV_KEEP_TEST_DIRS").is_some() {
-            eprintln!("kept: {}", path.display());
-            let _kept = dir.keep();
-            return Self { dir: None, path };
+        let keep = std::env::var_os("SOCNAV_KEEP_TEST_DIRS").is_some();
+        let dir = tempfile::Builder::new()
+            .prefix(prefix)
+            .disable_cleanup(keep)
+            .tempdir()
+            .expect("creating a temporary folder");
+        if keep {
+            eprintln!("kept: {}", dir.path().display());
         }
-        Self { dir: Some(dir), path }
-    }
-
-    /// The folder.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-}
-
-impl Drop for TempFolder {
-    fn drop(&mut self) {
-        if let Some(dir) = self.dir.take() {
-            // Best effort: a folder a crashed child still holds is left to the system.
-            let _ = dir.close();
-        }
+        Self(dir)
     }
 }
 
 impl Deref for TempFolder {
     type Target = Path;
     fn deref(&self) -> &Path {
-        &self.path
+        self.0.path()
     }
 }
 
 impl AsRef<Path> for TempFolder {
     fn as_ref(&self) -> &Path {
-        &self.path
+        self.0.path()
     }
 }
 
 impl AsRef<OsStr> for TempFolder {
     fn as_ref(&self) -> &OsStr {
-        self.path.as_os_str()
+        self.0.path().as_os_str()
     }
 }

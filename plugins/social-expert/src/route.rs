@@ -80,11 +80,6 @@ impl Route {
         best
     }
 
-    /// Arc length of the route point nearest to `p`, m.
-    pub fn nearest_arc_m(&self, p: Vec2) -> f64 {
-        self.nearest(p).0
-    }
-
     /// Route length still to go from a point `lateral_m` from the route at arc length `arc_m`
     /// ([`Self::nearest`]): the route after it, plus `lateral_weight` times the distance to it,
     /// m. (A robot 1 m beside the route has far less than 1 m more to drive: the way back is a
@@ -94,11 +89,6 @@ impl Route {
             return lateral_m;
         }
         lateral_weight * lateral_m + self.length_m() - arc_m
-    }
-
-    /// Route length still to go from `p` ([`Self::remaining_from`] its nearest point).
-    pub fn remaining_m(&self, p: Vec2, lateral_weight: f64) -> f64 {
-        self.remaining_from(self.nearest(p), lateral_weight)
     }
 }
 
@@ -113,8 +103,8 @@ mod tests {
         assert_eq!(r.length_m(), 7.0);
         assert_eq!(r.at(1.5).0, Vec2::new(1.5, 0.0));
         assert_eq!(r.at(5.0), (Vec2::new(3.0, 2.0), Vec2::new(0.0, 1.0)));
-        assert!((r.nearest_arc_m(Vec2::new(3.5, 2.0)) - 5.0).abs() < 1e-12);
-        assert!((r.nearest_arc_m(Vec2::new(1.0, -0.4)) - 1.0).abs() < 1e-12);
+        assert!((r.nearest(Vec2::new(3.5, 2.0)).0 - 5.0).abs() < 1e-12);
+        assert!((r.nearest(Vec2::new(1.0, -0.4)).0 - 1.0).abs() < 1e-12);
         assert_eq!(r.at(99.0).0, Vec2::new(3.0, 4.0));
         // 1 m left of the first leg, past the ramp: (x, 1).
         assert!((r.offset_point(2.0, 1.0, 1.0) - Vec2::new(2.0, 1.0)).norm() < 1e-12);
@@ -122,8 +112,8 @@ mod tests {
         assert_eq!(r.offset_point(0.0, 1.0, 1.0), Vec2::ZERO);
         assert_eq!(r.offset_point(7.0, -1.0, 1.0), Vec2::new(3.0, 4.0));
         // From (1, 1): 1 m to the route at (1, 0), then 6 m along it.
-        assert!((r.remaining_m(Vec2::new(1.0, 1.0), 1.0) - 7.0).abs() < 1e-12);
-        assert!((r.remaining_m(Vec2::new(1.0, 1.0), 0.25) - 6.25).abs() < 1e-12);
-        assert!(r.remaining_m(Vec2::new(3.0, 4.0), 1.0).abs() < 1e-12);
+        assert!((r.remaining_from(r.nearest(Vec2::new(1.0, 1.0)), 1.0) - 7.0).abs() < 1e-12);
+        assert!((r.remaining_from(r.nearest(Vec2::new(1.0, 1.0)), 0.25) - 6.25).abs() < 1e-12);
+        assert!(r.remaining_from(r.nearest(Vec2::new(3.0, 4.0)), 1.0).abs() < 1e-12);
     }
 }
