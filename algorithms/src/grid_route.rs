@@ -1,7 +1,11 @@
 //! Obstacle-aware routing for the goal planner: when the straight line to the goal crosses a
 //! static obstacle of the local image, an 8-connected A* (Euclidean step cost and heuristic)
 //! over cells with enough clearance, shortened by line-of-sight string pulling. When the goal
-//! lies outside the image, the route ends at the reachable cell nearest to it.
+//! lies outside the image, the route ends at the reachable cell nearest to it; the search
+//! stops as soon as it reaches a cell as near to the goal as any cell of the image can be
+//! (the image's cell nearest to the goal), rather than exhausting every reachable cell, since
+//! no later cell could replace it (the same route, by proptest against the exhaustive search:
+//! the cells are popped in the same order, and a popped cell's path is final).
 //!
 //! All buffers are sized once for the largest image, so routing allocates nothing per tick.
 
@@ -43,6 +47,10 @@ pub struct GridRouter {
     closed: Vec<bool>,
     heap: BinaryHeap<Open>,
     cells: Vec<u32>,
+    /// Search on until no reachable cell is left even when the goal is outside the image (the
+    /// reference the early stop is tested against).
+    #[cfg(test)]
+    exhaustive: bool,
 }
 
 impl std::fmt::Debug for GridRouter {
@@ -60,6 +68,8 @@ impl Default for GridRouter {
             closed: vec![false; CELLS],
             heap: BinaryHeap::with_capacity(CELLS * 8),
             cells: Vec::with_capacity(CELLS),
+            #[cfg(test)]
+            exhaustive: false,
         }
     }
 }
@@ -142,6 +152,20 @@ impl GridRouter {
         self.heap.push(Open { f: heuristic(sx, sy), idx: start_idx as u32 });
         let mut best = (heuristic(sx, sy), start_idx);
         let (gx, gy) = image.cell_of(goal);
+        // With the goal outside the image, the search looks for the reachable cell nearest to
+        // it. No cell is nearer than the image's cell nearest to the goal (the goal's cell
+        // clamped to the image; its neighbours too, against a tie in the last bit), so a cell
+        // that near ends the search: the exhaustive search would find no nearer one later.
+        let goal_outside = gx < 0 || gy < 0 || gx >= w || gy >= h;
+        let (cx, cy) = (gx.clamp(0, w - 1), gy.clamp(0, h - 1));
+        let mut nearest_possible = f64::INFINITY;
+        for (nx, ny) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (cx + dx, cy + dy))) {
+            if nx >= 0 && ny >= 0 && nx < w && ny < h {
+                nearest_possible = nearest_possible.min(heuristic(nx, ny));
+            }
+        }
+        #[cfg(test)]
+        let goal_outside = goal_outside && !self.exhaustive;
         while let Some(Open { idx, .. }) = self.heap.pop() {
             let idx = idx as usize;
             if self.closed[idx] {
@@ -155,6 +179,9 @@ impl GridRouter {
             }
             if ix == gx && iy == gy {
                 best = (0.0, idx);
+                break;
+            }
+            if goal_outside && best.0 <= nearest_possible {
                 break;
             }
             for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
@@ -238,6 +265,63 @@ mod tests {
             }
         }
         img
+    }
+
+    /// Scattered blobs (a lidar's untracked returns) and a wall, from a seed.
+    fn cluttered(seed: u64, side: usize) -> OccupancyImage {
+        let mut img = OccupancyImage::EMPTY;
+        img.reshape(side, side, 0.1, Vec2::new(-0.05 * side as f64, -0.05 * side as f64)).unwrap();
+        let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..(next() % 40) {
+            let (cx, cy, r) =
+                ((next() % side as u64) as i64, (next() % side as u64) as i64, (next() % 4) as i64);
+            for iy in (cy - r).max(0)..(cy + r + 1).min(side as i64) {
+                for ix in (cx - r).max(0)..(cx + r + 1).min(side as i64) {
+                    img.cells[iy as usize * side + ix as usize] = 255;
+                }
+            }
+        }
+        if next() % 2 == 0 {
+            let wall_x = (next() % side as u64) as usize;
+            for iy in 0..side * 2 / 3 {
+                img.cells[iy * side + wall_x] = 255;
+            }
+        }
+        img
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+        /// Stopping at a cell as near to an outside goal as the image allows gives the very
+        /// route (bit for bit) and the same answer as searching every reachable cell.
+        #[test]
+        fn the_early_stop_gives_the_exhaustive_searchs_route(
+            seed in 0u64..1_000_000,
+            side in 20usize..80,
+            start in (-0.45f64..0.45, -0.45f64..0.45),
+            goal in (-3.0f64..3.0, -3.0f64..3.0),
+            clearance in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.1f64..0.5],
+        ) {
+            let img = cluttered(seed, side);
+            let half = 0.05 * side as f64;
+            let start = Vec2::new(start.0 * 2.0 * half, start.1 * 2.0 * half);
+            // Goals inside and (mostly) outside the image, on every side.
+            let goal = Vec2::new(goal.0 * half, goal.1 * half);
+            let (mut fast, mut slow) = (GridRouter::default(), GridRouter::default());
+            slow.exhaustive = true;
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            let left_a = fast.route(&img, start, goal, clearance, &mut a);
+            let left_b = slow.route(&img, start, goal, clearance, &mut b);
+            proptest::prop_assert_eq!(left_a, left_b);
+            let bits = |v: &[Vec2]| v.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&a), bits(&b));
+        }
     }
 
     #[test]
