@@ -1,6 +1,10 @@
 //! Exact Euclidean distance transform of an [`OccupancyImage`], shared by planners that need
 //! clearance to static obstacles (Felzenszwalb & Huttenlocher
-//! 2012, separable 1-D lower envelopes of parabolas), into preallocated buffers.
+//! 2012, separable 1-D lower envelopes of parabolas), into preallocated buffers. The first,
+//! column pass of a binary image is the distance to the nearest obstacle in the column, by a
+//! sweep down and a sweep up, row after row (contiguous and vectorisable) rather than a lower
+//! envelope per column: the same squared distances (whole numbers), and the row pass is the
+//! envelope as before, so the field is bit for bit the two-envelope one (by proptest).
 
 use socnav_core::{OccupancyImage, Vec2, MAX_IMAGE_SIDE};
 
@@ -60,19 +64,27 @@ impl DistanceField {
         if !self.any_occupied || w == 0 || h == 0 {
             return;
         }
-        for (cell, &c) in self.dist_sq_cells.iter_mut().zip(data) {
-            *cell = if c >= threshold { 0.0 } else { FAR };
+        // Columns: cells since the nearest obstacle above, then below (∞ in a column with none).
+        let cells = &mut self.dist_sq_cells[..w * h];
+        for (x, cell) in cells[..w].iter_mut().enumerate() {
+            *cell = if data[x] >= threshold { 0.0 } else { f64::INFINITY };
         }
-        // Columns, then rows.
-        for x in 0..w {
-            for y in 0..h {
-                self.f[y] = self.dist_sq_cells[y * w + x];
-            }
-            edt_1d(&self.f[..h], &mut self.d[..h], &mut self.v, &mut self.z);
-            for y in 0..h {
-                self.dist_sq_cells[y * w + x] = self.d[y];
+        for y in 1..h {
+            let (above, rest) = cells[(y - 1) * w..].split_at_mut(w);
+            for ((cell, &up), &c) in rest[..w].iter_mut().zip(above.iter()).zip(&data[y * w..y * w + w]) {
+                *cell = if c >= threshold { 0.0 } else { up + 1.0 };
             }
         }
+        for y in (0..h.saturating_sub(1)).rev() {
+            let (row, below) = cells[y * w..].split_at_mut(w);
+            for (cell, &down) in row.iter_mut().zip(below[..w].iter()) {
+                *cell = cell.min(down + 1.0);
+            }
+        }
+        for cell in cells.iter_mut() {
+            *cell = if cell.is_finite() { *cell * *cell } else { FAR };
+        }
+        // Rows: the lower envelope of the columns' parabolas.
         for y in 0..h {
             self.f[..w].copy_from_slice(&self.dist_sq_cells[y * w..y * w + w]);
             edt_1d(&self.f[..w], &mut self.d[..w], &mut self.v, &mut self.z);
@@ -162,6 +174,61 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The field as it was computed before the sweeps: a lower envelope per column too.
+    fn by_envelopes(image: &OccupancyImage, threshold: u8) -> Vec<f64> {
+        let (w, h) = (image.width as usize, image.height as usize);
+        let mut cells: Vec<f64> =
+            image.data().iter().map(|&c| if c >= threshold { 0.0 } else { FAR }).collect();
+        let (mut f, mut d) = (vec![0.0; w.max(h)], vec![0.0; w.max(h)]);
+        let (mut v, mut z) = (vec![0usize; w.max(h)], vec![0.0; w.max(h) + 1]);
+        for x in 0..w {
+            for y in 0..h {
+                f[y] = cells[y * w + x];
+            }
+            edt_1d(&f[..h], &mut d[..h], &mut v, &mut z);
+            for y in 0..h {
+                cells[y * w + x] = d[y];
+            }
+        }
+        for y in 0..h {
+            f[..w].copy_from_slice(&cells[y * w..y * w + w]);
+            edt_1d(&f[..w], &mut d[..w], &mut v, &mut z);
+            cells[y * w..y * w + w].copy_from_slice(&d[..w]);
+        }
+        cells
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// The sweeps give the field the envelopes gave, bit for bit, on images from empty
+        /// columns and rows to crowded ones, of every size up to the largest.
+        #[test]
+        fn the_column_sweeps_give_the_envelopes_field(
+            w in 1usize..=MAX_IMAGE_SIDE,
+            h in 1usize..=MAX_IMAGE_SIDE,
+            seed in 0u64..u64::MAX,
+            density in 0.0f64..0.2,
+        ) {
+            let mut img = OccupancyImage::EMPTY;
+            img.reshape(w, h, 0.1, Vec2::ZERO).unwrap();
+            let mut x = seed | 1;
+            for cell in img.cells[..w * h].iter_mut() {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+                // Occupied, just under the threshold, or free.
+                *cell = if u < density { 200 } else if u < 2.0 * density { 127 } else { 0 };
+            }
+            let mut df = DistanceField::default();
+            df.update(&img, 128);
+            proptest::prop_assume!(df.has_obstacles());
+            let expected = by_envelopes(&img, 128);
+            let same = df.dist_sq_cells[..w * h].iter().zip(&expected).all(|(a, b)| a.to_bits() == b.to_bits());
+            proptest::prop_assert!(same, "{w} × {h}");
+        }
+    }
 
     #[test]
     fn matches_brute_force() {
