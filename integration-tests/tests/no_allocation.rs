@@ -23,9 +23,7 @@ use socnav_core::{
 static GLOBAL: socnav_alloc_count::Counting = socnav_alloc_count::Counting;
 
 /// Built-in stages that still allocate per tick, and why (the tick-budget issue's work).
-const KNOWN_TO_ALLOCATE: [(&str, &str); 4] = [
-    ("lstm", "the `ort` crate's Session::run allocates (tensor handles, output map); the stage adds none (plugins/forecast-lstm/tests/no_allocation.rs)"),
-    ("cnn-cnp", "runs ONNX Runtime each tick, and the `ort` crate's Session::run allocates"),
+const KNOWN_TO_ALLOCATE: [(&str, &str); 2] = [
     ("teb", "candidate bands are built anew each cycle, and a sparsity pattern not among the 16 kept gets a new symbolic factorisation"),
     ("expert", "the privileged expert forks the world to roll its candidates forward"),
 ];

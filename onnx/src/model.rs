@@ -12,15 +12,19 @@ use crate::{runtime, OnnxError};
 /// A model whose inputs and outputs follow a [`Contract`].
 #[derive(Debug)]
 pub struct OnnxModel {
-    session: Session,
-    path: PathBuf,
-    contract: Contract,
+    pub(crate) session: Session,
+    pub(crate) path: PathBuf,
+    pub(crate) contract: Contract,
     input_shapes: Vec<Vec<i64>>,
     optional_shapes: Vec<Option<Vec<i64>>>,
     output_shapes: Vec<Vec<i64>>,
     /// For each of the session's inputs, in its order, the index of the [`Self::run`] input
     /// that feeds it: the inputs go by position, without a name map built per call.
-    feed_order: Vec<usize>,
+    pub(crate) feed_order: Vec<usize>,
+    /// The tensors bound by [`Self::bind`] (`bound.rs`), one set per shapes bound, and the
+    /// set bound last.
+    pub(crate) bound: Vec<crate::bound::Bound>,
+    pub(crate) current: Option<usize>,
 }
 
 /// Most inputs a contract may have (they are gathered on the stack per call).
@@ -56,6 +60,8 @@ impl OnnxModel {
             optional_shapes: Vec::new(),
             output_shapes: Vec::new(),
             feed_order: Vec::new(),
+            bound: Vec::new(),
+            current: None,
         };
         model.check()?;
         Ok(model)
@@ -168,7 +174,8 @@ impl OnnxModel {
     /// by one entry per optional input (ignored where the model does not take it); output `j`
     /// of the contract is written into `outputs[j]` (resized, its capacity kept). Nothing of
     /// socnav's own is allocated per call once the output buffers have grown to their size
-    /// (ONNX Runtime's crate allocates its tensor handles and output map).
+    /// (ONNX Runtime's crate allocates its tensor handles and output map; [`Self::bind`] and
+    /// [`Self::run_bound`] run a model of fixed shapes without).
     pub fn run(
         &mut self,
         inputs: &[(&[usize], &[f32])],

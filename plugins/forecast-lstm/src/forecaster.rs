@@ -83,6 +83,9 @@ pub struct LstmForecaster {
     pred_len: usize,
     step_s: f64,
     histories: HashMap<u32, TrackHistory>,
+    /// Histories of tracks forgotten (or of the last episode), emptied, for new tracks to
+    /// reuse: a track that appears allocates nothing once as many have been seen before.
+    spare_histories: Vec<TrackHistory>,
     history_capacity: usize,
     window: Vec<Vec2>,
     input: Vec<f32>,
@@ -136,6 +139,7 @@ impl LstmForecaster {
             pred_len,
             step_s,
             histories: HashMap::with_capacity(2 * MAX_AGENTS),
+            spare_histories: Vec::with_capacity(2 * MAX_AGENTS),
             history_capacity,
             window: vec![Vec2::ZERO; obs_len],
             input: Vec::with_capacity(MAX_AGENTS * obs_len * 2),
@@ -149,10 +153,24 @@ impl LstmForecaster {
         let now = tracks.time_s;
         let span_s = (self.obs_len - 1) as f64 * self.step_s;
         let forget = self.forget_after_s;
-        self.histories.retain(|_, h| now - h.last_seen_s <= forget);
+        let spare = &mut self.spare_histories;
+        self.histories.retain(|_, h| {
+            let keep = now - h.last_seen_s <= forget;
+            if !keep {
+                // An empty history in its place (no allocation) until the entry goes.
+                let mut old = std::mem::take(h);
+                old.clear();
+                spare.push(old);
+            }
+            keep
+        });
         for a in tracks.as_slice() {
             let capacity = self.history_capacity;
-            let h = self.histories.entry(a.id).or_insert_with(|| TrackHistory::with_capacity(capacity));
+            let spare = &mut self.spare_histories;
+            let h = self
+                .histories
+                .entry(a.id)
+                .or_insert_with(|| spare.pop().unwrap_or_else(|| TrackHistory::with_capacity(capacity)));
             h.push(now, a.position, span_s);
         }
     }
@@ -180,7 +198,10 @@ impl LstmForecaster {
 
 impl Forecaster for LstmForecaster {
     fn reset(&mut self) {
-        self.histories.clear();
+        for (_, mut h) in self.histories.drain() {
+            h.clear();
+            self.spare_histories.push(h);
+        }
     }
 
     fn forecast(
@@ -201,10 +222,22 @@ impl Forecaster for LstmForecaster {
             }
         }
         if !self.batch_ids.is_empty() {
-            let shape = [self.batch_ids.len(), self.obs_len, 2];
+            // Into tensors bound once per batch size (`OnnxModel::bind`): after the first ticks
+            // with each number of tracks, no allocation.
+            let n = self.batch_ids.len();
+            let failed = |e: socnav_onnx::OnnxError| StageError::Failed(e.to_string());
             self.model
-                .run(&[(&shape, &self.input)], &mut [&mut self.pred_xy, &mut self.pred_sigma])
-                .map_err(|e| StageError::Failed(e.to_string()))?;
+                .bind(&[&[n, self.obs_len, 2]], &[&[n, self.pred_len, 2], &[n, self.pred_len]])
+                .map_err(failed)?;
+            match self.model.bound_input(0) {
+                Some(input) if input.len() == self.input.len() => input.copy_from_slice(&self.input),
+                _ => return Err(StageError::Failed("the bound input does not fit the tracks".into())),
+            }
+            self.model.run_bound().map_err(failed)?;
+            self.pred_xy.clear();
+            self.pred_xy.extend_from_slice(self.model.bound_output(0));
+            self.pred_sigma.clear();
+            self.pred_sigma.extend_from_slice(self.model.bound_output(1));
             if let Some(bad) = self.pred_xy.iter().chain(&self.pred_sigma).find(|v| !v.is_finite()) {
                 return Err(StageError::Failed(format!(
                     "model {} returned {bad}",

@@ -17,10 +17,23 @@ pub struct TrackHistory {
     pub last_seen_s: f64,
 }
 
+impl Default for TrackHistory {
+    /// An empty history without room (allocates nothing).
+    fn default() -> Self {
+        Self::with_capacity(0)
+    }
+}
+
 impl TrackHistory {
     /// An empty history with room for `capacity` ticks.
     pub fn with_capacity(capacity: usize) -> Self {
         Self { samples: VecDeque::with_capacity(capacity), last_seen_s: f64::NEG_INFINITY }
+    }
+
+    /// Empties the history, keeping its buffer (for another track).
+    pub fn clear(&mut self) {
+        self.samples.clear();
+        self.last_seen_s = f64::NEG_INFINITY;
     }
 
     /// Appends a tick, dropping samples older than `span_s` before it (keeping one older

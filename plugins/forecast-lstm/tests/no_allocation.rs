@@ -1,7 +1,8 @@
-//! The `lstm` stage adds no allocation of its own to a tick: once warmed up, a tick allocates
-//! exactly what the `ort` crate's own `Session::run` of the same batch allocates (its tensor
-//! handle and output map) — nothing in socnav's model wrapper, histories, resampling, batching
-//! or the forecast.
+//! The `lstm` stage allocates nothing in a tick once warmed up: its model runs on tensors bound
+//! once per batch size (`OnnxModel::bind`), where the `ort` crate's own `Session::run` of the
+//! same batch allocates its tensor handle and output map each call (as socnav's plain
+//! `OnnxModel::run`, which adds nothing to it) — and nothing in the histories, resampling,
+//! batching or the forecast.
 
 use std::path::{Path, PathBuf};
 
@@ -31,7 +32,7 @@ fn crowd(t: f64) -> Tracks {
 }
 
 #[test]
-fn a_tick_allocates_only_what_the_model_run_itself_does() {
+fn a_tick_allocates_nothing_where_the_plain_model_run_would() {
     let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
     let body = format!("plugin = \"lstm\"\nmodel = \"{}\"\n", model().display());
     let cfg = StageConfig::from_toml_str(StageKind::Forecaster, &body, info).unwrap();
@@ -68,7 +69,7 @@ fn a_tick_allocates_only_what_the_model_run_itself_does() {
     };
     bare(&mut session);
     let (_, ort_alone) = counted(|| bare(&mut session));
-    assert!(ort_alone > 0, "ort's run allocates nothing now: lstm can leave the known exceptions");
+    assert!(ort_alone > 0, "ort's run allocates nothing now: the bound run is no longer needed");
     assert_eq!(wrapper, ort_alone, "socnav's wrapper allocates {wrapper} per run, ort alone {ort_alone}");
-    assert!(per_tick.iter().all(|&n| n == ort_alone), "per tick {per_tick:?}, ort's run alone {ort_alone}");
+    assert!(per_tick.iter().all(|&n| n == 0), "per tick {per_tick:?} (ort's run alone: {ort_alone})");
 }

@@ -126,6 +126,21 @@ fn metadata_f64(model: &OnnxModel, key: &str) -> Option<f64> {
     model.metadata(key)?.trim().parse().ok().filter(|v: &f64| v.is_finite() && *v > 0.0)
 }
 
+/// Binds the model's inputs and outputs once, at their shapes for one plan of `plan_points`
+/// points (the image of `side` cells or the `people` nearest, whichever the model takes).
+fn bind_model(
+    model: &mut OnnxModel,
+    plan_points: usize,
+    side: usize,
+    people: usize,
+) -> Result<(), socnav_onnx::OnnxError> {
+    let q = plan_points;
+    model.bind(
+        &[&[1, 2, 3], &[1, 2], &[1, 2], &[1, q], &[1, CHANNELS, side, side], &[1, people, 5]],
+        &[&[1, q, 2], &[1, q, 2]],
+    )
+}
+
 impl CnpPlanner {
     /// Builds the stage from its TOML table: loads the model and checks it.
     pub fn from_config(cfg: &StageConfig) -> Result<Self, ConfigError> {
@@ -158,7 +173,7 @@ impl CnpPlanner {
             ));
         }
         let path = cfg.params().resolve_path(&p.model);
-        let model = OnnxModel::load(&path, CNP_CONTRACT)
+        let mut model = OnnxModel::load(&path, CNP_CONTRACT)
             .map_err(|e| cfg.params().file_error("model", e.to_string()))?;
         let bad =
             |message: String| cfg.params().file_error("model", format!("{}: {message}", path.display()));
@@ -192,6 +207,7 @@ impl CnpPlanner {
             Some(other) => return Err(bad(format!("unknown metadata socnav.conditioning = `{other}`"))),
         };
         let forecasts = p.use_forecasts.unwrap_or(trained_with);
+        bind_model(&mut model, p.plan_points, side, nearest_people).map_err(|e| bad(e.to_string()))?;
         let calibrated_sigma_scale = metadata_f64(&model, "socnav.sigma_scale").unwrap_or(1.0);
         Ok(Self {
             calibrated_sigma_scale,
@@ -240,8 +256,6 @@ impl SocialPlanner for CnpPlanner {
         } else {
             nearest_people(&frame, input.tracks, &mut self.people);
         }
-        let side = self.view.geometry.side;
-        let kp = self.nearest_people;
         let context = match self.conditioning {
             // The robot now (t = 0) and the goal at t = 1.
             Conditioning::Endpoints => [0.0f32, 0.0, 0.0, 1.0, goal.x as f32, goal.y as f32],
@@ -253,19 +267,26 @@ impl SocialPlanner for CnpPlanner {
         };
         let goal_xy = [goal.x as f32, goal.y as f32];
         let q = self.query_t.len();
-        self.model
-            .run(
-                &[
-                    (&[1, 2, 3], &context),
-                    (&[1, 2], &[1.0, 1.0]),
-                    (&[1, 2], &goal_xy),
-                    (&[1, q], &self.query_t),
-                    (&[1, CHANNELS, side, side], self.view.image()),
-                    (&[1, kp, 5], &self.people),
-                ],
-                &mut [&mut self.mean, &mut self.sigma],
-            )
-            .map_err(|e| StageError::Failed(e.to_string()))?;
+        // Into the tensors bound at load (`bind_model`): no allocation per tick.
+        let image = self.view.image();
+        let feeds: [&[f32]; 6] = [&context, &[1.0, 1.0], &goal_xy, &self.query_t, image, &self.people];
+        for (k, feed) in feeds.iter().enumerate() {
+            if let Some(input) = self.model.bound_input(k) {
+                if input.len() != feed.len() {
+                    return Err(StageError::Failed(format!(
+                        "input {k}: {} values for a tensor of {}",
+                        feed.len(),
+                        input.len()
+                    )));
+                }
+                input.copy_from_slice(feed);
+            }
+        }
+        self.model.run_bound().map_err(|e| StageError::Failed(e.to_string()))?;
+        self.mean.clear();
+        self.mean.extend_from_slice(self.model.bound_output(0));
+        self.sigma.clear();
+        self.sigma.extend_from_slice(self.model.bound_output(1));
         if let Some(bad) = self.mean.iter().chain(&self.sigma).find(|v| !v.is_finite()) {
             return Err(StageError::Failed(format!("model {} returned {bad}", self.model.path().display())));
         }
