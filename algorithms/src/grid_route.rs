@@ -157,15 +157,14 @@ impl GridRouter {
         // clamped to the image; its neighbours too, against a tie in the last bit), so a cell
         // that near ends the search: the exhaustive search would find no nearer one later.
         let goal_outside = gx < 0 || gy < 0 || gx >= w || gy >= h;
-        let (cx, cy) = (gx.clamp(0, w - 1), gy.clamp(0, h - 1));
-        let mut nearest_possible = f64::INFINITY;
-        for (nx, ny) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (cx + dx, cy + dy))) {
-            if nx >= 0 && ny >= 0 && nx < w && ny < h {
-                nearest_possible = nearest_possible.min(heuristic(nx, ny));
-            }
-        }
         #[cfg(test)]
         let goal_outside = goal_outside && !self.exhaustive;
+        let (cx, cy) = (gx.clamp(0, w - 1), gy.clamp(0, h - 1));
+        let nearest_possible = (-1..=1)
+            .flat_map(|dx| (-1..=1).map(move |dy| (cx + dx, cy + dy)))
+            .filter(|&(nx, ny)| goal_outside && nx >= 0 && ny >= 0 && nx < w && ny < h)
+            .map(|(nx, ny)| heuristic(nx, ny))
+            .fold(f64::INFINITY, f64::min);
         while let Some(Open { idx, .. }) = self.heap.pop() {
             let idx = idx as usize;
             if self.closed[idx] {

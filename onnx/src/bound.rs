@@ -16,7 +16,8 @@ use ort::AsPointer;
 
 use crate::{OnnxError, OnnxModel};
 
-/// Most bindings a model keeps (one per set of shapes; the oldest is replaced).
+/// Most bindings a model keeps, one per set of shapes (more than a forecaster's batch sizes;
+/// past it, each new set replaces the binding after the one bound last, in turn).
 const MAX_BINDINGS: usize = 128;
 
 /// The bound tensors of an [`OnnxModel`] for one set of shapes.

@@ -90,8 +90,6 @@ pub struct LstmForecaster {
     window: Vec<Vec2>,
     input: Vec<f32>,
     batch_ids: Vec<usize>,
-    pred_xy: Vec<f32>,
-    pred_sigma: Vec<f32>,
 }
 
 impl LstmForecaster {
@@ -144,8 +142,6 @@ impl LstmForecaster {
             window: vec![Vec2::ZERO; obs_len],
             input: Vec::with_capacity(MAX_AGENTS * obs_len * 2),
             batch_ids: Vec::with_capacity(MAX_AGENTS),
-            pred_xy: Vec::with_capacity(MAX_AGENTS * pred_len * 2),
-            pred_sigma: Vec::with_capacity(MAX_AGENTS * pred_len),
         })
     }
 
@@ -175,9 +171,10 @@ impl LstmForecaster {
         }
     }
 
-    /// Model position and σ at `t_s` after now for batch row `row`, from the current position
-    /// `start` (t = 0) through the model's points, extended linearly after the last one.
-    fn model_at(&self, row: usize, start: Vec2, t_s: f64) -> ForecastPoint {
+    /// Model position and σ at `t_s` after now for batch row `row` of the model's output
+    /// (`xy`, `sigma`), from the current position `start` (t = 0) through the model's points,
+    /// extended linearly after the last one.
+    fn model_at(&self, xy: &[f32], sigma: &[f32], row: usize, start: Vec2, t_s: f64) -> ForecastPoint {
         let n = self.pred_len;
         let point = |j: usize| -> (Vec2, f64) {
             // j = 0 is now; j ≥ 1 is model point j − 1.
@@ -185,7 +182,7 @@ impl LstmForecaster {
                 return (start, self.constant_velocity.params().sigma0_m);
             }
             let i = row * n + (j - 1);
-            (Vec2::new(self.pred_xy[2 * i] as f64, self.pred_xy[2 * i + 1] as f64), self.pred_sigma[i] as f64)
+            (Vec2::new(xy[2 * i] as f64, xy[2 * i + 1] as f64), sigma[i] as f64)
         };
         let k = t_s / self.step_s;
         let (j0, frac) =
@@ -234,11 +231,8 @@ impl Forecaster for LstmForecaster {
                 _ => return Err(StageError::Failed("the bound input does not fit the tracks".into())),
             }
             self.model.run_bound().map_err(failed)?;
-            self.pred_xy.clear();
-            self.pred_xy.extend_from_slice(self.model.bound_output(0));
-            self.pred_sigma.clear();
-            self.pred_sigma.extend_from_slice(self.model.bound_output(1));
-            if let Some(bad) = self.pred_xy.iter().chain(&self.pred_sigma).find(|v| !v.is_finite()) {
+            let (xy, sigma) = (self.model.bound_output(0), self.model.bound_output(1));
+            if let Some(bad) = xy.iter().chain(sigma).find(|v| !v.is_finite()) {
                 return Err(StageError::Failed(format!(
                     "model {} returned {bad}",
                     self.model.path().display()
@@ -248,11 +242,13 @@ impl Forecaster for LstmForecaster {
         // Constant velocity for every track, then the model's points for those it ran on.
         self.constant_velocity.extrapolate(tracks, true, out)?;
         let dt_s = self.constant_velocity.params().dt_s;
+        // The model's output where it wrote it (read only when it ran: a batch).
+        let (xy, sigma) = (self.model.bound_output(0), self.model.bound_output(1));
         for (row, &index) in self.batch_ids.iter().enumerate() {
             let agent = &mut out.agents[index];
             let start = agent.start;
             for (k, point) in agent.points[..agent.count as usize].iter_mut().enumerate() {
-                *point = self.model_at(row, start, (k + 1) as f64 * dt_s);
+                *point = self.model_at(xy, sigma, row, start, (k + 1) as f64 * dt_s);
             }
         }
         Ok(())

@@ -118,8 +118,6 @@ pub struct CnpPlanner {
     /// The route is followed (not the CNP) until this time, s.
     route_until_s: f64,
     query_t: Vec<f32>,
-    mean: Vec<f32>,
-    sigma: Vec<f32>,
 }
 
 fn metadata_f64(model: &OnnxModel, key: &str) -> Option<f64> {
@@ -217,8 +215,6 @@ impl CnpPlanner {
             conditioning,
             view: CnpView::new(geometry, horizon_s, forecasts, p.lookahead_m, p.obstacle_margin_m),
             query_t: (1..=p.plan_points).map(|k| k as f32 / p.plan_points as f32).collect(),
-            mean: Vec::with_capacity(2 * p.plan_points),
-            sigma: Vec::with_capacity(2 * p.plan_points),
             params: p,
             model,
         })
@@ -283,17 +279,15 @@ impl SocialPlanner for CnpPlanner {
             }
         }
         self.model.run_bound().map_err(|e| StageError::Failed(e.to_string()))?;
-        self.mean.clear();
-        self.mean.extend_from_slice(self.model.bound_output(0));
-        self.sigma.clear();
-        self.sigma.extend_from_slice(self.model.bound_output(1));
-        if let Some(bad) = self.mean.iter().chain(&self.sigma).find(|v| !v.is_finite()) {
+        // The plan's points and σ, read where the model wrote them.
+        let (mean, sigma) = (self.model.bound_output(0), self.model.bound_output(1));
+        if let Some(bad) = mean.iter().chain(sigma).find(|v| !v.is_finite()) {
             return Err(StageError::Failed(format!("model {} returned {bad}", self.model.path().display())));
         }
-        let end = Vec2::new(self.mean[2 * (q - 1)] as f64, self.mean[2 * (q - 1) + 1] as f64);
+        let end = Vec2::new(mean[2 * (q - 1)] as f64, mean[2 * (q - 1) + 1] as f64);
         let clearance = robot.radius_m + self.params.obstacle_margin_m;
         let hits_wall = (0..q).any(|k| {
-            let p = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
+            let p = frame.to_world(Vec2::new(mean[2 * k] as f64, mean[2 * k + 1] as f64));
             self.view.clearance_m(p) < clearance
         });
         // The walkers it learned from had no walls and always made progress: outside that,
@@ -306,8 +300,8 @@ impl SocialPlanner for CnpPlanner {
         out.time_s = robot.time_s;
         let mut previous = robot.pose.position;
         for k in 0..q {
-            let position = frame.to_world(Vec2::new(self.mean[2 * k] as f64, self.mean[2 * k + 1] as f64));
-            let sigma = (self.sigma[2 * k].max(self.sigma[2 * k + 1]) as f64
+            let position = frame.to_world(Vec2::new(mean[2 * k] as f64, mean[2 * k + 1] as f64));
+            let sigma_m = (sigma[2 * k].max(sigma[2 * k + 1]) as f64
                 * self.calibrated_sigma_scale
                 * self.params.sigma_scale)
                 .min(self.params.sigma_max_m);
@@ -317,7 +311,7 @@ impl SocialPlanner for CnpPlanner {
                 t_s: self.query_t[k] as f64 * self.view.horizon_s,
                 position,
                 heading_rad,
-                sigma_m: sigma,
+                sigma_m,
             })?;
             previous = position;
         }

@@ -33,18 +33,21 @@ fn shipped_models() -> Vec<(String, serde_json::Value)> {
         .collect()
 }
 
+/// The contract's inputs, then its optional ones (`image` or `people`; an absent one is
+/// passed empty and ignored), as (shape, data).
+fn parity_inputs(doc: &serde_json::Value) -> Vec<(Vec<usize>, Vec<f32>)> {
+    ["context", "context_mask", "goal", "query_t", "image", "people"]
+        .iter()
+        .map(|k| if doc.get(*k).is_some() { tensor(doc, k) } else { (vec![0], Vec::new()) })
+        .collect()
+}
+
 #[test]
 fn ort_matches_pytorch_on_every_shipped_cnp() {
     let models = shipped_models();
     assert!(models.len() >= 7, "parity files found: {}", models.len());
     for (name, doc) in models {
-        // The contract's inputs, then its optional ones (`image` or `people`; an absent one is
-        // passed empty and ignored).
-        let inputs: Vec<(Vec<usize>, Vec<f32>)> =
-            ["context", "context_mask", "goal", "query_t", "image", "people"]
-                .iter()
-                .map(|k| if doc.get(*k).is_some() { tensor(&doc, k) } else { (vec![0], Vec::new()) })
-                .collect();
+        let inputs = parity_inputs(&doc);
         let mut model = OnnxModel::load(&models_dir().join(format!("{name}.onnx")), CNP_CONTRACT).unwrap();
         let (mut mean, mut sigma) = (Vec::new(), Vec::new());
         let feed: Vec<(&[usize], &[f32])> =
@@ -69,11 +72,7 @@ fn ort_matches_pytorch_on_every_shipped_cnp() {
 #[test]
 fn the_bound_run_is_the_plain_run_bit_for_bit() {
     for (name, doc) in shipped_models() {
-        let mut inputs: Vec<(Vec<usize>, Vec<f32>)> =
-            ["context", "context_mask", "goal", "query_t", "image", "people"]
-                .iter()
-                .map(|k| if doc.get(*k).is_some() { tensor(&doc, k) } else { (vec![0], Vec::new()) })
-                .collect();
+        let mut inputs = parity_inputs(&doc);
         let path = models_dir().join(format!("{name}.onnx"));
         let mut plain = OnnxModel::load(&path, CNP_CONTRACT).unwrap();
         let mut bound = OnnxModel::load(&path, CNP_CONTRACT).unwrap();
