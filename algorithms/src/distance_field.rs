@@ -118,8 +118,16 @@ impl DistanceField {
     /// [`distance_m`](Self::distance_m) interpolated bilinearly between cell centres: continuous
     /// in `p`, so an optimiser differentiating it gets a gradient, not zero inside every cell.
     pub fn interpolated_distance_m(&self, p: Vec2) -> f64 {
+        self.interpolated_distance_and_gradient(p).0
+    }
+
+    /// [`interpolated_distance_m`](Self::interpolated_distance_m) (the same value, bit for bit)
+    /// and its gradient in `p`, 1: the bilinear interpolant's derivative within the cell
+    /// square `p` lies in (zero along an axis where the image's edge clamps both corners to one
+    /// cell). An optimiser's analytic Jacobian reads it instead of differencing the field.
+    pub fn interpolated_distance_and_gradient(&self, p: Vec2) -> (f64, Vec2) {
         if !self.any_occupied || self.resolution_m <= 0.0 {
-            return f64::INFINITY;
+            return (f64::INFINITY, Vec2::ZERO);
         }
         let gx = (p.x - self.origin.x) / self.resolution_m - 0.5;
         let gy = (p.y - self.origin.y) / self.resolution_m - 0.5;
@@ -127,7 +135,13 @@ impl DistanceField {
         let (fx, fy) = (gx - x0, gy - y0);
         let (ix, iy) = (x0 as i64, y0 as i64);
         let d = |dx: i64, dy: i64| self.cell_distance_m(ix + dx, iy + dy);
-        (1.0 - fy) * ((1.0 - fx) * d(0, 0) + fx * d(1, 0)) + fy * ((1.0 - fx) * d(0, 1) + fx * d(1, 1))
+        let (d00, d10, d01, d11) = (d(0, 0), d(1, 0), d(0, 1), d(1, 1));
+        let value = (1.0 - fy) * ((1.0 - fx) * d00 + fx * d10) + fy * ((1.0 - fx) * d01 + fx * d11);
+        let gradient = Vec2::new(
+            ((1.0 - fy) * (d10 - d00) + fy * (d11 - d01)) / self.resolution_m,
+            ((1.0 - fx) * (d01 - d00) + fx * (d11 - d10)) / self.resolution_m,
+        );
+        (value, gradient)
     }
 
     /// True when the image the field was built from held an obstacle.
@@ -266,6 +280,36 @@ mod tests {
         let steps: Vec<f64> =
             (0..20).map(|k| df.interpolated_distance_m(c + Vec2::new(0.01 * k as f64, 0.0))).collect();
         assert!(steps.windows(2).all(|w| w[1] > w[0]), "strictly growing away: {steps:?}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+        /// The gradient is the interpolant's: central differences agree with it inside a cell
+        /// square, in the image and beyond its edges (where the clamped cells make it flat).
+        #[test]
+        fn the_gradient_is_the_interpolants_derivative(
+            x in -0.5f64..2.5,
+            y in -0.5f64..2.5,
+            cells in proptest::collection::vec((0usize..20, 0usize..20), 1..6),
+        ) {
+            let mut img = OccupancyImage::EMPTY;
+            img.reshape(20, 20, 0.1, Vec2::ZERO).unwrap();
+            for &(cx, cy) in &cells {
+                img.cells[cy * 20 + cx] = 255;
+            }
+            let mut df = DistanceField::default();
+            df.update(&img, 128);
+            let p = Vec2::new(x, y);
+            let (value, gradient) = df.interpolated_distance_and_gradient(p);
+            // Away from the cell squares' edges, where the interpolant has kinks.
+            let frac = |v: f64| (v / 0.1 - 0.5).rem_euclid(1.0);
+            proptest::prop_assume!([frac(x), frac(y)].iter().all(|f| (0.01..0.99).contains(f)));
+            let h = 1e-6;
+            let dx = (df.interpolated_distance_m(p + Vec2::new(h, 0.0)) - df.interpolated_distance_m(p - Vec2::new(h, 0.0))) / (2.0 * h);
+            let dy = (df.interpolated_distance_m(p + Vec2::new(0.0, h)) - df.interpolated_distance_m(p - Vec2::new(0.0, h))) / (2.0 * h);
+            proptest::prop_assert!(value.is_finite());
+            proptest::prop_assert!((gradient.x - dx).abs() < 1e-6 && (gradient.y - dy).abs() < 1e-6, "{gradient:?} vs ({dx}, {dy})");
+        }
     }
 
     #[test]

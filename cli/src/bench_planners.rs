@@ -1,6 +1,7 @@
 //! `socnav bench --planners`: solve time per control cycle of the `dwa` and `teb` kinematic
-//! planners on the same inputs, interleaved tick by tick (the order alternating) so machine
-//! noise hits both.
+//! planners on the same inputs — teb as configured and teb with analytic derivatives
+//! (`derivatives = "analytic"`) — interleaved tick by tick (the order rotating) so machine
+//! noise hits all three.
 //!
 //! Each case is the circle crossing with `n` people (the obstacles: forecast pedestrians) on a
 //! circle of radius `max(4, 0.3·n)` m, driven by the default pipeline. Every tick, both
@@ -35,6 +36,10 @@ pub struct PlannerRow {
     pub teb_p50_us: f64,
     /// teb 99th percentile, µs per cycle.
     pub teb_p99_us: f64,
+    /// teb with `derivatives = "analytic"`, median, µs per cycle.
+    pub teb_analytic_p50_us: f64,
+    /// The same, 99th percentile.
+    pub teb_analytic_p99_us: f64,
 }
 
 /// Times both planners at each obstacle count; `teb_pipeline` supplies teb's parameters.
@@ -49,22 +54,25 @@ pub fn run(
     let registry = builtin_registry();
     let mut dwa = registry.build::<kind::Kinematic>(&cfg.kinematic)?;
     let mut teb = registry.build::<kind::Kinematic>(&teb_cfg.kinematic)?;
+    let analytic_cfg = teb_cfg.kinematic.with_param("derivatives", toml::Value::String("analytic".into()));
+    let mut analytic = registry.build::<kind::Kinematic>(&analytic_cfg)?;
     let mut rows = Vec::new();
     for &n in obstacle_counts {
         let scenario = circle_crossing_with(&base, n);
         let mut exec = Executor::from_config(&cfg, &registry)?;
         let every = steps_per_tick(cfg.pipeline.rate_hz, &scenario)?;
         let mut obs = Box::<Observation>::default();
-        let (mut dwa_us, mut teb_us) = (Vec::with_capacity(ticks), Vec::with_capacity(ticks));
+        let mut us: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(ticks));
         let mut seed = 0u64;
-        while dwa_us.len() < ticks {
+        while us[0].len() < ticks {
             let mut world = World::new(&scenario, seed)?;
             exec.reset();
             dwa.reset();
             teb.reset();
+            analytic.reset();
             let mut cmd = VelocityCmd::ZERO;
             for step in 0..scenario.max_steps() {
-                if dwa_us.len() >= ticks {
+                if us[0].len() >= ticks {
                     break;
                 }
                 if step % every == 0 {
@@ -76,17 +84,14 @@ pub fn run(
                         .with_forecast(&slots.forecast)
                         .with_plan(&slots.plan);
                     let mut out = VelocityCmd::ZERO;
-                    let mut time = |planner: &mut Box<dyn StageOf<kind::Kinematic>>, into: &mut Vec<f64>| {
+                    let turn = us[0].len() % 3;
+                    let planners: [&mut Box<dyn StageOf<kind::Kinematic>>; 3] =
+                        [&mut dwa, &mut teb, &mut analytic];
+                    for k in 0..3 {
+                        let i = (turn + k) % 3;
                         let t = Instant::now();
-                        let _ = planner.step(&board, &mut out);
-                        into.push(t.elapsed().as_secs_f64() * 1e6);
-                    };
-                    if dwa_us.len() % 2 == 0 {
-                        time(&mut dwa, &mut dwa_us);
-                        time(&mut teb, &mut teb_us);
-                    } else {
-                        time(&mut teb, &mut teb_us);
-                        time(&mut dwa, &mut dwa_us);
+                        let _ = planners[i].step(&board, &mut out);
+                        us[i].push(t.elapsed().as_secs_f64() * 1e6);
                     }
                 }
                 world.step(&cmd);
@@ -96,15 +101,18 @@ pub fn run(
             }
             seed += 1;
         }
-        dwa_us.sort_by(f64::total_cmp);
-        teb_us.sort_by(f64::total_cmp);
+        for times in &mut us {
+            times.sort_by(f64::total_cmp);
+        }
         rows.push(PlannerRow {
             obstacles: n,
-            ticks: dwa_us.len(),
-            dwa_p50_us: percentile(&dwa_us, 0.5),
-            dwa_p99_us: percentile(&dwa_us, 0.99),
-            teb_p50_us: percentile(&teb_us, 0.5),
-            teb_p99_us: percentile(&teb_us, 0.99),
+            ticks: us[0].len(),
+            dwa_p50_us: percentile(&us[0], 0.5),
+            dwa_p99_us: percentile(&us[0], 0.99),
+            teb_p50_us: percentile(&us[1], 0.5),
+            teb_p99_us: percentile(&us[1], 0.99),
+            teb_analytic_p50_us: percentile(&us[2], 0.5),
+            teb_analytic_p99_us: percentile(&us[2], 0.99),
         });
     }
     Ok(rows)
@@ -113,11 +121,18 @@ pub fn run(
 /// The rows as an aligned table.
 pub fn to_text(rows: &[PlannerRow]) -> String {
     let mut s = String::from("kinematic planners on the same inputs (circle crossing, obstacles = people)\n");
-    s.push_str("obstacles  cycles  dwa p50 [µs]  dwa p99 [µs]  teb p50 [µs]  teb p99 [µs]\n");
+    s.push_str("obstacles  cycles  dwa p50 [µs]  dwa p99 [µs]  teb p50 [µs]  teb p99 [µs]  teb analytic p50 [µs]  teb analytic p99 [µs]\n");
     for r in rows {
         s.push_str(&format!(
-            "{:>9}  {:>6}  {:>12.0}  {:>12.0}  {:>12.0}  {:>12.0}\n",
-            r.obstacles, r.ticks, r.dwa_p50_us, r.dwa_p99_us, r.teb_p50_us, r.teb_p99_us
+            "{:>9}  {:>6}  {:>12.0}  {:>12.0}  {:>12.0}  {:>12.0}  {:>21.0}  {:>21.0}\n",
+            r.obstacles,
+            r.ticks,
+            r.dwa_p50_us,
+            r.dwa_p99_us,
+            r.teb_p50_us,
+            r.teb_p99_us,
+            r.teb_analytic_p50_us,
+            r.teb_analytic_p99_us
         ));
     }
     s

@@ -87,6 +87,24 @@ impl AgentForecast {
         let b = self.points[i];
         ForecastPoint { position: a.lerp(b.position, frac), sigma_m: a_sigma + (b.sigma_m - a_sigma) * frac }
     }
+
+    /// The predicted velocity at `t_s`, m/s: the time derivative of [`at`](Self::at)'s
+    /// position — the slope of the segment `t_s` falls in, zero before the forecast starts
+    /// and after its last point (where `at` holds still). At a point itself, the slope of the
+    /// segment that starts there.
+    pub fn velocity_at(&self, t_s: f64, dt_s: f64) -> Vec2 {
+        let n = self.len();
+        if n == 0 || dt_s <= 0.0 || t_s <= 0.0 {
+            return Vec2::ZERO;
+        }
+        let k = t_s / dt_s;
+        if k >= n as f64 {
+            return Vec2::ZERO;
+        }
+        let i = k.floor() as usize;
+        let a = if i == 0 { self.start } else { self.points[i - 1].position };
+        (self.points[i].position - a) / dt_s
+    }
 }
 
 /// Forecasts for every tracked agent at `time_s`.
@@ -142,6 +160,15 @@ impl Forecast {
         match self.as_slice().get(index) {
             Some(agent) => agent.at(ahead_s + self.age_s(now_s), self.dt_s),
             None => ForecastPoint::default(),
+        }
+    }
+
+    /// The velocity of agent `index` `ahead_s` after `now_s`, read as [`at_time`](Self::at_time)
+    /// reads the position (its time derivative; zero for an index past the valid agents).
+    pub fn velocity_at_time(&self, index: usize, now_s: f64, ahead_s: f64) -> Vec2 {
+        match self.as_slice().get(index) {
+            Some(agent) => agent.velocity_at(ahead_s + self.age_s(now_s), self.dt_s),
+            None => Vec2::ZERO,
         }
     }
 
@@ -297,5 +324,36 @@ mod tests {
         assert_eq!(f.age_s(10.4), 10.4 - 10.0);
         // An index past the valid agents is no forecast, not a panic.
         assert_eq!(f.at_time(7, 10.0, 1.0).position, Vec2::ZERO);
+    }
+
+    proptest::proptest! {
+        /// The velocity is the position's time derivative: central differences of `at_time`
+        /// agree with it away from the points' times (where the slope changes), before the
+        /// start, inside the forecast and past its end, also for a forecast made earlier.
+        #[test]
+        fn the_velocity_is_the_positions_time_derivative(
+            xs in proptest::collection::vec((-5.0f64..5.0, -5.0f64..5.0), 1..12),
+            ahead in -1.0f64..8.0,
+            age in 0.0f64..0.3,
+        ) {
+            let mut f = Forecast { time_s: 3.0, dt_s: 0.4, ..Forecast::EMPTY };
+            let a = f.push_agent(1, Vec2::new(0.5, -0.5), 0.3).unwrap();
+            for &(x, y) in &xs {
+                a.push(ForecastPoint { position: Vec2::new(x, y), sigma_m: 0.1 }).unwrap();
+            }
+            let now = 3.0 + age;
+            let k = (ahead + age) / 0.4;
+            proptest::prop_assume!((k - k.round()).abs() > 1e-3);
+            let h = 1e-7;
+            let fd = (f.at_time(0, now, ahead + h).position - f.at_time(0, now, ahead - h).position) / (2.0 * h);
+            let v = f.velocity_at_time(0, now, ahead);
+            proptest::prop_assert!((v - fd).norm() < 1e-5, "{v:?} vs {fd:?}");
+        }
+    }
+
+    #[test]
+    fn an_agent_past_the_valid_ones_stands_still() {
+        let f = Forecast { dt_s: 0.4, ..Forecast::EMPTY };
+        assert_eq!(f.velocity_at_time(3, 0.0, 1.0), Vec2::ZERO);
     }
 }

@@ -13,8 +13,9 @@
 //! turn-rate limits; acceleration limits (from the robot's current velocity at the start);
 //! non-holonomic kinematics `(cos θ_k + cos θ_{k+1})·Δy − (sin θ_k + sin θ_{k+1})·Δx`; forward
 //! driving; and time optimality `ΔT_k`. The first pose (the robot) and the last (the local
-//! goal) are fixed. Derivatives are central differences of each term over the few variables
-//! it touches.
+//! goal) are fixed. Each term's derivatives are central differences over the few variables
+//! it touches (`central_differences.rs`, the default) or analytic (`jacobian.rs`, faster; the
+//! `derivatives` parameter chooses).
 
 use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
@@ -22,8 +23,11 @@ use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
 use crate::normal_solver::NormalSolver;
-use crate::params::TebParams;
+use crate::params::{Derivatives, TebParams};
 use crate::variables::{dt_var, get, pose_var, pose_vars, set};
+
+mod central_differences;
+mod jacobian;
 
 /// Everything the terms are evaluated against.
 pub struct Scene<'a> {
@@ -52,11 +56,23 @@ pub struct Scene<'a> {
 /// `q0` to `q1` over the same interval (both at constant velocity): the band is checked
 /// continuously, so a long interval cannot step over a person between two poses.
 fn closest_approach_m(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
+    closest_approach(a0, a1, q0, q1).0
+}
+
+/// [`closest_approach_m`], with the robot's offset from the person at the closest instant
+/// and that instant as a fraction `s` of the interval.
+fn closest_approach(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2, f64) {
+    let (s, apart) = closest_apart(a0, a1, q0, q1);
+    (apart.norm(), apart, s)
+}
+
+/// The closest instant's fraction `s` and the robot's offset from the person then.
+fn closest_apart(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2) {
     let r0 = a0 - q0;
     let dr = (a1 - a0) - (q1 - q0);
     let dd = dr.dot(dr);
     let s = if dd > 1e-12 { (-r0.dot(dr) / dd).clamp(0.0, 1.0) } else { 0.0 };
-    (r0 + dr * s).norm()
+    (s, r0 + dr * s)
 }
 
 fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) {
@@ -183,7 +199,18 @@ impl Scene<'_> {
                 let t0 = b.time_of(k);
                 let q0 = self.forecast.at_time(j, self.now_s, t0).position;
                 let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
-                let closest = closest_approach_m(b.poses[k].position, b.poses[k + 1].position, q0, q1);
+                let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
+                // Most people are far from most segments: compared squared (no root), a
+                // closest approach beyond the hinge's reach by more than rounding could
+                // blur gives the hinge's zero, as the full computation below would.
+                let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
+                if reach >= 0.0
+                    && closest_apart(a0, a1, q0, q1).1.norm_squared() > reach * reach * (1.0 + 1e-9)
+                {
+                    r[0] = 0.0;
+                    return 1;
+                }
+                let closest = closest_approach_m(a0, a1, q0, q1);
                 let gap = closest - self.radius_m - a.radius_m;
                 r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);
                 1
@@ -268,43 +295,18 @@ impl Scene<'_> {
             grad.clear();
             grad.resize(nv, 0.0);
             let mut r0 = [0.0; 2];
-            let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
             for (t, range) in terms {
-                let vars = &list.vars[range.clone()];
                 let m = self.eval(t, band, &mut r0);
                 // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
                 if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
                     continue;
                 }
                 jac.clear();
-                // A pedestrian term on segment k reads the intervals before k only through
-                // their sum (the segment's start time): one derivative serves them all.
-                let shared_before = match *t {
-                    Term::Pedestrian(k, _) => Some(dt_var(n, k)),
-                    _ => None,
-                };
-                let mut shared: Option<[f64; 2]> = None;
-                for &v in vars {
-                    if let (Some(end), Some(d)) = (shared_before, shared) {
-                        if v >= dt_var(n, 0) && v < end {
-                            jac.push((v, d));
-                            continue;
-                        }
+                match self.p.derivatives {
+                    Derivatives::CentralDifferences => {
+                        self.central_differences(t, &list.vars[range.clone()], band, jac)
                     }
-                    let x = get(band, v);
-                    let h = 1e-5 * x.abs().max(1.0);
-                    set(band, v, x + h);
-                    self.eval(t, band, &mut rp);
-                    set(band, v, x - h);
-                    self.eval(t, band, &mut rm);
-                    set(band, v, x);
-                    let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-                    if shared_before.is_some_and(|end| v >= dt_var(n, 0) && v < end) {
-                        shared = Some(d);
-                    }
-                    if d[0] != 0.0 || d[1] != 0.0 {
-                        jac.push((v, d));
-                    }
+                    Derivatives::Analytic => self.jacobian(t, band, jac),
                 }
                 for (a, (va, da)) in jac.iter().enumerate() {
                     for row in 0..m {
@@ -359,3 +361,6 @@ impl Scene<'_> {
         cost
     }
 }
+
+#[cfg(test)]
+mod tests;

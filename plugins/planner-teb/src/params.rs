@@ -69,6 +69,23 @@ pub struct TebParams {
     /// In that check, a person's disc grows by this many σ of their forecast (0: the mean
     /// forecast only, as teb).
     pub feasibility_check_sigma_scale: f64,
+    /// How the optimiser differentiates its terms: `"central_differences"` (the default) or
+    /// `"analytic"` (teb_local_planner's edges' Jacobians: a cycle about a quarter cheaper at
+    /// 20 people, the Francis suite level within its seed-to-seed spread; README, "Kinematic
+    /// planners").
+    pub derivatives: Derivatives,
+}
+
+/// How the TEB optimiser gets each term's derivatives.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Derivatives {
+    /// Central differences of each term over its variables (relative step 1e-5): two
+    /// evaluations per variable. Every TEB figure in the README was measured with them.
+    #[default]
+    CentralDifferences,
+    /// Each term's analytic Jacobian, checked against central differences by the tests.
+    Analytic,
 }
 
 impl Default for TebParams {
@@ -103,6 +120,7 @@ impl Default for TebParams {
             xy_goal_tolerance: 0.2,
             feasibility_check_lookahead_s: 1.5,
             feasibility_check_sigma_scale: 0.0,
+            derivatives: Derivatives::CentralDifferences,
         }
     }
 }

@@ -10,7 +10,11 @@ use socnav_core::{
 
 use crate::band::Band;
 use crate::optimizer::Scene;
+use crate::params::Derivatives;
 use crate::{TebParams, TebPlanner};
+
+/// Each way of differentiating the terms (`derivatives`), as `planner_with`'s extra line.
+const BOTH_DERIVATIVES: [&str; 2] = ["", "derivatives = \"analytic\""];
 
 fn planner() -> TebPlanner {
     planner_with("")
@@ -116,26 +120,31 @@ fn straight_line_drives_forward() {
 
 #[test]
 fn band_goes_around_a_static_obstacle() {
-    let mut t = planner();
-    let img = wall_image();
-    let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.0);
-    let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &Forecast::EMPTY, &img);
-    let band = t.band().expect("a band");
-    let mut field = DistanceField::default();
-    field.update(&img, 128);
-    let worst = band.poses.iter().map(|p| field.distance_m(p.position)).fold(f64::INFINITY, f64::min);
-    assert!(worst > 0.3, "the band passes {worst} m from the block");
+    for derivatives in BOTH_DERIVATIVES {
+        let mut t = planner_with(derivatives);
+        let img = wall_image();
+        let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.0);
+        let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &Forecast::EMPTY, &img);
+        let band = t.band().expect("a band");
+        let mut field = DistanceField::default();
+        field.update(&img, 128);
+        let worst = band.poses.iter().map(|p| field.distance_m(p.position)).fold(f64::INFINITY, f64::min);
+        assert!(worst > 0.3, "the band passes {worst} m from the block");
+    }
 }
 
 #[test]
 fn band_keeps_clear_of_a_crossing_pedestrian_at_the_bands_time() {
-    let mut t = planner();
-    // Crossing from (1.5, -2) upwards at 1 m/s: at the line y = 0 after 2 s.
-    let forecast = walker(Vec2::new(1.5, -2.0), Vec2::new(0.0, 1.0));
-    let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.8);
-    let _ = command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
-    let worst = worst_gap_m(&t, &forecast);
-    assert!(worst > 0.0, "the band meets the pedestrian: {worst}");
+    for derivatives in BOTH_DERIVATIVES {
+        let mut t = planner_with(derivatives);
+        // Crossing from (1.5, -2) upwards at 1 m/s: at the line y = 0 after 2 s.
+        let forecast = walker(Vec2::new(1.5, -2.0), Vec2::new(0.0, 1.0));
+        let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.8);
+        let _ =
+            command(&mut t, &r, &plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0)), &forecast, &OccupancyImage::EMPTY);
+        let worst = worst_gap_m(&t, &forecast);
+        assert!(worst > 0.0, "the band meets the pedestrian: {worst}");
+    }
 }
 
 /// The smallest gap between the chosen band and forecast agent 0, each at the band's time.
@@ -149,16 +158,18 @@ fn worst_gap_m(t: &TebPlanner, forecast: &Forecast) -> f64 {
 
 #[test]
 fn band_passes_an_oncoming_pedestrian_to_one_side() {
-    let mut t = planner();
-    // Walking head-on down the robot's line at 1 m/s, from 4 m ahead.
-    let forecast = walker(Vec2::new(4.0, 0.0), Vec2::new(-1.0, 0.0));
-    let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.8);
-    let plan = plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0));
-    let cmd = command(&mut t, &r, &plan, &forecast, &OccupancyImage::EMPTY);
-    assert!(worst_gap_m(&t, &forecast) > 0.0, "the band meets the pedestrian");
-    let side_m = t.band().unwrap().poses.iter().map(|p| p.position.y.abs()).fold(0.0, f64::max);
-    assert!(side_m > 0.5, "the band stays on the line: {side_m} m");
-    assert!(cmd.omega_rad_s.abs() > 0.05, "the robot does not start turning: {cmd:?}");
+    for derivatives in BOTH_DERIVATIVES {
+        let mut t = planner_with(derivatives);
+        // Walking head-on down the robot's line at 1 m/s, from 4 m ahead.
+        let forecast = walker(Vec2::new(4.0, 0.0), Vec2::new(-1.0, 0.0));
+        let r = robot(0.0, 0.0, Vec2::new(6.0, 0.0), 0.8);
+        let plan = plan_to(Vec2::ZERO, Vec2::new(3.0, 0.0));
+        let cmd = command(&mut t, &r, &plan, &forecast, &OccupancyImage::EMPTY);
+        assert!(worst_gap_m(&t, &forecast) > 0.0, "the band meets the pedestrian");
+        let side_m = t.band().unwrap().poses.iter().map(|p| p.position.y.abs()).fold(0.0, f64::max);
+        assert!(side_m > 0.5, "the band stays on the line: {side_m} m");
+        assert!(cmd.omega_rad_s.abs() > 0.05, "the robot does not start turning: {cmd:?}");
+    }
 }
 
 #[test]
@@ -315,4 +326,21 @@ fn a_band_left_to_the_base_keeps_the_bases_speed_limit() {
         .map(|k| band.poses[k].position.distance(band.poses[k + 1].position) / band.dts[k])
         .fold(0.0, f64::max);
     assert!(fastest < 0.55, "the band plans {fastest} m/s on a 0.5 m/s base");
+}
+
+#[test]
+fn the_derivatives_are_chosen_by_name_and_an_unknown_one_is_refused() {
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    let parse = |body: &str| {
+        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info.clone()).unwrap();
+        TebParams::from_config(&cfg)
+    };
+    let analytic = parse("plugin = \"teb\"\nderivatives = \"analytic\"\n").unwrap();
+    assert_eq!(analytic.derivatives, Derivatives::Analytic);
+    assert_eq!(parse("plugin = \"teb\"\n").unwrap().derivatives, Derivatives::CentralDifferences);
+    let body = "plugin = \"teb\"\nderivatives = \"symbolic\"\n";
+    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
+    let Err(err) = TebPlanner::from_config(&cfg) else { panic!("an unknown derivatives was accepted") };
+    let err = err.to_string();
+    assert!(err.contains("derivatives") && err.contains("analytic"), "{err}");
 }

@@ -1,0 +1,53 @@
+//! Each term's derivatives by central differences over the few variables it reads (the
+//! default, [`Derivatives::CentralDifferences`]): every Francis-suite figure of TEB was
+//! measured with them. The analytic Jacobian ([`super::jacobian`]) is the faster choice.
+//!
+//! [`Derivatives::CentralDifferences`]: crate::params::Derivatives::CentralDifferences
+
+use super::{Scene, Term};
+use crate::band::Band;
+use crate::variables::{dt_var, get, set};
+
+impl Scene<'_> {
+    /// Appends to `jac` term `t`'s derivatives with respect to `vars` (its variables) where
+    /// not zero, each a central difference of relative step 1e-5; `band` is restored exactly.
+    pub(super) fn central_differences(
+        &self,
+        t: &Term,
+        vars: &[usize],
+        band: &mut Band,
+        jac: &mut Vec<(usize, [f64; 2])>,
+    ) {
+        let n = band.poses.len();
+        let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
+        // A pedestrian term on segment k reads the intervals before k only through their sum
+        // (the segment's start time): one derivative serves them all.
+        let shared_before = match *t {
+            Term::Pedestrian(k, _) => Some(dt_var(n, k)),
+            _ => None,
+        };
+        let mut shared: Option<[f64; 2]> = None;
+        for &v in vars {
+            if let (Some(end), Some(d)) = (shared_before, shared) {
+                if v >= dt_var(n, 0) && v < end {
+                    jac.push((v, d));
+                    continue;
+                }
+            }
+            let x = get(band, v);
+            let h = 1e-5 * x.abs().max(1.0);
+            set(band, v, x + h);
+            self.eval(t, band, &mut rp);
+            set(band, v, x - h);
+            self.eval(t, band, &mut rm);
+            set(band, v, x);
+            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+            if shared_before.is_some_and(|end| v >= dt_var(n, 0) && v < end) {
+                shared = Some(d);
+            }
+            if d[0] != 0.0 || d[1] != 0.0 {
+                jac.push((v, d));
+            }
+        }
+    }
+}

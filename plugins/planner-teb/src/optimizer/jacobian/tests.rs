@@ -1,0 +1,149 @@
+//! Every term's analytic derivatives against central differences of the term itself, on random
+//! bands among walls and walking people, with limits low enough that every hinge is met.
+
+use proptest::prelude::*;
+use socnav_algorithms::distance_field::DistanceField;
+use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Pose2, Vec2};
+
+use super::super::{Scene, TermList};
+use crate::band::Band;
+use crate::params::TebParams;
+use crate::variables::{get, set};
+
+/// Central difference of `scene`'s term `index` with respect to `var`, step `h` (relative).
+fn difference(scene: &Scene<'_>, list: &TermList, index: usize, band: &Band, var: usize, h: f64) -> [f64; 2] {
+    let term = &list.terms[index].0;
+    let mut b = band.clone();
+    let x = get(&b, var);
+    let h = h * x.abs().max(1.0);
+    let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
+    set(&mut b, var, x + h);
+    scene.eval(term, &b, &mut rp);
+    set(&mut b, var, x - h);
+    scene.eval(term, &b, &mut rm);
+    [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)]
+}
+
+fn close(a: [f64; 2], b: [f64; 2], tolerance: f64) -> bool {
+    (0..2).all(|r| (a[r] - b[r]).abs() <= tolerance * (1.0 + b[r].abs()))
+}
+
+/// A 6 × 6 m image with `cells` occupied (0.1 m cells, origin (−1, −3)).
+fn field(cells: &[(usize, usize)]) -> DistanceField {
+    let mut img = OccupancyImage::EMPTY;
+    img.reshape(60, 60, 0.1, Vec2::new(-1.0, -3.0)).unwrap();
+    for &(x, y) in cells {
+        img.cells[y * 60 + x] = 255;
+    }
+    let mut f = DistanceField::default();
+    f.update(&img, 128);
+    f
+}
+
+/// A person's start and velocity, (x, y) each.
+type Walker = ((f64, f64), (f64, f64));
+
+fn forecast(people: &[Walker], age_s: f64) -> Forecast {
+    let mut f = Forecast { time_s: 5.0 - age_s, dt_s: 0.4, ..Forecast::EMPTY };
+    for (id, &((x, y), (vx, vy))) in people.iter().enumerate() {
+        let start = Vec2::new(x, y);
+        let a = f.push_agent(id as u32, start, 0.3).unwrap();
+        for k in 1..=6 {
+            // Bending paths: the slope changes from segment to segment.
+            let t = 0.4 * k as f64;
+            let v = Vec2::new(vx, vy).rotated(0.2 * k as f64);
+            a.push(ForecastPoint { position: start + v * t, sigma_m: 0.1 }).unwrap();
+        }
+    }
+    f
+}
+
+fn params(tight: bool) -> TebParams {
+    let mut p = TebParams::default();
+    if tight {
+        p.max_vel_x = 0.4;
+        p.max_vel_theta = 0.5;
+        p.acc_lim_x = 0.3;
+        p.acc_lim_theta = 0.5;
+        p.max_vel_x_backwards = 0.05;
+    } else {
+        p.max_vel_x = 1.0;
+        p.max_vel_theta = 2.0;
+        p.acc_lim_x = 1.5;
+        p.acc_lim_theta = 4.0;
+    }
+    p.min_obstacle_dist = 0.8;
+    p.dynamic_obstacle_dist = 1.5;
+    p
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// For every term of a random band whose residual is smooth where the band is (two step
+    /// sizes of the central difference agree: no hinge, clamp or sign flip in between), the
+    /// analytic derivatives are the differences', and they name only the term's variables.
+    #[test]
+    fn every_terms_derivatives_are_its_central_differences(
+        wobble in proptest::collection::vec((-0.3f64..0.3, -0.3f64..0.3, -1.0f64..1.0, 0.05f64..0.8), 3..12),
+        cells in proptest::collection::vec((0usize..60, 0usize..60), 0..8),
+        people in proptest::collection::vec(((-0.5f64..4.0, -2.0f64..2.0), (-1.2f64..1.2, -1.2f64..1.2)), 0..4),
+        age_s in 0.0f64..0.2,
+        start_velocity in (-0.2f64..1.0, -1.0f64..1.0),
+        holonomic in any::<bool>(),
+        tight in any::<bool>(),
+    ) {
+        let n = wobble.len();
+        let poses: Vec<Pose2> = wobble
+            .iter()
+            .enumerate()
+            .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
+            .collect();
+        let band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let p = params(tight);
+        let field = field(&cells);
+        let forecast = forecast(&people, age_s);
+        let relevant: Vec<usize> = (0..people.len()).collect();
+        let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
+        let scene = Scene {
+            p: &p,
+            field: &field,
+            forecast: &forecast,
+            now_s: 5.0,
+            relevant: &relevant,
+            radius_m: 0.3,
+            start_velocity,
+            via: &via,
+            holonomic,
+        };
+        let mut list = TermList::default();
+        scene.terms(n, &mut list);
+        let mut checked = 0;
+        for (index, (term, range)) in list.terms.iter().enumerate() {
+            let mut r = [0.0; 2];
+            let m = scene.eval(term, &band, &mut r);
+            if term.is_hinge() && r[..m].iter().all(|x| *x == 0.0) {
+                continue;
+            }
+            let vars = &list.vars[range.clone()];
+            let mut jac = Vec::new();
+            scene.jacobian(term, &band, &mut jac);
+            for (var, _) in &jac {
+                prop_assert!(vars.contains(var), "{term:?}: variable {var} is not among {vars:?}");
+            }
+            for &var in vars {
+                let coarse = difference(&scene, &list, index, &band, var, 1e-5);
+                let fine = difference(&scene, &list, index, &band, var, 1e-7);
+                if !close(coarse, fine, 1e-4) {
+                    continue; // a kink within the step: the difference is not a derivative
+                }
+                let analytic = jac.iter().find(|(v, _)| *v == var).map_or([0.0; 2], |(_, d)| *d);
+                prop_assert!(
+                    close(analytic, coarse, 2e-4),
+                    "{term:?}, variable {var}: analytic {analytic:?}, differences {coarse:?} / {fine:?}"
+                );
+                checked += 1;
+            }
+        }
+        prop_assert!(checked > 0);
+    }
+}
