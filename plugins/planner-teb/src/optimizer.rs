@@ -19,7 +19,7 @@
 
 use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
-use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
+use socnav_core::{normalize_angle, AgentForecast, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
 use crate::normal_solver::NormalSolver;
@@ -28,6 +28,36 @@ use crate::variables::{dt_var, get, pose_var, pose_vars, set};
 
 mod central_differences;
 mod jacobian;
+
+/// The box a person's forecast stays in: its start and every point (`at` interpolates between
+/// them and holds the ends). A band segment whose own box is farther from it than a pedestrian
+/// term's reach cannot come that near the person at any time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForecastBox {
+    /// The smallest x and y.
+    pub lo: Vec2,
+    /// The largest x and y.
+    pub hi: Vec2,
+}
+
+impl ForecastBox {
+    /// The box of `agent`'s forecast.
+    pub fn of(agent: &AgentForecast) -> Self {
+        let mut b = ForecastBox { lo: agent.start, hi: agent.start };
+        for q in agent.points() {
+            b.lo = Vec2::new(b.lo.x.min(q.position.x), b.lo.y.min(q.position.y));
+            b.hi = Vec2::new(b.hi.x.max(q.position.x), b.hi.y.max(q.position.y));
+        }
+        b
+    }
+
+    /// The squared distance between this box and the box of the segment `a`–`b`.
+    fn distance_sq_to_segment_box(&self, a: Vec2, b: Vec2) -> f64 {
+        let dx = (self.lo.x - a.x.max(b.x)).max(a.x.min(b.x) - self.hi.x).max(0.0);
+        let dy = (self.lo.y - a.y.max(b.y)).max(a.y.min(b.y) - self.hi.y).max(0.0);
+        dx * dx + dy * dy
+    }
+}
 
 /// Everything the terms are evaluated against.
 pub struct Scene<'a> {
@@ -41,6 +71,9 @@ pub struct Scene<'a> {
     pub now_s: f64,
     /// Indices of the pedestrians worth considering.
     pub relevant: &'a [usize],
+    /// Each pedestrian's [`ForecastBox`], by index (an index past the end: no box, so the
+    /// term is always computed).
+    pub boxes: &'a [ForecastBox],
     /// Robot radius, m.
     pub radius_m: f64,
     /// The robot's current forward speed and turn rate.
@@ -196,17 +229,21 @@ impl Scene<'_> {
             }
             Term::Pedestrian(k, j) => {
                 let a = &self.forecast.agents[j];
+                let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
+                // Most people are far from most segments: a closest approach beyond the
+                // hinge's reach by more than rounding could blur gives the hinge's zero, as the
+                // full computation below would. First the boxes (no forecast reading), then
+                // the approach compared squared (no root).
+                let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
+                let beyond = |distance_sq: f64| reach >= 0.0 && distance_sq > reach * reach * (1.0 + 1e-9);
+                if self.boxes.get(j).is_some_and(|bx| beyond(bx.distance_sq_to_segment_box(a0, a1))) {
+                    r[0] = 0.0;
+                    return 1;
+                }
                 let t0 = b.time_of(k);
                 let q0 = self.forecast.at_time(j, self.now_s, t0).position;
                 let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
-                let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
-                // Most people are far from most segments: compared squared (no root), a
-                // closest approach beyond the hinge's reach by more than rounding could
-                // blur gives the hinge's zero, as the full computation below would.
-                let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
-                if reach >= 0.0
-                    && closest_apart(a0, a1, q0, q1).1.norm_squared() > reach * reach * (1.0 + 1e-9)
-                {
+                if beyond(closest_apart(a0, a1, q0, q1).1.norm_squared()) {
                     r[0] = 0.0;
                     return 1;
                 }

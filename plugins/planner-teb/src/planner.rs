@@ -10,7 +10,7 @@ use socnav_core::{
 use crate::band::{plan_path, point_at, Band};
 use crate::candidates::{escape_bands, plan_candidates, warm_start};
 use crate::feasibility::{first_collision_s, Feasibility};
-use crate::optimizer::{Scene, Workspace};
+use crate::optimizer::{ForecastBox, Scene, Workspace};
 use crate::params::TebParams;
 
 /// No one: the forecast of a check against walls alone.
@@ -25,6 +25,8 @@ pub struct TebPlanner {
     path: Vec<Vec2>,
     via: Vec<Vec2>,
     relevant: Vec<usize>,
+    /// Every forecast person's box, by index (for the pedestrian terms' shortcut).
+    boxes: Vec<ForecastBox>,
     workspace: Workspace,
     escape_heading_rad: Option<f64>,
 }
@@ -46,6 +48,7 @@ impl TebPlanner {
             path: Vec::new(),
             via: Vec::new(),
             relevant: Vec::new(),
+            boxes: Vec::new(),
             workspace: Workspace::default(),
             escape_heading_rad: None,
         })
@@ -229,10 +232,12 @@ impl TebPlanner {
         let start = input.robot.pose.position;
         let reach_m = length_m + max_vel_x * (2.0 * duration_s + 1.0) + 1.5;
         self.relevant.clear();
+        self.boxes.clear();
         for (j, a) in input.forecast.as_slice().iter().enumerate() {
             if a.comes_within(start, reach_m) {
                 self.relevant.push(j);
             }
+            self.boxes.push(ForecastBox::of(a));
         }
     }
 
@@ -245,7 +250,7 @@ impl TebPlanner {
         via_path: &[Vec2],
         input: &KinematicInput<'_>,
     ) -> f64 {
-        let Self { field, via, relevant, workspace, .. } = self;
+        let Self { field, via, relevant, boxes, workspace, .. } = self;
         let robot = input.robot;
         let length_m = polyline_length_m(via_path);
         let mut cost = f64::INFINITY;
@@ -260,6 +265,7 @@ impl TebPlanner {
                 forecast: input.forecast,
                 now_s: robot.time_s,
                 relevant,
+                boxes,
                 radius_m: robot.radius_m,
                 start_velocity: (robot.forward_speed_mps(), robot.omega_rad_s),
                 via,

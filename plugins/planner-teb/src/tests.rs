@@ -220,6 +220,7 @@ fn optimisation_lowers_the_cost() {
         forecast: &Forecast::EMPTY,
         now_s: 0.0,
         relevant: &[],
+        boxes: &[],
         radius_m: 0.3,
         start_velocity: (0.0, 0.0),
         via: &via,

@@ -1,7 +1,8 @@
 //! Analytic derivatives of every TEB term with respect to the variables it reads, as
 //! teb_local_planner's edges have them: what the optimiser's Gauss–Newton model is built from,
-//! in place of central differences (which evaluated each term twice per variable, the band's
-//! forecasts and square roots included, and were most of a cycle's time).
+//! in place of central differences (which evaluate each term twice per variable, forecast
+//! readings and square roots included: about a fifth of a cycle at 20 people, `socnav bench
+//! --planners`).
 //!
 //! Each derivative is that of the residual as [`Scene::eval`] computes it, piece by piece:
 //! a hinge `max(0, x)` contributes `x`'s derivative where it is active (the optimiser skips

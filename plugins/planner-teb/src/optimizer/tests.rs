@@ -1,18 +1,19 @@
-//! The pedestrian term's squared-distance shortcut against the full residual, bit for bit.
+//! The pedestrian term's shortcuts (the forecast's box, the squared distance) against the full
+//! residual, bit for bit.
 
 use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, Pose2, Vec2};
 
-use super::{closest_approach_m, Scene, Term};
+use super::{closest_approach_m, ForecastBox, Scene, Term};
 use crate::band::Band;
 use crate::params::TebParams;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
     /// Far people, near ones and ones within a hair of the hinge's reach (the robot's path
-    /// drawn through points at the reach's distance): the residual is the one the closest
-    /// approach's length gives.
+    /// drawn through points at the reach's distance), with and without the forecast's box: the
+    /// residual is the one the closest approach's length gives.
     #[test]
     fn the_pedestrian_terms_shortcut_is_the_full_residual_bit_for_bit(
         a0 in (-3.0f64..3.0, -3.0f64..3.0),
@@ -24,6 +25,7 @@ proptest! {
         dist in 0.0f64..1.5,
         hair in -1e-9f64..1e-9,
         on_the_edge in any::<bool>(),
+        with_box in any::<bool>(),
     ) {
         let p = TebParams { dynamic_obstacle_dist: dist, ..TebParams::default() };
         let (radius_m, person_radius_m) = (0.3, 0.3);
@@ -45,12 +47,14 @@ proptest! {
         let end = start + Vec2::from_angle(heading) * length;
         let band = Band { poses: vec![Pose2::new(start.x, start.y, heading), Pose2::new(end.x, end.y, heading)], dts: vec![dt] };
         let field = DistanceField::default();
+        let boxes = if with_box { vec![ForecastBox::of(&forecast.agents[0])] } else { Vec::new() };
         let scene = Scene {
             p: &p,
             field: &field,
             forecast: &forecast,
             now_s: 0.0,
             relevant: &[0],
+            boxes: &boxes,
             radius_m,
             start_velocity: (0.0, 0.0),
             via: &[],

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Pose2, Vec2};
 
-use super::super::{Scene, TermList};
+use super::super::{ForecastBox, Scene, TermList};
 use crate::band::Band;
 use crate::params::TebParams;
 use crate::variables::{get, set};
@@ -103,6 +103,7 @@ proptest! {
         let field = field(&cells);
         let forecast = forecast(&people, age_s);
         let relevant: Vec<usize> = (0..people.len()).collect();
+        let boxes: Vec<ForecastBox> = forecast.as_slice().iter().map(ForecastBox::of).collect();
         let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
         let scene = Scene {
             p: &p,
@@ -110,6 +111,7 @@ proptest! {
             forecast: &forecast,
             now_s: 5.0,
             relevant: &relevant,
+            boxes: &boxes,
             radius_m: 0.3,
             start_velocity,
             via: &via,
