@@ -19,7 +19,7 @@
 
 use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
-use socnav_core::{normalize_angle, AgentForecast, Forecast, Pose2, Vec2};
+use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
 use crate::normal_solver::NormalSolver;
@@ -27,37 +27,10 @@ use crate::params::{Derivatives, TebParams};
 use crate::variables::{dt_var, get, pose_var, pose_vars, set};
 
 mod central_differences;
+mod forecast_box;
 mod jacobian;
 
-/// The box a person's forecast stays in: its start and every point (`at` interpolates between
-/// them and holds the ends). A band segment whose own box is farther from it than a pedestrian
-/// term's reach cannot come that near the person at any time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForecastBox {
-    /// The smallest x and y.
-    pub lo: Vec2,
-    /// The largest x and y.
-    pub hi: Vec2,
-}
-
-impl ForecastBox {
-    /// The box of `agent`'s forecast.
-    pub fn of(agent: &AgentForecast) -> Self {
-        let mut b = ForecastBox { lo: agent.start, hi: agent.start };
-        for q in agent.points() {
-            b.lo = Vec2::new(b.lo.x.min(q.position.x), b.lo.y.min(q.position.y));
-            b.hi = Vec2::new(b.hi.x.max(q.position.x), b.hi.y.max(q.position.y));
-        }
-        b
-    }
-
-    /// The squared distance between this box and the box of the segment `a`–`b`.
-    fn distance_sq_to_segment_box(&self, a: Vec2, b: Vec2) -> f64 {
-        let dx = (self.lo.x - a.x.max(b.x)).max(a.x.min(b.x) - self.hi.x).max(0.0);
-        let dy = (self.lo.y - a.y.max(b.y)).max(a.y.min(b.y) - self.hi.y).max(0.0);
-        dx * dx + dy * dy
-    }
-}
+pub use forecast_box::ForecastBox;
 
 /// Everything the terms are evaluated against.
 pub struct Scene<'a> {

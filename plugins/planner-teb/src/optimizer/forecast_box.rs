@@ -1,0 +1,34 @@
+//! The box a person's forecast stays in, which lets a pedestrian term far from a band segment
+//! be known to be zero without reading the forecast (`Scene::eval`'s shortcut).
+
+use socnav_core::{AgentForecast, Vec2};
+
+/// The box a person's forecast stays in: its start and every point (`at` interpolates between
+/// them and holds the ends). A band segment whose own box is farther from it than a pedestrian
+/// term's reach cannot come that near the person at any time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForecastBox {
+    /// The smallest x and y.
+    pub lo: Vec2,
+    /// The largest x and y.
+    pub hi: Vec2,
+}
+
+impl ForecastBox {
+    /// The box of `agent`'s forecast.
+    pub fn of(agent: &AgentForecast) -> Self {
+        let mut b = ForecastBox { lo: agent.start, hi: agent.start };
+        for q in agent.points() {
+            b.lo = Vec2::new(b.lo.x.min(q.position.x), b.lo.y.min(q.position.y));
+            b.hi = Vec2::new(b.hi.x.max(q.position.x), b.hi.y.max(q.position.y));
+        }
+        b
+    }
+
+    /// The squared distance between this box and the box of the segment `a`–`b`.
+    pub(super) fn distance_sq_to_segment_box(&self, a: Vec2, b: Vec2) -> f64 {
+        let dx = (self.lo.x - a.x.max(b.x)).max(a.x.min(b.x) - self.hi.x).max(0.0);
+        let dy = (self.lo.y - a.y.max(b.y)).max(a.y.min(b.y) - self.hi.y).max(0.0);
+        dx * dx + dy * dy
+    }
+}
