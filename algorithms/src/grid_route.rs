@@ -160,11 +160,15 @@ impl GridRouter {
         #[cfg(test)]
         let goal_outside = goal_outside && !self.exhaustive;
         let (cx, cy) = (gx.clamp(0, w - 1), gy.clamp(0, h - 1));
-        let nearest_possible = (-1..=1)
-            .flat_map(|dx| (-1..=1).map(move |dy| (cx + dx, cy + dy)))
-            .filter(|&(nx, ny)| goal_outside && nx >= 0 && ny >= 0 && nx < w && ny < h)
-            .map(|(nx, ny)| heuristic(nx, ny))
-            .fold(f64::INFINITY, f64::min);
+        let nearest_possible = if goal_outside {
+            (-1..=1)
+                .flat_map(|dx| (-1..=1).map(move |dy| (cx + dx, cy + dy)))
+                .filter(|&(nx, ny)| nx >= 0 && ny >= 0 && nx < w && ny < h)
+                .map(|(nx, ny)| heuristic(nx, ny))
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            f64::INFINITY
+        };
         while let Some(Open { idx, .. }) = self.heap.pop() {
             let idx = idx as usize;
             if self.closed[idx] {

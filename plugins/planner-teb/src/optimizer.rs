@@ -30,6 +30,7 @@ mod central_differences;
 mod forecast_box;
 mod jacobian;
 
+use central_differences::DIFFERENCE_STEP;
 pub use forecast_box::ForecastBox;
 
 /// Everything the terms are evaluated against.
@@ -58,21 +59,11 @@ pub struct Scene<'a> {
     pub holonomic: bool,
 }
 
-/// The smallest distance between a robot moving from `a0` to `a1` and a person moving from
-/// `q0` to `q1` over the same interval (both at constant velocity): the band is checked
-/// continuously, so a long interval cannot step over a person between two poses.
-fn closest_approach_m(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
-    closest_approach(a0, a1, q0, q1).0
-}
-
-/// [`closest_approach_m`], with the robot's offset from the person at the closest instant
-/// and that instant as a fraction `s` of the interval.
-fn closest_approach(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2, f64) {
-    let (s, apart) = closest_apart(a0, a1, q0, q1);
-    (apart.norm(), apart, s)
-}
-
-/// The closest instant's fraction `s` and the robot's offset from the person then.
+/// The closest approach between a robot moving from `a0` to `a1` and a person moving from
+/// `q0` to `q1` over the same interval (both at constant velocity): the instant, as a fraction
+/// `s` of the interval, and the robot's offset from the person then, whose length is the
+/// smallest distance. The band is checked continuously, so a long interval cannot step over a
+/// person between two poses.
 fn closest_apart(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2) {
     let r0 = a0 - q0;
     let dr = (a1 - a0) - (q1 - q0);
@@ -81,9 +72,15 @@ fn closest_apart(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2) {
     (s, r0 + dr * s)
 }
 
-fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) {
+/// A segment's displacement and its direction of travel along it (+1 forwards, −1 backwards
+/// for a base that has a heading).
+fn segment_direction(a: Pose2, b: Pose2, holonomic: bool) -> (Vec2, f64) {
     let d = b.position - a.position;
-    let dir = if holonomic || d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 };
+    (d, if holonomic || d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 })
+}
+
+fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) {
+    let (d, dir) = segment_direction(a, b, holonomic);
     (dir * d.norm() / dt.max(1e-3), normalize_angle(b.theta_rad - a.theta_rad) / dt.max(1e-3))
 }
 
@@ -216,12 +213,12 @@ impl Scene<'_> {
                 let t0 = b.time_of(k);
                 let q0 = self.forecast.at_time(j, self.now_s, t0).position;
                 let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
-                if beyond(closest_apart(a0, a1, q0, q1).1.norm_squared()) {
+                let (_, apart) = closest_apart(a0, a1, q0, q1);
+                if beyond(apart.norm_squared()) {
                     r[0] = 0.0;
                     return 1;
                 }
-                let closest = closest_approach_m(a0, a1, q0, q1);
-                let gap = closest - self.radius_m - a.radius_m;
+                let gap = apart.norm() - self.radius_m - a.radius_m;
                 r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);
                 1
             }
@@ -314,7 +311,7 @@ impl Scene<'_> {
                 jac.clear();
                 match self.p.derivatives {
                     Derivatives::CentralDifferences => {
-                        self.central_differences(t, &list.vars[range.clone()], band, jac)
+                        self.central_differences(t, &list.vars[range.clone()], band, DIFFERENCE_STEP, jac)
                     }
                     Derivatives::Analytic => self.jacobian(t, band, jac),
                 }

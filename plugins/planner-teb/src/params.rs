@@ -71,8 +71,7 @@ pub struct TebParams {
     pub feasibility_check_sigma_scale: f64,
     /// How the optimiser differentiates its terms: `"central_differences"` (the default) or
     /// `"analytic"` (teb_local_planner's edges' Jacobians: a cycle about a quarter cheaper at
-    /// 20 people, the Francis suite level within its seed-to-seed spread; README, "Kinematic
-    /// planners").
+    /// 20 people, and on the tuning seeds no better on the Francis suite; README, "Measured").
     pub derivatives: Derivatives,
 }
 

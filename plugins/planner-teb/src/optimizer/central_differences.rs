@@ -1,6 +1,7 @@
 //! Each term's derivatives by central differences over the few variables it reads (the
 //! default, [`Derivatives::CentralDifferences`]): every Francis-suite figure of TEB was
-//! measured with them. The analytic Jacobian ([`super::jacobian`]) is the faster choice.
+//! measured with them. The analytic Jacobian ([`super::jacobian`]) is the faster choice, and
+//! its tests use these as the reference.
 //!
 //! [`Derivatives::CentralDifferences`]: crate::params::Derivatives::CentralDifferences
 
@@ -8,14 +9,18 @@ use super::{Scene, Term};
 use crate::band::Band;
 use crate::variables::{dt_var, get, set};
 
+/// The relative step the optimiser differences with (`step · max(|x|, 1)`).
+pub(super) const DIFFERENCE_STEP: f64 = 1e-5;
+
 impl Scene<'_> {
     /// Appends to `jac` term `t`'s derivatives with respect to `vars` (its variables) where
-    /// not zero, each a central difference of relative step 1e-5; `band` is restored exactly.
+    /// not zero, each a central difference of relative step `step`; `band` is restored exactly.
     pub(super) fn central_differences(
         &self,
         t: &Term,
         vars: &[usize],
         band: &mut Band,
+        step: f64,
         jac: &mut Vec<(usize, [f64; 2])>,
     ) {
         let n = band.poses.len();
@@ -35,7 +40,7 @@ impl Scene<'_> {
                 }
             }
             let x = get(band, v);
-            let h = 1e-5 * x.abs().max(1.0);
+            let h = step * x.abs().max(1.0);
             set(band, v, x + h);
             self.eval(t, band, &mut rp);
             set(band, v, x - h);

@@ -18,7 +18,7 @@
 
 use socnav_core::{Pose2, Vec2};
 
-use super::{closest_approach, segment_velocity, Scene, Term};
+use super::{closest_apart, segment_direction, segment_velocity, Scene, Term};
 use crate::band::Band;
 use crate::variables::{dt_var, pose_var};
 
@@ -76,9 +76,8 @@ fn segment_velocity_derivatives(
     holonomic: bool,
 ) -> (f64, f64, SegmentDerivatives) {
     let (v, w) = segment_velocity(a, b, dt, holonomic);
-    let d = b.position - a.position;
+    let (d, dir) = segment_direction(a, b, holonomic);
     let len = d.norm();
-    let dir = if holonomic || d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 };
     let t = dt.max(1e-3);
     let floor_holds = dt > 1e-3;
     let u = if len > 0.0 { d / len } else { Vec2::ZERO };
@@ -223,7 +222,8 @@ impl Scene<'_> {
         let t1 = t0 + b.dts[k];
         let q0 = self.forecast.at_time(j, self.now_s, t0).position;
         let q1 = self.forecast.at_time(j, self.now_s, t1).position;
-        let (closest, apart, s) = closest_approach(b.poses[k].position, b.poses[k + 1].position, q0, q1);
+        let (s, apart) = closest_apart(b.poses[k].position, b.poses[k + 1].position, q0, q1);
+        let closest = apart.norm();
         let gap = closest - self.radius_m - a.radius_m;
         if p.dynamic_obstacle_dist - gap <= 0.0 || closest <= 0.0 {
             return;

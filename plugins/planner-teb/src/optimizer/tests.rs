@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, Pose2, Vec2};
 
-use super::{closest_approach_m, ForecastBox, Scene, Term};
+use super::{closest_apart, ForecastBox, Scene, Term};
 use crate::band::Band;
 use crate::params::TebParams;
 
@@ -64,7 +64,7 @@ proptest! {
         scene.eval(&Term::Pedestrian(0, 0), &band, &mut r);
         let q0 = forecast.at_time(0, 0.0, 0.0).position;
         let q1 = forecast.at_time(0, 0.0, dt).position;
-        let gap = closest_approach_m(start, end, q0, q1) - radius_m - person_radius_m;
+        let gap = closest_apart(start, end, q0, q1).1.norm() - radius_m - person_radius_m;
         let full = p.weight_dynamic_obstacle.sqrt() * (dist - gap).max(0.0);
         prop_assert_eq!(r[0].to_bits(), full.to_bits(), "{} against {}", r[0], full);
     }

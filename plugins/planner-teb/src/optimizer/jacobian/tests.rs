@@ -5,23 +5,13 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Pose2, Vec2};
 
-use super::super::{ForecastBox, Scene, TermList};
+use super::super::{ForecastBox, Scene, TermList, DIFFERENCE_STEP};
 use crate::band::Band;
 use crate::params::TebParams;
-use crate::variables::{get, set};
 
-/// Central difference of `scene`'s term `index` with respect to `var`, step `h` (relative).
-fn difference(scene: &Scene<'_>, list: &TermList, index: usize, band: &Band, var: usize, h: f64) -> [f64; 2] {
-    let term = &list.terms[index].0;
-    let mut b = band.clone();
-    let x = get(&b, var);
-    let h = h * x.abs().max(1.0);
-    let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
-    set(&mut b, var, x + h);
-    scene.eval(term, &b, &mut rp);
-    set(&mut b, var, x - h);
-    scene.eval(term, &b, &mut rm);
-    [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)]
+/// The derivative `jac` holds for `var` (none: zero).
+fn entry(jac: &[(usize, [f64; 2])], var: usize) -> [f64; 2] {
+    jac.iter().find(|(v, _)| *v == var).map_or([0.0; 2], |(_, d)| *d)
 }
 
 fn close(a: [f64; 2], b: [f64; 2], tolerance: f64) -> bool {
@@ -98,7 +88,7 @@ proptest! {
             .enumerate()
             .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
             .collect();
-        let band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let mut band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
         let p = params(tight);
         let field = field(&cells);
         let forecast = forecast(&people, age_s);
@@ -120,7 +110,7 @@ proptest! {
         let mut list = TermList::default();
         scene.terms(n, &mut list);
         let mut checked = 0;
-        for (index, (term, range)) in list.terms.iter().enumerate() {
+        for (term, range) in &list.terms {
             let mut r = [0.0; 2];
             let m = scene.eval(term, &band, &mut r);
             if term.is_hinge() && r[..m].iter().all(|x| *x == 0.0) {
@@ -132,13 +122,16 @@ proptest! {
             for (var, _) in &jac {
                 prop_assert!(vars.contains(var), "{term:?}: variable {var} is not among {vars:?}");
             }
+            // The optimiser's central differences at its step and at a finer one.
+            let (mut coarse_jac, mut fine_jac) = (Vec::new(), Vec::new());
+            scene.central_differences(term, vars, &mut band, DIFFERENCE_STEP, &mut coarse_jac);
+            scene.central_differences(term, vars, &mut band, 1e-7, &mut fine_jac);
             for &var in vars {
-                let coarse = difference(&scene, &list, index, &band, var, 1e-5);
-                let fine = difference(&scene, &list, index, &band, var, 1e-7);
+                let (coarse, fine) = (entry(&coarse_jac, var), entry(&fine_jac, var));
                 if !close(coarse, fine, 1e-4) {
                     continue; // a kink within the step: the difference is not a derivative
                 }
-                let analytic = jac.iter().find(|(v, _)| *v == var).map_or([0.0; 2], |(_, d)| *d);
+                let analytic = entry(&jac, var);
                 prop_assert!(
                     close(analytic, coarse, 2e-4),
                     "{term:?}, variable {var}: analytic {analytic:?}, differences {coarse:?} / {fine:?}"
