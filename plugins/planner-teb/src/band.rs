@@ -5,12 +5,25 @@ use socnav_core::{normalize_angle, LocalPlan, Pose2, Vec2};
 
 /// Poses `poses[0..n]` (the first is the robot, the last the local goal) and the time
 /// `dts[k]` between poses `k` and `k + 1`.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct Band {
     /// The poses.
     pub poses: Vec<Pose2>,
     /// Time intervals, s (`poses.len() − 1` of them).
     pub dts: Vec<f64>,
+}
+
+impl Clone for Band {
+    fn clone(&self) -> Self {
+        Self { poses: self.poses.clone(), dts: self.dts.clone() }
+    }
+
+    /// Into this band's memory (the derived `clone_from` would allocate a whole new band: the
+    /// optimiser copies its trial band every step).
+    fn clone_from(&mut self, source: &Self) {
+        self.poses.clone_from(&source.poses);
+        self.dts.clone_from(&source.dts);
+    }
 }
 
 impl Band {
@@ -34,9 +47,27 @@ impl Band {
         min: usize,
         max: usize,
     ) -> Band {
+        let mut band = Band::default();
+        band.set_along(path, start_heading, goal_heading, ds, speed, min, max);
+        band
+    }
+
+    /// [`Band::along`] into this band's memory.
+    #[allow(clippy::too_many_arguments)]
+    pub fn set_along(
+        &mut self,
+        path: &[Vec2],
+        start_heading: f64,
+        goal_heading: f64,
+        ds: f64,
+        speed: f64,
+        min: usize,
+        max: usize,
+    ) {
         let length: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
         let n = ((length / ds).ceil() as usize + 1).clamp(min, max);
-        let mut poses = Vec::with_capacity(n);
+        let poses = &mut self.poses;
+        poses.clear();
         for k in 0..n {
             let s = length * k as f64 / (n - 1) as f64;
             poses.push(Pose2 { position: point_at(path, s), theta_rad: 0.0 });
@@ -52,13 +83,21 @@ impl Band {
             poses[k].theta_rad = normalize_angle(heading);
         }
         let seg = (length / (n - 1) as f64).max(1e-3);
-        Band { dts: vec![(seg / speed).max(0.05); n - 1], poses }
+        self.dts.clear();
+        self.dts.resize(n - 1, (seg / speed).max(0.05));
     }
 
     /// Moves the poses after the first sideways by up to `offset` (a bump centred at `at`, m along
     /// the band), for a band passing on the other side of something.
     pub fn bent(&self, at: f64, offset: f64, width: f64) -> Band {
-        let mut b = self.clone();
+        let mut b = Band::default();
+        self.bent_into(at, offset, width, &mut b);
+        b
+    }
+
+    /// [`Band::bent`] into `b`'s memory.
+    pub fn bent_into(&self, at: f64, offset: f64, width: f64, b: &mut Band) {
+        b.clone_from(self);
         let n = b.poses.len();
         let mut s = 0.0;
         for k in 1..n {
@@ -70,7 +109,6 @@ impl Band {
         for k in 1..n - 1 {
             b.poses[k].theta_rad = (b.poses[k + 1].position - b.poses[k - 1].position).angle();
         }
-        b
     }
 
     /// TEB's `autoResize`: splits intervals longer than `dt_ref + hysteresis`, merges those
@@ -122,9 +160,9 @@ pub fn plan_path(start: Vec2, plan: &LocalPlan, goal: Vec2, lookahead: f64, out:
     out.clear();
     out.push(start);
     let mut length = 0.0;
-    let points: Vec<Vec2> =
-        if plan.count == 0 { vec![goal] } else { plan.as_slice().iter().map(|p| p.position).collect() };
-    for p in points {
+    // The plan's points, or the goal alone when there is no plan (no list built for either).
+    let goal_alone = (plan.count == 0).then_some(goal);
+    for p in goal_alone.into_iter().chain(plan.as_slice().iter().map(|p| p.position)) {
         let last = *out.last().expect("has the start");
         let d = last.distance(p);
         if d < 1e-6 {

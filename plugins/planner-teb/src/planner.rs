@@ -8,7 +8,7 @@ use socnav_core::{
 };
 
 use crate::band::{plan_path, point_at, Band};
-use crate::candidates::{escape_bands, plan_candidates, warm_start};
+use crate::candidates::{escape_bands, plan_candidates, warm_start, warm_starts, BandPool};
 use crate::feasibility::{first_collision_s, Feasibility};
 use crate::optimizer::{ForecastBox, Scene, Workspace};
 use crate::params::TebParams;
@@ -21,7 +21,17 @@ pub struct TebPlanner {
     params: TebParams,
     period_s: f64,
     field: Box<DistanceField>,
-    previous: Option<Band>,
+    /// The band chosen last cycle, if it is to warm-start this one (its memory kept either way).
+    previous: Band,
+    has_previous: bool,
+    /// This cycle's candidate bands, in last cycle's memory.
+    pool: BandPool,
+    /// Each candidate's cost, and its index in `pool`, cheapest first.
+    ranked: Vec<(f64, usize)>,
+    /// When each ranked band first meets someone (escaping).
+    first_contact_s: Vec<f64>,
+    /// The robot standing where it is (escaping), kept for its memory.
+    standing: Band,
     path: Vec<Vec2>,
     via: Vec<Vec2>,
     relevant: Vec<usize>,
@@ -44,7 +54,12 @@ impl TebPlanner {
             params: TebParams::from_config(cfg)?,
             period_s: cfg.pipeline().period_s(),
             field: Box::default(),
-            previous: None,
+            previous: Band::default(),
+            has_previous: false,
+            pool: BandPool::default(),
+            ranked: Vec::new(),
+            first_contact_s: Vec::new(),
+            standing: Band::default(),
             path: Vec::new(),
             via: Vec::new(),
             relevant: Vec::new(),
@@ -56,13 +71,13 @@ impl TebPlanner {
 
     /// The band chosen last tick.
     pub fn band(&self) -> Option<&Band> {
-        self.previous.as_ref()
+        self.has_previous.then_some(&self.previous)
     }
 }
 
 impl KinematicPlanner for TebPlanner {
     fn reset(&mut self) {
-        self.previous = None;
+        self.has_previous = false;
         self.escape_heading_rad = None;
     }
 
@@ -72,7 +87,7 @@ impl KinematicPlanner for TebPlanner {
         let start = robot.pose.position;
         *out = VelocityCmd::ZERO;
         if robot.distance_to_goal_m() <= p.xy_goal_tolerance || !robot.pose.is_finite() {
-            self.previous = None;
+            self.has_previous = false;
             return Ok(());
         }
         self.field.update(input.image, 128);
@@ -86,46 +101,47 @@ impl KinematicPlanner for TebPlanner {
             (self.path[n - 1] - self.path[n - 2]).angle()
         };
         let speed = p.max_vel_x * 0.8;
-        let fresh = Band::along(
-            &self.path,
-            robot.pose.theta_rad,
-            goal_heading,
-            speed * p.dt_ref,
-            speed,
-            p.min_samples,
-            p.max_samples,
-        );
-        self.find_relevant_people(input, length_m, fresh.duration(), p.max_vel_x);
-
-        let mut candidates = plan_candidates(
-            &fresh,
-            &p,
-            input.forecast,
-            robot.time_s,
-            &self.field,
-            robot.radius_m,
-            !self.relevant.is_empty(),
-        );
-        let local_goal = *fresh.poses.last().expect("a band has a goal");
-        let warm = self.previous.take().and_then(|b| warm_start(b, robot.pose, local_goal));
-        let warm_index = warm.as_ref().map(|_| candidates.len());
-        candidates.extend(warm);
+        let mut pool = std::mem::take(&mut self.pool);
+        pool.clear();
+        pool.push(|fresh| {
+            let ds = speed * p.dt_ref;
+            fresh.set_along(
+                &self.path,
+                robot.pose.theta_rad,
+                goal_heading,
+                ds,
+                speed,
+                p.min_samples,
+                p.max_samples,
+            )
+        });
+        self.find_relevant_people(input, length_m, pool.as_slice()[0].duration(), p.max_vel_x);
+        let anyone = !self.relevant.is_empty();
+        plan_candidates(&mut pool, &p, input.forecast, robot.time_s, &self.field, robot.radius_m, anyone);
+        let local_goal = *pool.as_slice()[0].poses.last().expect("a band has a goal");
+        let mut warm_index = None;
+        if std::mem::take(&mut self.has_previous) && warm_starts(&self.previous, robot.pose) {
+            pool.push(|band| warm_start(&self.previous, robot.pose, local_goal, band));
+            warm_index = Some(pool.as_slice().len() - 1);
+        }
 
         let path = std::mem::take(&mut self.path);
-        let mut optimised: Vec<(f64, Band)> = Vec::with_capacity(candidates.len());
-        for (i, mut band) in candidates.into_iter().enumerate() {
-            let mut cost = self.optimise(&p, &mut band, &path, input);
+        let mut ranked = std::mem::take(&mut self.ranked);
+        ranked.clear();
+        for (i, band) in pool.as_mut_slice().iter_mut().enumerate() {
+            let mut cost = self.optimise(&p, band, &path, input);
             // Staying in last cycle's class wins unless another is clearly cheaper (teb's
             // selection_cost_hysteresis): switching sides every cycle is worse than either side.
             if Some(i) == warm_index {
                 cost *= p.selection_cost_hysteresis;
             }
             if cost.is_finite() {
-                optimised.push((cost, band));
+                ranked.push((cost, i));
             }
         }
         self.path = path;
-        optimised.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Cheapest first; of equal costs, the earlier candidate.
+        ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
 
         // The cheapest band whose beginning is free of collisions (teb's feasibility check): a
         // soft-constraint optimum may still cut through a wall or a person.
@@ -142,21 +158,25 @@ impl KinematicPlanner for TebPlanner {
             first_collision_s(band, &check)
         };
         let mut escaping = false;
-        let mut chosen = optimised.iter().position(|(_, b)| collides(b, &self.field).is_none());
+        let bands = pool.as_slice();
+        let mut chosen = ranked.iter().position(|&(_, i)| collides(&bands[i], &self.field).is_none());
         if chosen.is_none() {
             // Nothing along the plan is free: get out of the way. An escape band that stays
             // free if one does; else whichever band meets someone latest, unless standing
             // still meets them later still.
             escaping = true;
-            let first_escape = optimised.len();
+            let first_escape = ranked.len();
+            let first_escape_band = pool.as_slice().len();
             let previous_escape = self.escape_heading_rad;
-            for mut band in escape_bands(robot.pose, previous_escape, &p) {
+            escape_bands(robot.pose, previous_escape, &p, &mut pool);
+            for (i, band) in pool.as_mut_slice().iter_mut().enumerate().skip(first_escape_band) {
                 let own_line = [band.poses[0].position, band.poses[band.poses.len() - 1].position];
-                let cost = self.optimise(&p, &mut band, &own_line, input);
+                let cost = self.optimise(&p, band, &own_line, input);
                 if cost.is_finite() {
-                    optimised.push((cost, band));
+                    ranked.push((cost, i));
                 }
             }
+            let bands = pool.as_slice();
             // A wall is where it is; a forecast person may not be. So a band that touches a
             // wall before the robot could still brake to a stop (and replan) is never taken,
             // however late it meets someone — standing still never touches one. A contact
@@ -173,41 +193,47 @@ impl KinematicPlanner for TebPlanner {
                 };
                 first_collision_s(band, &walls).is_some()
             };
-            let times: Vec<f64> = optimised
-                .iter()
-                .map(|(_, b)| {
-                    if hits_wall(b) {
-                        f64::NEG_INFINITY
-                    } else {
-                        collides(b, &self.field).unwrap_or(f64::INFINITY)
-                    }
-                })
-                .collect();
+            let mut times = std::mem::take(&mut self.first_contact_s);
+            times.clear();
+            times.extend(ranked.iter().map(|&(_, i)| {
+                if hits_wall(&bands[i]) {
+                    f64::NEG_INFINITY
+                } else {
+                    collides(&bands[i], &self.field).unwrap_or(f64::INFINITY)
+                }
+            }));
             // Keep escaping the same way while that stays free: turning back and forth between
             // two ways out is slower than either.
-            let free = (first_escape..optimised.len()).filter(|&i| times[i] == f64::INFINITY);
+            let free = (first_escape..ranked.len()).filter(|&i| times[i] == f64::INFINITY);
             let free_escape = match free.clone().next() {
                 Some(i) if previous_escape.is_some() && i == first_escape => Some(i),
-                _ => free.min_by(|&a, &b| optimised[a].0.total_cmp(&optimised[b].0)),
+                _ => free.min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0)),
             };
-            let standing = Band { poses: vec![robot.pose; 2], dts: vec![check_s] };
-            let standing_s = collides(&standing, &self.field).unwrap_or(f64::INFINITY);
-            let latest = (0..optimised.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
+            self.standing.poses.clear();
+            self.standing.poses.extend([robot.pose; 2]);
+            self.standing.dts.clear();
+            self.standing.dts.push(check_s);
+            let standing_s = collides(&self.standing, &self.field).unwrap_or(f64::INFINITY);
+            let latest = (0..ranked.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
             chosen = free_escape.or(latest.filter(|&i| times[i] > standing_s));
+            self.first_contact_s = times;
         }
-        let Some((_, band)) = chosen.map(|i| optimised.swap_remove(i)) else {
+        let chosen_band = chosen.map(|k| ranked[k].1);
+        self.ranked = ranked;
+        self.pool = pool;
+        let Some(index) = chosen_band else {
             // Standing still is the least bad: brake as hard as allowed, plan afresh next cycle.
             let v0 = robot.forward_speed_mps();
             let dv = p.acc_lim_x * self.period_s.max(0.05);
             *out = VelocityCmd::unicycle(v0.signum() * (v0.abs() - dv).max(0.0), 0.0);
-            self.previous = None;
             return Ok(());
         };
+        let band = &self.pool.as_slice()[index];
         self.escape_heading_rad = escaping.then(|| {
             let n = band.poses.len();
             (band.poses[n - 1].position - band.poses[0].position).angle()
         });
-        self.command_from_first_segment(&p, &band, robot, out)?;
+        self.command_from_first_segment(&p, band, robot, out)?;
 
         // An escape band is not a plan to the goal, and a band that leaves a robot at rest
         // standing (its first segment collapsed onto the robot, or pointing backwards where
@@ -215,7 +241,10 @@ impl KinematicPlanner for TebPlanner {
         let stuck = robot.forward_speed_mps().abs() < 0.05
             && Vec2::new(out.vx_mps, out.vy_mps).norm() < 0.01
             && length_m > 0.5;
-        self.previous = (!escaping && !stuck).then_some(band);
+        if !escaping && !stuck {
+            self.previous.clone_from(band);
+            self.has_previous = true;
+        }
         Ok(())
     }
 }
