@@ -23,10 +23,8 @@ use socnav_core::{
 static GLOBAL: socnav_alloc_count::Counting = socnav_alloc_count::Counting;
 
 /// Built-in stages that still allocate per tick, and why (the tick-budget issue's work).
-const KNOWN_TO_ALLOCATE: [(&str, &str); 2] = [
-    ("teb", "candidate bands are built anew each cycle, and a sparsity pattern not among the 16 kept gets a new symbolic factorisation"),
-    ("expert", "the privileged expert forks the world to roll its candidates forward"),
-];
+const KNOWN_TO_ALLOCATE: [(&str, &str); 1] =
+    [("expert", "the privileged expert forks the world to roll its candidates forward")];
 
 const TICKS: usize = 60;
 

@@ -1,8 +1,8 @@
 //! The TEB optimisation: weighted least-squares soft constraints over the band, solved by
-//! Levenberg–Marquardt on the normal equations with faer's sparse Cholesky
-//! (`normal_solver.rs`: each sparsity pattern's symbolic factorisation kept; the Jacobian is
-//! banded: every term touches at most three consecutive poses and their intervals, except
-//! the time of a segment, which the pedestrian terms read).
+//! Levenberg–Marquardt on the normal equations with faer's Cholesky (`normal_solver.rs`:
+//! dense for the usual band; every term touches at most three consecutive poses and their
+//! intervals, except the time of a segment, which the pedestrian terms read, so the matrix is
+//! far from banded).
 //!
 //! Terms (residuals, each multiplied by √weight): via-points of the local plan; static
 //! clearance `max(0, min_obstacle_dist − (d − r))` at each pose and each segment's midpoint,
@@ -295,8 +295,8 @@ impl Scene<'_> {
         let mut lambda = 1e-2;
         let mut cost = self.cost_of(terms, band);
         for _ in 0..iterations {
-            // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (at most
-            // 160 × 160), handed to the sparse Cholesky as its non-zeros.
+            // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (153 × 153
+            // at the default 40 poses) and handed to `NormalSolver`.
             hess.clear();
             hess.resize(nv * nv, 0.0);
             grad.clear();

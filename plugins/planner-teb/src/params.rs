@@ -194,5 +194,5 @@ impl TebParams {
 }
 
 /// Most inner (Gauss-Newton) or outer (band resizing) iterations per cycle: each costs a
-/// sparse factorisation, and teb_local_planner's defaults are 5 and 4.
+/// factorisation, and teb_local_planner's defaults are 5 and 4.
 pub const MAX_ITERATIONS: usize = 100;
