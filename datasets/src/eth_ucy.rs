@@ -25,12 +25,12 @@ pub const SCENES: [&str; 5] = ["eth", "hotel", "univ", "zara1", "zara2"];
 #[non_exhaustive]
 pub enum EthUcyError {
     /// A file or folder could not be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The path.
         path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not also a `source`, which `{:#}` would print again).
+        error: std::io::Error,
     },
     /// A row is not four numbers.
     #[error("{path}:{line}: {message}")]
@@ -99,7 +99,7 @@ impl Recording {
     /// Reads one file.
     pub fn read(path: &Path) -> Result<Self, EthUcyError> {
         let text = std::fs::read_to_string(path)
-            .map_err(|source| EthUcyError::Io { path: path.to_owned(), source })?;
+            .map_err(|source| EthUcyError::Io { path: path.to_owned(), error: source })?;
         Self::parse(&text, path)
     }
 
@@ -188,7 +188,7 @@ impl WindowSet {
 
 /// The `*.txt` files of `dir`, sorted; an error when there is none.
 fn txt_files(dir: &Path) -> Result<Vec<PathBuf>, EthUcyError> {
-    let io = |source| EthUcyError::Io { path: dir.to_owned(), source };
+    let io = |source| EthUcyError::Io { path: dir.to_owned(), error: source };
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io)?
         .map(|e| e.map(|e| e.path()))

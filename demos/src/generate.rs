@@ -20,12 +20,12 @@ use crate::{social, synthetic};
 #[non_exhaustive]
 pub enum DemoError {
     /// Writing failed.
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}: {error}")]
     Io {
         /// Where.
         path: String,
-        /// Why.
-        source: std::io::Error,
+        /// Why (in the message, not also a `source`, which `{:#}` would print again).
+        error: std::io::Error,
     },
     /// The dataset could not be read.
     #[error(transparent)]
@@ -56,7 +56,7 @@ pub fn generate(
 ) -> Result<Counts, DemoError> {
     let io = |path: &Path| {
         let path = path.display().to_string();
-        move |source| DemoError::Io { path: path.clone(), source }
+        move |source| DemoError::Io { path: path.clone(), error: source }
     };
     std::fs::create_dir_all(out).map_err(io(out))?;
     match spec {
@@ -67,7 +67,7 @@ pub fn generate(
 }
 
 fn bars(spec: &BarsSpec, out: &Path) -> Result<Counts, DemoError> {
-    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let io = |source| DemoError::Io { path: out.display().to_string(), error: source };
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let side = synthetic::GRID;
     let mut image = vec![0.0; side * side];
@@ -116,7 +116,7 @@ fn bars(spec: &BarsSpec, out: &Path) -> Result<Counts, DemoError> {
 }
 
 fn eth_ucy(spec: &EthUcySpec, out: &Path) -> Result<Counts, DemoError> {
-    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let io = |source| DemoError::Io { path: out.display().to_string(), error: source };
     let geometry = ImageGeometry::default();
     let image_len = CHANNELS * geometry.side * geometry.side;
     let mut counts = Vec::new();
@@ -153,7 +153,7 @@ fn expert_demos(
     registry: &Registry,
     progress: bool,
 ) -> Result<Counts, DemoError> {
-    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let io = |source| DemoError::Io { path: out.display().to_string(), error: source };
     let failed = |e: &dyn std::fmt::Display| DemoError::Expert(e.to_string());
     let pipeline = PipelineConfig::load(&spec.pipeline_file).map_err(|e| failed(&e))?;
     let learner = match &spec.learner_file {
@@ -272,7 +272,7 @@ fn write_social_folder(
     shown: &[social::SocialDemo],
     title: &str,
 ) -> Result<(), DemoError> {
-    let io = |source| DemoError::Io { path: out.display().to_string(), source };
+    let io = |source| DemoError::Io { path: out.display().to_string(), error: source };
     let geometry = ImageGeometry::default();
     let half = 0.5 * geometry.side as f64 * geometry.resolution_m;
     let extent = (-geometry.behind_m, 2.0 * half - geometry.behind_m, -half, half);

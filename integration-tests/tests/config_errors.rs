@@ -73,6 +73,15 @@ fn missing_files_are_named() {
     let err = PipelineConfig::load(missing).unwrap_err();
     assert!(matches!(err, ConfigError::Io { .. }));
     assert!(err.to_string().contains("does-not-exist.toml"), "{err}");
+    // What the command line prints (anyhow's `{:#}`: the message, then each source) says why
+    // once.
+    let mut printed = err.to_string();
+    let mut source = std::error::Error::source(&err);
+    while let Some(s) = source {
+        printed.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    assert_eq!(printed.matches("No such file or directory").count(), 1, "{printed}");
     let err = socnav_cli::run_files(&config("pipelines/default.toml"), Path::new("nope/scenario.toml"), 1)
         .unwrap_err();
     assert!(err.to_string().contains("nope/scenario.toml"), "{err}");

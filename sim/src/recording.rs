@@ -57,12 +57,12 @@ pub struct Recording {
 #[non_exhaustive]
 pub enum RecordingError {
     /// File I/O.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file.
         path: String,
-        /// The error.
-        source: std::io::Error,
+        /// The error (in the message, not also a `source`, which `{:#}` would print again).
+        error: std::io::Error,
     },
     /// Malformed content.
     #[error("{path}:{line}: {message}")]
@@ -79,7 +79,7 @@ pub enum RecordingError {
 impl Recording {
     /// Writes JSON Lines: the header, then one frame per line.
     pub fn write_jsonl(&self, path: &Path) -> Result<(), RecordingError> {
-        let io = |source| RecordingError::Io { path: path.display().to_string(), source };
+        let io = |source| RecordingError::Io { path: path.display().to_string(), error: source };
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(io)?;
         }
@@ -102,14 +102,14 @@ impl Recording {
     /// Reads a file written by [`write_jsonl`](Self::write_jsonl).
     pub fn read_jsonl(path: &Path) -> Result<Self, RecordingError> {
         let name = path.display().to_string();
-        let file =
-            std::fs::File::open(path).map_err(|source| RecordingError::Io { path: name.clone(), source })?;
+        let file = std::fs::File::open(path)
+            .map_err(|source| RecordingError::Io { path: name.clone(), error: source })?;
         let mut lines = std::io::BufReader::new(file).lines();
         let err = |line, message: String| RecordingError::Format { path: name.clone(), line, message };
         let first = lines
             .next()
             .ok_or_else(|| err(1, "empty file".into()))?
-            .map_err(|source| RecordingError::Io { path: name.clone(), source })?;
+            .map_err(|source| RecordingError::Io { path: name.clone(), error: source })?;
         let header: RecordingHeader =
             serde_json::from_str(&first).map_err(|e| err(1, format!("bad header: {e}")))?;
         if header.format != FORMAT {
@@ -124,7 +124,7 @@ impl Recording {
         let mut frames: Vec<Frame> = Vec::new();
         let mut last_line = 1;
         for (i, line) in lines.enumerate() {
-            let line = line.map_err(|source| RecordingError::Io { path: name.clone(), source })?;
+            let line = line.map_err(|source| RecordingError::Io { path: name.clone(), error: source })?;
             if line.trim().is_empty() {
                 continue;
             }

@@ -34,7 +34,7 @@ impl Document {
     /// Reads and parses a file.
     pub fn load(path: &Path) -> Result<Arc<Document>, ConfigError> {
         let source = std::fs::read_to_string(path)
-            .map_err(|source| ConfigError::Io { path: path.to_owned(), source })?;
+            .map_err(|error| ConfigError::Io { path: path.to_owned(), error })?;
         Self::parse(path, source)
     }
 

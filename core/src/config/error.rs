@@ -24,12 +24,12 @@ impl std::fmt::Display for Location {
 #[non_exhaustive]
 pub enum ConfigError {
     /// The file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
+    #[error("cannot read {}: {error}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error, in the message (not also a `source`, which `{:#}` would print again).
+        error: std::io::Error,
     },
     /// The text is not valid TOML.
     #[error("{location}: TOML syntax error: {message}")]
