@@ -37,22 +37,8 @@ impl Band {
         self.dts.iter().sum()
     }
 
-    /// A band through `path` (robot first), one pose every `ds` metres, timed at `speed`.
-    pub fn along(
-        path: &[Vec2],
-        start_heading: f64,
-        goal_heading: f64,
-        ds: f64,
-        speed: f64,
-        min: usize,
-        max: usize,
-    ) -> Band {
-        let mut band = Band::default();
-        band.set_along(path, start_heading, goal_heading, ds, speed, min, max);
-        band
-    }
-
-    /// [`Band::along`] into this band's memory.
+    /// Makes this band (in its own memory) one through `path` (robot first), one pose every
+    /// `ds` metres, timed at `speed`, `min..=max` poses.
     #[allow(clippy::too_many_arguments)]
     pub fn set_along(
         &mut self,
@@ -184,13 +170,15 @@ mod tests {
     #[test]
     fn band_along_a_line_and_resizing() {
         let path = [Vec2::ZERO, Vec2::new(3.0, 0.0)];
-        let mut b = Band::along(&path, 0.0, 0.0, 0.3, 0.4, 3, 40);
+        let mut b = Band::default();
+        b.set_along(&path, 0.0, 0.0, 0.3, 0.4, 3, 40);
         assert_eq!(b.poses.len(), 11);
         assert!((b.duration() - 7.5).abs() < 1e-9);
         b.dts.iter_mut().for_each(|dt| *dt = 1.0);
         b.resize(0.3, 0.1, 3, 40);
         assert!(b.dts.iter().all(|dt| *dt <= 0.5 + 1e-9) || b.poses.len() == 40);
-        let mut c = Band::along(&path, 0.0, 0.0, 0.3, 0.4, 3, 40);
+        let mut c = Band::default();
+        c.set_along(&path, 0.0, 0.0, 0.3, 0.4, 3, 40);
         c.dts.iter_mut().for_each(|dt| *dt = 0.05);
         c.resize(0.3, 0.1, 3, 40);
         assert!(c.poses.len() < 11 && c.poses.len() >= 3);

@@ -60,8 +60,39 @@ impl NormalSolver {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
+
+    /// A banded SPD lower triangle, some off-diagonals zero, the rest pseudo-random.
+    pub(super) fn banded_system(nv: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
+        let mut hess = vec![0.0; nv * nv];
+        let mut x = seed as f64 * 0.37 + 0.1;
+        let mut next = || {
+            x = (x * 7.31 + 0.17).fract();
+            x
+        };
+        for i in 0..nv {
+            for j in i.saturating_sub(3)..i {
+                hess[i * nv + j] = if next() < 0.3 { 0.0 } else { next() - 0.5 };
+            }
+            hess[i * nv + i] = 2.0 + next();
+        }
+        let grad = (0..nv).map(|_| next() - 0.5).collect();
+        (hess, grad)
+    }
+
+    #[test]
+    fn an_indefinite_matrix_is_an_error_not_a_step() {
+        let nv = 2;
+        let hess = vec![1.0, 0.0, 2.0, 1.0]; // [[1, 2], [2, 1]]: eigenvalues 3 and −1.
+        let mut step = vec![1.0, 1.0];
+        let rhs = MatMut::from_column_major_slice_mut(&mut step, nv, 1);
+        assert!(DenseSolver::default().solve(&hess, nv, |d| d, rhs).is_err());
+        let mut sparse = SparseSolver::default();
+        sparse.set_pattern(&hess, nv);
+        let rhs = MatMut::from_column_major_slice_mut(&mut step, nv, 1);
+        assert!(sparse.solve(&hess, nv, |d| d, rhs).is_err());
+    }
 
     /// A random SPD lower triangle: `A·Aᵀ + nv·I` of a pseudo-random `A`, lower part only.
     fn system(nv: usize) -> (Vec<f64>, Vec<f64>) {

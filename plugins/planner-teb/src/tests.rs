@@ -212,7 +212,8 @@ fn optimisation_lowers_the_cost() {
     let p = TebParams::default();
     let field = DistanceField::default();
     let path = [Vec2::ZERO, Vec2::new(1.0, 1.0), Vec2::new(2.0, 0.0)];
-    let mut band = Band::along(&path, 0.0, 0.0, 0.25, 0.4, 3, 40);
+    let mut band = Band::default();
+    band.set_along(&path, 0.0, 0.0, 0.25, 0.4, 3, 40);
     let via: Vec<Vec2> = band.poses.iter().map(|p| p.position).collect();
     let scene = Scene {
         p: &p,

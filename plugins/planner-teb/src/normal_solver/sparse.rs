@@ -174,28 +174,11 @@ impl SparseSolver {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::banded_system as system;
     use super::*;
     use faer::linalg::solvers::Solve;
     use faer::sparse::{SparseColMat, Triplet};
     use faer::Mat;
-
-    /// A banded SPD lower triangle, some off-diagonals zero, the rest pseudo-random.
-    fn system(nv: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
-        let mut hess = vec![0.0; nv * nv];
-        let mut x = seed as f64 * 0.37 + 0.1;
-        let mut next = || {
-            x = (x * 7.31 + 0.17).fract();
-            x
-        };
-        for i in 0..nv {
-            for j in i.saturating_sub(3)..i {
-                hess[i * nv + j] = if next() < 0.3 { 0.0 } else { next() - 0.5 };
-            }
-            hess[i * nv + i] = 2.0 + next();
-        }
-        let grad = (0..nv).map(|_| next() - 0.5).collect();
-        (hess, grad)
-    }
 
     /// What the optimiser did before: triplets, `sp_cholesky`, `solve_in_place`.
     fn by_sp_cholesky(hess: &[f64], grad: &[f64], nv: usize, lambda: f64) -> Vec<f64> {
@@ -237,16 +220,5 @@ mod tests {
         }
         // Three distinct patterns, each computed once; the other three set_pattern calls reuse.
         assert_eq!((solver.computed, solver.reused), (3, 3));
-    }
-
-    #[test]
-    fn an_indefinite_matrix_is_an_error_not_a_step() {
-        let nv = 2;
-        let hess = vec![1.0, 0.0, 2.0, 1.0]; // [[1, 2], [2, 1]]: eigenvalues 3 and −1.
-        let mut solver = SparseSolver::default();
-        solver.set_pattern(&hess, nv);
-        let mut step = vec![1.0, 1.0];
-        let rhs = MatMut::from_column_major_slice_mut(&mut step, nv, 1);
-        assert!(solver.solve(&hess, nv, |d| d, rhs).is_err());
     }
 }
