@@ -45,11 +45,27 @@ pub struct ScoringSpec {
 /// Smallest distance between two points over one step, each moving in a straight line: `a`
 /// from `a0` to `a1`, `b` from `b0` to `b1`, at constant speeds.
 pub fn closest_approach_m(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> f64 {
+    closest_offset(a0, a1, b0, b1).norm()
+}
+
+/// `b`'s offset from `a` at their closest over the step of [`closest_approach_m`] (whose
+/// length that is).
+fn closest_offset(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> Vec2 {
     let (d0, d1) = (b0 - a0, b1 - a1);
     let change = d1 - d0;
     let len2 = change.dot(change);
     let s = if len2 > 0.0 { (-d0.dot(change) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    (d0 + change * s).norm()
+    d0 + change * s
+}
+
+/// `offset.norm() < reach_m`, bit for bit, without the root for an offset whose square lies
+/// beyond the reach's by more than rounding could blur (most people, most steps: the length is
+/// `hypot`, which costs tens of nanoseconds).
+fn closer_than(offset: Vec2, reach_m: f64) -> bool {
+    if offset.norm_squared() > reach_m * reach_m * (1.0 + 1e-9) + f64::MIN_POSITIVE {
+        return false;
+    }
+    offset.norm() < reach_m
 }
 
 /// Smallest distance from the walls to the robot's centre moving from `p0` to `p1`, sampled
@@ -82,11 +98,11 @@ pub fn contacts(
         let q1 = Vec2::new(ped.x, ped.y);
         let before = swept_from
             .and_then(|(prev, p0)| prev.pedestrians.iter().find(|o| o.id == ped.id).map(|o| (p0, o)));
-        let distance = match before {
-            Some((p0, o)) => closest_approach_m(p0, p1, Vec2::new(o.x, o.y), q1),
-            None => p1.distance(q1),
+        let offset = match before {
+            Some((p0, o)) => closest_offset(p0, p1, Vec2::new(o.x, o.y), q1),
+            None => p1 - q1,
         };
-        if distance < radius_m + ped.radius_m {
+        if closer_than(offset, radius_m + ped.radius_m) {
             people.push(ped.id);
         }
     }
@@ -134,6 +150,22 @@ mod tests {
                 .abs()
                 < 1e-12
         );
+    }
+
+    use proptest::strategy::{Just, Strategy};
+
+    proptest::proptest! {
+        /// The shortcut answers as the length compared, near the reach (within rounding of
+        /// it), far from it, and for lengths that under- or overflow when squared.
+        #[test]
+        fn closer_than_is_the_length_compared_bit_for_bit(
+            angle in -4.0..4.0f64,
+            reach_m in proptest::prop_oneof![0.0..2.0f64, Just(0.0), Just(1e-170), Just(1e170)],
+            ratio in proptest::prop_oneof![0.0..3.0f64, (-4.0..4.0f64).prop_map(|u| 1.0 + u * 1e-10), (-4i32..4).prop_map(|k| 1.0 + k as f64 * f64::EPSILON)],
+        ) {
+            let offset = Vec2::from_angle(angle) * (reach_m * ratio);
+            proptest::prop_assert_eq!(closer_than(offset, reach_m), offset.norm() < reach_m);
+        }
     }
 
     #[test]
