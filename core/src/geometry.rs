@@ -7,6 +7,9 @@
 use nalgebra::{Isometry2, Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
+mod reach;
+pub use reach::beyond_reach;
+
 /// A point or vector in the plane, in metres (or m/s for velocities).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

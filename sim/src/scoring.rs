@@ -14,6 +14,7 @@
 //! recording score it as the episode was scored.
 
 use serde::{Deserialize, Serialize};
+use socnav_core::geometry::beyond_reach;
 use socnav_core::Vec2;
 
 use crate::frame::Frame;
@@ -62,10 +63,7 @@ fn closest_offset(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> Vec2 {
 /// beyond the reach's by more than rounding could blur (most people, most steps: the length is
 /// `hypot`, which costs tens of nanoseconds).
 fn closer_than(offset: Vec2, reach_m: f64) -> bool {
-    if offset.norm_squared() > reach_m * reach_m * (1.0 + 1e-9) + f64::MIN_POSITIVE {
-        return false;
-    }
-    offset.norm() < reach_m
+    !beyond_reach(offset.norm_squared(), reach_m) && offset.norm() < reach_m
 }
 
 /// Smallest distance from the walls to the robot's centre moving from `p0` to `p1`, sampled

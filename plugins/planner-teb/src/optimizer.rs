@@ -19,6 +19,7 @@
 
 use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
+use socnav_core::geometry::beyond_reach;
 use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
@@ -205,7 +206,7 @@ impl Scene<'_> {
                 // full computation below would. First the boxes (no forecast reading), then
                 // the approach compared squared (no root).
                 let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
-                let beyond = |distance_sq: f64| reach >= 0.0 && distance_sq > reach * reach * (1.0 + 1e-9);
+                let beyond = |distance_sq: f64| beyond_reach(distance_sq, reach);
                 if self.boxes.get(j).is_some_and(|bx| beyond(bx.distance_sq_to_segment_box(a0, a1))) {
                     r[0] = 0.0;
                     return 1;
