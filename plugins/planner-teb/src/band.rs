@@ -73,15 +73,9 @@ impl Band {
         self.dts.resize(n - 1, (seg / speed).max(0.05));
     }
 
-    /// Moves the poses after the first sideways by up to `offset` (a bump centred at `at`, m along
-    /// the band), for a band passing on the other side of something.
-    pub fn bent(&self, at: f64, offset: f64, width: f64) -> Band {
-        let mut b = Band::default();
-        self.bent_into(at, offset, width, &mut b);
-        b
-    }
-
-    /// [`Band::bent`] into `b`'s memory.
+    /// Writes into `b` (its memory) this band with the poses after the first moved sideways
+    /// by up to `offset` (a bump centred at `at`, m along the band), for a band passing on the
+    /// other side of something.
     pub fn bent_into(&self, at: f64, offset: f64, width: f64, b: &mut Band) {
         b.clone_from(self);
         let n = b.poses.len();

@@ -140,8 +140,7 @@ impl KinematicPlanner for TebPlanner {
             }
         }
         self.path = path;
-        // Cheapest first; of equal costs, the earlier candidate.
-        ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
 
         // The cheapest band whose beginning is free of collisions (teb's feasibility check): a
         // soft-constraint optimum may still cut through a wall or a person.
