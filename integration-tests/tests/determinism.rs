@@ -78,3 +78,28 @@ fn skipping_the_scan_no_stage_reads_changes_nothing() {
     let (lidar, _) = socnav_cli::load_executor(&config("pipelines/lidar_dwa.toml")).unwrap();
     assert!(socnav_cli::builtin_registry().reads_scan(&lidar), "the lidar pipeline reads it");
 }
+
+#[test]
+fn crowdnavs_missing_map_image_changes_no_episode() {
+    // CrowdNav's scenario gives the robot no image (`[map] image_cells = 0`): nothing to
+    // rasterise, copy or search. In a world without walls the default 128 × 128 image is all
+    // free, and the pipeline must drive exactly as it does without one.
+    let (cfg, mut without) = socnav_cli::load_executor(&config("pipelines/crowdnav_orca.toml")).unwrap();
+    let mut with = socnav_core::Executor::from_config(&cfg, &socnav_cli::builtin_registry()).unwrap();
+    let no_image = socnav_sim::Scenario::load(&config("scenarios/crowdnav_circle_crossing.toml")).unwrap();
+    assert_eq!(no_image.map.image_cells, 0, "the CrowdNav scenario sets image_cells = 0");
+    assert!(no_image.obstacles.is_empty());
+    let mut free_image = no_image.clone();
+    free_image.map.image_cells = 128;
+    for seed in 1..=12 {
+        let options = socnav_sim::episode::EpisodeOptions { seed };
+        let a = socnav_sim::episode::run_episode_with(&no_image, &mut without, options).unwrap();
+        let b = socnav_sim::episode::run_episode_with(&free_image, &mut with, options).unwrap();
+        assert!(a.recording == b.recording, "seed {seed}: the episode changed without the image");
+    }
+    let mut obs = Box::<socnav_core::Observation>::default();
+    socnav_sim::World::new(&no_image, 1).unwrap().observe(&mut obs);
+    assert_eq!((obs.static_map.width, obs.static_map.height), (0, 0));
+    socnav_sim::World::new(&free_image, 1).unwrap().observe(&mut obs);
+    assert_eq!((obs.static_map.width, obs.static_map.height), (128, 128));
+}

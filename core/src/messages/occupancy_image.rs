@@ -67,6 +67,19 @@ impl OccupancyImage {
         Ok(())
     }
 
+    /// Becomes a copy of `other`: its geometry and its valid cells, and only those (the cells
+    /// past `width × height` are no part of the image, and a plain assignment copies all
+    /// 16 KiB of them whatever the image's size).
+    pub fn copy_from(&mut self, other: &OccupancyImage) {
+        let n = other.columns() * other.rows();
+        self.time_s = other.time_s;
+        self.width = other.width;
+        self.height = other.height;
+        self.resolution_m = other.resolution_m;
+        self.origin = other.origin;
+        self.cells[..n].copy_from_slice(&other.cells[..n]);
+    }
+
     /// The valid cells, row-major.
     pub fn data(&self) -> &[u8] {
         &self.cells[..self.columns() * self.rows()]
@@ -169,5 +182,26 @@ mod tests {
         assert_eq!(img.cell_of(c), (ix, iy));
         assert_eq!(img.get(10, 0), None);
         assert!(img.reshape(200, 1, 0.1, Vec2::ZERO).is_err());
+    }
+
+    #[test]
+    fn a_copy_is_the_image_whatever_its_size() {
+        let mut small = OccupancyImage::EMPTY;
+        small.reshape(3, 2, 0.25, Vec2::new(1.0, -1.0)).unwrap();
+        small.data_mut().copy_from_slice(&[1, 2, 3, 4, 5, 255]);
+        small.time_s = 2.5;
+        let mut out = OccupancyImage::EMPTY;
+        out.reshape(MAX_IMAGE_SIDE, MAX_IMAGE_SIDE, 0.1, Vec2::ZERO).unwrap();
+        out.data_mut().fill(OCCUPIED);
+        out.copy_from(&small);
+        assert_eq!(
+            (out.width, out.height, out.resolution_m, out.origin, out.time_s),
+            (3, 2, 0.25, small.origin, 2.5)
+        );
+        assert_eq!(out.data(), small.data());
+        assert_eq!(out.at(Vec2::new(1.6, -0.6)), Some(255));
+        out.copy_from(&OccupancyImage::EMPTY);
+        assert_eq!((out.width, out.height, out.data().len()), (0, 0, 0));
+        assert_eq!(out.first_fault(), None);
     }
 }

@@ -86,7 +86,7 @@ impl Perception for GroundTruthPerception {
             a.position_cov_m2 = [var, 0.0, 0.0, var];
             out.tracks.push(a)?;
         }
-        out.image = obs.static_map;
+        out.image.copy_from(&obs.static_map);
         Ok(())
     }
 }

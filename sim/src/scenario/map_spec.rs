@@ -14,7 +14,9 @@ pub struct MapSpec {
     /// Cell side of the ego-centred image, m.
     #[serde(default = "d_image_res")]
     pub image_resolution_m: f64,
-    /// Side of the ego-centred image in cells (≤ 128).
+    /// Side of the ego-centred image in cells (≤ 128); 0 gives the robot no image at all (a
+    /// 0 × 0 one), as CrowdNav gives its policies none: a scenario without walls then spends
+    /// nothing on rasterising, copying and searching cells that are all free.
     #[serde(default = "d_image_cells")]
     pub image_cells: usize,
 }
@@ -28,8 +30,8 @@ impl Default for MapSpec {
 impl MapSpec {
     pub(crate) fn validate(&self, c: &Checks) -> Result<(), ConfigError> {
         c.positive("map.image_resolution_m", self.image_resolution_m)?;
-        if self.image_cells == 0 || self.image_cells > socnav_core::MAX_IMAGE_SIDE {
-            return Err(c.error("map.image_cells", format!("must be in 1..={}", socnav_core::MAX_IMAGE_SIDE)));
+        if self.image_cells > socnav_core::MAX_IMAGE_SIDE {
+            return Err(c.error("map.image_cells", format!("must be in 0..={}", socnav_core::MAX_IMAGE_SIDE)));
         }
         Ok(())
     }
