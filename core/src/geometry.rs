@@ -7,8 +7,10 @@
 use nalgebra::{Isometry2, Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
+mod body_step;
 mod reach;
-pub use reach::beyond_reach;
+pub use body_step::{integrate_body_velocity, BodyStep};
+pub use reach::{beyond_reach, farther_than, within_reach};
 
 /// A point or vector in the plane, in metres (or m/s for velocities).
 #[repr(C)]
@@ -64,9 +66,14 @@ impl Vec2 {
 
     /// The vector scaled to unit length, or zero when it is (almost) zero.
     pub fn normalized_or_zero(self) -> Vec2 {
-        let n = self.norm();
-        if n > 1e-12 {
-            self / n
+        self.unit_given_norm(self.norm())
+    }
+
+    /// [`Self::normalized_or_zero`] where the length `norm` (`self.norm()`) is already known,
+    /// so as not to take the root twice.
+    pub fn unit_given_norm(self, norm: f64) -> Vec2 {
+        if norm > 1e-12 {
+            self / norm
         } else {
             Vec2::ZERO
         }
@@ -236,47 +243,6 @@ pub fn normalize_angle(angle_rad: f64) -> f64 {
         a -= TAU;
     }
     a
-}
-
-/// One step of a constant body velocity and turn rate, its arc computed once: a roll-out that
-/// steps a pose many times with the same velocity and step (DWA's) takes the arc's sine and
-/// cosine once instead of at every step. `BodyStep::new(v, ω, dt).apply(pose)` is bit for bit
-/// [`integrate_body_velocity`]`(pose, v, ω, dt)`, which is defined by it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyStep {
-    /// The displacement over the step in the frame of its start pose, m.
-    local: Vec2,
-    /// The turn over the step, rad.
-    dth: f64,
-}
-
-impl BodyStep {
-    /// The step of `body_velocity` (in the body frame) and `omega_rad_s` over `dt_s`.
-    pub fn new(body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Self {
-        let dth = omega_rad_s * dt_s;
-        // Displacement in the start frame of a body moving at constant (vx, vy, w):
-        // ∫ R(w t) v dt = [sin(dth)/w, (cos(dth)-1)/w; (1-cos(dth))/w, sin(dth)/w] v.
-        let (a, b) = if dth.abs() < 1e-9 {
-            (dt_s, 0.0)
-        } else {
-            (dth.sin() / omega_rad_s, (1.0 - dth.cos()) / omega_rad_s)
-        };
-        let local =
-            Vec2::new(a * body_velocity.x - b * body_velocity.y, b * body_velocity.x + a * body_velocity.y);
-        Self { local, dth }
-    }
-
-    /// `pose` after the step.
-    pub fn apply(self, pose: Pose2) -> Pose2 {
-        let th = pose.theta_rad;
-        let d = self.local.rotated(th);
-        Pose2 { position: pose.position + d, theta_rad: normalize_angle(th + self.dth) }
-    }
-}
-
-/// Integrates a constant body velocity and turn rate for `dt_s`, exactly (along the arc).
-pub fn integrate_body_velocity(pose: Pose2, body_velocity: Vec2, omega_rad_s: f64, dt_s: f64) -> Pose2 {
-    BodyStep::new(body_velocity, omega_rad_s, dt_s).apply(pose)
 }
 
 /// Distance from point `p` to the segment `a`–`b`, and the closest point on it.

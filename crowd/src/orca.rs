@@ -114,11 +114,14 @@ pub fn orca_velocity(
     }
     let num_obstacle_lines = lines.len();
 
+    // The nearest `max_neighbors` within `neighbor_dist_m`, by squared distance, as RVO2's
+    // `insertAgentNeighbor` (`distSq < rangeSq`; no root for any of them).
     order.clear();
+    let range_sq = params.neighbor_dist_m * params.neighbor_dist_m;
     for (i, n) in neighbours.iter().enumerate() {
-        let d = n.position.distance(position);
-        if d <= params.neighbor_dist_m {
-            order.push((d, i));
+        let d_sq = (n.position - position).norm_squared();
+        if d_sq < range_sq {
+            order.push((d_sq, i));
         }
     }
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));

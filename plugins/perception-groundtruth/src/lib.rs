@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 use serde::{Deserialize, Serialize};
+use socnav_core::geometry::farther_than;
 use socnav_core::kind;
 use socnav_core::{
     ConfigError, Observation, Perceived, Perception, PluginInfo, Registry, StageConfig, StageError,
@@ -79,7 +80,7 @@ impl Perception for GroundTruthPerception {
         out.tracks.clear();
         out.tracks.time_s = obs.ground_truth_agents.time_s;
         for a in obs.ground_truth_agents.as_slice() {
-            if a.position.distance(robot) > self.params.max_range_m {
+            if farther_than(a.position - robot, self.params.max_range_m) {
                 continue;
             }
             let mut a = *a;

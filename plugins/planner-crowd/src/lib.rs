@@ -146,17 +146,17 @@ impl KinematicPlanner for CrowdModelRobot {
         narrowed.max_vel_theta = narrowed.max_vel_theta.min(robot.limits.max_omega_rad_s);
         let p = &narrowed;
         let to_goal = robot.goal - robot.pose.position;
-        if to_goal.norm() <= p.xy_goal_tolerance {
+        let d = to_goal.norm();
+        if d <= p.xy_goal_tolerance {
             *out = VelocityCmd::ZERO;
             return Ok(());
         }
-        let d = to_goal.norm();
         let speed = if p.goal_slowdown_m > 0.0 {
             p.preferred_speed_mps * (d / p.goal_slowdown_m).min(1.0)
         } else {
             p.preferred_speed_mps.min(d / self.period_s.max(1e-3))
         };
-        let preferred = to_goal.normalized_or_zero() * speed;
+        let preferred = to_goal.unit_given_norm(d) * speed;
         self.neighbours.clear();
         self.neighbours.extend(input.tracks.as_slice().iter().map(|a| Neighbour {
             position: a.position,
@@ -177,13 +177,14 @@ impl KinematicPlanner for CrowdModelRobot {
             preferred_speed_mps: p.preferred_speed_mps,
         };
         let u = model.velocity(&walker, &self.neighbours, &self.obstacles, self.period_s, &mut self.scratch);
-        let speed = u.norm().min(p.preferred_speed_mps);
+        let u_norm = u.norm();
+        let speed = u_norm.min(p.preferred_speed_mps);
         let heading = if speed > 1e-6 { u.angle() } else { to_goal.angle() };
         let error = normalize_angle(heading - robot.pose.theta_rad);
         let omega = (p.heading_gain * error).clamp(-p.max_vel_theta, p.max_vel_theta);
         *out = match robot.kinematics {
             Kinematics::Holonomic => {
-                let body = (u.normalized_or_zero() * speed).rotated(-robot.pose.theta_rad);
+                let body = (u.unit_given_norm(u_norm) * speed).rotated(-robot.pose.theta_rad);
                 VelocityCmd { vx_mps: body.x, vy_mps: body.y, omega_rad_s: omega }
             }
             Kinematics::Unicycle => VelocityCmd::unicycle(speed * error.cos().max(0.0), omega),

@@ -45,15 +45,16 @@ pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
         if first_deviation_s.is_none() && l > DEVIATION_M {
             first_deviation_s = Some(f.t_s);
         }
+        // The robot on the straight line, moving along it at its speed (taken once a frame,
+        // and only while no threat has been seen).
+        let on_line_moving = early.is_nan().then(|| (start + dir * (p - start).dot(dir), dir * v.norm()));
         for ped in &f.pedestrians {
             let q = Vec2::new(ped.x, ped.y);
             let edge = p.distance(q) - r - ped.radius_m;
             if closest.is_none_or(|(d, _)| edge < d) {
                 closest = Some((edge, f.t_s));
             }
-            if early.is_nan() {
-                let on_line = start + dir * (p - start).dot(dir);
-                let along = dir * v.norm();
+            if let (true, Some((on_line, along))) = (early.is_nan(), on_line_moving) {
                 let ttc = time_to_collision(q - on_line, Vec2::new(ped.vx, ped.vy) - along, r + ped.radius_m);
                 if ttc.is_some_and(|t| t < THREAT_TTC_S) {
                     early = l;

@@ -22,6 +22,7 @@ mod social;
 pub use social::{time_to_collision, SocialMetrics, INTIMATE_M, PERSONAL_M};
 
 use serde::{Deserialize, Serialize};
+use socnav_core::geometry::farther_than;
 use socnav_core::Vec2;
 
 use crate::map::StaticMap;
@@ -104,7 +105,7 @@ impl EpisodeMetrics {
                 obstacle_collisions += 1;
             }
             touching_obstacle = hit_obstacle;
-            if time_to_goal_s.is_none() && p.distance(goal) <= h.goal_tolerance_m {
+            if time_to_goal_s.is_none() && !farther_than(p - goal, h.goal_tolerance_m) {
                 time_to_goal_s = Some(f.t_s);
             }
         }

@@ -32,6 +32,7 @@
 //! says over which episodes each is averaged).
 
 use serde::Serialize;
+use socnav_core::geometry::farther_than;
 use socnav_core::Vec2;
 
 use crate::pedestrians::{Neighbour, SfmParams};
@@ -303,7 +304,7 @@ impl SocialMetrics {
             if nearest < PERSONAL_M {
                 personal += 1;
             }
-            if p.distance(goal) > h.goal_tolerance_m {
+            if farther_than(p - goal, h.goal_tolerance_m) {
                 let bearing = (goal - p).angle();
                 irregularity.push(socnav_core::normalize_angle(f.robot.theta - bearing).abs());
                 if k > 0 && speeds[k] < 0.05 {

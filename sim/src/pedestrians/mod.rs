@@ -11,6 +11,7 @@ pub use socnav_crowd::{linear_program, orca, sfm, Neighbour, OrcaParams, SfmPara
 use socnav_crowd::{CrowdModel, Walker};
 
 use serde::{Deserialize, Serialize};
+use socnav_core::geometry::farther_than;
 use socnav_core::Vec2;
 
 use crate::map::StaticMap;
@@ -104,17 +105,16 @@ impl Pedestrian {
         } else {
             self.preferred_speed_mps
         };
-        to.normalized_or_zero() * speed
+        to.unit_given_norm(d) * speed
     }
 
     fn advance_route(&mut self, on_goal: OnGoal) {
         if self.arrived {
             return;
         }
-        let d = self.position.distance(self.current_target());
         let last = self.next_waypoint + 1 >= self.route.len();
         let reach = if last { 0.1 } else { self.radius_m.max(0.3) };
-        if d > reach {
+        if farther_than(self.position - self.current_target(), reach) {
             return;
         }
         if !last {
