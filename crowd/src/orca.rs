@@ -16,7 +16,7 @@ use crate::Neighbour;
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct OrcaParams {
-    /// Neighbours farther than this are ignored, m.
+    /// Neighbours this far or farther are ignored, m (RVO2's `distSq < rangeSq`).
     pub neighbor_dist_m: f64,
     /// At most this many nearest neighbours are considered.
     pub max_neighbors: usize,

@@ -54,7 +54,7 @@ pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
             if closest.is_none_or(|(d, _)| edge < d) {
                 closest = Some((edge, f.t_s));
             }
-            if let (true, Some((on_line, along))) = (early.is_nan(), on_line_moving) {
+            if let Some((on_line, along)) = on_line_moving.filter(|_| early.is_nan()) {
                 let ttc = time_to_collision(q - on_line, Vec2::new(ped.vx, ped.vy) - along, r + ped.radius_m);
                 if ttc.is_some_and(|t| t < THREAT_TTC_S) {
                     early = l;
