@@ -30,7 +30,7 @@ pub use executor::{Executor, FaultKind, StageFault, TickReport};
 pub use geometry::{normalize_angle, Pose2, Vec2};
 pub use kind::{Board, StageOf};
 pub use messages::*;
-pub use privileged::{Simulation, SimulationFork};
+pub use privileged::{ForkSlot, Simulation, SimulationFork};
 pub use registry::{LibraryLoader, PluginInfo, Registry};
 pub use stage::{
     Forecaster, KinematicInput, KinematicPlanner, Perception, SocialInput, SocialPlanner, StageError,

@@ -11,6 +11,8 @@
 //! iceoryx2, a plugin library behind the C ABI, a real robot — the field is `None`, and a
 //! stage that needs it must fail with a clear [`StageError`](crate::StageError).
 
+use std::any::Any;
+
 use crate::geometry::Vec2;
 use crate::messages::{RobotState, Tracks, VelocityCmd};
 
@@ -18,6 +20,40 @@ use crate::messages::{RobotState, Tracks, VelocityCmd};
 pub trait Simulation {
     /// A private copy of the world as it is now; stepping it never touches the real one.
     fn fork(&self) -> Box<dyn SimulationFork + '_>;
+
+    /// [`Self::fork`] handed to `f` for the length of the call, in memory the simulator keeps
+    /// in `slot` from one call to the next: a stage that forks every tick keeps a [`ForkSlot`]
+    /// and, after its first tick, allocates nothing to fork. A simulator that does not reuse
+    /// memory forks as [`Self::fork`] does.
+    fn with_fork(&self, slot: &mut ForkSlot, f: &mut dyn FnMut(&mut dyn SimulationFork)) {
+        let _ = slot;
+        f(&mut *self.fork())
+    }
+}
+
+/// Memory a [`Simulation`] keeps a fork in between calls of [`Simulation::with_fork`]; the
+/// stage only holds it. Empty by default.
+#[derive(Default)]
+pub struct ForkSlot(Option<Box<dyn Any + Send>>);
+
+impl ForkSlot {
+    /// The simulator's storage of type `T` in this slot, made by `make` when the slot is empty
+    /// or holds another type (another simulator's).
+    pub fn get_or_insert_with<T: Any + Send>(&mut self, make: impl FnOnce() -> T) -> &mut T {
+        if !self.0.as_ref().is_some_and(|b| b.is::<T>()) {
+            self.0 = Some(Box::new(make()));
+        }
+        match self.0.as_mut().and_then(|b| b.downcast_mut::<T>()) {
+            Some(t) => t,
+            None => unreachable!("the slot was just filled with a T"),
+        }
+    }
+}
+
+impl std::fmt::Debug for ForkSlot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("ForkSlot").field(&self.0.as_ref().map(|_| "…")).finish()
+    }
 }
 
 /// A private copy of the world that can be stepped and rewound.

@@ -22,9 +22,9 @@ use socnav_core::{
 #[global_allocator]
 static GLOBAL: socnav_alloc_count::Counting = socnav_alloc_count::Counting;
 
-/// Built-in stages that still allocate per tick, and why (the tick-budget issue's work).
-const KNOWN_TO_ALLOCATE: [(&str, &str); 1] =
-    [("expert", "the privileged expert forks the world to roll its candidates forward")];
+/// Built-in stages that still allocate per tick, and why. None now: the expert, the last one,
+/// forks the world into memory it keeps (`Simulation::with_fork`).
+const KNOWN_TO_ALLOCATE: [(&str, &str); 0] = [];
 
 const TICKS: usize = 60;
 
@@ -124,7 +124,7 @@ fn every_built_in_stage_allocates_nothing_per_tick_after_warm_up() {
     let mut report = String::new();
     let mut failures = Vec::new();
     for ((kind, name), (per_tick, file)) in &seen {
-        report.push_str(&format!("{kind:?} {name}: {per_tick:.1} allocations per tick (worst in {file})\n"));
+        report.push_str(&format!("{kind:?} {name}: {per_tick:.3} allocations per tick (worst in {file})\n"));
         let known = KNOWN_TO_ALLOCATE.iter().find(|(n, _)| n == name);
         match (known, *per_tick > 0.0) {
             (None, true) => failures.push(format!("{name} allocates {per_tick:.1} times per tick in {file}")),

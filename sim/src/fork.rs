@@ -5,15 +5,41 @@
 //! No sensor is simulated in a fork and no randomness is drawn, so forking and rolling out
 //! never change the real episode: an episode with an expert is as deterministic as any other.
 
-use socnav_core::{RobotState, Simulation, SimulationFork, Tracks, Vec2, VelocityCmd};
+use std::borrow::BorrowMut;
+
+use socnav_core::{ForkSlot, RobotState, Simulation, SimulationFork, Tracks, Vec2, VelocityCmd};
 
 use crate::map::StaticMap;
 use crate::pedestrians::Crowd;
 use crate::robot::RobotBody;
 use crate::world::{step_bodies, true_people, World};
 
-/// A private copy of a [`World`]'s moving bodies.
-pub struct WorldFork<'w> {
+/// The moving bodies of a fork: as forked, and as stepped since.
+pub struct ForkBodies {
+    initial: (Crowd, RobotBody),
+    crowd: Crowd,
+    robot: RobotBody,
+}
+
+impl ForkBodies {
+    /// `world`'s bodies now.
+    fn of(world: &World) -> Self {
+        Self { initial: (world.crowd.clone(), world.robot), crowd: world.crowd.clone(), robot: world.robot }
+    }
+
+    /// Becomes `world`'s bodies now, in the memory already held (`Crowd::clone_from`).
+    fn refork(&mut self, world: &World) {
+        self.initial.0.clone_from(&world.crowd);
+        self.initial.1 = world.robot;
+        self.crowd.clone_from(&world.crowd);
+        self.robot = world.robot;
+    }
+}
+
+/// A private copy of a [`World`]'s moving bodies, which it owns (`B = ForkBodies`, from
+/// [`Simulation::fork`]) or borrows from a [`ForkSlot`] (`B = &mut ForkBodies`, from
+/// [`Simulation::with_fork`]).
+pub struct WorldFork<'w, B: BorrowMut<ForkBodies> = ForkBodies> {
     map: &'w StaticMap,
     goal: Vec2,
     robot_visible: bool,
@@ -21,14 +47,19 @@ pub struct WorldFork<'w> {
     dt_s: f64,
     time0_s: f64,
     steps: u64,
-    initial: (Crowd, RobotBody),
-    crowd: Crowd,
-    robot: RobotBody,
+    bodies: B,
 }
 
 impl<'w> WorldFork<'w> {
     /// A copy of `world` now.
     pub fn new(world: &'w World) -> Self {
+        Self::over(world, ForkBodies::of(world))
+    }
+}
+
+impl<'w, B: BorrowMut<ForkBodies>> WorldFork<'w, B> {
+    /// A fork of `world` whose bodies, already `world`'s now, are `bodies`.
+    fn over(world: &'w World, bodies: B) -> Self {
         Self {
             map: &world.map,
             goal: world.goal,
@@ -37,9 +68,7 @@ impl<'w> WorldFork<'w> {
             dt_s: world.scenario.scenario.dt_s,
             time0_s: world.time_s,
             steps: 0,
-            initial: (world.crowd.clone(), world.robot),
-            crowd: world.crowd.clone(),
-            robot: world.robot,
+            bodies,
         }
     }
 
@@ -48,17 +77,19 @@ impl<'w> WorldFork<'w> {
     }
 }
 
-impl SimulationFork for WorldFork<'_> {
+impl<B: BorrowMut<ForkBodies>> SimulationFork for WorldFork<'_, B> {
     fn rewind(&mut self) {
-        self.crowd.clone_from(&self.initial.0);
-        self.robot = self.initial.1;
+        let b = self.bodies.borrow_mut();
+        b.crowd.clone_from(&b.initial.0);
+        b.robot = b.initial.1;
         self.steps = 0;
     }
 
     fn step(&mut self, cmd: &VelocityCmd) {
         let t = self.time_s();
         let visible = self.robot_visible && !self.robot_hidden;
-        step_bodies(&mut self.crowd, &mut self.robot, self.map, visible, t, self.dt_s, cmd);
+        let b = self.bodies.borrow_mut();
+        step_bodies(&mut b.crowd, &mut b.robot, self.map, visible, t, self.dt_s, cmd);
         self.steps += 1;
     }
 
@@ -75,11 +106,11 @@ impl SimulationFork for WorldFork<'_> {
     }
 
     fn robot(&self) -> RobotState {
-        self.robot.state(self.time_s(), self.goal)
+        self.bodies.borrow().robot.state(self.time_s(), self.goal)
     }
 
     fn people(&self, out: &mut Tracks) {
-        true_people(&self.crowd.pedestrians, self.time_s(), out);
+        true_people(&self.bodies.borrow().crowd.pedestrians, self.time_s(), out);
     }
 
     fn static_clearance_m(&self, p: Vec2) -> f64 {
@@ -90,6 +121,18 @@ impl SimulationFork for WorldFork<'_> {
 impl Simulation for World {
     fn fork(&self) -> Box<dyn SimulationFork + '_> {
         Box::new(WorldFork::new(self))
+    }
+
+    fn with_fork(&self, slot: &mut ForkSlot, f: &mut dyn FnMut(&mut dyn SimulationFork)) {
+        let mut made = false;
+        let bodies = slot.get_or_insert_with(|| {
+            made = true;
+            ForkBodies::of(self)
+        });
+        if !made {
+            bodies.refork(self);
+        }
+        f(&mut WorldFork::over(self, bodies));
     }
 }
 
@@ -136,5 +179,38 @@ mod tests {
         assert!(fork.elapsed_s() > 0.99 && fork.robot() != start);
         fork.rewind();
         assert_eq!((fork.robot(), fork.elapsed_s()), (start, 0.0));
+    }
+
+    #[test]
+    fn a_kept_fork_is_the_world_as_it_is_now_each_time() {
+        let mut w = world();
+        let mut slot = ForkSlot::default();
+        let cmd = VelocityCmd::unicycle(0.7, -0.1);
+        for round in 0..3 {
+            // What a fresh fork does from here...
+            let mut fresh = WorldFork::new(&w);
+            let mut expected = Tracks::EMPTY;
+            for _ in 0..15 {
+                fresh.step(&cmd);
+            }
+            fresh.people(&mut expected);
+            let expected = (fresh.robot(), expected.as_slice().to_vec());
+            drop(fresh);
+            // ...a fork from the kept slot does too, though it stepped elsewhere last round.
+            let mut got = None;
+            w.with_fork(&mut slot, &mut |fork| {
+                assert_eq!(fork.elapsed_s(), 0.0, "round {round}");
+                for _ in 0..15 {
+                    fork.step(&cmd);
+                }
+                let mut people = Tracks::EMPTY;
+                fork.people(&mut people);
+                got = Some((fork.robot(), people.as_slice().to_vec()));
+            });
+            assert_eq!(got, Some(expected), "round {round}");
+            for _ in 0..10 {
+                w.step(&VelocityCmd::unicycle(0.5, 0.3));
+            }
+        }
     }
 }

@@ -5,7 +5,8 @@
 
 use socnav_algorithms::grid_route::GridRouter;
 use socnav_core::{
-    ConfigError, LocalPlan, PlanPoint, SocialInput, SocialPlanner, StageConfig, StageError, Tracks, Vec2,
+    ConfigError, ForkSlot, LocalPlan, PlanPoint, RobotState, SimulationFork, SocialInput, SocialPlanner,
+    StageConfig, StageError, Tracks, Vec2,
 };
 
 use crate::params::ExpertParams;
@@ -22,9 +23,13 @@ pub struct ExpertPlanner {
     trial: Rollout,
     best: Rollout,
     counterfactual: Counterfactual,
-    /// Last tick's chosen reference and its start time (the plan written is sampled from it).
-    previous_reference: Option<(f64, Vec<Vec2>)>,
+    /// Last tick's chosen reference (the plan written is sampled from it) and, when there is
+    /// one this episode, its start time (the memory is kept across episodes).
+    previous_reference: Vec<Vec2>,
+    previous_start_s: Option<f64>,
     previous_offset_m: f64,
+    /// Where the simulator keeps the world's copy from tick to tick (no allocation to fork).
+    fork_slot: ForkSlot,
 }
 
 impl std::fmt::Debug for ExpertPlanner {
@@ -57,9 +62,16 @@ impl ExpertPlanner {
             trial: Rollout::default(),
             best: Rollout::default(),
             counterfactual: Counterfactual::default(),
-            previous_reference: None,
+            previous_reference: Vec::new(),
+            previous_start_s: None,
             previous_offset_m: 0.0,
+            fork_slot: ForkSlot::default(),
         }
+    }
+
+    /// Last tick's chosen reference and its start time, if this episode has one.
+    fn previous(&self) -> Option<(f64, &[Vec2])> {
+        self.previous_start_s.map(|t0| (t0, self.previous_reference.as_slice()))
     }
 
     /// The plan written from a timed `reference` (`reference[k]` at `(k + 1)·dt_s`): its
@@ -76,7 +88,7 @@ impl ExpertPlanner {
     /// Mean distance, m, between a roll-out's reference at the plan times and last tick's plan at
     /// the same absolute times (0 without a previous plan).
     fn inconsistency_m(&self, now_s: f64, dt_s: f64, rollout: &Rollout) -> f64 {
-        let Some((t0, prev)) = &self.previous_reference else { return 0.0 };
+        let Some((t0, prev)) = self.previous() else { return 0.0 };
         let (mut sum, mut n) = (0.0, 0usize);
         for (t_s, position) in self.plan_samples(prev, dt_s) {
             let rel = t0 + t_s - now_s;
@@ -95,22 +107,10 @@ impl ExpertPlanner {
             sum / n as f64
         }
     }
-}
 
-impl SocialPlanner for ExpertPlanner {
-    fn reset(&mut self) {
-        self.previous_reference = None;
-    }
-
-    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
-        let sim = input.simulation.ok_or_else(|| StageError::InvalidInput(NEEDS_SIMULATION.into()))?;
-        let robot = input.robot;
-        let from = robot.pose.position;
-        // The route around walls, with less clearance from inside the inflated zone.
-        let clearances = [robot.radius_m + self.params.route_margin_m, robot.radius_m];
-        self.router.route_leaving_inflation(input.image, from, robot.goal, &clearances, &mut self.waypoints);
-        self.route.rebuild(from, &self.waypoints);
-        let mut fork = sim.fork();
+    /// Rolls every candidate forward in `fork` and keeps the cheapest in `self.best`; its
+    /// lateral offset, and the simulation step.
+    fn choose(&mut self, fork: &mut dyn SimulationFork, robot: &RobotState) -> (f64, f64) {
         let dt = fork.dt_s();
         self.counterfactual.record(&self.params, &mut *fork, &mut self.people);
         // Within the base: its speed caps the cruise speeds, its turn rate the tracking law.
@@ -155,7 +155,7 @@ impl SocialPlanner for ExpertPlanner {
         }
         // Last tick's plan, continued: if it was clear, its continuation still is (the world
         // copy predicts people exactly), so the expert can never be cornered by replanning.
-        if let Some((t0, prev)) = &self.previous_reference {
+        if let (Some(t0), prev) = (self.previous_start_s, &self.previous_reference) {
             let elapsed = ((robot.time_s - t0) / dt).round().max(0.0) as usize;
             if elapsed > 0 && elapsed < prev.len() {
                 self.trial.reference.clear();
@@ -176,10 +176,33 @@ impl SocialPlanner for ExpertPlanner {
                 }
             }
         }
-        let kept = self.previous_reference.get_or_insert_with(|| (0.0, Vec::new()));
-        kept.0 = robot.time_s;
-        kept.1.clear();
-        kept.1.extend_from_slice(&self.best.reference);
+        (best_offset_m, dt)
+    }
+}
+
+impl SocialPlanner for ExpertPlanner {
+    fn reset(&mut self) {
+        self.previous_start_s = None;
+    }
+
+    fn plan(&mut self, input: &SocialInput<'_>, out: &mut LocalPlan) -> Result<(), StageError> {
+        let sim = input.simulation.ok_or_else(|| StageError::InvalidInput(NEEDS_SIMULATION.into()))?;
+        let robot = input.robot;
+        let from = robot.pose.position;
+        // The route around walls, with less clearance from inside the inflated zone.
+        let clearances = [robot.radius_m + self.params.route_margin_m, robot.radius_m];
+        self.router.route_leaving_inflation(input.image, from, robot.goal, &clearances, &mut self.waypoints);
+        self.route.rebuild(from, &self.waypoints);
+        let mut slot = std::mem::take(&mut self.fork_slot);
+        let mut chosen = None;
+        sim.with_fork(&mut slot, &mut |fork| chosen = Some(self.choose(fork, robot)));
+        self.fork_slot = slot;
+        let Some((best_offset_m, dt)) = chosen else {
+            return Err(StageError::Failed("the simulator never handed over its copy of the world".into()));
+        };
+        self.previous_start_s = Some(robot.time_s);
+        self.previous_reference.clear();
+        self.previous_reference.extend_from_slice(&self.best.reference);
         self.previous_offset_m = best_offset_m;
         out.clear();
         out.time_s = robot.time_s;

@@ -5,6 +5,7 @@
 //! turns the preferred velocity into an actual one that avoids the others, the obstacles and,
 //! when the scenario makes the robot visible, the robot.
 
+mod copy;
 pub mod replay;
 
 pub use socnav_crowd::{linear_program, orca, sfm, Neighbour, OrcaParams, SfmParams};
@@ -40,8 +41,9 @@ pub enum OnGoal {
     KeepWalking,
 }
 
-/// One simulated pedestrian.
-#[derive(Clone, Debug, PartialEq)]
+/// One simulated pedestrian. (Its `Clone` is written out in [`copy`], so that `clone_from`
+/// reuses the route's memory.)
+#[derive(Debug, PartialEq)]
 pub struct Pedestrian {
     /// Stable identity.
     pub id: u32,
@@ -143,8 +145,10 @@ pub struct Arrival {
     pub goal_slowdown_m: f64,
 }
 
-/// The crowd and the model that moves it.
-#[derive(Clone, Debug)]
+/// The crowd and the model that moves it. (Its `Clone` is written out in [`copy`]: a fork of
+/// the world rewinds its crowd with `clone_from` for every candidate an expert rolls out, and
+/// that must reuse memory, not allocate it.)
+#[derive(Debug)]
 pub struct Crowd {
     /// The pedestrians, in id order.
     pub pedestrians: Vec<Pedestrian>,
