@@ -77,3 +77,67 @@ pub trait SimulationFork {
     /// Distance from `p` to the nearest static obstacle, m (`f64::INFINITY` when there is none).
     fn static_clearance_m(&self, p: Vec2) -> f64;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A world of one robot driving at its command, forked the plain way.
+    struct Line;
+
+    struct LineFork(f64);
+
+    impl SimulationFork for LineFork {
+        fn rewind(&mut self) {
+            self.0 = 0.0;
+        }
+        fn step(&mut self, cmd: &VelocityCmd) {
+            self.0 += cmd.vx_mps * 0.1;
+        }
+        fn set_robot_hidden(&mut self, _hidden: bool) {}
+        fn dt_s(&self) -> f64 {
+            0.1
+        }
+        fn elapsed_s(&self) -> f64 {
+            0.0
+        }
+        fn robot(&self) -> RobotState {
+            let mut r = RobotState::default();
+            r.pose.position = Vec2::new(self.0, 0.0);
+            r
+        }
+        fn people(&self, out: &mut Tracks) {
+            out.clear();
+        }
+        fn static_clearance_m(&self, _p: Vec2) -> f64 {
+            f64::INFINITY
+        }
+    }
+
+    impl Simulation for Line {
+        fn fork(&self) -> Box<dyn SimulationFork + '_> {
+            Box::new(LineFork(0.0))
+        }
+    }
+
+    #[test]
+    fn with_fork_by_default_hands_over_a_plain_fork_once() {
+        let mut slot = ForkSlot::default();
+        let mut calls = 0;
+        Line.with_fork(&mut slot, &mut |fork| {
+            fork.step(&VelocityCmd::unicycle(1.0, 0.0));
+            calls += 1;
+            assert!((fork.robot().pose.position.x - 0.1).abs() < 1e-12);
+        });
+        assert_eq!(calls, 1);
+    }
+
+    #[test]
+    fn a_slot_keeps_one_type_and_replaces_another() {
+        let mut slot = ForkSlot::default();
+        *slot.get_or_insert_with(|| 1u32) += 1;
+        assert_eq!(*slot.get_or_insert_with(|| 7u32), 2, "kept, not made again");
+        assert_eq!(*slot.get_or_insert_with(|| String::from("other")), "other");
+        assert_eq!(*slot.get_or_insert_with(|| 7u32), 7, "another simulator's storage is replaced");
+    }
+}
