@@ -74,6 +74,13 @@ impl GymEnv {
     pub fn new(spec: EnvSpec) -> Result<Self, GymError> {
         spec.check()?;
         let scenario = Scenario::load(&spec.scenario)?;
+        if spec.observation == ObservationKind::Image && scenario.map.image_cells == 0 {
+            return Err(GymError::Combination(format!(
+                "observation \"image\" needs a map image, and {} gives the robot none ([map] \
+                 image_cells = 0); use another observation or set image_cells",
+                spec.scenario.display()
+            )));
+        }
         let (pipeline, steps_per_action) = match &spec.pipeline {
             Some(path) => {
                 let cfg = PipelineConfig::load(path)?;

@@ -132,8 +132,16 @@ fn an_ended_episode_must_be_reset() {
 }
 
 #[test]
-fn a_batch_equals_single_environments_stepped_in_turn() {
+fn an_image_observation_of_a_scenario_without_an_image_is_a_clear_error() {
     let mut spec = EnvSpec::new(repo("configs/scenarios/crowdnav_circle_crossing.toml"));
+    spec.observation = ObservationKind::Image;
+    let message = GymEnv::new(spec).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(message.contains("image_cells = 0"), "{message}");
+}
+
+#[test]
+fn a_batch_equals_single_environments_stepped_in_turn() {
+    let mut spec = EnvSpec::new(repo("configs/scenarios/circle_crossing.toml"));
     spec.observation = ObservationKind::Image;
     let n = 3;
     let mut batch = VecGymEnv::new(&spec, n).unwrap();

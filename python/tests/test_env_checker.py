@@ -9,7 +9,9 @@ from conftest import CIRCLE, CROWDNAV, DEFAULT_PIPELINE, check
 
 @pytest.mark.parametrize("observation", ["tracks", "crowdnav", "image", "scan"])
 def test_check_env_passes_for_each_observation(observation):
-    env = socnav.SocNavEnv(CROWDNAV, observation=observation)
+    # CrowdNav's scenario gives the robot no map image; the circle crossing has one.
+    scenario = CIRCLE if observation == "image" else CROWDNAV
+    env = socnav.SocNavEnv(scenario, observation=observation)
     check(env)
     obs, _ = env.reset(seed=3)
     assert env.observation_space.contains(obs)

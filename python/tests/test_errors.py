@@ -14,6 +14,9 @@ def test_unknown_names_and_missing_files():
         socnav.SocNavEnv(CROWDNAV, agent="perception", pipeline=DEFAULT_PIPELINE)
     with pytest.raises(ValueError, match="give pipeline"):
         socnav.SocNavEnv(CROWDNAV, agent="social")
+    # CrowdNav's scenario gives the robot no map image (`[map] image_cells = 0`).
+    with pytest.raises(ValueError, match="image_cells = 0"):
+        socnav.SocNavEnv(CROWDNAV, observation="image")
     with pytest.raises(FileNotFoundError):
         socnav.SocNavEnv(CROWDNAV.with_name("no-such.toml"))
     with pytest.raises(FileNotFoundError):
