@@ -216,6 +216,7 @@ fn fmt_stat(s: &Stat) -> String {
 /// `episodes.csv`: a header, then one row per episode of each group, the group's variant name
 /// first when there is one. Quoted as RFC 4180 says (the csv crate): names may hold commas.
 pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
+    use std::fmt::Write as _;
     let with_variant = groups.iter().any(|(v, _)| v.is_some());
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<&str> = Vec::new();
@@ -224,18 +225,27 @@ pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
     }
     header.extend(["scenario", "seed", "faults"]);
     header.extend(SocialMetrics::NAMES);
-    let mut record = Vec::new();
-    // Writing to memory cannot fail.
+    // Writing to memory cannot fail, nor can formatting into a String. Each number is printed
+    // into one reused buffer (`Display`, as `to_string` did), not a String of its own.
     w.write_record(&header).expect("in memory");
+    let mut field = String::new();
+    let mut number = |w: &mut csv::Writer<Vec<u8>>, v: &dyn std::fmt::Display| {
+        field.clear();
+        write!(field, "{v}").expect("in memory");
+        w.write_field(&field).expect("in memory");
+    };
     for (variant, rows) in groups {
         for r in rows.iter() {
-            record.clear();
             if with_variant {
-                record.push(variant.unwrap_or_default().to_owned());
+                w.write_field(variant.unwrap_or_default()).expect("in memory");
             }
-            record.extend([r.scenario.clone(), r.seed.to_string(), r.faults.to_string()]);
-            record.extend(r.metrics.values().iter().map(|v| v.to_string()));
-            w.write_record(&record).expect("in memory");
+            w.write_field(&r.scenario).expect("in memory");
+            number(&mut w, &r.seed);
+            number(&mut w, &r.faults);
+            for v in r.metrics.values() {
+                number(&mut w, &v);
+            }
+            w.write_record(None::<&[u8]>).expect("in memory");
         }
     }
     String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8 in, UTF-8 out")
@@ -251,8 +261,6 @@ pub fn write_outputs(
     std::fs::create_dir_all(dir)?;
     let csv = episodes_csv(&[(None, rows)]);
     let summary = summarize(rows);
-    let json =
-        serde_json::json!({ "pipeline": pipeline, "suite": suite, "episodes": rows, "summary": summary });
     let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over the episodes where a metric is defined (the last column says which: safety and social metrics count every episode, collisions and timeouts included).\n\n| metric |");
     let groups: Vec<&String> = summary.keys().collect();
     for g in &groups {
@@ -270,7 +278,10 @@ pub fn write_outputs(
     }
     let paths = vec![dir.join("episodes.csv"), dir.join("results.json"), dir.join("summary.md")];
     std::fs::write(&paths[0], csv)?;
-    std::fs::write(&paths[1], serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?)?;
+    let json = crate::results_json::ResultsJson { pipeline, suite, rows, summary: &summary };
+    let mut file = std::io::BufWriter::new(std::fs::File::create(&paths[1])?);
+    serde_json::to_writer_pretty(&mut file, &json).map_err(std::io::Error::other)?;
+    std::io::Write::flush(&mut file)?;
     std::fs::write(&paths[2], md)?;
     Ok(paths)
 }
@@ -278,6 +289,57 @@ pub fn write_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `episodes_csv` as it was: a `String` per field, a record at a time.
+    fn episodes_csv_by_records(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
+        let with_variant = groups.iter().any(|(v, _)| v.is_some());
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut header: Vec<&str> = Vec::new();
+        if with_variant {
+            header.push("variant");
+        }
+        header.extend(["scenario", "seed", "faults"]);
+        header.extend(SocialMetrics::NAMES);
+        w.write_record(&header).unwrap();
+        for (variant, rows) in groups {
+            for r in rows.iter() {
+                let mut record = Vec::new();
+                if with_variant {
+                    record.push(variant.unwrap_or_default().to_owned());
+                }
+                record.extend([r.scenario.clone(), r.seed.to_string(), r.faults.to_string()]);
+                record.extend(r.metrics.values().iter().map(|v| v.to_string()));
+                w.write_record(&record).unwrap();
+            }
+        }
+        String::from_utf8(w.into_inner().unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_csv_is_the_same_as_written_a_record_at_a_time() {
+        let odd = SocialMetrics {
+            min_ttc_s: f64::NAN,
+            path_length_m: 1e-7,
+            spl: 0.1 + 0.2,
+            ..SocialMetrics::default()
+        };
+        let rows = [
+            EpisodeRow { scenario: "doorway".into(), seed: u64::MAX, faults: 3, metrics: odd },
+            EpisodeRow {
+                scenario: "a \"quoted\", name".into(),
+                seed: 0,
+                faults: 0,
+                metrics: SocialMetrics::default(),
+            },
+        ];
+        for groups in [
+            vec![(None, &rows[..])],
+            vec![(Some("cnn-cnp, no forecasts"), &rows[..1]), (None, &rows[1..])],
+            vec![],
+        ] {
+            assert_eq!(episodes_csv(&groups), episodes_csv_by_records(&groups));
+        }
+    }
 
     #[test]
     fn variant_names_with_commas_stay_one_field() {

@@ -18,6 +18,7 @@ pub mod mcap_recording;
 pub mod perception_eval;
 pub mod progress;
 pub mod report;
+pub mod results_json;
 pub mod shard;
 pub mod sharded_runs;
 pub mod slurm;
