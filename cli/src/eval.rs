@@ -8,7 +8,7 @@
 //! (`time_to_goal_s` only where the goal was reached, for example).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -143,7 +143,12 @@ pub fn evaluate_recorded(
     let rows: Result<Vec<Option<EpisodeRow>>, RunError> = jobs
         .par_iter()
         .map_init(
-            || Executor::from_config(pipeline, &registry).expect("validated above"),
+            || {
+                let mut exec = Executor::from_config(pipeline, &registry).expect("validated above");
+                // Nothing here reads the stages' timings: no clock around each stage.
+                exec.set_stage_timing(false);
+                exec
+            },
             |exec, &(i, s)| {
                 // After Ctrl-C, episodes not yet started are left out (crate::interrupt).
                 if crate::interrupt::requested() {
@@ -203,16 +208,6 @@ pub fn episode_jobs(
     Ok(jobs)
 }
 
-fn fmt_stat(s: &Stat) -> String {
-    if s.n == 0 {
-        "—".into()
-    } else if s.ci95.is_nan() {
-        format!("{:.3}", s.mean)
-    } else {
-        format!("{:.3} ± {:.3}", s.mean, s.ci95)
-    }
-}
-
 /// `episodes.csv`: a header, then one row per episode of each group, the group's variant name
 /// first when there is one. Quoted as RFC 4180 says (the csv crate): names may hold commas.
 pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
@@ -249,41 +244,6 @@ pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
         }
     }
     String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8 in, UTF-8 out")
-}
-
-/// Writes `episodes.csv`, `results.json` and `summary.md` into `dir`; returns their paths.
-pub fn write_outputs(
-    dir: &Path,
-    pipeline: &str,
-    suite: &str,
-    rows: &[EpisodeRow],
-) -> std::io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let csv = episodes_csv(&[(None, rows)]);
-    let summary = summarize(rows);
-    let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over the episodes where a metric is defined (the last column says which: safety and social metrics count every episode, collisions and timeouts included).\n\n| metric |");
-    let groups: Vec<&String> = summary.keys().collect();
-    for g in &groups {
-        md.push_str(&format!(" {g} |"));
-    }
-    md.push_str(" averaged over |\n|---|");
-    md.push_str(&"---|".repeat(groups.len() + 1));
-    md.push('\n');
-    for (m, over) in SocialMetrics::NAMES.iter().zip(SocialMetrics::AVERAGED_OVER) {
-        md.push_str(&format!("| {m} |"));
-        for g in &groups {
-            md.push_str(&format!(" {} |", fmt_stat(&summary[*g][*m])));
-        }
-        md.push_str(&format!(" {over} |\n"));
-    }
-    let paths = vec![dir.join("episodes.csv"), dir.join("results.json"), dir.join("summary.md")];
-    std::fs::write(&paths[0], csv)?;
-    let json = crate::results_json::ResultsJson { pipeline, suite, rows, summary: &summary };
-    let mut file = std::io::BufWriter::new(std::fs::File::create(&paths[1])?);
-    serde_json::to_writer_pretty(&mut file, &json).map_err(std::io::Error::other)?;
-    std::io::Write::flush(&mut file)?;
-    std::fs::write(&paths[2], md)?;
-    Ok(paths)
 }
 
 #[cfg(test)]

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use socnav_core::PipelineConfig;
 
 use crate::ablate::{write_all, Experiment, VariantResult};
-use crate::eval::{episode_jobs, episodes_csv, evaluate_jobs, summarize, write_outputs, EpisodeRow, Suite};
+use crate::eval::{episode_jobs, episodes_csv, evaluate_jobs, summarize, EpisodeRow, Suite};
+use crate::eval_outputs::write_outputs;
 use crate::shard::{
     assign, episode_cost, files_hash, host_name, read_shards, write_shard, SavedEpisode, Shard, ShardManifest,
 };

@@ -111,10 +111,17 @@ impl SfmParams {
     /// Zero where the ellipse degenerates (`b = 0`: the agent exactly on the neighbour's next
     /// step, where `b` has no gradient).
     pub fn pedestrian_force(&self, r_a: Vec2, n: &Neighbour) -> Vec2 {
+        self.pedestrian_force_at(r_a, n, (r_a - n.position).norm())
+    }
+
+    /// [`Self::pedestrian_force`] for a caller that has the distance `d_now` =
+    /// `|r_a − n.position|` already (the same bits: `hypot` ignores signs, and `a − b` is
+    /// exactly `−(b − a)`, so `n.position.distance(r_a)` will do).
+    pub fn pedestrian_force_at(&self, r_a: Vec2, n: &Neighbour, d_now: f64) -> Vec2 {
         let r_ab = r_a - n.position;
         let step = n.velocity * self.step_time_s;
         let ahead = r_ab - step;
-        let (d_now, d_ahead) = (r_ab.norm(), ahead.norm());
+        let d_ahead = ahead.norm();
         let a = d_now + d_ahead;
         let s2 = step.norm_squared();
         let b = 0.5 * (a * a - s2).max(0.0).sqrt();
@@ -230,6 +237,22 @@ mod tests {
             let cos_half_view = (view.to_radians() * 0.5).cos();
             let full = heading.dot(to_other) >= to_other.norm() * cos_half_view;
             proptest::prop_assert_eq!(in_view(heading, to_other, cos_half_view), full);
+        }
+
+        /// The distance measured from the neighbour's side (as the social metrics have it)
+        /// gives the force bit for bit.
+        #[test]
+        fn the_force_at_a_distance_from_either_side_is_the_same(
+            a in (-20.0..20.0f64, -20.0..20.0f64),
+            b in (-20.0..20.0f64, -20.0..20.0f64),
+            v in (-2.0..2.0f64, -2.0..2.0f64),
+        ) {
+            let p = SfmParams::default();
+            let (r_a, position) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
+            let n = Neighbour { position, velocity: Vec2::new(v.0, v.1), radius_m: 0.3 };
+            let f = p.pedestrian_force(r_a, &n);
+            let g = p.pedestrian_force_at(r_a, &n, position.distance(r_a));
+            proptest::prop_assert_eq!((f.x.to_bits(), f.y.to_bits()), (g.x.to_bits(), g.y.to_bits()));
         }
     }
 

@@ -30,6 +30,10 @@ pub struct EpisodeStepper {
     touched: Vec<u32>,
 }
 
+/// Most frames an episode reserves room for when it starts (a 0.1 s step: 409.6 s); longer
+/// episodes grow the list as they go.
+const RESERVED_FRAMES_MAX: usize = 4096;
+
 impl EpisodeStepper {
     /// Samples the episode of `scenario` for `seed` (as [`World::new`]), recorded under the
     /// name `pipeline`.
@@ -49,13 +53,13 @@ impl EpisodeStepper {
             obstacles: scenario.obstacles.clone(),
             scoring: scenario.scoring,
         };
-        let frames = vec![frame_of(&world, &VelocityCmd::ZERO, None)];
-        Ok(Self {
-            world,
-            recording: Recording { header, frames },
-            max_steps: scenario.max_steps(),
-            touched: Vec::new(),
-        })
+        let max_steps = scenario.max_steps();
+        // Every frame the episode may record, held from the start (growing the list as it went
+        // copied it about seven times over in a CrowdNav episode), up to a bound: a scenario
+        // may ask for more steps than anyone could hold.
+        let mut frames = Vec::with_capacity(max_steps.saturating_add(1).min(RESERVED_FRAMES_MAX));
+        frames.push(frame_of(&world, &VelocityCmd::ZERO, None));
+        Ok(Self { world, recording: Recording { header, frames }, max_steps, touched: Vec::new() })
     }
 
     /// The simulation.

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use socnav_cli::eval::{evaluate_recorded, summarize, write_outputs, Suite};
+use socnav_cli::eval::{evaluate_recorded, summarize, Suite};
+use socnav_cli::eval_outputs::write_outputs;
 use socnav_core::PipelineConfig;
 
 /// Arguments of `socnav eval`.

@@ -8,7 +8,6 @@
 //! a fault has to be described.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::time::Instant;
 
 use crate::config::{ConfigError, PipelineConfig, PipelineInfo};
 use crate::kind::{self, Board, Kind, StageOf};
@@ -17,6 +16,10 @@ pub use crate::panic_log::panic_message;
 use crate::privileged::Simulation;
 use crate::registry::Registry;
 use crate::stage::{StageError, StageKind};
+
+mod timing;
+use timing::timed;
+pub use timing::StageTiming;
 
 /// The four built stages of one pipeline.
 pub struct Pipeline {
@@ -68,37 +71,6 @@ pub struct Slots {
     pub plan: LocalPlan,
     /// Kinematic planner output.
     pub cmd: VelocityCmd,
-}
-
-/// Running timing statistics of one stage, nanoseconds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct StageTiming {
-    /// Number of calls.
-    pub calls: u64,
-    /// Sum of call durations.
-    pub total_ns: u64,
-    /// Longest call.
-    pub max_ns: u64,
-    /// Most recent call.
-    pub last_ns: u64,
-}
-
-impl StageTiming {
-    fn record(&mut self, ns: u64) {
-        self.calls += 1;
-        self.total_ns += ns;
-        self.max_ns = self.max_ns.max(ns);
-        self.last_ns = ns;
-    }
-
-    /// Mean call duration, ns (0 before the first call).
-    pub fn mean_ns(&self) -> f64 {
-        if self.calls == 0 {
-            0.0
-        } else {
-            self.total_ns as f64 / self.calls as f64
-        }
-    }
 }
 
 /// What went wrong in a stage.
@@ -166,6 +138,8 @@ pub struct Executor {
     reset_fault: Option<StageFault>,
     /// Whether a stage reads the laser scan ([`Registry::reads_scan`]; true when unknown).
     reads_scan: bool,
+    /// Whether each stage call is timed into `timings` ([`Self::set_stage_timing`]).
+    time_stages: bool,
 }
 
 impl Executor {
@@ -177,6 +151,7 @@ impl Executor {
             timings: [StageTiming::default(); 4],
             reset_fault: None,
             reads_scan: true,
+            time_stages: true,
         }
     }
 
@@ -211,6 +186,14 @@ impl Executor {
         &self.timings
     }
 
+    /// Whether each stage call is timed (the default). Off, no clock is read around a stage
+    /// and [`Self::timings`] stays at zero, calls included: for batch evaluation, which reads
+    /// no timing, where two clock reads per stage were about 6 % of a CrowdNav episode. What
+    /// the stages compute is the same either way.
+    pub fn set_stage_timing(&mut self, on: bool) {
+        self.time_stages = on;
+    }
+
     /// Runs perception → forecaster → social → kinematic on one observation.
     pub fn tick(&mut self, obs: &Observation) -> TickReport {
         self.tick_with(obs, None)
@@ -237,15 +220,16 @@ impl Executor {
         obs: &Observation,
         simulation: Option<&dyn Simulation>,
     ) -> Result<(), StageFault> {
-        let Self { pipeline, slots, timings, .. } = self;
+        let Self { pipeline, slots, timings, time_stages, .. } = self;
         let Slots { perceived, forecast, plan, cmd } = &mut **slots;
+        let on = *time_stages;
         let board = Board::new(obs);
-        run_stage_timed(&mut *pipeline.perception, timings, &board, perceived)?;
+        run_stage_in(&mut *pipeline.perception, timings, on, &board, perceived)?;
         let board = board.with_perceived(perceived);
-        run_stage_timed(&mut *pipeline.forecaster, timings, &board, forecast)?;
+        run_stage_in(&mut *pipeline.forecaster, timings, on, &board, forecast)?;
         let board = board.with_forecast(forecast);
-        run_stage_timed(&mut *pipeline.social, timings, &board.with_simulation(simulation), plan)?;
-        run_stage_timed(&mut *pipeline.kinematic, timings, &board.with_plan(plan), cmd)
+        run_stage_in(&mut *pipeline.social, timings, on, &board.with_simulation(simulation), plan)?;
+        run_stage_in(&mut *pipeline.kinematic, timings, on, &board.with_plan(plan), cmd)
     }
 }
 
@@ -266,6 +250,27 @@ pub fn run_stage_timed<K: Kind>(
 pub fn run_stage<K: Kind>(
     stage: &mut dyn StageOf<K>,
     timing: &mut StageTiming,
+    board: &Board<'_>,
+    out: &mut K::Output,
+) -> Result<(), StageFault> {
+    run_stage_maybe_timed(stage, Some(timing), board, out)
+}
+
+/// [`run_stage`], timed into its kind's slot of `timings` when `on`.
+fn run_stage_in<K: Kind>(
+    stage: &mut dyn StageOf<K>,
+    timings: &mut [StageTiming; 4],
+    on: bool,
+    board: &Board<'_>,
+    out: &mut K::Output,
+) -> Result<(), StageFault> {
+    run_stage_maybe_timed(stage, on.then(|| &mut timings[K::KIND.index()]), board, out)
+}
+
+/// [`run_stage`], timed only when given a `timing` to record into.
+fn run_stage_maybe_timed<K: Kind>(
+    stage: &mut dyn StageOf<K>,
+    timing: Option<&mut StageTiming>,
     board: &Board<'_>,
     out: &mut K::Output,
 ) -> Result<(), StageFault> {
@@ -331,22 +336,6 @@ impl Controller for Executor {
         *forecast = self.slots.forecast;
         *plan = self.slots.plan;
         true
-    }
-}
-
-fn timed(
-    timing: &mut StageTiming,
-    stage: StageKind,
-    f: impl FnOnce() -> Result<(), StageError>,
-) -> Result<(), StageFault> {
-    let start = Instant::now();
-    let result = catch_unwind(AssertUnwindSafe(f));
-    timing.record(start.elapsed().as_nanos() as u64);
-    match result {
-        Ok(Ok(())) => Ok(()),
-        Ok(Err(StageError::Panicked(m))) => Err(StageFault { stage, kind: FaultKind::Panic(m) }),
-        Ok(Err(e)) => Err(StageFault { stage, kind: FaultKind::Error(e) }),
-        Err(payload) => Err(StageFault { stage, kind: FaultKind::Panic(panic_message(&payload)) }),
     }
 }
 

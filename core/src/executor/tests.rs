@@ -89,6 +89,24 @@ fn healthy_pipeline_passes_the_command_through() {
 }
 
 #[test]
+fn stage_timing_off_reads_no_clock_and_changes_nothing_else() {
+    let (mut timed, mut untimed) = (exec(Mode::Good), exec(Mode::Good));
+    untimed.set_stage_timing(false);
+    for _ in 0..3 {
+        assert_eq!(timed.tick(&obs()), untimed.tick(&obs()));
+    }
+    assert!(timed.timings().iter().all(|t| t.calls == 3));
+    assert_eq!(untimed.timings(), &[StageTiming::default(); 4]);
+    // Faults are still contained and reported.
+    let mut failing = exec(Mode::Panic);
+    failing.set_stage_timing(false);
+    assert!(failing.tick(&obs()).fault.is_some_and(|f| f.to_string().contains("forecaster exploded")));
+    untimed.set_stage_timing(true);
+    untimed.tick(&obs());
+    assert_eq!(untimed.timings()[StageKind::Social.index()].calls, 1);
+}
+
+#[test]
 fn panic_stops_the_robot_with_the_message() {
     let mut e = exec(Mode::Panic);
     let r = e.tick(&obs());

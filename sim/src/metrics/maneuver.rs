@@ -30,6 +30,20 @@ pub const DEVIATION_M: f64 = 0.2;
 
 /// `(early_deviation_m, maneuver_lead_s)` of `rec` (a recording ends at the goal).
 pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
+    let mut distances = Vec::new();
+    let mut speeds = Vec::with_capacity(rec.frames.len());
+    for f in &rec.frames {
+        let p = Vec2::new(f.robot.x, f.robot.y);
+        distances.extend(f.pedestrians.iter().map(|ped| p.distance(Vec2::new(ped.x, ped.y))));
+        speeds.push(Vec2::new(f.robot.vx, f.robot.vy).norm());
+    }
+    early_maneuver_given(rec, &distances, &speeds)
+}
+
+/// [`early_maneuver`] for a caller that has each frame's lengths already: `distances`, the
+/// robot's distance to each person (frame after frame, in each frame's order of people), and
+/// `speeds`, the robot's speed in each frame (the same bits as taken here).
+pub fn early_maneuver_given(rec: &Recording, distances: &[f64], speeds: &[f64]) -> (f64, f64) {
     let h = &rec.header;
     let (start, goal) = (Vec2::from(h.robot_start), Vec2::from(h.goal));
     let dir = (goal - start).normalized_or_zero();
@@ -38,19 +52,19 @@ pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
     let mut early = f64::NAN;
     let mut first_deviation_s = None;
     let mut closest: Option<(f64, f64)> = None; // (edge distance, time)
-    for f in &rec.frames {
+    let mut distances = distances.iter();
+    for (f, &speed) in rec.frames.iter().zip(speeds) {
         let p = Vec2::new(f.robot.x, f.robot.y);
-        let v = Vec2::new(f.robot.vx, f.robot.vy);
         let l = offset(p);
         if first_deviation_s.is_none() && l > DEVIATION_M {
             first_deviation_s = Some(f.t_s);
         }
         // The robot on the straight line, moving along it at its speed (taken once a frame,
         // and only while no threat has been seen).
-        let on_line_moving = early.is_nan().then(|| (start + dir * (p - start).dot(dir), dir * v.norm()));
-        for ped in &f.pedestrians {
+        let on_line_moving = early.is_nan().then(|| (start + dir * (p - start).dot(dir), dir * speed));
+        for (ped, &distance) in f.pedestrians.iter().zip(distances.by_ref()) {
             let q = Vec2::new(ped.x, ped.y);
-            let edge = p.distance(q) - r - ped.radius_m;
+            let edge = distance - r - ped.radius_m;
             if closest.is_none_or(|(d, _)| edge < d) {
                 closest = Some((edge, f.t_s));
             }

@@ -278,6 +278,8 @@ impl SocialMetrics {
         let sfm = SfmParams::default();
         let mut social_work = 0.0;
         let mut decel = Vec::new();
+        // Each frame's distance from the robot to each person, kept for the maneuver metrics.
+        let mut distances = Vec::with_capacity(frames.iter().map(|f| f.pedestrians.len()).sum());
         for (k, f) in frames.iter().enumerate() {
             let p = pos[k];
             let mut nearest = f64::INFINITY;
@@ -285,12 +287,14 @@ impl SocialMetrics {
                 let q = Vec2::new(ped.x, ped.y);
                 let u = Vec2::new(ped.vx, ped.vy);
                 let distance = p.distance(q);
+                distances.push(distance);
                 nearest = nearest.min(distance - r - ped.radius_m);
                 if let Some(t) = time_to_collision(q - p, u - vel[k], r + ped.radius_m) {
                     min_ttc = min_ttc.min(t);
                 }
                 let robot = Neighbour { position: p, velocity: vel[k], radius_m: r };
-                social_work += sfm.pedestrian_force(q, &robot).norm() * dt;
+                // `distance` is |q − p|, bit for bit (`SfmParams::pedestrian_force_at`).
+                social_work += sfm.pedestrian_force_at(q, &robot, distance).norm() * dt;
                 if k > 0 && distance <= 2.0 {
                     if let Some(prev) = frames[k - 1].pedestrians.iter().find(|o| o.id == ped.id) {
                         let du = (u.norm() - Vec2::new(prev.vx, prev.vy).norm()) / dt;
@@ -314,7 +318,8 @@ impl SocialMetrics {
         }
         let n = frames.len().max(1) as f64;
         let nan_if_none = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        let (early_deviation_m, maneuver_lead_s) = super::maneuver::early_maneuver(rec);
+        let (early_deviation_m, maneuver_lead_s) =
+            super::maneuver::early_maneuver_given(rec, &distances, &speeds);
         Self {
             success: head.success as u8 as f64,
             human_collision: (head.human_collisions > 0) as u8 as f64,

@@ -1,14 +1,61 @@
-//! `results.json` of `socnav eval`, serialized straight from the rows and the summary.
+//! The files `socnav eval` writes: `episodes.csv`, `results.json` and `summary.md`.
 //!
-//! It used to be built as a `serde_json::Value` tree first (`json!`), a map allocated per
+//! `results.json` is serialized straight from the rows and the summary. It used to be built as a `serde_json::Value` tree first (`json!`), a map allocated per
 //! episode and per metric, which took about 5 % of a 500-episode CrowdNav evaluation. The file
 //! is the same byte for byte: the keys in the alphabetical order that `Value`'s maps gave
 //! them, a NaN written as `null` as `Value` did.
 
+use std::path::{Path, PathBuf};
+
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use socnav_sim::metrics::SocialMetrics;
 
-use crate::eval::{EpisodeRow, Stat, Summary};
+use crate::eval::{episodes_csv, summarize, EpisodeRow, Stat, Summary};
+
+/// Writes `episodes.csv`, `results.json` and `summary.md` into `dir`; returns their paths.
+pub fn write_outputs(
+    dir: &Path,
+    pipeline: &str,
+    suite: &str,
+    rows: &[EpisodeRow],
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let csv = episodes_csv(&[(None, rows)]);
+    let summary = summarize(rows);
+    let mut md = format!("# {pipeline} on {suite}\n\nMean ± 95 % CI (Student's t) over the episodes where a metric is defined (the last column says which: safety and social metrics count every episode, collisions and timeouts included).\n\n| metric |");
+    let groups: Vec<&String> = summary.keys().collect();
+    for g in &groups {
+        md.push_str(&format!(" {g} |"));
+    }
+    md.push_str(" averaged over |\n|---|");
+    md.push_str(&"---|".repeat(groups.len() + 1));
+    md.push('\n');
+    for (m, over) in SocialMetrics::NAMES.iter().zip(SocialMetrics::AVERAGED_OVER) {
+        md.push_str(&format!("| {m} |"));
+        for g in &groups {
+            md.push_str(&format!(" {} |", fmt_stat(&summary[*g][*m])));
+        }
+        md.push_str(&format!(" {over} |\n"));
+    }
+    let paths = vec![dir.join("episodes.csv"), dir.join("results.json"), dir.join("summary.md")];
+    std::fs::write(&paths[0], csv)?;
+    let json = ResultsJson { pipeline, suite, rows, summary: &summary };
+    let mut file = std::io::BufWriter::new(std::fs::File::create(&paths[1])?);
+    serde_json::to_writer_pretty(&mut file, &json).map_err(std::io::Error::other)?;
+    std::io::Write::flush(&mut file)?;
+    std::fs::write(&paths[2], md)?;
+    Ok(paths)
+}
+
+fn fmt_stat(s: &Stat) -> String {
+    if s.n == 0 {
+        "—".into()
+    } else if s.ci95.is_nan() {
+        format!("{:.3}", s.mean)
+    } else {
+        format!("{:.3} ± {:.3}", s.mean, s.ci95)
+    }
+}
 
 /// The whole file: `{"episodes": [...], "pipeline": ..., "suite": ..., "summary": {...}}`.
 pub struct ResultsJson<'a> {
