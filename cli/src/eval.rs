@@ -208,21 +208,21 @@ pub fn episode_jobs(
     Ok(jobs)
 }
 
+/// `episodes.csv`'s column names: the variant's first when there is one.
+fn csv_header(with_variant: bool) -> impl Iterator<Item = &'static str> {
+    let variant = with_variant.then_some("variant");
+    variant.into_iter().chain(["scenario", "seed", "faults"]).chain(SocialMetrics::NAMES)
+}
+
 /// `episodes.csv`: a header, then one row per episode of each group, the group's variant name
 /// first when there is one. Quoted as RFC 4180 says (the csv crate): names may hold commas.
 pub fn episodes_csv(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
     use std::fmt::Write as _;
     let with_variant = groups.iter().any(|(v, _)| v.is_some());
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header: Vec<&str> = Vec::new();
-    if with_variant {
-        header.push("variant");
-    }
-    header.extend(["scenario", "seed", "faults"]);
-    header.extend(SocialMetrics::NAMES);
     // Writing to memory cannot fail, nor can formatting into a String. Each number is printed
     // into one reused buffer (`Display`, as `to_string` did), not a String of its own.
-    w.write_record(&header).expect("in memory");
+    w.write_record(csv_header(with_variant)).expect("in memory");
     let mut field = String::new();
     let mut number = |w: &mut csv::Writer<Vec<u8>>, v: &dyn std::fmt::Display| {
         field.clear();
@@ -254,13 +254,7 @@ mod tests {
     fn episodes_csv_by_records(groups: &[(Option<&str>, &[EpisodeRow])]) -> String {
         let with_variant = groups.iter().any(|(v, _)| v.is_some());
         let mut w = csv::Writer::from_writer(Vec::new());
-        let mut header: Vec<&str> = Vec::new();
-        if with_variant {
-            header.push("variant");
-        }
-        header.extend(["scenario", "seed", "faults"]);
-        header.extend(SocialMetrics::NAMES);
-        w.write_record(&header).unwrap();
+        w.write_record(csv_header(with_variant)).unwrap();
         for (variant, rows) in groups {
             for r in rows.iter() {
                 let mut record = Vec::new();
