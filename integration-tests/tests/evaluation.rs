@@ -4,7 +4,8 @@
 mod common;
 
 use common::{config, temp_dir};
-use socnav_cli::eval::{evaluate, summarize, write_outputs, Suite};
+use socnav_cli::eval::{evaluate, summarize, Suite};
+use socnav_cli::eval_outputs::write_outputs;
 use socnav_core::PipelineConfig;
 
 #[test]
