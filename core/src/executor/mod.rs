@@ -1,7 +1,8 @@
 //! The in-process executor: builds a pipeline from its config and runs it tick by tick in the
 //! fixed order perception → forecaster → social → kinematic.
 //!
-//! The executor owns every stage output (the [`Slots`]), times each stage, and contains
+//! The executor owns every stage output (the [`Slots`]), times each stage (unless
+//! [`Executor::set_stage_timing`] turns that off), and contains
 //! faults: a stage error, a panic, or an invalid output (a NaN, a count past its capacity, a
 //! zero time step: [`CheckMessage`]) yields a zero-velocity command and a [`StageFault`] in
 //! the [`TickReport`] — never a crash. A tick allocates nothing unless
