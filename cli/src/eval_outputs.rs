@@ -1,9 +1,10 @@
 //! The files `socnav eval` writes: `episodes.csv`, `results.json` and `summary.md`.
 //!
-//! `results.json` is serialized straight from the rows and the summary. It used to be built as a `serde_json::Value` tree first (`json!`), a map allocated per
-//! episode and per metric, which took about 5 % of a 500-episode CrowdNav evaluation. The file
-//! is the same byte for byte: the keys in the alphabetical order that `Value`'s maps gave
-//! them, a NaN written as `null` as `Value` did.
+//! `results.json` is serialized straight from the rows and the summary. It used to be built
+//! as a `serde_json::Value` tree first (`json!`), a map allocated per episode and per metric,
+//! which took about 5 % of a 500-episode CrowdNav evaluation. The file is the same byte for
+//! byte: the keys in the alphabetical order that `Value`'s maps gave them, a NaN written as
+//! `null` as `Value` did.
 
 use std::path::{Path, PathBuf};
 
