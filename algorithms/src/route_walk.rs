@@ -35,10 +35,10 @@ pub fn walk_route(
         }
         let (position, heading_rad) = match route.get(seg) {
             Some(&end) => {
-                let len = seg_len;
-                let frac = if len > 1e-12 { ((s - walked_before_seg) / len).clamp(0.0, 1.0) } else { 1.0 };
+                let frac =
+                    if seg_len > 1e-12 { ((s - walked_before_seg) / seg_len).clamp(0.0, 1.0) } else { 1.0 };
                 let heading = *seg_heading.get_or_insert_with(|| {
-                    if len > 1e-9 {
+                    if seg_len > 1e-9 {
                         (end - seg_start).angle()
                     } else {
                         robot.pose.theta_rad

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 mod body_step;
 mod reach;
 pub use body_step::{integrate_body_velocity, BodyStep};
-pub use reach::{beyond_reach, farther_than, within_reach};
+pub use reach::{beyond_reach, closer_than, farther_than, within_reach};
 
 /// A point or vector in the plane, in metres (or m/s for velocities).
 #[repr(C)]

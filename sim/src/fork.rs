@@ -124,14 +124,9 @@ impl Simulation for World {
     }
 
     fn with_fork(&self, slot: &mut ForkSlot, f: &mut dyn FnMut(&mut dyn SimulationFork)) {
-        let mut made = false;
-        let bodies = slot.get_or_insert_with(|| {
-            made = true;
-            ForkBodies::of(self)
-        });
-        if !made {
-            bodies.refork(self);
-        }
+        // Filled the first time, then made this world's bodies now in the memory it holds.
+        let bodies = slot.get_or_insert_with(|| ForkBodies::of(self));
+        bodies.refork(self);
         f(&mut WorldFork::over(self, bodies));
     }
 }

@@ -14,7 +14,7 @@
 //! recording score it as the episode was scored.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::geometry::beyond_reach;
+use socnav_core::geometry::closer_than;
 use socnav_core::Vec2;
 
 use crate::frame::Frame;
@@ -57,13 +57,6 @@ fn closest_offset(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> Vec2 {
     let len2 = change.dot(change);
     let s = if len2 > 0.0 { (-d0.dot(change) / len2).clamp(0.0, 1.0) } else { 0.0 };
     d0 + change * s
-}
-
-/// `offset.norm() < reach_m`, bit for bit, without the root for an offset whose square lies
-/// beyond the reach's by more than rounding could blur (most people, most steps: the length is
-/// `hypot`, which costs tens of nanoseconds).
-fn closer_than(offset: Vec2, reach_m: f64) -> bool {
-    !beyond_reach(offset.norm_squared(), reach_m) && offset.norm() < reach_m
 }
 
 /// Smallest distance from the walls to the robot's centre moving from `p0` to `p1`, sampled
@@ -148,22 +141,6 @@ mod tests {
                 .abs()
                 < 1e-12
         );
-    }
-
-    use proptest::strategy::{Just, Strategy};
-
-    proptest::proptest! {
-        /// The shortcut answers as the length compared, near the reach (within rounding of
-        /// it), far from it, and for lengths that under- or overflow when squared.
-        #[test]
-        fn closer_than_is_the_length_compared_bit_for_bit(
-            angle in -4.0..4.0f64,
-            reach_m in proptest::prop_oneof![0.0..2.0f64, Just(0.0), Just(1e-170), Just(1e170)],
-            ratio in proptest::prop_oneof![0.0..3.0f64, (-4.0..4.0f64).prop_map(|u| 1.0 + u * 1e-10), (-4i32..4).prop_map(|k| 1.0 + k as f64 * f64::EPSILON)],
-        ) {
-            let offset = Vec2::from_angle(angle) * (reach_m * ratio);
-            proptest::prop_assert_eq!(closer_than(offset, reach_m), offset.norm() < reach_m);
-        }
     }
 
     #[test]

@@ -45,9 +45,9 @@ pub(super) fn timed(
     stage: StageKind,
     f: impl FnOnce() -> Result<(), StageError>,
 ) -> Result<(), StageFault> {
-    let start = timing.is_some().then(Instant::now);
+    let timing = timing.map(|t| (t, Instant::now()));
     let result = catch_unwind(AssertUnwindSafe(f));
-    if let (Some(timing), Some(start)) = (timing, start) {
+    if let Some((timing, start)) = timing {
         timing.record(start.elapsed().as_nanos() as u64);
     }
     match result {

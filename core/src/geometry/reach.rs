@@ -1,6 +1,7 @@
 //! [`beyond_reach`] and [`within_reach`]: a length compared with a reach, decided from its
 //! square where rounding cannot matter (the shortcut TEB's pedestrian terms, the simulator's
-//! contact test and ground truth's range take), and [`farther_than`], the comparison itself.
+//! contact test and ground truth's range take), and [`farther_than`] and [`closer_than`], the
+//! comparisons themselves.
 
 use super::Vec2;
 
@@ -29,6 +30,13 @@ pub fn farther_than(offset: Vec2, reach_m: f64) -> bool {
     } else {
         beyond_reach(distance_sq, reach_m) || offset.norm() > reach_m
     }
+}
+
+/// `offset.norm() < reach_m`, bit for bit, without the root for an offset whose square lies
+/// beyond the reach's by more than rounding could blur (the simulator's contact test: most
+/// people, most steps; the length is `hypot`, which costs tens of nanoseconds).
+pub fn closer_than(offset: Vec2, reach_m: f64) -> bool {
+    !beyond_reach(offset.norm_squared(), reach_m) && offset.norm() < reach_m
 }
 
 #[cfg(test)]
@@ -88,5 +96,19 @@ mod tests {
         let tiny = Vec2::new(1e-170, 1e-170);
         assert_eq!(farther_than(tiny, 1e-170), tiny.norm() > 1e-170);
         assert!(within_reach(0.0, f64::INFINITY) && !within_reach(f64::NAN, 1.0));
+    }
+
+    proptest! {
+        /// The shortcut answers as the length compared, near the reach (within rounding of
+        /// it), far from it, and for lengths that under- or overflow when squared.
+        #[test]
+        fn closer_than_is_the_length_compared_bit_for_bit(
+            angle in -4.0..4.0f64,
+            reach_m in proptest::prop_oneof![0.0..2.0f64, Just(0.0), Just(1e-170), Just(1e170)],
+            ratio in proptest::prop_oneof![0.0..3.0f64, (-4.0..4.0f64).prop_map(|u| 1.0 + u * 1e-10), (-4i32..4).prop_map(|k| 1.0 + k as f64 * f64::EPSILON)],
+        ) {
+            let offset = Vec2::from_angle(angle) * (reach_m * ratio);
+            proptest::prop_assert_eq!(closer_than(offset, reach_m), offset.norm() < reach_m);
+        }
     }
 }

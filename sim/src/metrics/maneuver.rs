@@ -28,22 +28,10 @@ pub const THREAT_TTC_S: f64 = 4.0;
 /// Lateral offset that counts as a maneuver, m.
 pub const DEVIATION_M: f64 = 0.2;
 
-/// `(early_deviation_m, maneuver_lead_s)` of `rec` (a recording ends at the goal).
-pub fn early_maneuver(rec: &Recording) -> (f64, f64) {
-    let mut distances = Vec::new();
-    let mut speeds = Vec::with_capacity(rec.frames.len());
-    for f in &rec.frames {
-        let p = Vec2::new(f.robot.x, f.robot.y);
-        distances.extend(f.pedestrians.iter().map(|ped| p.distance(Vec2::new(ped.x, ped.y))));
-        speeds.push(Vec2::new(f.robot.vx, f.robot.vy).norm());
-    }
-    early_maneuver_given(rec, &distances, &speeds)
-}
-
-/// [`early_maneuver`] for a caller that has each frame's lengths already: `distances`, the
-/// robot's distance to each person (frame after frame, in each frame's order of people), and
-/// `speeds`, the robot's speed in each frame (the same bits as taken here).
-pub fn early_maneuver_given(rec: &Recording, distances: &[f64], speeds: &[f64]) -> (f64, f64) {
+/// `(early_deviation_m, maneuver_lead_s)` of `rec` (a recording ends at the goal), given
+/// each frame's lengths: `distances`, the robot's distance to each person (frame after frame,
+/// in each frame's order of people), and `speeds`, the robot's speed in each frame.
+pub fn early_maneuver(rec: &Recording, distances: &[f64], speeds: &[f64]) -> (f64, f64) {
     let h = &rec.header;
     let (start, goal) = (Vec2::from(h.robot_start), Vec2::from(h.goal));
     let dir = (goal - start).normalized_or_zero();

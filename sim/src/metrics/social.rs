@@ -318,8 +318,7 @@ impl SocialMetrics {
         }
         let n = frames.len().max(1) as f64;
         let nan_if_none = |v: Option<f64>| v.unwrap_or(f64::NAN);
-        let (early_deviation_m, maneuver_lead_s) =
-            super::maneuver::early_maneuver_given(rec, &distances, &speeds);
+        let (early_deviation_m, maneuver_lead_s) = super::maneuver::early_maneuver(rec, &distances, &speeds);
         Self {
             success: head.success as u8 as f64,
             human_collision: (head.human_collisions > 0) as u8 as f64,

@@ -9,46 +9,15 @@ use super::{Crowd, Pedestrian};
 
 impl Clone for Pedestrian {
     fn clone(&self) -> Self {
-        Self {
-            id: self.id,
-            position: self.position,
-            velocity: self.velocity,
-            radius_m: self.radius_m,
-            preferred_speed_mps: self.preferred_speed_mps,
-            route: self.route.clone(),
-            next_waypoint: self.next_waypoint,
-            appear_s: self.appear_s,
-            active: self.active,
-            arrived: self.arrived,
-            replay: self.replay.clone(),
-        }
+        // Every other field is `Copy`; one that is not would not compile here.
+        Self { route: self.route.clone(), replay: self.replay.clone(), ..*self }
     }
 
     fn clone_from(&mut self, source: &Self) {
-        let Self {
-            id,
-            position,
-            velocity,
-            radius_m,
-            preferred_speed_mps,
-            route,
-            next_waypoint,
-            appear_s,
-            active,
-            arrived,
-            replay,
-        } = source;
-        self.id = *id;
-        self.position = *position;
-        self.velocity = *velocity;
-        self.radius_m = *radius_m;
-        self.preferred_speed_mps = *preferred_speed_mps;
-        self.route.clone_from(route);
-        self.next_waypoint = *next_waypoint;
-        self.appear_s = *appear_s;
-        self.active = *active;
-        self.arrived = *arrived;
-        self.replay.clone_from(replay);
+        let (mut route, mut replay) = (std::mem::take(&mut self.route), self.replay.take());
+        route.clone_from(&source.route);
+        replay.clone_from(&source.replay);
+        *self = Self { route, replay, ..*source };
     }
 }
 
