@@ -123,20 +123,18 @@ pub fn run_episode_recorded(
     // The lidar's ray casting only for a pipeline that reads the scan (nothing else depends on
     // it: the scan's noise has a stream of its own).
     let sensors = crate::world::Sensors { scan: executor.reads_scan(), image: true };
-    // Where a recording episode copies each tick's forecast and plan (about 50 kB: only
-    // when they are recorded).
-    let mut outputs = (detail == RecordDetail::Stages)
-        .then(Box::<(socnav_core::Forecast, socnav_core::LocalPlan)>::default);
     for step in 0..stepper.max_steps() {
         let mut fault = None;
         if step % every == 0 {
             stepper.observe_selected(&mut obs, sensors);
             let report = executor.tick_in_simulation(&obs, stepper.world());
             ticks += 1;
-            if let Some(outputs) = outputs.as_deref_mut() {
-                let (forecast, plan) = outputs;
-                let outputs = executor.copy_outputs(forecast, plan).then_some((&*forecast, &*plan));
-                stepper.attach_stages(StageFrame::capture(outputs, Some(&obs.scan)));
+            if detail == RecordDetail::Stages {
+                let mut stages = None;
+                executor.read_outputs(&mut |forecast, plan| {
+                    stages = Some(StageFrame::capture(Some((forecast, plan)), Some(&obs.scan)));
+                });
+                stepper.attach_stages(stages.unwrap_or_else(|| StageFrame::capture(None, Some(&obs.scan))));
             }
             cmd = report.cmd;
             if let Some(f) = report.fault {

@@ -202,13 +202,16 @@ impl<S: Service> socnav_core::executor::Controller for RemoteController<S> {
 
     /// The episode's newest forecast and plan, read off their topics (in lockstep, those of
     /// the tick just answered: the stages publish them before the command).
-    fn copy_outputs(&self, forecast: &mut socnav_core::Forecast, plan: &mut socnav_core::LocalPlan) -> bool {
+    fn read_outputs(&self, read: &mut dyn FnMut(&socnav_core::Forecast, &socnav_core::LocalPlan)) -> bool {
         let _ = (self.forecast.drain(), self.plan.drain());
-        let episode = self.episode;
-        let got_forecast =
-            self.forecast.with_latest(|e| (e.episode == episode).then(|| *forecast = e.payload));
-        let got_plan = self.plan.with_latest(|e| (e.episode == episode).then(|| *plan = e.payload));
-        matches!((got_forecast, got_plan), (Some(Some(())), Some(Some(()))))
+        let (Some(forecast), Some(plan)) = (self.forecast.latest(), self.plan.latest()) else {
+            return false;
+        };
+        if forecast.episode != self.episode || plan.episode != self.episode {
+            return false;
+        }
+        read(&forecast.payload, &plan.payload);
+        true
     }
 
     fn tick(&mut self, obs: &Observation) -> TickReport {

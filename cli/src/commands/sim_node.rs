@@ -51,8 +51,8 @@ impl<C: Controller> Controller for TimedController<C> {
         self.ticks_ns.push(t.elapsed().as_nanos() as u64);
         r
     }
-    fn copy_outputs(&self, forecast: &mut socnav_core::Forecast, plan: &mut socnav_core::LocalPlan) -> bool {
-        self.inner.copy_outputs(forecast, plan)
+    fn read_outputs(&self, read: &mut dyn FnMut(&socnav_core::Forecast, &socnav_core::LocalPlan)) -> bool {
+        self.inner.read_outputs(read)
     }
     fn reads_scan(&self) -> bool {
         self.reads_scan

@@ -52,7 +52,7 @@ use serde_json::{json, Value};
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
 use socnav_sim::Recording;
 
-use foxglove::{ns, pose, schema, Pose};
+use foxglove::{ns, pose, schema_text, Pose};
 use message::{Encoding, ErasedMessage, Fast};
 
 /// Why an MCAP recording could not be written or read.
@@ -151,6 +151,34 @@ pub fn write_mcap_compressed(
     write_mcap_parts(rec, &SocialMetrics::compute(rec), attachments, path, compression)
 }
 
+/// The writer's options but the compression, made once per process: `WriteOptions::new` reads
+/// the machine's physical cores (for zstd's threads, which are not used here) from the system
+/// each time.
+fn write_options() -> mcap::WriteOptions {
+    static OPTIONS: std::sync::OnceLock<mcap::WriteOptions> = std::sync::OnceLock::new();
+    OPTIONS
+        .get_or_init(|| {
+            mcap::WriteOptions::new()
+                .compression_level(ZSTD_LEVEL)
+                // In the calling thread: `socnav eval` already keeps every core busy with
+                // episodes, and zstd's worker threads (one per core by default) would only
+                // compete with them.
+                .compression_threads(0)
+                .profile("")
+        })
+        .clone()
+}
+
+/// `path` created empty: an existing file is removed first rather than truncated. On ext4 (with
+/// its default `auto_da_alloc`) closing a file that was truncated to nothing and written again
+/// starts writing its data out at once, in the closing thread — what `socnav eval --record-dir`
+/// into the folder of an earlier run would pay for every episode. A file that cannot be
+/// removed (a folder that is not writable) is truncated as before.
+fn create_replacing(path: &Path) -> std::io::Result<std::fs::File> {
+    let _ = std::fs::remove_file(path);
+    std::fs::File::create(path)
+}
+
 fn write_mcap_parts(
     rec: &Recording,
     metrics: &SocialMetrics,
@@ -162,14 +190,9 @@ fn write_mcap_parts(
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))?;
     }
-    let file = std::fs::File::create(path).map_err(|e| err(e.to_string()))?;
-    let mut w = mcap::WriteOptions::new()
+    let file = create_replacing(path).map_err(|e| err(e.to_string()))?;
+    let mut w = write_options()
         .compression(compression)
-        .compression_level(ZSTD_LEVEL)
-        // In the calling thread: `socnav eval` already keeps every core busy with episodes, and
-        // zstd's worker threads (one per core by default) would only compete with them.
-        .compression_threads(0)
-        .profile("")
         .create(BufWriter::new(file))
         .map_err(|e| err(e.to_string()))?;
     let people: BTreeSet<u32> = rec.frames.iter().flat_map(|f| f.pedestrians.iter().map(|p| p.id)).collect();
@@ -182,8 +205,8 @@ fn write_mcap_parts(
         let schema_id = match schema_ids.get(name) {
             Some(id) => *id,
             None => {
-                let data = serde_json::to_vec(&schema(name)).map_err(|e| err(e.to_string()))?;
-                let id = w.add_schema(name, "jsonschema", &data).map_err(|e| err(e.to_string()))?;
+                let id =
+                    w.add_schema(name, "jsonschema", schema_text(name)).map_err(|e| err(e.to_string()))?;
                 schema_ids.insert(name, id);
                 id
             }

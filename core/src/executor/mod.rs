@@ -306,10 +306,11 @@ pub trait Controller {
     fn reads_scan(&self) -> bool {
         true
     }
-    /// Copies the last tick's forecast and plan into `forecast` and `plan` where this
+    /// Hands the last tick's forecast and plan to `read`, borrowed where they lie, when this
     /// controller can see them, and says whether it did. Called only by a recording episode,
-    /// so a tick that is not recorded copies nothing.
-    fn copy_outputs(&self, _forecast: &mut Forecast, _plan: &mut LocalPlan) -> bool {
+    /// so a tick that is not recorded reads nothing (and none copies the two messages, about
+    /// 50 kB, to hand them on).
+    fn read_outputs(&self, _read: &mut dyn FnMut(&Forecast, &LocalPlan)) -> bool {
         false
     }
 }
@@ -333,9 +334,8 @@ impl Controller for Executor {
     fn reads_scan(&self) -> bool {
         self.reads_scan
     }
-    fn copy_outputs(&self, forecast: &mut Forecast, plan: &mut LocalPlan) -> bool {
-        *forecast = self.slots.forecast;
-        *plan = self.slots.plan;
+    fn read_outputs(&self, read: &mut dyn FnMut(&Forecast, &LocalPlan)) -> bool {
+        read(&self.slots.forecast, &self.slots.plan);
         true
     }
 }
