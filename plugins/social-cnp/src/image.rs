@@ -109,9 +109,14 @@ pub fn render(
             return;
         }
         let plane = &mut out[channel * n * n..(channel + 1) * n * n];
+        // Squared lengths against the squared radius: no square root per pixel (a pixel centre
+        // within rounding of the circle could go either way; `socnav demos` draws the training
+        // images with this same code).
+        let r_sq = r * r;
         for iy in (y0.max(0.0) as usize)..=(y1.min(n as f64 - 1.0) as usize) {
             for ix in (x0.max(0.0) as usize)..=(x1.min(n as f64 - 1.0) as usize) {
-                if (centre(ix, iy) - q).norm() <= r {
+                let d = centre(ix, iy) - q;
+                if d.dot(d) <= r_sq {
                     let v = &mut plane[iy * n + ix];
                     *v = v.max(mark.intensity);
                 }
