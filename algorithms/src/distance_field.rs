@@ -153,11 +153,21 @@ impl DistanceField {
 /// 1-D squared distance transform of sampled function `f` into `d`.
 fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     let n = f.len();
+    // A column without obstacles ([`FAR`]) is below no other column's parabola: its parabola
+    // would join the envelope only to be dropped by the next finite one, or lie beyond the row
+    // (above a finite one everywhere in it), so the envelope is built from the finite ones
+    // alone — the same values, without the work (a few obstacles, a lidar's stray returns,
+    // leave most columns empty). A row with none keeps every parabola, as before.
+    let sources = f.iter().filter(|&&x| x < FAR).count();
+    let first = if sources > 0 { f.iter().position(|&x| x < FAR).unwrap_or(0) } else { 0 };
     let mut k = 0usize;
-    v[0] = 0;
+    v[0] = first;
     z[0] = f64::NEG_INFINITY;
     z[1] = f64::INFINITY;
-    for q in 1..n {
+    for q in first + 1..n {
+        if sources > 0 && f[q] >= FAR {
+            continue;
+        }
         let mut s;
         loop {
             let p = v[k];
@@ -189,7 +199,72 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
 mod tests {
     use super::*;
 
-    /// The field as it was computed before the sweeps: a lower envelope per column too.
+    /// [`edt_1d`] as it was, every column's parabola in the envelope, empty ones too.
+    fn edt_1d_every_column(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+        let n = f.len();
+        let mut k = 0usize;
+        v[0] = 0;
+        z[0] = f64::NEG_INFINITY;
+        z[1] = f64::INFINITY;
+        for q in 1..n {
+            let mut s;
+            loop {
+                let p = v[k];
+                s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
+                if s <= z[k] {
+                    k -= 1;
+                } else {
+                    break;
+                }
+            }
+            k += 1;
+            v[k] = q;
+            z[k] = s;
+            z[k + 1] = f64::INFINITY;
+        }
+        k = 0;
+        for (q, out) in d.iter_mut().enumerate() {
+            while z[k + 1] < q as f64 {
+                k += 1;
+            }
+            let p = v[k];
+            let dq = q as f64 - p as f64;
+            *out = dq * dq + f[p];
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(500))]
+        /// Leaving the empty columns' parabolas out changes no value, bit for bit: rows of every
+        /// length, from one finite value (a lone stray return) to all of them, and none.
+        #[test]
+        fn empty_columns_left_out_change_nothing(
+            n in 1usize..=MAX_IMAGE_SIDE,
+            seed in 0u64..u64::MAX,
+            density in 0.0f64..1.0,
+        ) {
+            let mut x = seed | 1;
+            let f: Vec<f64> = (0..n)
+                .map(|_| {
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+                    // As the column pass leaves them: squared whole cells, or none in the column.
+                    if u < density { ((x % 200) as f64).powi(2) } else { FAR }
+                })
+                .collect();
+            let (mut got, mut want) = (vec![0.0; n], vec![0.0; n]);
+            let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
+            edt_1d(&f, &mut got, &mut v, &mut z);
+            edt_1d_every_column(&f, &mut want, &mut v, &mut z);
+            let same = got.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits());
+            proptest::prop_assert!(same, "{f:?}");
+        }
+    }
+
+    /// The field as it was computed before the sweeps: a lower envelope per column too (and
+    /// every column's parabola in each envelope).
     fn by_envelopes(image: &OccupancyImage, threshold: u8) -> Vec<f64> {
         let (w, h) = (image.width as usize, image.height as usize);
         let mut cells: Vec<f64> =
@@ -200,14 +275,14 @@ mod tests {
             for y in 0..h {
                 f[y] = cells[y * w + x];
             }
-            edt_1d(&f[..h], &mut d[..h], &mut v, &mut z);
+            edt_1d_every_column(&f[..h], &mut d[..h], &mut v, &mut z);
             for y in 0..h {
                 cells[y * w + x] = d[y];
             }
         }
         for y in 0..h {
             f[..w].copy_from_slice(&cells[y * w..y * w + w]);
-            edt_1d(&f[..w], &mut d[..w], &mut v, &mut z);
+            edt_1d_every_column(&f[..w], &mut d[..w], &mut v, &mut z);
             cells[y * w..y * w + w].copy_from_slice(&d[..w]);
         }
         cells
