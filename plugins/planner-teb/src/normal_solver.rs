@@ -9,12 +9,19 @@
 //! over a thousand allocations a cycle (`integration-tests/tests/no_allocation.rs`) — where
 //! the dense one has none, and costs about as much in all (docs/PROFILE.md, "TEB's cycle").
 //! For much larger bands the dense solve's `nv³` would dominate, so they stay sparse.
+//!
+//! With the band's times as cumulative variables (`time_variables = "cumulative"`) or the
+//! pedestrian terms' times fixed for an outer iteration (`fix_pedestrian_times`, as
+//! teb_local_planner's dynamic obstacle edges) the matrix is banded in the order that puts
+//! each time beside its poses, and is solved banded (`banded.rs`) at any size.
 
 use faer::MatMut;
 
+mod banded;
 mod dense;
 mod sparse;
 
+use banded::BandedSolver;
 use dense::DenseSolver;
 use sparse::SparseSolver;
 
@@ -30,6 +37,9 @@ pub struct NotPositiveDefinite;
 pub struct NormalSolver {
     dense: DenseSolver,
     sparse: SparseSolver,
+    banded: BandedSolver,
+    /// Whether the last pattern came with a banded order.
+    use_banded: bool,
 }
 
 impl NormalSolver {
@@ -37,9 +47,18 @@ impl NormalSolver {
     /// `(i, j)` with `i ≥ j` at `i·nv + j`; the upper triangle is not read). Call once for
     /// every λ tried with the same `hess`, before [`NormalSolver::solve`].
     pub fn set_pattern(&mut self, hess: &[f64], nv: usize) {
+        self.use_banded = false;
         if nv > DENSE_UP_TO {
             self.sparse.set_pattern(hess, nv);
         }
+    }
+
+    /// [`Self::set_pattern`] for a matrix that is banded with variable `v` at `position[v]`,
+    /// every nonzero within `width` positions of the diagonal: the solves that follow are
+    /// banded.
+    pub fn set_banded_pattern(&mut self, nv: usize, position: &[usize], width: usize) {
+        self.use_banded = true;
+        self.banded.set_pattern(nv, position, width);
     }
 
     /// Factorises the matrix `hess` holds, its diagonal mapped by `diagonal` (λ's damping),
@@ -51,7 +70,9 @@ impl NormalSolver {
         diagonal: impl Fn(f64) -> f64,
         rhs: MatMut<'_, f64>,
     ) -> Result<(), NotPositiveDefinite> {
-        if nv > DENSE_UP_TO {
+        if self.use_banded {
+            self.banded.solve(hess, nv, diagonal, rhs)
+        } else if nv > DENSE_UP_TO {
             self.sparse.solve(hess, nv, diagonal, rhs)
         } else {
             self.dense.solve(hess, nv, diagonal, rhs)

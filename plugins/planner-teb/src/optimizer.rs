@@ -1,8 +1,12 @@
 //! The TEB optimisation: weighted least-squares soft constraints over the band, solved by
-//! Levenberg–Marquardt on the normal equations with faer's Cholesky (`normal_solver.rs`:
-//! dense for the usual band; every term touches at most three consecutive poses and their
-//! intervals, except the time of a segment, which the pedestrian terms read, so the matrix is
-//! far from banded).
+//! Levenberg–Marquardt on the normal equations (`levenberg_marquardt.rs`; `normal_solver.rs`).
+//! Every term touches at most three consecutive poses and their intervals, except the start
+//! time of a segment, which the pedestrian terms read: by the intervals (the default) that
+//! couples each segment with every interval before it, and the matrix, far from banded, is
+//! solved dense. With `time_variables = "cumulative"` (the time at each pose as the
+//! variable, `cumulative_times.rs`) or with `fix_pedestrian_times` (teb_local_planner's way:
+//! the start times taken when an outer iteration builds its terms) it is banded, and solved
+//! banded.
 //!
 //! Terms (residuals, each multiplied by √weight): via-points of the local plan; static
 //! clearance `max(0, min_obstacle_dist − (d − r))` at each pose and each segment's midpoint,
@@ -17,21 +21,21 @@
 //! it touches (`central_differences.rs`, the default) or analytic (`jacobian.rs`, faster; the
 //! `derivatives` parameter chooses).
 
-use faer::MatMut;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::geometry::beyond_reach;
 use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
 use crate::normal_solver::NormalSolver;
-use crate::params::{Derivatives, TebParams};
-use crate::variables::{dt_var, get, pose_var, pose_vars, set};
+use crate::params::TebParams;
+use crate::variables::{dt_var, pose_var};
 
 mod central_differences;
+mod cumulative_times;
 mod forecast_box;
 mod jacobian;
+mod levenberg_marquardt;
 
-use central_differences::DIFFERENCE_STEP;
 pub use forecast_box::ForecastBox;
 
 /// Everything the terms are evaluated against.
@@ -117,6 +121,18 @@ pub struct Workspace {
     solver: NormalSolver,
     step: Vec<f64>,
     trial: Band,
+    /// Each variable's place in the banded order.
+    order: Vec<usize>,
+    /// Scratch for a term's derivatives by the intervals (cumulative times).
+    intervals: Vec<(usize, [f64; 2])>,
+}
+
+/// A pedestrian term's segment start, fixed for an outer iteration: its time and where the
+/// person is forecast then (read once rather than at every evaluation).
+#[derive(Clone, Copy, Debug)]
+struct FixedStart {
+    time_s: f64,
+    person: Vec2,
 }
 
 /// One group of residuals and the variables it reads.
@@ -125,7 +141,9 @@ enum Term {
     Via(usize),
     Obstacle(usize),
     ObstacleBetween(usize),
-    Pedestrian(usize, usize),
+    /// Segment `k` against person `j`; with the segment's start when it is fixed for the
+    /// outer iteration (`fix_pedestrian_times`), else read from the band's intervals.
+    Pedestrian(usize, usize, Option<FixedStart>),
     Velocity(usize),
     Acceleration(usize),
     StartAcceleration,
@@ -141,7 +159,8 @@ impl Term {
 }
 
 impl Scene<'_> {
-    fn terms(&self, n: usize, out: &mut TermList) {
+    fn terms(&self, band: &Band, out: &mut TermList) {
+        let n = band.poses.len();
         out.clear();
         let pv = |i: usize| (0..3).filter_map(move |c| pose_var(n, i, c));
         let times = |i: usize| (0..i).map(move |k| dt_var(n, k));
@@ -157,8 +176,24 @@ impl Scene<'_> {
             }
         }
         for k in 0..n - 1 {
-            for &j in self.relevant {
-                out.push(Term::Pedestrian(k, j), pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)));
+            if self.p.fix_pedestrian_times {
+                // As teb_local_planner's dynamic obstacle edges: the segment's start time is
+                // taken when the terms are built, so the term reads its own poses and interval.
+                let time_s = band.time_of(k);
+                for &j in self.relevant {
+                    let person = self.forecast.at_time(j, self.now_s, time_s).position;
+                    out.push(
+                        Term::Pedestrian(k, j, Some(FixedStart { time_s, person })),
+                        pv(k).take(2).chain(pv(k + 1).take(2)).chain([dt_var(n, k)]),
+                    );
+                }
+            } else {
+                for &j in self.relevant {
+                    out.push(
+                        Term::Pedestrian(k, j, None),
+                        pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)),
+                    );
+                }
             }
         }
         for k in 0..n - 1 {
@@ -198,7 +233,7 @@ impl Scene<'_> {
                 r[0] = p.weight_obstacle.sqrt() * hinge(p.min_obstacle_dist - d);
                 1
             }
-            Term::Pedestrian(k, j) => {
+            Term::Pedestrian(k, j, fixed) => {
                 let a = &self.forecast.agents[j];
                 let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
                 // Most people are far from most segments: a closest approach beyond the
@@ -211,8 +246,13 @@ impl Scene<'_> {
                     r[0] = 0.0;
                     return 1;
                 }
-                let t0 = b.time_of(k);
-                let q0 = self.forecast.at_time(j, self.now_s, t0).position;
+                let (t0, q0) = match fixed {
+                    Some(start) => (start.time_s, start.person),
+                    None => {
+                        let t0 = b.time_of(k);
+                        (t0, self.forecast.at_time(j, self.now_s, t0).position)
+                    }
+                };
                 let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
                 let (_, apart) = closest_apart(a0, a1, q0, q1);
                 if beyond(apart.norm_squared()) {
@@ -266,7 +306,7 @@ impl Scene<'_> {
     /// Σ r² over every term.
     pub fn cost(&self, b: &Band) -> f64 {
         let mut list = TermList::default();
-        self.terms(b.poses.len(), &mut list);
+        self.terms(b, &mut list);
         self.cost_of(&list.terms, b)
     }
 
@@ -280,93 +320,6 @@ impl Scene<'_> {
                 r[..m].iter().map(|x| x * x).sum::<f64>()
             })
             .sum()
-    }
-
-    /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
-    /// final cost.
-    pub fn optimize(&self, band: &mut Band, iterations: usize, ws: &mut Workspace) -> f64 {
-        let Workspace { list, jac, grad, hess, solver, step, trial } = ws;
-        let n = band.poses.len();
-        self.terms(n, list);
-        let terms = &list.terms;
-        if n < 3 {
-            return self.cost_of(terms, band);
-        }
-        let nv = pose_vars(n) + (n - 1);
-        let mut lambda = 1e-2;
-        let mut cost = self.cost_of(terms, band);
-        for _ in 0..iterations {
-            // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (153 × 153
-            // at the default 40 poses) and handed to `NormalSolver`.
-            hess.clear();
-            hess.resize(nv * nv, 0.0);
-            grad.clear();
-            grad.resize(nv, 0.0);
-            let mut r0 = [0.0; 2];
-            for (t, range) in terms {
-                let m = self.eval(t, band, &mut r0);
-                // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
-                if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
-                    continue;
-                }
-                jac.clear();
-                match self.p.derivatives {
-                    Derivatives::CentralDifferences => {
-                        self.central_differences(t, &list.vars[range.clone()], band, DIFFERENCE_STEP, jac)
-                    }
-                    Derivatives::Analytic => self.jacobian(t, band, jac),
-                }
-                for (a, (va, da)) in jac.iter().enumerate() {
-                    for row in 0..m {
-                        grad[*va] += da[row] * r0[row];
-                    }
-                    for (vb, db) in &jac[..=a] {
-                        let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
-                        let (i, j) = if va >= vb { (*va, *vb) } else { (*vb, *va) };
-                        hess[i * nv + j] += s;
-                    }
-                }
-            }
-            let mut accepted = false;
-            // The pattern is the same for every λ tried: the diagonal is always stored.
-            solver.set_pattern(hess, nv);
-            for _ in 0..12 {
-                step.clear();
-                step.extend(grad.iter().map(|g| -g));
-                let damped = |diag: f64| diag + lambda * (diag + 1e-6) + 1e-9;
-                let rhs = MatMut::from_column_major_slice_mut(step, nv, 1);
-                if solver.solve(hess, nv, damped, rhs).is_err() {
-                    lambda *= 10.0;
-                    continue;
-                }
-                trial.clone_from(band);
-                for (v, &s) in step.iter().enumerate() {
-                    if s.is_finite() {
-                        let x = get(trial, v);
-                        set(trial, v, x + s);
-                    }
-                }
-                for dt in &mut trial.dts {
-                    *dt = dt.clamp(0.02, 5.0);
-                }
-                for pose in &mut trial.poses {
-                    pose.theta_rad = normalize_angle(pose.theta_rad);
-                }
-                let c = self.cost_of(terms, trial);
-                if c.is_finite() && c < cost {
-                    band.clone_from(trial);
-                    cost = c;
-                    lambda = (lambda / 3.0).max(1e-7);
-                    accepted = true;
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !accepted {
-                break;
-            }
-        }
-        cost
     }
 }
 

@@ -73,6 +73,28 @@ pub struct TebParams {
     /// `"analytic"` (teb_local_planner's edges' Jacobians: a cycle about a quarter cheaper at
     /// 20 people, and on the tuning seeds no better on the Francis suite; README, "Measured").
     pub derivatives: Derivatives,
+    /// Each segment's start time against people's forecasts fixed when an outer iteration
+    /// builds its terms, as teb_local_planner's dynamic obstacle edges take each pose's time
+    /// when the graph is built, instead of moving with every interval before it inside the
+    /// iteration. A pedestrian term then reads only its own segment, the normal equations are
+    /// banded, and they are solved banded (`nv · 10²` rather than dense `nv³`). Off by default.
+    pub fix_pedestrian_times: bool,
+    /// What the optimiser steps in for the band's times: `"intervals"` (each segment's ΔT,
+    /// teb's vertices; the default) or `"cumulative"` (the time at each pose: the same cost,
+    /// but a pedestrian term reads two times rather than every interval before it, so the
+    /// normal equations are banded and solved banded).
+    pub time_variables: TimeVariables,
+}
+
+/// The optimiser's time variables (`time_variables`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeVariables {
+    /// Each segment's interval ΔT_k.
+    #[default]
+    Intervals,
+    /// The time at each pose, T_k = ΔT_0 + … + ΔT_{k−1}.
+    Cumulative,
 }
 
 /// How the TEB optimiser gets each term's derivatives.
@@ -120,6 +142,8 @@ impl Default for TebParams {
             feasibility_check_lookahead_s: 1.5,
             feasibility_check_sigma_scale: 0.0,
             derivatives: Derivatives::CentralDifferences,
+            fix_pedestrian_times: false,
+            time_variables: TimeVariables::Intervals,
         }
     }
 }

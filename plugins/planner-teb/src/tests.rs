@@ -14,7 +14,17 @@ use crate::params::Derivatives;
 use crate::{TebParams, TebPlanner};
 
 /// Each way of differentiating the terms (`derivatives`), as `planner_with`'s extra line.
-const BOTH_DERIVATIVES: [&str; 2] = ["", "derivatives = \"analytic\""];
+/// The optimiser's variants: each derivative, each with the pedestrian times moving with the
+/// intervals (the default), fixed for an outer iteration, and by cumulative times (both
+/// solved banded).
+const OPTIMISER_VARIANTS: [&str; 6] = [
+    "",
+    "derivatives = \"analytic\"",
+    "fix_pedestrian_times = true",
+    "derivatives = \"analytic\"\nfix_pedestrian_times = true",
+    "time_variables = \"cumulative\"",
+    "derivatives = \"analytic\"\ntime_variables = \"cumulative\"",
+];
 
 fn planner() -> TebPlanner {
     planner_with("")
@@ -120,7 +130,7 @@ fn straight_line_drives_forward() {
 
 #[test]
 fn band_goes_around_a_static_obstacle() {
-    for derivatives in BOTH_DERIVATIVES {
+    for derivatives in OPTIMISER_VARIANTS {
         let mut t = planner_with(derivatives);
         let img = wall_image();
         let r = robot(0.0, 0.0, Vec2::new(3.0, 0.0), 0.0);
@@ -135,7 +145,7 @@ fn band_goes_around_a_static_obstacle() {
 
 #[test]
 fn band_keeps_clear_of_a_crossing_pedestrian_at_the_bands_time() {
-    for derivatives in BOTH_DERIVATIVES {
+    for derivatives in OPTIMISER_VARIANTS {
         let mut t = planner_with(derivatives);
         // Crossing from (1.5, -2) upwards at 1 m/s: at the line y = 0 after 2 s.
         let forecast = walker(Vec2::new(1.5, -2.0), Vec2::new(0.0, 1.0));
@@ -158,7 +168,7 @@ fn worst_gap_m(t: &TebPlanner, forecast: &Forecast) -> f64 {
 
 #[test]
 fn band_passes_an_oncoming_pedestrian_to_one_side() {
-    for derivatives in BOTH_DERIVATIVES {
+    for derivatives in OPTIMISER_VARIANTS {
         let mut t = planner_with(derivatives);
         // Walking head-on down the robot's line at 1 m/s, from 4 m ahead.
         let forecast = walker(Vec2::new(4.0, 0.0), Vec2::new(-1.0, 0.0));

@@ -19,6 +19,19 @@ pub(crate) fn dt_var(n: usize, k: usize) -> usize {
     pose_vars(n) + k
 }
 
+/// Where variable `var` of an `n`-pose band goes in the order that makes the normal equations
+/// banded once every term reads consecutive poses only: interval `k` at `4k`, free pose `i`'s
+/// coordinates just after interval `i − 1` (at `4(i − 1) + 1 + c`), so that a term over poses
+/// `k ..= k + 2` and intervals `k, k + 1` spans at most 11 positions.
+pub(crate) fn band_position(n: usize, var: usize) -> usize {
+    if var < pose_vars(n) {
+        let (i, c) = (var / 3 + 1, var % 3);
+        4 * (i - 1) + 1 + c
+    } else {
+        4 * (var - pose_vars(n))
+    }
+}
+
 pub(crate) fn get(b: &Band, var: usize) -> f64 {
     let n = b.poses.len();
     if var < pose_vars(n) {
@@ -42,5 +55,32 @@ pub(crate) fn set(b: &mut Band, var: usize, v: f64) {
         }
     } else {
         b.dts[var - pose_vars(n)] = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_banded_order_is_a_permutation_with_each_interval_beside_its_poses() {
+        for n in 3..50 {
+            let nv = pose_vars(n) + n - 1;
+            let mut seen = vec![false; nv];
+            for v in 0..nv {
+                let p = band_position(n, v);
+                assert!(p < nv && !seen[p], "n {n}: variable {v} at {p}");
+                seen[p] = true;
+            }
+            for k in 0..n - 1 {
+                for i in [k, k + 1] {
+                    for c in 0..3 {
+                        if let Some(v) = pose_var(n, i, c) {
+                            assert!(band_position(n, v).abs_diff(band_position(n, dt_var(n, k))) <= 7);
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -28,7 +28,7 @@ impl Scene<'_> {
         // A pedestrian term on segment k reads the intervals before k only through their sum
         // (the segment's start time): one derivative serves them all.
         let shared_before = match *t {
-            Term::Pedestrian(k, _) => Some(dt_var(n, k)),
+            Term::Pedestrian(k, _, None) => Some(dt_var(n, k)),
             _ => None,
         };
         let mut shared: Option<[f64; 2]> = None;

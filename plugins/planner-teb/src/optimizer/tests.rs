@@ -61,7 +61,7 @@ proptest! {
             holonomic: false,
         };
         let mut r = [f64::NAN; 2];
-        scene.eval(&Term::Pedestrian(0, 0), &band, &mut r);
+        scene.eval(&Term::Pedestrian(0, 0, None), &band, &mut r);
         let q0 = forecast.at_time(0, 0.0, 0.0).position;
         let q1 = forecast.at_time(0, 0.0, dt).position;
         let gap = closest_apart(start, end, q0, q1).1.norm() - radius_m - person_radius_m;

@@ -5,7 +5,8 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Pose2, Vec2};
 
-use super::super::{ForecastBox, Scene, TermList, DIFFERENCE_STEP};
+use super::super::central_differences::DIFFERENCE_STEP;
+use super::super::{ForecastBox, Scene, TermList};
 use crate::band::Band;
 use crate::params::TebParams;
 
@@ -81,6 +82,7 @@ proptest! {
         start_velocity in (-0.2f64..1.0, -1.0f64..1.0),
         holonomic in any::<bool>(),
         tight in any::<bool>(),
+        fixed_times in any::<bool>(),
     ) {
         let n = wobble.len();
         let poses: Vec<Pose2> = wobble
@@ -89,7 +91,8 @@ proptest! {
             .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
             .collect();
         let mut band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
-        let p = params(tight);
+        let mut p = params(tight);
+        p.fix_pedestrian_times = fixed_times;
         let field = field(&cells);
         let forecast = forecast(&people, age_s);
         let relevant: Vec<usize> = (0..people.len()).collect();
@@ -108,7 +111,7 @@ proptest! {
             holonomic,
         };
         let mut list = TermList::default();
-        scene.terms(n, &mut list);
+        scene.terms(&band, &mut list);
         let mut checked = 0;
         for (term, range) in &list.terms {
             let mut r = [0.0; 2];
