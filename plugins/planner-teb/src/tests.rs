@@ -356,3 +356,21 @@ fn the_derivatives_are_chosen_by_name_and_an_unknown_one_is_refused() {
     let err = err.to_string();
     assert!(err.contains("derivatives") && err.contains("analytic"), "{err}");
 }
+
+#[test]
+fn the_time_variables_are_chosen_by_name_and_an_unknown_one_is_refused() {
+    use crate::params::TimeVariables;
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    let parse = |body: &str| {
+        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info.clone()).unwrap();
+        TebParams::from_config(&cfg)
+    };
+    let cumulative = parse("plugin = \"teb\"\ntime_variables = \"cumulative\"\n").unwrap();
+    assert_eq!(cumulative.time_variables, TimeVariables::Cumulative);
+    assert_eq!(parse("plugin = \"teb\"\n").unwrap().time_variables, TimeVariables::Intervals);
+    let body = "plugin = \"teb\"\ntime_variables = \"absolute\"\n";
+    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
+    let Err(err) = TebPlanner::from_config(&cfg) else { panic!("an unknown time_variables was accepted") };
+    let err = err.to_string();
+    assert!(err.contains("time_variables") && err.contains("cumulative"), "{err}");
+}
