@@ -52,7 +52,7 @@ use serde_json::{json, Value};
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
 use socnav_sim::Recording;
 
-use foxglove::{ns, pose, schema_text, Pose};
+use foxglove::{ns, pose, schema, Pose};
 use message::{Encoding, ErasedMessage, Fast};
 
 /// Why an MCAP recording could not be written or read.
@@ -125,6 +125,17 @@ pub const CHANNELS: [(&str, &str); 10] = [
 
 /// The lossless frames' topic (CBOR, schemaless).
 pub const FRAME_TOPIC: &str = "/socnav/frame";
+
+/// Each schema written, by name, as the bytes that go into a file: printed once per process
+/// (an evaluation writing an MCAP per episode would otherwise build and print every schema
+/// for each file).
+fn schema_texts() -> &'static BTreeMap<&'static str, Vec<u8>> {
+    static TEXTS: std::sync::OnceLock<BTreeMap<&'static str, Vec<u8>>> = std::sync::OnceLock::new();
+    TEXTS.get_or_init(|| {
+        let names = CHANNELS.iter().map(|(_, name)| *name).chain(["foxglove.PosesInFrame"]);
+        names.map(|name| (name, serde_json::to_vec(&schema(name)).expect("a JSON value prints"))).collect()
+    })
+}
 
 /// Writes `rec` (and `attachments`: (name, text)) as MCAP at `path`, zstd-compressed.
 pub fn write_mcap(rec: &Recording, attachments: &[(String, String)], path: &Path) -> Result<(), McapError> {
@@ -205,8 +216,9 @@ fn write_mcap_parts(
         let schema_id = match schema_ids.get(name) {
             Some(id) => *id,
             None => {
-                let id =
-                    w.add_schema(name, "jsonschema", schema_text(name)).map_err(|e| err(e.to_string()))?;
+                let id = w
+                    .add_schema(name, "jsonschema", &schema_texts()[name])
+                    .map_err(|e| err(e.to_string()))?;
                 schema_ids.insert(name, id);
                 id
             }

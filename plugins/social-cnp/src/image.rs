@@ -115,8 +115,7 @@ pub fn render(
         let r_sq = r * r;
         for iy in (y0.max(0.0) as usize)..=(y1.min(n as f64 - 1.0) as usize) {
             for ix in (x0.max(0.0) as usize)..=(x1.min(n as f64 - 1.0) as usize) {
-                let d = centre(ix, iy) - q;
-                if d.dot(d) <= r_sq {
+                if (centre(ix, iy) - q).norm_squared() <= r_sq {
                     let v = &mut plane[iy * n + ix];
                     *v = v.max(mark.intensity);
                 }

@@ -57,21 +57,6 @@ pub(super) fn schema(name: &str) -> Value {
     json!({"title": name, "type": "object", "properties": body})
 }
 
-/// [`schema`] as the bytes written into a file, built once per process for each of the few
-/// names (an evaluation writing an MCAP per episode would otherwise build and print every
-/// schema for each).
-pub(super) fn schema_text(name: &'static str) -> &'static [u8] {
-    static TEXTS: std::sync::Mutex<BTreeMap<&str, &[u8]>> = std::sync::Mutex::new(BTreeMap::new());
-    // A poisoned lock still holds whole entries: each is inserted in one step.
-    let mut texts = TEXTS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some(text) = texts.get(name) {
-        return text;
-    }
-    let text: &'static [u8] = serde_json::to_vec(&schema(name)).expect("a JSON value prints").leak();
-    texts.insert(name, text);
-    text
-}
-
 /// `builtin_interfaces/Time`-like stamp.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub(super) struct Time {
