@@ -152,22 +152,33 @@ impl DistanceField {
 
 /// 1-D squared distance transform of sampled function `f` into `d`.
 fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
     // A column without obstacles ([`FAR`]) is below no other column's parabola: its parabola
     // would join the envelope only to be dropped by the next finite one, or lie beyond the row
     // (above a finite one everywhere in it), so the envelope is built from the finite ones
     // alone — the same values, without the work (a few obstacles, a lidar's stray returns,
     // leave most columns empty). A row with none keeps every parabola, as before.
-    let sources = f.iter().filter(|&&x| x < FAR).count();
-    let first = if sources > 0 { f.iter().position(|&x| x < FAR).unwrap_or(0) } else { 0 };
+    if f.iter().any(|&x| x < FAR) {
+        lower_envelope(f, (0..f.len()).filter(|&q| f[q] < FAR), d, v, z);
+    } else {
+        lower_envelope(f, 0..f.len(), d, v, z);
+    }
+}
+
+/// The lower envelope of the parabolas `(x − q)² + f[q]` of the columns `sources` (ascending),
+/// sampled at every column into `d`.
+fn lower_envelope(
+    f: &[f64],
+    mut sources: impl Iterator<Item = usize>,
+    d: &mut [f64],
+    v: &mut [usize],
+    z: &mut [f64],
+) {
+    let Some(first) = sources.next() else { return };
     let mut k = 0usize;
     v[0] = first;
     z[0] = f64::NEG_INFINITY;
     z[1] = f64::INFINITY;
-    for q in first + 1..n {
-        if sources > 0 && f[q] >= FAR {
-            continue;
-        }
+    for q in sources {
         let mut s;
         loop {
             let p = v[k];
@@ -199,38 +210,9 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
 mod tests {
     use super::*;
 
-    /// [`edt_1d`] as it was, every column's parabola in the envelope, empty ones too.
+    /// [`edt_1d`] as it was: every column's parabola in the envelope, empty ones too.
     fn edt_1d_every_column(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-        let n = f.len();
-        let mut k = 0usize;
-        v[0] = 0;
-        z[0] = f64::NEG_INFINITY;
-        z[1] = f64::INFINITY;
-        for q in 1..n {
-            let mut s;
-            loop {
-                let p = v[k];
-                s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
-                if s <= z[k] {
-                    k -= 1;
-                } else {
-                    break;
-                }
-            }
-            k += 1;
-            v[k] = q;
-            z[k] = s;
-            z[k + 1] = f64::INFINITY;
-        }
-        k = 0;
-        for (q, out) in d.iter_mut().enumerate() {
-            while z[k + 1] < q as f64 {
-                k += 1;
-            }
-            let p = v[k];
-            let dq = q as f64 - p as f64;
-            *out = dq * dq + f[p];
-        }
+        lower_envelope(f, 0..f.len(), d, v, z);
     }
 
     proptest::proptest! {
