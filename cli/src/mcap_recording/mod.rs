@@ -45,6 +45,7 @@ mod kept;
 mod lossless;
 mod message;
 mod read;
+mod setup;
 
 pub use read::read_mcap;
 
@@ -52,8 +53,9 @@ use serde_json::{json, Value};
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
 use socnav_sim::Recording;
 
-use foxglove::{ns, pose, schema, Pose};
+use foxglove::{ns, pose, Pose};
 use message::{Encoding, ErasedMessage, Fast};
+use setup::{create_replacing, schema_texts, write_options};
 
 /// Why an MCAP recording could not be written or read.
 #[derive(Debug, thiserror::Error)]
@@ -126,17 +128,6 @@ pub const CHANNELS: [(&str, &str); 10] = [
 /// The lossless frames' topic (CBOR, schemaless).
 pub const FRAME_TOPIC: &str = "/socnav/frame";
 
-/// Each schema written, by name, as the bytes that go into a file: printed once per process
-/// (an evaluation writing an MCAP per episode would otherwise build and print every schema
-/// for each file).
-fn schema_texts() -> &'static BTreeMap<&'static str, Vec<u8>> {
-    static TEXTS: std::sync::OnceLock<BTreeMap<&'static str, Vec<u8>>> = std::sync::OnceLock::new();
-    TEXTS.get_or_init(|| {
-        let names = CHANNELS.iter().map(|(_, name)| *name).chain(["foxglove.PosesInFrame"]);
-        names.map(|name| (name, serde_json::to_vec(&schema(name)).expect("a JSON value prints"))).collect()
-    })
-}
-
 /// Writes `rec` (and `attachments`: (name, text)) as MCAP at `path`, zstd-compressed.
 pub fn write_mcap(rec: &Recording, attachments: &[(String, String)], path: &Path) -> Result<(), McapError> {
     write_mcap_compressed(rec, attachments, path, Some(mcap::Compression::Zstd))
@@ -160,34 +151,6 @@ pub fn write_mcap_compressed(
     compression: Option<mcap::Compression>,
 ) -> Result<(), McapError> {
     write_mcap_parts(rec, &SocialMetrics::compute(rec), attachments, path, compression)
-}
-
-/// The writer's options but the compression, made once per process: `WriteOptions::new` reads
-/// the machine's physical cores (for zstd's threads, which are not used here) from the system
-/// each time.
-fn write_options() -> mcap::WriteOptions {
-    static OPTIONS: std::sync::OnceLock<mcap::WriteOptions> = std::sync::OnceLock::new();
-    OPTIONS
-        .get_or_init(|| {
-            mcap::WriteOptions::new()
-                .compression_level(ZSTD_LEVEL)
-                // In the calling thread: `socnav eval` already keeps every core busy with
-                // episodes, and zstd's worker threads (one per core by default) would only
-                // compete with them.
-                .compression_threads(0)
-                .profile("")
-        })
-        .clone()
-}
-
-/// `path` created empty: an existing file is removed first rather than truncated. On ext4 (with
-/// its default `auto_da_alloc`) closing a file that was truncated to nothing and written again
-/// starts writing its data out at once, in the closing thread — what `socnav eval --record-dir`
-/// into the folder of an earlier run would pay for every episode. A file that cannot be
-/// removed (a folder that is not writable) is truncated as before.
-fn create_replacing(path: &Path) -> std::io::Result<std::fs::File> {
-    let _ = std::fs::remove_file(path);
-    std::fs::File::create(path)
 }
 
 fn write_mcap_parts(

@@ -127,23 +127,15 @@ pub struct Workspace {
     intervals: Vec<(usize, [f64; 2])>,
 }
 
-/// A pedestrian term's segment start, fixed for an outer iteration: its time and where the
-/// person is forecast then (read once rather than at every evaluation).
-#[derive(Clone, Copy, Debug)]
-struct FixedStart {
-    time_s: f64,
-    person: Vec2,
-}
-
 /// One group of residuals and the variables it reads.
 #[derive(Clone, Debug)]
 enum Term {
     Via(usize),
     Obstacle(usize),
     ObstacleBetween(usize),
-    /// Segment `k` against person `j`; with the segment's start when it is fixed for the
+    /// Segment `k` against person `j`; with the segment's start time when it is fixed for the
     /// outer iteration (`fix_pedestrian_times`), else read from the band's intervals.
-    Pedestrian(usize, usize, Option<FixedStart>),
+    Pedestrian(usize, usize, Option<f64>),
     Velocity(usize),
     Acceleration(usize),
     StartAcceleration,
@@ -176,24 +168,16 @@ impl Scene<'_> {
             }
         }
         for k in 0..n - 1 {
-            if self.p.fix_pedestrian_times {
-                // As teb_local_planner's dynamic obstacle edges: the segment's start time is
-                // taken when the terms are built, so the term reads its own poses and interval.
-                let time_s = band.time_of(k);
-                for &j in self.relevant {
-                    let person = self.forecast.at_time(j, self.now_s, time_s).position;
-                    out.push(
-                        Term::Pedestrian(k, j, Some(FixedStart { time_s, person })),
-                        pv(k).take(2).chain(pv(k + 1).take(2)).chain([dt_var(n, k)]),
-                    );
-                }
-            } else {
-                for &j in self.relevant {
-                    out.push(
-                        Term::Pedestrian(k, j, None),
-                        pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1)),
-                    );
-                }
+            // Fixed as teb_local_planner's dynamic obstacle edges fix it, the segment's start
+            // time is taken now and the term reads its own interval only; else every one
+            // before it too.
+            let start_s = self.p.fix_pedestrian_times.then(|| band.time_of(k));
+            let first_interval = if start_s.is_some() { k } else { 0 };
+            for &j in self.relevant {
+                out.push(
+                    Term::Pedestrian(k, j, start_s),
+                    pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1).skip(first_interval)),
+                );
             }
         }
         for k in 0..n - 1 {
@@ -233,7 +217,7 @@ impl Scene<'_> {
                 r[0] = p.weight_obstacle.sqrt() * hinge(p.min_obstacle_dist - d);
                 1
             }
-            Term::Pedestrian(k, j, fixed) => {
+            Term::Pedestrian(k, j, start_s) => {
                 let a = &self.forecast.agents[j];
                 let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
                 // Most people are far from most segments: a closest approach beyond the
@@ -246,13 +230,8 @@ impl Scene<'_> {
                     r[0] = 0.0;
                     return 1;
                 }
-                let (t0, q0) = match fixed {
-                    Some(start) => (start.time_s, start.person),
-                    None => {
-                        let t0 = b.time_of(k);
-                        (t0, self.forecast.at_time(j, self.now_s, t0).position)
-                    }
-                };
+                let t0 = start_s.unwrap_or_else(|| b.time_of(k));
+                let q0 = self.forecast.at_time(j, self.now_s, t0).position;
                 let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
                 let (_, apart) = closest_apart(a0, a1, q0, q1);
                 if beyond(apart.norm_squared()) {

@@ -340,37 +340,35 @@ fn a_band_left_to_the_base_keeps_the_bases_speed_limit() {
     assert!(fastest < 0.55, "the band plans {fastest} m/s on a 0.5 m/s base");
 }
 
+/// `TebParams` from a `[kinematic]` table's body.
+fn parse_params(body: &str) -> Result<TebParams, socnav_core::ConfigError> {
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    TebParams::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap())
+}
+
+/// The planner's error for a table it refuses.
+fn refusal(body: &str) -> String {
+    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
+    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
+    let Err(err) = TebPlanner::from_config(&cfg) else { panic!("accepted: {body}") };
+    err.to_string()
+}
+
 #[test]
 fn the_derivatives_are_chosen_by_name_and_an_unknown_one_is_refused() {
-    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-    let parse = |body: &str| {
-        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info.clone()).unwrap();
-        TebParams::from_config(&cfg)
-    };
-    let analytic = parse("plugin = \"teb\"\nderivatives = \"analytic\"\n").unwrap();
+    let analytic = parse_params("plugin = \"teb\"\nderivatives = \"analytic\"\n").unwrap();
     assert_eq!(analytic.derivatives, Derivatives::Analytic);
-    assert_eq!(parse("plugin = \"teb\"\n").unwrap().derivatives, Derivatives::CentralDifferences);
-    let body = "plugin = \"teb\"\nderivatives = \"symbolic\"\n";
-    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
-    let Err(err) = TebPlanner::from_config(&cfg) else { panic!("an unknown derivatives was accepted") };
-    let err = err.to_string();
+    assert_eq!(parse_params("plugin = \"teb\"\n").unwrap().derivatives, Derivatives::CentralDifferences);
+    let err = refusal("plugin = \"teb\"\nderivatives = \"symbolic\"\n");
     assert!(err.contains("derivatives") && err.contains("analytic"), "{err}");
 }
 
 #[test]
 fn the_time_variables_are_chosen_by_name_and_an_unknown_one_is_refused() {
     use crate::params::TimeVariables;
-    let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
-    let parse = |body: &str| {
-        let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info.clone()).unwrap();
-        TebParams::from_config(&cfg)
-    };
-    let cumulative = parse("plugin = \"teb\"\ntime_variables = \"cumulative\"\n").unwrap();
+    let cumulative = parse_params("plugin = \"teb\"\ntime_variables = \"cumulative\"\n").unwrap();
     assert_eq!(cumulative.time_variables, TimeVariables::Cumulative);
-    assert_eq!(parse("plugin = \"teb\"\n").unwrap().time_variables, TimeVariables::Intervals);
-    let body = "plugin = \"teb\"\ntime_variables = \"absolute\"\n";
-    let cfg = StageConfig::from_toml_str(StageKind::Kinematic, body, info).unwrap();
-    let Err(err) = TebPlanner::from_config(&cfg) else { panic!("an unknown time_variables was accepted") };
-    let err = err.to_string();
+    assert_eq!(parse_params("plugin = \"teb\"\n").unwrap().time_variables, TimeVariables::Intervals);
+    let err = refusal("plugin = \"teb\"\ntime_variables = \"absolute\"\n");
     assert!(err.contains("time_variables") && err.contains("cumulative"), "{err}");
 }

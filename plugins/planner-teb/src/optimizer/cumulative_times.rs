@@ -12,7 +12,8 @@ use crate::variables::pose_vars;
 /// Rewrites `jac`, a term's derivatives by the band's variables with the intervals among them,
 /// into derivatives by the cumulative times: `∂r/∂T_q = ∂r/∂ΔT_q − ∂r/∂ΔT_{q+1}`. A time the
 /// term does not depend on (the intervals before a pedestrian term's segment, whose
-/// derivatives are one and the same) gets no entry. `intervals` is scratch memory.
+/// derivatives are one and the same) gets no entry. Each interval appears at most once in
+/// `jac`, as both derivatives write them; `intervals` is scratch memory.
 pub(super) fn by_cumulative_times(
     n: usize,
     jac: &mut Vec<(usize, [f64; 2])>,
@@ -32,13 +33,8 @@ pub(super) fn by_cumulative_times(
         return;
     }
     intervals.sort_by_key(|e| e.0);
-    let by_interval = |m: usize| {
-        let mut d = [0.0; 2];
-        for (_, e) in intervals.iter().filter(|e| e.0 == m) {
-            d = [d[0] + e[0], d[1] + e[1]];
-        }
-        d
-    };
+    let by_interval =
+        |m: usize| intervals.binary_search_by_key(&m, |e| e.0).map_or([0.0; 2], |i| intervals[i].1);
     let mut last: Option<usize> = None;
     for &(m, _) in intervals.iter() {
         for q in [m.checked_sub(1), Some(m)].into_iter().flatten() {

@@ -18,7 +18,7 @@
 
 use socnav_core::{Pose2, Vec2};
 
-use super::{closest_apart, segment_direction, segment_velocity, FixedStart, Scene, Term};
+use super::{closest_apart, segment_direction, segment_velocity, Scene, Term};
 use crate::band::Band;
 use crate::variables::{dt_var, pose_var};
 
@@ -139,7 +139,7 @@ impl Scene<'_> {
                     out.pose(k + 1, [[g.x, 0.0], [g.y, 0.0], [0.0, 0.0]]);
                 }
             }
-            Term::Pedestrian(k, j, fixed) => self.pedestrian_jacobian(k, j, fixed, b, &mut out),
+            Term::Pedestrian(k, j, start_s) => self.pedestrian_jacobian(k, j, start_s, b, &mut out),
             Term::Velocity(k) => {
                 let (v, w, s) =
                     segment_velocity_derivatives(b.poses[k], b.poses[k + 1], b.dts[k], self.holonomic);
@@ -215,24 +215,12 @@ impl Scene<'_> {
     /// The pedestrian term's derivatives: through the band's two poses (the closest point's
     /// direction, shared in the ratio of the closest instant), the person's two positions,
     /// and so the segment's start time (every earlier interval alike) and its interval.
-    fn pedestrian_jacobian(
-        &self,
-        k: usize,
-        j: usize,
-        fixed: Option<FixedStart>,
-        b: &Band,
-        out: &mut Out<'_>,
-    ) {
+    fn pedestrian_jacobian(&self, k: usize, j: usize, start_s: Option<f64>, b: &Band, out: &mut Out<'_>) {
         let p = self.p;
         let a = &self.forecast.agents[j];
-        let (t0, q0) = match fixed {
-            Some(start) => (start.time_s, start.person),
-            None => {
-                let t0 = b.time_of(k);
-                (t0, self.forecast.at_time(j, self.now_s, t0).position)
-            }
-        };
+        let t0 = start_s.unwrap_or_else(|| b.time_of(k));
         let t1 = t0 + b.dts[k];
+        let q0 = self.forecast.at_time(j, self.now_s, t0).position;
         let q1 = self.forecast.at_time(j, self.now_s, t1).position;
         let (s, apart) = closest_apart(b.poses[k].position, b.poses[k + 1].position, q0, q1);
         let closest = apart.norm();
@@ -249,7 +237,7 @@ impl Scene<'_> {
         // The person's positions enter with the opposite sign of the robot's.
         let d_t1 = -end.dot(v1);
         // The intervals before the segment move its start, unless that is fixed.
-        if fixed.is_none() {
+        if start_s.is_none() {
             let v0 = self.forecast.velocity_at_time(j, self.now_s, t0);
             let d_t0 = -start.dot(v0) + d_t1;
             for m in 0..k {

@@ -60,14 +60,17 @@ impl Scene<'_> {
                 if cumulative {
                     by_cumulative_times(n, jac, intervals);
                 }
+                if banded {
+                    // The term's entries of the matrix pair its variables: its span in the order.
+                    let places = jac.iter().map(|(v, _)| order[*v]);
+                    let (lo, hi) = places.fold((usize::MAX, 0), |(lo, hi), p| (lo.min(p), hi.max(p)));
+                    band_width = band_width.max(hi.saturating_sub(lo));
+                }
                 for (a, (va, da)) in jac.iter().enumerate() {
                     for row in 0..m {
                         grad[*va] += da[row] * r0[row];
                     }
                     for (vb, db) in &jac[..=a] {
-                        if banded {
-                            band_width = band_width.max(order[*va].abs_diff(order[*vb]));
-                        }
                         let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
                         let (i, j) = if va >= vb { (*va, *vb) } else { (*vb, *va) };
                         hess[i * nv + j] += s;
