@@ -8,8 +8,10 @@ use nalgebra::{Isometry2, Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
 mod body_step;
+mod hypot;
 mod reach;
 pub use body_step::{integrate_body_velocity, BodyStep};
+pub use hypot::{hypot, hypot_kernel, HypotLanes};
 pub use reach::{beyond_reach, closer_than, farther_than, within_reach};
 
 /// A point or vector in the plane, in metres (or m/s for velocities).
@@ -37,11 +39,13 @@ impl Vec2 {
         Self::new(c, s)
     }
 
-    /// Euclidean length (`f64::hypot`). A plain `√(x² + y²)` is faster, but it differs in the
-    /// last bit, and that alone turned TEB's seed-1 doorway episode into a collision (a robot
-    /// standing in the door, dithering, walked into); it stays out until TEB is robust to it.
+    /// Euclidean length ([`hypot`]: `f64::hypot`'s bits, inlined). A plain `√(x² + y²)` is
+    /// faster, but it differs in the last bit, and that alone turned TEB's seed-1 doorway
+    /// episode into a collision (a robot standing in the door, dithering, walked into); it
+    /// stays out until TEB is robust to it.
+    #[inline]
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        hypot(self.x, self.y)
     }
 
     /// Squared length.
@@ -60,17 +64,20 @@ impl Vec2 {
     }
 
     /// Distance to another point.
+    #[inline]
     pub fn distance(self, other: Vec2) -> f64 {
         (self - other).norm()
     }
 
     /// The vector scaled to unit length, or zero when it is (almost) zero.
+    #[inline]
     pub fn normalized_or_zero(self) -> Vec2 {
         self.unit_given_norm(self.norm())
     }
 
     /// [`Self::normalized_or_zero`] where the length `norm` (`self.norm()`) is already known,
     /// so as not to take the root twice.
+    #[inline]
     pub fn unit_given_norm(self, norm: f64) -> Vec2 {
         if norm > 1e-12 {
             self / norm
@@ -80,6 +87,7 @@ impl Vec2 {
     }
 
     /// The vector shortened to length `max` if it is longer.
+    #[inline]
     pub fn clamp_norm(self, max: f64) -> Vec2 {
         let n = self.norm();
         if n > max && n > 0.0 {

@@ -159,6 +159,9 @@ pub struct Crowd {
     /// Replayed people within this distance of a visible robot hand over to the model (0: never), m.
     reactive_within_m: f64,
     next_velocity: Vec<Vec2>,
+    /// Every active person (in id order) and the robot, as neighbours, at the step's start.
+    everyone: Vec<Neighbour>,
+    /// `everyone` less the person being moved.
     neighbours: Vec<Neighbour>,
     obstacle_points: Vec<Vec2>,
     orca_scratch: orca::OrcaScratch,
@@ -181,6 +184,7 @@ impl Crowd {
             arrival,
             reactive_within_m: 0.0,
             next_velocity: Vec::new(),
+            everyone: Vec::new(),
             neighbours: Vec::new(),
             obstacle_points: Vec::new(),
             orca_scratch: orca::OrcaScratch::default(),
@@ -234,29 +238,32 @@ impl Crowd {
             PedestrianModelKind::Orca => self.orca.time_horizon_obst_s * 1.5 + 1.0,
             PedestrianModelKind::Sfm => 2.0,
         };
+        self.everyone.clear();
+        self.everyone.extend(self.pedestrians.iter().filter(|p| p.active).map(|p| Neighbour {
+            position: p.position,
+            velocity: p.velocity,
+            radius_m: p.radius_m,
+        }));
+        self.everyone.extend(robot);
+        // Everyone less the first active person; from one active person to the next, only the
+        // slot of the one before changes (it held the next person, and now holds its own).
+        self.neighbours.clear();
+        self.neighbours.extend_from_slice(self.everyone.get(1..).unwrap_or_default());
+        let mut active_index = 0;
         for i in 0..self.pedestrians.len() {
             let me = &self.pedestrians[i];
             if !me.active {
                 self.next_velocity.push(Vec2::ZERO);
                 continue;
             }
+            if active_index > 0 {
+                self.neighbours[active_index - 1] = self.everyone[active_index - 1];
+            }
+            active_index += 1;
             if let Some(follow) = &me.replay {
                 // Exactly where the recording has them at the end of the step.
                 self.next_velocity.push((follow.position_at(time_s + dt_s) - me.position) / dt_s);
                 continue;
-            }
-            self.neighbours.clear();
-            for (j, other) in self.pedestrians.iter().enumerate() {
-                if j != i && other.active {
-                    self.neighbours.push(Neighbour {
-                        position: other.position,
-                        velocity: other.velocity,
-                        radius_m: other.radius_m,
-                    });
-                }
-            }
-            if let Some(r) = robot {
-                self.neighbours.push(r);
             }
             map.nearby_points(me.position, obstacle_range, &mut self.obstacle_points);
             let preferred = me.preferred_velocity(self.arrival.goal_slowdown_m);
@@ -326,5 +333,68 @@ mod tests {
         let standing = crowd(PedestrianModelKind::Sfm, Vec2::ZERO);
         let p = &standing.pedestrians[0];
         assert!(standing.sees_robot(p, ahead, true) && !standing.sees_robot(p, behind, true));
+    }
+
+    /// Each person is moved among everyone else who is in the scene, in id order, then the
+    /// robot: the reference builds that list afresh for each, as the step once did.
+    #[test]
+    fn everyone_moves_among_all_the_others_in_the_scene_and_the_robot() {
+        for model in [PedestrianModelKind::Sfm, PedestrianModelKind::Orca] {
+            let people: Vec<Pedestrian> = (0..7)
+                .map(|k| {
+                    let k = k as f64;
+                    let route =
+                        vec![Vec2::new(k * 0.9 - 3.0, (k * 1.7).sin()), Vec2::new(3.0 - k, 2.0 - k * 0.5)];
+                    // Two of them are not in the scene yet.
+                    let appear_s = if k == 0.0 || k == 4.0 { 5.0 } else { 0.0 };
+                    let mut p = Pedestrian::new(k as usize, route, 0.3, 1.0 + 0.1 * k, appear_s);
+                    p.velocity = Vec2::new((k * 0.7).cos(), (k * 0.3).sin()) * 0.8;
+                    p
+                })
+                .collect();
+            let arrival = Arrival { on_goal: OnGoal::Stop, goal_slowdown_m: 0.5 };
+            let mut crowd = Crowd::new(people, model, OrcaParams::default(), SfmParams::default(), arrival);
+            let robot =
+                Neighbour { position: Vec2::new(0.5, -0.2), velocity: Vec2::new(0.4, 0.1), radius_m: 0.3 };
+            let map = StaticMap::new(&[]);
+            let (dt_s, before) = (0.1, crowd.pedestrians.clone());
+            let as_neighbour = |p: &Pedestrian| Neighbour {
+                position: p.position,
+                velocity: p.velocity,
+                radius_m: p.radius_m,
+            };
+            let model_of = match model {
+                PedestrianModelKind::Orca => CrowdModel::Orca(&crowd.orca),
+                PedestrianModelKind::Sfm => CrowdModel::Sfm(&crowd.sfm),
+            };
+            let mut scratch = orca::OrcaScratch::default();
+            let expected: Vec<Vec2> = before
+                .iter()
+                .enumerate()
+                .map(|(i, me)| {
+                    if !me.active {
+                        return me.position;
+                    }
+                    let mut others: Vec<Neighbour> = before
+                        .iter()
+                        .enumerate()
+                        .filter(|(j, o)| *j != i && o.active)
+                        .map(|(_, o)| as_neighbour(o))
+                        .collect();
+                    others.push(robot);
+                    let walker = Walker {
+                        position: me.position,
+                        velocity: me.velocity,
+                        radius_m: me.radius_m,
+                        preferred_velocity: me.preferred_velocity(arrival.goal_slowdown_m),
+                        preferred_speed_mps: me.preferred_speed_mps,
+                    };
+                    me.position + model_of.velocity(&walker, &others, &[], dt_s, &mut scratch) * dt_s
+                })
+                .collect();
+            crowd.step(Some(robot), &map, 0.0, dt_s);
+            let moved: Vec<Vec2> = crowd.pedestrians.iter().map(|p| p.position).collect();
+            assert_eq!(moved, expected, "{model:?}");
+        }
     }
 }

@@ -12,10 +12,13 @@
 //! `max_speed_factor·v0`. Defaults are the paper's: τ = 0.5 s, V0 = 2.1 m²/s², σ = 0.3 m,
 //! Δt = 2 s, U0 = 10 m²/s², R = 0.2 m, 2φ = 200°, c = 0.5, cap 1.3.
 
+mod pedestrian_batch;
+
 use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
 use crate::Neighbour;
+use pedestrian_batch::BATCH;
 
 /// Social force parameters (Helbing & Molnár 1995 defaults).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -182,13 +185,29 @@ impl SfmParams {
         let cos_half_view = self.cos_half_view();
         let cutoff_sq = self.cutoff_m * self.cutoff_m;
         let mut force = (preferred - velocity) / self.tau_s;
+        // The neighbours within the cutoff, in order, a batch at a time (`pedestrian_batch`:
+        // every force of a batch at once), each force added in turn.
+        let mut batch = [Neighbour { position: Vec2::ZERO, velocity: Vec2::ZERO, radius_m: 0.0 }; BATCH];
+        let mut forces = [Vec2::ZERO; BATCH];
+        let mut add_batch = |batch: &[Neighbour], force: &mut Vec2| {
+            self.pedestrian_forces(position, batch, &mut forces);
+            for &f in &forces[..batch.len()] {
+                *force += f * self.view_weight(heading, f, cos_half_view);
+            }
+        };
+        let mut filled = 0;
         for n in neighbours {
             if (n.position - position).norm_squared() > cutoff_sq {
                 continue;
             }
-            let f = self.pedestrian_force(position, n);
-            force += f * self.view_weight(heading, f, cos_half_view);
+            batch[filled] = *n;
+            filled += 1;
+            if filled == BATCH {
+                add_batch(&batch, &mut force);
+                filled = 0;
+            }
         }
+        add_batch(&batch[..filled], &mut force);
         for &c in obstacle_points {
             let f = self.obstacle_force(position, c);
             force += f * self.view_weight(heading, f, cos_half_view);
