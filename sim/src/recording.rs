@@ -143,7 +143,8 @@ impl Recording {
             last_line = i + 2;
         }
         let last = frames.last().ok_or_else(|| err(2, "no frames after the header".into()))?;
-        let to_goal_m = (last.robot.x - header.goal[0]).hypot(last.robot.y - header.goal[1]);
+        let to_goal_m =
+            socnav_core::geometry::hypot(last.robot.x - header.goal[0], last.robot.y - header.goal[1]);
         let ran_to_the_end = last.t_s >= header.duration_s - header.dt_s / 2.0;
         // With `terminate_on_collision` an episode also ends at its first collision.
         let ended_by_collision = header.scoring.terminate_on_collision && {

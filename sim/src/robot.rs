@@ -63,7 +63,7 @@ impl RobotBody {
                 cmd.vy_mps.clamp(-l.max_speed_mps, l.max_speed_mps),
             ),
         };
-        let target_speed = target_vx.hypot(target_vy);
+        let target_speed = socnav_core::geometry::hypot(target_vx, target_vy);
         if target_speed > l.max_speed_mps {
             let s = l.max_speed_mps / target_speed;
             target_vx *= s;

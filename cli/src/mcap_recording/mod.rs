@@ -50,6 +50,7 @@ mod setup;
 pub use read::read_mcap;
 
 use serde_json::{json, Value};
+use socnav_core::geometry::hypot;
 use socnav_sim::metrics::{time_to_collision, SocialMetrics};
 use socnav_sim::Recording;
 
@@ -256,9 +257,9 @@ fn write_mcap_parts(
         let nearest = f
             .pedestrians
             .iter()
-            .map(|p| (p.x - r.x).hypot(p.y - r.y) - p.radius_m - h.robot_radius_m)
+            .map(|p| hypot(p.x - r.x, p.y - r.y) - p.radius_m - h.robot_radius_m)
             .fold(f64::INFINITY, f64::min);
-        let speed = r.vx.hypot(r.vy);
+        let speed = hypot(r.vx, r.vy);
         // The soonest contact if everyone kept their velocity (`socnav eval`'s min_ttc_s rule).
         let ttc = f
             .pedestrians

@@ -123,7 +123,9 @@ impl KinematicPlanner for DwaPlanner {
         };
 
         // No sample moves faster than the window's corner (a conservative bound for the cull).
-        let reach_mps = vx_lo.abs().max(vx_hi.abs()).hypot(vy_lo.abs().max(vy_hi.abs())) * (1.0 + 1e-9);
+        let reach_mps =
+            socnav_core::geometry::hypot(vx_lo.abs().max(vx_hi.abs()), vy_lo.abs().max(vy_hi.abs()))
+                * (1.0 + 1e-9);
         self.people.begin_tick(robot.pose.position, robot.time_s, reach_mps);
         let people = &mut self.people;
         let mut best: Option<(Score, VelocityCmd)> = None;

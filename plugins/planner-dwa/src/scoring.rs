@@ -154,7 +154,7 @@ impl Scene<'_> {
     /// chosen; the choice is the same as scoring every one in full.
     pub fn score(&self, people: &mut PeopleSamples, beat: f64, vx: f64, vy: f64, w: f64) -> Option<Score> {
         let p = self.p;
-        let speed = vx.hypot(vy);
+        let speed = socnav_core::geometry::hypot(vx, vy);
         let steps = ((speed * p.sim_time / p.sim_granularity).ceil())
             .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
             .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize;
