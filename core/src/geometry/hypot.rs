@@ -10,9 +10,12 @@
 //! negligible against the other, subnormal, huge, infinite or NaN — goes to `f64::hypot`
 //! itself, so those answers are libm's by construction.
 //!
-//! Why: a length is taken for every pair of people, every rollout point and every metric, and
-//! the call to libm (a PLT jump, then a function the optimiser cannot see into) cost about a
-//! third of a crowd step under the social force model.
+//! Why: `hypot` was a third of a crowd step under the social force model, and libm's call
+//! takes one length at a time. [`hypot_kernel`] takes four (`wide::f64x4`), so the social
+//! force's batches (`socnav-crowd`'s `sfm::pedestrian_batch`) run their roots and divisions two
+//! lanes at a time. The scalar and the batched code must agree on every platform, not only
+//! where libm's `hypot` is this algorithm, so [`super::Vec2::norm`] uses it too; alone, in
+//! scalar code, it costs about what the library's call does (docs/PROFILE.md).
 
 use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
