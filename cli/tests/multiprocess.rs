@@ -291,16 +291,20 @@ fn a_stalled_stage_stops_the_robot_and_it_resumes_when_the_stage_does() {
     assert!(Command::new("kill").args(["-CONT", &social.to_string()]).status().unwrap().success());
     let _ = finish(child, rx, seen);
     let fr = frames(&rec);
+    // The stall's watchdog, naming the social stage. (A stage's first answer can also miss the
+    // watchdog on a loaded machine — CI saw perception's at t = 0.1 s — and is a fault of its
+    // own, not the stall's.)
     let first = fr
         .iter()
-        .position(|f| f["fault"].as_str().is_some_and(|m| m.contains("watchdog")))
-        .expect("watchdog fired");
+        .position(|f| {
+            f["fault"].as_str().is_some_and(|m| m.contains("watchdog") && m.contains("the social stage"))
+        })
+        .expect("the social stage's stall fired the watchdog");
     let stalled_end =
         fr[first..].iter().position(|f| f["fault"].is_null()).map(|i| i + first).expect("commands resumed");
     for f in &fr[first..stalled_end] {
         assert_eq!(f["cmd"], serde_json::json!([0.0, 0.0, 0.0]), "{f}");
     }
-    assert!(fr[first]["fault"].as_str().unwrap().contains("the social stage"), "{}", fr[first]);
     assert!(fr[stalled_end..].iter().any(|f| f["cmd"] != serde_json::json!([0.0, 0.0, 0.0])));
 }
 
