@@ -1,10 +1,14 @@
 //! The static map: obstacles as parry2d shapes, with the queries the simulator needs
-//! (distance, ray casts) and rasterisation into occupancy images.
+//! (distance, ray casts) and rasterisation into occupancy images. The crowd models' closest
+//! points ([`StaticMap::nearby_points`], every person every step) come from the obstacles' own
+//! outlines in `f64` instead (a segment's nearest point; the nearest over a polygon's edges;
+//! the disc's rim), without parry's single precision and dynamic dispatch.
 
 use parry2d::math::{Isometry, Point, Real, Vector};
 use parry2d::query::Ray;
 use parry2d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
+use socnav_core::geometry::nearest_point_on_segment;
 use socnav_core::{OccupancyImage, Vec2};
 
 /// True when the vertices, in either winding, form a convex polygon.
@@ -67,10 +71,56 @@ pub fn convex_polygon(points: &[[f64; 2]]) -> Option<SharedShape> {
     })
 }
 
+/// An obstacle's outline in `f64`, for its nearest point.
+#[derive(Clone, Debug)]
+enum Outline {
+    Segment(Vec2, Vec2),
+    /// A closed polygon's vertices.
+    Polygon(Vec<Vec2>),
+    Circle(Vec2, f64),
+}
+
+impl Outline {
+    fn of(spec: &ObstacleSpec) -> Self {
+        let v = |p: &[f64; 2]| Vec2::new(p[0], p[1]);
+        match spec {
+            ObstacleSpec::Segment { a, b } => Outline::Segment(v(a), v(b)),
+            ObstacleSpec::Polygon { points } => Outline::Polygon(points.iter().map(v).collect()),
+            ObstacleSpec::Circle { center, radius_m } => Outline::Circle(v(center), *radius_m),
+        }
+    }
+
+    /// The point of the outline nearest to `p` (on the boundary, from inside as well).
+    fn nearest(&self, p: Vec2) -> Vec2 {
+        match self {
+            Outline::Segment(a, b) => nearest_point_on_segment(p, *a, *b),
+            Outline::Polygon(points) => {
+                let mut best = (f64::INFINITY, points[0]);
+                for (k, &a) in points.iter().enumerate() {
+                    let c = nearest_point_on_segment(p, a, points[(k + 1) % points.len()]);
+                    let d_sq = (c - p).norm_squared();
+                    if d_sq < best.0 {
+                        best = (d_sq, c);
+                    }
+                }
+                best.1
+            }
+            Outline::Circle(center, radius_m) => {
+                let out = p - *center;
+                let d = out.norm();
+                let direction = if d > 1e-12 { out / d } else { Vec2::new(1.0, 0.0) };
+                *center + direction * *radius_m
+            }
+        }
+    }
+}
+
 /// Static obstacles of one scenario.
 pub struct StaticMap {
     specs: Vec<ObstacleSpec>,
     shapes: Vec<(Isometry<Real>, SharedShape)>,
+    /// The obstacles with a shape, in `shapes`' order, as `f64` outlines.
+    outlines: Vec<Outline>,
     /// Each shape's axis-aligned bounds `(min, max)`, for skipping the far ones cheaply.
     bounds: Vec<(Vec2, Vec2)>,
 }
@@ -101,6 +151,11 @@ impl StaticMap {
                 )),
             })
             .collect::<Vec<_>>();
+        let outlines = specs
+            .iter()
+            .filter(|o| !matches!(o, ObstacleSpec::Polygon { points } if convex_polygon(points).is_none()))
+            .map(Outline::of)
+            .collect();
         let bounds = shapes
             .iter()
             .map(|(iso, s)| {
@@ -111,7 +166,7 @@ impl StaticMap {
                 )
             })
             .collect();
-        Self { specs: specs.to_vec(), shapes, bounds }
+        Self { specs: specs.to_vec(), shapes, outlines, bounds }
     }
 
     /// The obstacles as specified.
@@ -147,23 +202,22 @@ impl StaticMap {
             .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
-    /// Closest points on every obstacle within `range_m` of `p`, written into `out`.
-    /// Shapes whose bounds lie farther than `range_m` are skipped before projecting (the
+    /// Closest points on every obstacle within `range_m` of `p`, written into `out`, from the
+    /// obstacles' `f64` outlines (a point inside a polygon or disc gets its boundary's nearest
+    /// point, as parry's non-solid projection has it). Obstacles whose bounds lie farther than `range_m` are skipped before projecting (the
     /// bounds are never farther than the shape, so the points are the same).
     pub fn nearby_points(&self, p: Vec2, range_m: f64, out: &mut Vec<Vec2>) {
         out.clear();
-        let pt = Point::new(p.x as Real, p.y as Real);
         // A millimetre to spare for the shapes' single-precision bounds.
         let reach_sq = (range_m + 1e-3) * (range_m + 1e-3);
-        for ((iso, s), (lo, hi)) in self.shapes.iter().zip(&self.bounds) {
+        for (outline, (lo, hi)) in self.outlines.iter().zip(&self.bounds) {
             let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
             let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
             if dx * dx + dy * dy > reach_sq {
                 continue;
             }
-            let proj = s.project_point(iso, &pt, false);
-            let c = Vec2::new(proj.point.x as f64, proj.point.y as f64);
-            if c.distance(p) <= range_m {
+            let c = outline.nearest(p);
+            if (c - p).norm_squared() <= range_m * range_m {
                 out.push(c);
             }
         }
@@ -284,15 +338,19 @@ mod tests {
             let p = Vec2::new((k * 0.37).sin() * 7.0, (k * 0.61).cos() * 4.0);
             let range_m = 0.5 + (k * 0.17).sin().abs() * 2.5;
             m.nearby_points(p, range_m, &mut got);
-            let pt = Point::new(p.x as Real, p.y as Real);
             let every: Vec<Vec2> = m
-                .shapes
+                .outlines
                 .iter()
-                .map(|(iso, s)| s.project_point(iso, &pt, false).point)
-                .map(|c| Vec2::new(c.x as f64, c.y as f64))
-                .filter(|c| c.distance(p) <= range_m)
+                .map(|o| o.nearest(p))
+                .filter(|c| (*c - p).norm_squared() <= range_m * range_m)
                 .collect();
             assert_eq!(got, every, "at {p:?}, range {range_m}");
+            // The outlines' points are parry's projections (which are single precision).
+            let pt = Point::new(p.x as Real, p.y as Real);
+            for ((iso, s), o) in m.shapes.iter().zip(&m.outlines) {
+                let c = s.project_point(iso, &pt, false).point;
+                assert!(o.nearest(p).distance(Vec2::new(c.x as f64, c.y as f64)) < 1e-5, "at {p:?}");
+            }
         }
     }
 

@@ -11,11 +11,12 @@
 //! itself, so those answers are libm's by construction.
 //!
 //! Why: `hypot` was a third of a crowd step under the social force model, and libm's call
-//! takes one length at a time. [`hypot_kernel`] takes four (`wide::f64x4`), so the social
-//! force's batches (`socnav-crowd`'s `sfm::pedestrian_batch`) run their roots and divisions two
-//! lanes at a time. The scalar and the batched code must agree on every platform, not only
-//! where libm's `hypot` is this algorithm, so [`super::Vec2::norm`] uses it too; alone, in
-//! scalar code, it costs about what the library's call does (docs/PROFILE.md).
+//! takes one length at a time. [`hypot_kernel`] takes four (`wide::f64x4`) for code that
+//! batches its lengths, with each lane [`hypot`]'s bits. (The social force itself has since
+//! moved to `√(x² + y²)` in its own batches, `socnav-crowd`'s `sfm::pedestrian_batch`.) The
+//! scalar and the batched code must agree on every platform, not only where libm's `hypot` is
+//! this algorithm, so [`super::Vec2::norm`] uses it too; alone, in scalar code, it costs about
+//! what the library's call does (docs/PROFILE.md).
 
 use std::ops::{Add, BitAnd, Div, Mul, Sub};
 

@@ -12,6 +12,7 @@
 //! `max_speed_factor·v0`. Defaults are the paper's: τ = 0.5 s, V0 = 2.1 m²/s², σ = 0.3 m,
 //! Δt = 2 s, U0 = 10 m²/s², R = 0.2 m, 2φ = 200°, c = 0.5, cap 1.3.
 
+mod exp_lanes;
 mod pedestrian_batch;
 
 use serde::{Deserialize, Serialize};
@@ -112,39 +113,18 @@ impl SfmParams {
     /// Repulsive force on an agent at `r_a` from neighbour `n`, `−∇V`, analytically: with
     /// `a = |r_ab| + |r_ab − s_b|`, `b = ½√(a² − s²)`, `−∇V = (V/σ)·a/(4b)·(r̂_ab + (r_ab − s_b)^)`.
     /// Zero where the ellipse degenerates (`b = 0`: the agent exactly on the neighbour's next
-    /// step, where `b` has no gradient).
+    /// step, where `b` has no gradient). One lane of the batched force, so its bits.
     pub fn pedestrian_force(&self, r_a: Vec2, n: &Neighbour) -> Vec2 {
-        self.pedestrian_force_at(r_a, n, (r_a - n.position).norm())
+        let (x, y) = self.pedestrian_force_lanes(r_a, std::slice::from_ref(n));
+        Vec2::new(x.to_array()[0], y.to_array()[0])
     }
 
-    /// [`Self::pedestrian_force`] for a caller that has the distance `d_now` =
-    /// `|r_a − n.position|` already (the same bits: `hypot` ignores signs, and `a − b` is
-    /// exactly `−(b − a)`, so `n.position.distance(r_a)` will do).
-    pub fn pedestrian_force_at(&self, r_a: Vec2, n: &Neighbour, d_now: f64) -> Vec2 {
-        let r_ab = r_a - n.position;
-        let step = n.velocity * self.step_time_s;
-        let ahead = r_ab - step;
-        let d_ahead = ahead.norm();
-        let a = d_now + d_ahead;
-        let s2 = step.norm_squared();
-        let b = 0.5 * (a * a - s2).max(0.0).sqrt();
-        if b < 1e-12 {
-            return Vec2::ZERO;
-        }
-        let unit = |v: Vec2, d: f64| if d > 1e-12 { v / d } else { Vec2::ZERO };
-        let grad_a = unit(r_ab, d_now) + unit(ahead, d_ahead);
-        let v = self.v0_m2_s2 * (-b / self.sigma_m).exp();
-        grad_a * (v / self.sigma_m * a / (4.0 * b))
-    }
-
-    /// Repulsive force on an agent at `r_a` from an obstacle's closest point `c`.
+    /// Repulsive force on an agent at `r_a` from an obstacle's closest point `c`. One lane of
+    /// the batched force, so its bits.
     pub fn obstacle_force(&self, r_a: Vec2, c: Vec2) -> Vec2 {
-        let r = r_a - c;
-        let d = r.norm();
-        if d < 1e-9 {
-            return Vec2::ZERO;
-        }
-        r / d * (self.u0_m2_s2 / self.obstacle_range_m * (-d / self.obstacle_range_m).exp())
+        let mut out = [Vec2::ZERO];
+        self.obstacle_forces(r_a, &[c], &mut out);
+        out[0]
     }
 
     /// Whether `to_other` (from a person to someone) lies within the field of view around
@@ -157,14 +137,6 @@ impl SfmParams {
     /// cos φ, half the field of view's cosine.
     fn cos_half_view(&self) -> f64 {
         (self.field_of_view_deg.to_radians() * 0.5).cos()
-    }
-
-    fn view_weight(&self, heading: Vec2, force: Vec2, cos_half_view: f64) -> f64 {
-        if in_view(heading, -force, cos_half_view) {
-            1.0
-        } else {
-            self.outside_view_weight
-        }
     }
 
     /// The new velocity after one explicit Euler step of the total force.
@@ -186,15 +158,8 @@ impl SfmParams {
         let cutoff_sq = self.cutoff_m * self.cutoff_m;
         let mut force = (preferred - velocity) / self.tau_s;
         // The neighbours within the cutoff, in order, a batch at a time (`pedestrian_batch`:
-        // every force of a batch at once), each force added in turn.
+        // every force of a batch at once), each force added in turn; then the walls' points.
         let mut batch = [Neighbour { position: Vec2::ZERO, velocity: Vec2::ZERO, radius_m: 0.0 }; BATCH];
-        let mut forces = [Vec2::ZERO; BATCH];
-        let mut add_batch = |batch: &[Neighbour], force: &mut Vec2| {
-            self.pedestrian_forces(position, batch, &mut forces);
-            for &f in &forces[..batch.len()] {
-                *force += f * self.view_weight(heading, f, cos_half_view);
-            }
-        };
         let mut filled = 0;
         for n in neighbours {
             if (n.position - position).norm_squared() > cutoff_sq {
@@ -203,14 +168,18 @@ impl SfmParams {
             batch[filled] = *n;
             filled += 1;
             if filled == BATCH {
-                add_batch(&batch, &mut force);
+                let forces = self.pedestrian_force_lanes(position, &batch);
+                self.add_weighted(&mut force, forces, BATCH, heading, cos_half_view);
                 filled = 0;
             }
         }
-        add_batch(&batch[..filled], &mut force);
-        for &c in obstacle_points {
-            let f = self.obstacle_force(position, c);
-            force += f * self.view_weight(heading, f, cos_half_view);
+        if filled > 0 {
+            let forces = self.pedestrian_force_lanes(position, &batch[..filled]);
+            self.add_weighted(&mut force, forces, filled, heading, cos_half_view);
+        }
+        for points in obstacle_points.chunks(BATCH) {
+            let forces = self.obstacle_force_lanes(position, points);
+            self.add_weighted(&mut force, forces, points.len(), heading, cos_half_view);
         }
         let v = velocity + force * dt_s;
         let cap = self.max_speed_factor * preferred_speed;
@@ -256,22 +225,6 @@ mod tests {
             let cos_half_view = (view.to_radians() * 0.5).cos();
             let full = heading.dot(to_other) >= to_other.norm() * cos_half_view;
             proptest::prop_assert_eq!(in_view(heading, to_other, cos_half_view), full);
-        }
-
-        /// The distance measured from the neighbour's side (as the social metrics have it)
-        /// gives the force bit for bit.
-        #[test]
-        fn the_force_at_a_distance_from_either_side_is_the_same(
-            a in (-20.0..20.0f64, -20.0..20.0f64),
-            b in (-20.0..20.0f64, -20.0..20.0f64),
-            v in (-2.0..2.0f64, -2.0..2.0f64),
-        ) {
-            let p = SfmParams::default();
-            let (r_a, position) = (Vec2::new(a.0, a.1), Vec2::new(b.0, b.1));
-            let n = Neighbour { position, velocity: Vec2::new(v.0, v.1), radius_m: 0.3 };
-            let f = p.pedestrian_force(r_a, &n);
-            let g = p.pedestrian_force_at(r_a, &n, position.distance(r_a));
-            proptest::prop_assert_eq!((f.x.to_bits(), f.y.to_bits()), (g.x.to_bits(), g.y.to_bits()));
         }
     }
 

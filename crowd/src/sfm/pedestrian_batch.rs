@@ -1,80 +1,143 @@
-//! The social force from several neighbours at once: [`SfmParams::pedestrian_force`] for a
-//! batch of [`BATCH`], every quantity one `wide::f64x4`, so that the square roots and
-//! divisions run two or four lanes at a time (SSE2, AVX) instead of each in turn. Only `exp`
-//! and the rare length outside [`hypot_kernel`]'s range are taken one by one.
+//! The social forces on one agent, several at once: from up to [`BATCH`] neighbours, or from
+//! up to [`BATCH`] obstacle points, every quantity one `wide::f64x4`, so that the square roots
+//! and divisions run two or four lanes at a time (SSE2, AVX) and `exp` four
+//! ([`super::exp_lanes`]). The one-at-a-time forces ([`SfmParams::pedestrian_force`],
+//! [`SfmParams::obstacle_force`]) are these with one lane used, so the two can never disagree.
 //!
-//! Every lane does the scalar force's operations in the scalar force's order, so each force
-//! has its bits (a proptest holds the two together); a batch's unused lanes hold a harmless
-//! stand-in neighbour and are never read.
+//! Lengths are `√(x² + y²)`, not `hypot`: the force's lengths are metres, far from where
+//! squaring overflows or underflows, and the root is IEEE's, so the bits are the same on every
+//! platform. Every division but three per neighbour (the two unit vectors and `a/b`) is a
+//! product with a reciprocal taken once. A batch's unused lanes hold a harmless stand-in and
+//! are never read.
 
-use socnav_core::geometry::hypot_kernel;
 use socnav_core::Vec2;
-use wide::{f64x4, CmpGt, CmpLt};
+use wide::{f64x4, CmpGe, CmpGt, CmpLe, CmpLt};
 
+use super::exp_lanes::exp;
 use super::SfmParams;
 use crate::Neighbour;
 
-/// Neighbours per batch: the lanes of an `f64x4`.
+/// Items per batch: the lanes of an `f64x4`.
 pub(super) const BATCH: usize = 4;
 
-/// The first `len` lanes' lengths `√(x² + y²)`, [`socnav_core::geometry::hypot`]'s bits: the
-/// kernel in every lane, then libm for a used lane the kernel cannot answer.
+/// Lengths below this have no direction: their unit vector is zero.
+const NO_DIRECTION_M: f64 = 1e-12;
+
+/// `of` each of `items` (at most [`BATCH`]) in its lane, `stand_in`'s in the lanes left over.
 #[inline]
-fn lengths(x: f64x4, y: f64x4, len: usize) -> f64x4 {
-    let (h, in_range) = hypot_kernel(x, y);
-    let outside = !in_range.move_mask() & ((1 << len) - 1);
-    if outside == 0 {
-        return h;
-    }
-    let (mut h, x, y) = (h.to_array(), x.to_array(), y.to_array());
-    for k in (0..len).filter(|k| outside & (1 << k) != 0) {
-        h[k] = x[k].hypot(y[k]);
-    }
-    f64x4::new(h)
+fn lanes<T>(items: &[T], stand_in: &T, of: impl Fn(&T) -> f64) -> f64x4 {
+    f64x4::new(std::array::from_fn(|k| of(items.get(k).unwrap_or(stand_in))))
 }
 
-/// `v / d`, or zero where `d` is (almost) zero: the scalar force's `unit`, a component at a
-/// time.
+/// `√(x² + y²)` in each lane.
 #[inline]
-fn unit_component(v: f64x4, d: f64x4) -> f64x4 {
-    d.cmp_gt(f64x4::splat(1e-12)).blend(v / d, f64x4::ZERO)
+fn lengths(x: f64x4, y: f64x4) -> f64x4 {
+    (x * x + y * y).sqrt()
+}
+
+/// `1/d`, or zero where `d` is (almost) zero.
+#[inline]
+fn reciprocal_or_zero(d: f64x4, below: f64) -> f64x4 {
+    d.cmp_gt(f64x4::splat(below)).blend(f64x4::ONE / d, f64x4::ZERO)
+}
+
+/// Lanes `x`, `y` into `out[..len]`.
+#[inline]
+fn write(x: f64x4, y: f64x4, out: &mut [Vec2]) {
+    let (x, y) = (x.to_array(), y.to_array());
+    for (k, f) in out.iter_mut().enumerate() {
+        *f = Vec2::new(x[k], y[k]);
+    }
 }
 
 impl SfmParams {
     /// The force on an agent at `r_a` from each of `neighbours` (at most [`BATCH`]) into
-    /// `out[..neighbours.len()]`, bit for bit [`Self::pedestrian_force`]'s.
+    /// `out[..neighbours.len()]`.
+    #[cfg(test)]
     pub(super) fn pedestrian_forces(&self, r_a: Vec2, neighbours: &[Neighbour], out: &mut [Vec2]) {
-        let len = neighbours.len();
-        debug_assert!(len <= BATCH && out.len() >= len);
-        // Unused lanes: a neighbour standing a metre and a half away, in the kernel's range.
+        let (x, y) = self.pedestrian_force_lanes(r_a, neighbours);
+        write(x, y, &mut out[..neighbours.len()]);
+    }
+
+    /// The force on an agent at `r_a` from each of `neighbours` (at most [`BATCH`]), as lanes
+    /// `(x, y)`: `−∇V = (V/σ)·a/(4b)·(r̂_ab + (r_ab − s_b)^)` with `a = |r_ab| + |r_ab − s_b|`,
+    /// `b = ½√(a² − s²)`, zero where the ellipse degenerates (`b = 0`).
+    #[inline]
+    pub(super) fn pedestrian_force_lanes(&self, r_a: Vec2, neighbours: &[Neighbour]) -> (f64x4, f64x4) {
+        debug_assert!(neighbours.len() <= BATCH);
+        // Unused lanes: a neighbour standing a metre and a half away.
         let stand_in = Neighbour { position: r_a + Vec2::new(1.0, 1.0), velocity: Vec2::ZERO, radius_m: 0.0 };
-        let lane = |of: fn(&Neighbour) -> f64| {
-            f64x4::new(std::array::from_fn(|k| of(neighbours.get(k).unwrap_or(&stand_in))))
-        };
-        let rx = f64x4::splat(r_a.x) - lane(|n| n.position.x);
-        let ry = f64x4::splat(r_a.y) - lane(|n| n.position.y);
+        let rx = f64x4::splat(r_a.x) - lanes(neighbours, &stand_in, |n| n.position.x);
+        let ry = f64x4::splat(r_a.y) - lanes(neighbours, &stand_in, |n| n.position.y);
         let step_time = f64x4::splat(self.step_time_s);
-        let (sx, sy) = (lane(|n| n.velocity.x) * step_time, lane(|n| n.velocity.y) * step_time);
+        let sx = lanes(neighbours, &stand_in, |n| n.velocity.x) * step_time;
+        let sy = lanes(neighbours, &stand_in, |n| n.velocity.y) * step_time;
         let (ahead_x, ahead_y) = (rx - sx, ry - sy);
-        let d_now = lengths(rx, ry, len);
-        let d_ahead = lengths(ahead_x, ahead_y, len);
+        let d_now = lengths(rx, ry);
+        let d_ahead = lengths(ahead_x, ahead_y);
         let a = d_now + d_ahead;
-        let s2 = sx * sx + sy * sy;
         // `(a² − s²).max(0)`: a non-positive or NaN square is the degenerate ellipse either way.
-        let q = a * a - s2;
+        let q = a * a - (sx * sx + sy * sy);
         let b = f64x4::HALF * q.cmp_gt(f64x4::ZERO).blend(q, f64x4::ZERO).sqrt();
-        let sigma = f64x4::splat(self.sigma_m);
-        let exponent = (-b / sigma).to_array();
-        let potential = f64x4::new(std::array::from_fn(|k| if k < len { exponent[k].exp() } else { 0.0 }))
-            * f64x4::splat(self.v0_m2_s2);
-        let grad_x = unit_component(rx, d_now) + unit_component(ahead_x, d_ahead);
-        let grad_y = unit_component(ry, d_now) + unit_component(ahead_y, d_ahead);
-        let scale = potential / sigma * a / (f64x4::splat(4.0) * b);
-        let degenerate = b.cmp_lt(f64x4::splat(1e-12));
-        let fx = degenerate.blend(f64x4::ZERO, grad_x * scale).to_array();
-        let fy = degenerate.blend(f64x4::ZERO, grad_y * scale).to_array();
-        for (k, f) in out[..len].iter_mut().enumerate() {
-            *f = Vec2::new(fx[k], fy[k]);
+        let (to_now, to_ahead) =
+            (reciprocal_or_zero(d_now, NO_DIRECTION_M), reciprocal_or_zero(d_ahead, NO_DIRECTION_M));
+        let grad_x = rx * to_now + ahead_x * to_ahead;
+        let grad_y = ry * to_now + ahead_y * to_ahead;
+        let potential = exp(-b * f64x4::splat(1.0 / self.sigma_m));
+        let scale = f64x4::splat(self.v0_m2_s2 / (4.0 * self.sigma_m)) * potential * a / b;
+        let degenerate = b.cmp_lt(f64x4::splat(NO_DIRECTION_M));
+        (degenerate.blend(f64x4::ZERO, grad_x * scale), degenerate.blend(f64x4::ZERO, grad_y * scale))
+    }
+
+    /// The force on an agent at `r_a` from each obstacle's closest point in `points` (at most
+    /// [`BATCH`]) into `out[..points.len()]`: `(U0/R)·exp(−|r_aB|/R)·r̂_aB`, zero on the point.
+    pub(super) fn obstacle_forces(&self, r_a: Vec2, points: &[Vec2], out: &mut [Vec2]) {
+        let (x, y) = self.obstacle_force_lanes(r_a, points);
+        write(x, y, &mut out[..points.len()]);
+    }
+
+    /// [`Self::obstacle_forces`] as lanes `(x, y)`.
+    #[inline]
+    pub(super) fn obstacle_force_lanes(&self, r_a: Vec2, points: &[Vec2]) -> (f64x4, f64x4) {
+        debug_assert!(points.len() <= BATCH);
+        let stand_in = r_a + Vec2::new(1.0, 1.0);
+        let rx = f64x4::splat(r_a.x) - lanes(points, &stand_in, |c| c.x);
+        let ry = f64x4::splat(r_a.y) - lanes(points, &stand_in, |c| c.y);
+        let d = lengths(rx, ry);
+        let range = self.obstacle_range_m;
+        let magnitude = f64x4::splat(self.u0_m2_s2 / range) * exp(-d * f64x4::splat(1.0 / range));
+        let per_metre = reciprocal_or_zero(d, 1e-9) * magnitude;
+        (rx * per_metre, ry * per_metre)
+    }
+
+    /// Adds the first `len` forces of lanes `(x, y)` to `total`, in lane order, each weighted
+    /// by whether its source lies within the field of view around `heading` (a unit vector or
+    /// zero; `cos_half_view` is cos φ): 1 inside, `outside_view_weight` outside. The source of
+    /// a repulsion lies along `−f`.
+    #[inline]
+    pub(super) fn add_weighted(
+        &self,
+        total: &mut Vec2,
+        (x, y): (f64x4, f64x4),
+        len: usize,
+        heading: Vec2,
+        cos_half_view: f64,
+    ) {
+        let along = f64x4::splat(heading.x) * -x + f64x4::splat(heading.y) * -y;
+        // `along ≥ |f|·cos φ` without the root: by the squares, on the side of zero that
+        // `along` and cos φ are on.
+        let ahead = along.cmp_ge(f64x4::ZERO);
+        let (along_sq, reach_sq) =
+            (along * along, (x * x + y * y) * f64x4::splat(cos_half_view * cos_half_view));
+        let seen = if cos_half_view < 0.0 {
+            ahead | along_sq.cmp_le(reach_sq)
+        } else {
+            ahead & along_sq.cmp_ge(reach_sq)
+        };
+        let weight = seen.blend(f64x4::ONE, f64x4::splat(self.outside_view_weight));
+        let (x, y) = ((x * weight).to_array(), (y * weight).to_array());
+        for k in 0..len {
+            *total += Vec2::new(x[k], y[k]);
         }
     }
 }
@@ -88,13 +151,14 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// Each force in a batch of any size has the scalar force's bits, near and far, on a
-        /// neighbour's next step (the degenerate ellipse) and exactly on the agent.
+        /// Each force in a batch of any size is the force computed alone, bit for bit, near
+        /// and far, on a neighbour's next step (the degenerate ellipse) and exactly on the
+        /// agent: no lane reads another.
         #[test]
-        fn a_batch_is_the_scalar_force_bit_for_bit(
+        fn a_batch_is_each_force_alone_bit_for_bit(
             r_a in (-20.0..20.0f64, -20.0..20.0f64),
             others in proptest::collection::vec(
-                ((-20.0..20.0f64, -20.0..20.0f64), (-2.0..2.0f64, -2.0..2.0f64), 0..4u8), 0..=BATCH),
+                ((-20.0..20.0f64, -20.0..20.0f64), (-2.0..2.0f64, -2.0..2.0f64), 0..3u8), 0..=BATCH),
         ) {
             let p = SfmParams::default();
             let r_a = Vec2::new(r_a.0, r_a.1);
@@ -105,8 +169,6 @@ mod tests {
                     0 => neighbour((r_a.x, r_a.y), (0.0, 0.0)),
                     // The agent on the neighbour's next step: b = 0.
                     1 => neighbour((r_a.x - vel.0 * p.step_time_s, r_a.y - vel.1 * p.step_time_s), vel),
-                    // Straight along x: a zero component, which the kernel hands to libm.
-                    2 => neighbour((r_a.x + pos.0, r_a.y), (vel.0, 0.0)),
                     _ => neighbour(pos, vel),
                 })
                 .collect();
@@ -116,6 +178,34 @@ mod tests {
                 let want = p.pedestrian_force(r_a, n);
                 proptest::prop_assert_eq!((f.x.to_bits(), f.y.to_bits()), (want.x.to_bits(), want.y.to_bits()));
             }
+            let points: Vec<Vec2> = neighbours.iter().map(|n| n.position).collect();
+            p.obstacle_forces(r_a, &points, &mut got);
+            for (c, f) in points.iter().zip(got) {
+                let want = p.obstacle_force(r_a, *c);
+                proptest::prop_assert_eq!((f.x.to_bits(), f.y.to_bits()), (want.x.to_bits(), want.y.to_bits()));
+            }
+        }
+
+        /// The lanes weigh each force as the field of view has it (`SfmParams::in_view` of the
+        /// force's source, along `−f`) and add them in order.
+        #[test]
+        fn forces_are_weighed_by_the_field_of_view_and_added_in_order(
+            heading_rad in -4.0..4.0f64,
+            view in 0.0..360.0f64,
+            forces in proptest::collection::vec((-5.0..5.0f64, -5.0..5.0f64), 0..=BATCH),
+        ) {
+            let p = SfmParams { field_of_view_deg: view, ..SfmParams::default() };
+            let heading = Vec2::from_angle(heading_rad);
+            let cos_half_view = (view.to_radians() * 0.5).cos();
+            let lane = |of: fn(&(f64, f64)) -> f64| f64x4::new(std::array::from_fn(|k| forces.get(k).map_or(0.0, of)));
+            let mut got = Vec2::new(0.25, -0.5);
+            p.add_weighted(&mut got, (lane(|f| f.0), lane(|f| f.1)), forces.len(), heading, cos_half_view);
+            let mut want = Vec2::new(0.25, -0.5);
+            for &(x, y) in &forces {
+                let f = Vec2::new(x, y);
+                want += f * if p.in_view(heading, -f) { 1.0 } else { p.outside_view_weight };
+            }
+            proptest::prop_assert_eq!((got.x.to_bits(), got.y.to_bits()), (want.x.to_bits(), want.y.to_bits()));
         }
     }
 }

@@ -293,8 +293,7 @@ impl SocialMetrics {
                     min_ttc = min_ttc.min(t);
                 }
                 let robot = Neighbour { position: p, velocity: vel[k], radius_m: r };
-                // `distance` is |q − p|, bit for bit (`SfmParams::pedestrian_force_at`).
-                social_work += sfm.pedestrian_force_at(q, &robot, distance).norm() * dt;
+                social_work += sfm.pedestrian_force(q, &robot).norm() * dt;
                 if k > 0 && distance <= 2.0 {
                     if let Some(prev) = frames[k - 1].pedestrians.iter().find(|o| o.id == ped.id) {
                         let du = (u.norm() - Vec2::new(prev.vx, prev.vy).norm()) / dt;
