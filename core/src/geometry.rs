@@ -10,9 +10,11 @@ use serde::{Deserialize, Serialize};
 mod body_step;
 mod hypot;
 mod reach;
+mod swept;
 pub use body_step::{integrate_body_velocity, BodyStep};
 pub use hypot::{hypot, hypot_kernel, HypotLanes};
 pub use reach::{beyond_reach, closer_than, farther_than, within_reach};
+pub use swept::closest_offset_over_step;
 
 /// A point or vector in the plane, in metres (or m/s for velocities).
 #[repr(C)]

@@ -38,8 +38,9 @@ pub struct RecordingHeader {
     pub goal_tolerance_m: f64,
     /// Static obstacles.
     pub obstacles: Vec<ObstacleSpec>,
-    /// How the episode's collisions are scored (recordings without it: end of step).
-    #[serde(default)]
+    /// How the episode's collisions are scored (recordings without it were written before
+    /// swept collisions became the default: end of step).
+    #[serde(default = "crate::scoring::ScoringSpec::before_swept_default")]
     pub scoring: crate::scoring::ScoringSpec,
 }
 
@@ -219,6 +220,19 @@ mod tests {
         let mut bytes = Vec::new();
         r.write_to(&mut bytes).unwrap();
         String::from_utf8(bytes).unwrap().lines().map(str::to_owned).collect()
+    }
+
+    #[test]
+    fn a_recording_without_a_rule_is_scored_at_the_end_of_each_step_and_a_new_one_swept() {
+        use crate::scoring::CollisionCheck;
+        let r = recording(11);
+        assert_eq!(r.header.scoring.collision, CollisionCheck::Swept);
+        let mut lines = lines_of(&r);
+        let mut header: serde_json::Value = serde_json::from_str(&lines[0]).unwrap();
+        assert!(header.as_object_mut().unwrap().remove("scoring").is_some(), "{}", lines[0]);
+        lines[0] = header.to_string();
+        let old = read_lines("no-rule", &lines).unwrap();
+        assert_eq!(old.header.scoring.collision, CollisionCheck::EndOfStep);
     }
 
     #[test]

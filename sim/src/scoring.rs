@@ -1,12 +1,14 @@
 //! `[scoring]`: how an episode's collisions are detected, and whether one ends the episode.
 //!
-//! - `collision = "end_of_step"` (the default): the robot touches a person when, at the end of
-//!   a step, their centres are closer than the two radii; a wall when its centre is within
-//!   its radius of one.
-//! - `collision = "swept"`: over the whole step, the robot and each person moving in straight
-//!   lines between their positions at its start and end — CrowdNav's rule (the closest point of
-//!   the relative motion's segment to the origin, `point_to_segment_dist`); walls likewise along
-//!   the robot's segment. A graze in the middle of a step is a collision.
+//! - `collision = "swept"` (the default): over the whole step, the robot and each person
+//!   moving in straight lines between their positions at its start and end — CrowdNav's rule
+//!   (the closest point of the relative motion's segment to the origin,
+//!   `point_to_segment_dist`); walls likewise along the robot's segment. A graze in the middle
+//!   of a step is a collision, as it would be for a real robot.
+//! - `collision = "end_of_step"`: the robot touches a person when, at the end of a step, their
+//!   centres are closer than the two radii; a wall when its centre is within its radius of
+//!   one. A pass through someone within one step goes unseen; recordings from before the
+//!   default changed (they carry no rule) are scored this way.
 //! - `terminate_on_collision = true`: the episode ends at the step of the first collision
 //!   (CrowdNav's `Collision()`); by default it goes on, and every new contact counts.
 //!
@@ -14,7 +16,7 @@
 //! recording score it as the episode was scored.
 
 use serde::{Deserialize, Serialize};
-use socnav_core::geometry::closer_than;
+use socnav_core::geometry::{closer_than, closest_offset_over_step};
 use socnav_core::Vec2;
 
 use crate::frame::Frame;
@@ -25,10 +27,18 @@ use crate::map::StaticMap;
 #[serde(rename_all = "snake_case")]
 pub enum CollisionCheck {
     /// Positions at the end of each step.
-    #[default]
     EndOfStep,
     /// The whole step, everyone moving in a straight line.
+    #[default]
     Swept,
+}
+
+impl ScoringSpec {
+    /// What a recording that carries no rule was scored by: it was written before swept
+    /// collisions became the default.
+    pub fn before_swept_default() -> Self {
+        Self { collision: CollisionCheck::EndOfStep, terminate_on_collision: false }
+    }
 }
 
 /// `[scoring]`.
@@ -46,17 +56,7 @@ pub struct ScoringSpec {
 /// Smallest distance between two points over one step, each moving in a straight line: `a`
 /// from `a0` to `a1`, `b` from `b0` to `b1`, at constant speeds.
 pub fn closest_approach_m(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> f64 {
-    closest_offset(a0, a1, b0, b1).norm()
-}
-
-/// `b`'s offset from `a` at their closest over the step of [`closest_approach_m`] (whose
-/// length that is).
-fn closest_offset(a0: Vec2, a1: Vec2, b0: Vec2, b1: Vec2) -> Vec2 {
-    let (d0, d1) = (b0 - a0, b1 - a1);
-    let change = d1 - d0;
-    let len2 = change.dot(change);
-    let s = if len2 > 0.0 { (-d0.dot(change) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    d0 + change * s
+    closest_offset_over_step(a0, a1, b0, b1).norm()
 }
 
 /// Smallest distance from the walls to the robot's centre moving from `p0` to `p1`, sampled
@@ -90,7 +90,7 @@ pub fn contacts(
         let before = swept_from
             .and_then(|(prev, p0)| prev.pedestrians.iter().find(|o| o.id == ped.id).map(|o| (p0, o)));
         let offset = match before {
-            Some((p0, o)) => closest_offset(p0, p1, Vec2::new(o.x, o.y), q1),
+            Some((p0, o)) => closest_offset_over_step(p0, p1, Vec2::new(o.x, o.y), q1),
             None => p1 - q1,
         };
         if closer_than(offset, radius_m + ped.radius_m) {

@@ -2,7 +2,8 @@
 //! copy's robot along the candidate's timed reference (within the base's limits, people
 //! reacting as they would), and every step is scored with [`crate::cost`].
 
-use socnav_core::{SimulationFork, Tracks, Vec2, VelocityCmd};
+use socnav_core::geometry::{closer_than, closest_offset_over_step};
+use socnav_core::{SimulationFork, TrackedAgent, Tracks, Vec2, VelocityCmd};
 
 use crate::cost::{person_cost_rate, standing_cost_to_go, wall_cost_rate, RobotAt};
 use crate::params::ExpertParams;
@@ -145,6 +146,17 @@ pub fn candidate_reference(
     }
 }
 
+/// Whether the robot, moving from `before` to `at` over the step of `dt_s` just taken, touched
+/// `person` during it, both moving in straight lines: the simulator's swept collision rule
+/// (its default), so that a roll-out that grazes someone between two steps counts the collision
+/// the episode will. A person's start is their end less their velocity's step, as the crowd
+/// moves them.
+fn touched_during_step(before: Vec2, at: &RobotAt, person: &TrackedAgent, dt_s: f64) -> bool {
+    let person_before = person.position - person.velocity * dt_s;
+    let offset = closest_offset_over_step(before, at.position, person_before, person.position);
+    closer_than(offset, at.radius_m + person.radius_m)
+}
+
 /// Rolls the timed reference already in `out.reference` forward from the fork's start (the
 /// fork is rewound first) — the copy's robot driven along it by the [`TrackingLaw`] the
 /// `plan-tracker` stage executes — and scores it; `offset_m` is the candidate's offset (its
@@ -179,6 +191,7 @@ pub fn roll_out(
         }
         let carrot = out.reference[k + lookahead_steps - 1];
         let now = fork.robot();
+        let before = now.pose.position;
         fork.step(&law.command(start.kinematics, now.pose, carrot));
         let now = fork.robot();
         end = now.pose.position;
@@ -196,7 +209,7 @@ pub fn roll_out(
         for person in people.as_slice() {
             let (r, edge_m) = person_cost_rate(p, &at, person);
             rate += r;
-            hit |= edge_m < 0.0;
+            hit |= edge_m < 0.0 || touched_during_step(before, &at, person, dt);
             if edge_m < DISTURBANCE_RANGE_M {
                 if let Some((_, alone)) = undisturbed.iter().find(|(id, _)| *id == person.id) {
                     rate += p.w_disturbance * (person.velocity - *alone).norm();
@@ -219,5 +232,43 @@ pub fn roll_out(
     if let Some((arc_m, _)) = nearest.filter(|_| !hit_any) {
         let speed = law.max_speed_mps;
         out.cost += standing_cost_to_go(p, route, arc_m, start.radius_m, speed, people.as_slice());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn person(x: f64, y: f64, vx: f64) -> TrackedAgent {
+        TrackedAgent {
+            id: 1,
+            _reserved: 0,
+            position: Vec2::new(x, y),
+            velocity: Vec2::new(vx, 0.0),
+            radius_m: 0.3,
+            position_cov_m2: [0.0; 4],
+        }
+    }
+
+    #[test]
+    fn a_person_walking_through_the_robot_within_a_step_is_a_touch_and_one_passing_clear_is_not() {
+        let at = RobotAt {
+            position: Vec2::ZERO,
+            velocity: Vec2::ZERO,
+            heading: Vec2::new(1.0, 0.0),
+            radius_m: 0.3,
+        };
+        // 2.0 m/s over 0.4 s: from 0.4 m on one side to 0.4 m on the other, clear of the
+        // robot's 0.6 m at both ends, through it mid-step.
+        let crossing = person(-0.4, 0.65, 0.0);
+        assert!(!touched_during_step(Vec2::ZERO, &at, &crossing, 0.4));
+        let through = TrackedAgent { position: Vec2::new(0.7, 0.0), ..person(0.0, 0.0, 3.5) };
+        let end_gap = through.position.norm() - 0.6;
+        assert!(end_gap > 0.0 && touched_during_step(Vec2::ZERO, &at, &through, 0.4));
+        // The robot moving into a standing person's disc and out of it again.
+        let standing = person(0.5, 0.45, 0.0);
+        let at_end = RobotAt { position: Vec2::new(1.0, 0.0), ..at };
+        assert!((standing.position - at_end.position).norm() > 0.6);
+        assert!(touched_during_step(Vec2::ZERO, &at_end, &standing, 0.1));
     }
 }
