@@ -119,7 +119,7 @@ impl Outline {
 pub struct StaticMap {
     specs: Vec<ObstacleSpec>,
     shapes: Vec<(Isometry<Real>, SharedShape)>,
-    /// The obstacles with a shape, in `shapes`' order, as `f64` outlines.
+    /// Each shape's obstacle as an `f64` outline, in `shapes`' order.
     outlines: Vec<Outline>,
     /// Each shape's axis-aligned bounds `(min, max)`, for skipping the far ones cheaply.
     bounds: Vec<(Vec2, Vec2)>,
@@ -134,28 +134,27 @@ impl std::fmt::Debug for StaticMap {
 impl StaticMap {
     /// Builds the shapes; the specs must have been validated (convex polygons).
     pub fn new(specs: &[ObstacleSpec]) -> Self {
-        let shapes = specs
+        // Each obstacle with a shape, and its outline beside it (the two stay in one order).
+        let (shapes, outlines): (Vec<_>, Vec<_>) = specs
             .iter()
-            .filter_map(|o| match o {
-                ObstacleSpec::Segment { a, b } => Some((
-                    Isometry::identity(),
-                    SharedShape::segment(
-                        Point::new(a[0] as Real, a[1] as Real),
-                        Point::new(b[0] as Real, b[1] as Real),
+            .filter_map(|o| {
+                let shape = match o {
+                    ObstacleSpec::Segment { a, b } => (
+                        Isometry::identity(),
+                        SharedShape::segment(
+                            Point::new(a[0] as Real, a[1] as Real),
+                            Point::new(b[0] as Real, b[1] as Real),
+                        ),
                     ),
-                )),
-                ObstacleSpec::Polygon { points } => convex_polygon(points).map(|s| (Isometry::identity(), s)),
-                ObstacleSpec::Circle { center, radius_m } => Some((
-                    Isometry::translation(center[0] as Real, center[1] as Real),
-                    SharedShape::ball(*radius_m as Real),
-                )),
+                    ObstacleSpec::Polygon { points } => (Isometry::identity(), convex_polygon(points)?),
+                    ObstacleSpec::Circle { center, radius_m } => (
+                        Isometry::translation(center[0] as Real, center[1] as Real),
+                        SharedShape::ball(*radius_m as Real),
+                    ),
+                };
+                Some((shape, Outline::of(o)))
             })
-            .collect::<Vec<_>>();
-        let outlines = specs
-            .iter()
-            .filter(|o| !matches!(o, ObstacleSpec::Polygon { points } if convex_polygon(points).is_none()))
-            .map(Outline::of)
-            .collect();
+            .unzip();
         let bounds = shapes
             .iter()
             .map(|(iso, s)| {
@@ -204,8 +203,9 @@ impl StaticMap {
 
     /// Closest points on every obstacle within `range_m` of `p`, written into `out`, from the
     /// obstacles' `f64` outlines (a point inside a polygon or disc gets its boundary's nearest
-    /// point, as parry's non-solid projection has it). Obstacles whose bounds lie farther than `range_m` are skipped before projecting (the
-    /// bounds are never farther than the shape, so the points are the same).
+    /// point, as parry's non-solid projection has it). Obstacles whose bounds lie farther than
+    /// `range_m` are skipped before projecting (the bounds are never farther than the shape, so
+    /// the points are the same).
     pub fn nearby_points(&self, p: Vec2, range_m: f64, out: &mut Vec<Vec2>) {
         out.clear();
         // A millimetre to spare for the shapes' single-precision bounds.

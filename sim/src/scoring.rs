@@ -33,14 +33,6 @@ pub enum CollisionCheck {
     Swept,
 }
 
-impl ScoringSpec {
-    /// What a recording that carries no rule was scored by: it was written before swept
-    /// collisions became the default.
-    pub fn before_swept_default() -> Self {
-        Self { collision: CollisionCheck::EndOfStep, terminate_on_collision: false }
-    }
-}
-
 /// `[scoring]`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -51,6 +43,14 @@ pub struct ScoringSpec {
     /// The episode ends at its first collision.
     #[serde(default)]
     pub terminate_on_collision: bool,
+}
+
+impl ScoringSpec {
+    /// What a recording that carries no rule was scored by: it was written before swept
+    /// collisions became the default.
+    pub fn before_swept_default() -> Self {
+        Self { collision: CollisionCheck::EndOfStep, terminate_on_collision: false }
+    }
 }
 
 /// Smallest distance between two points over one step, each moving in a straight line: `a`

@@ -37,7 +37,8 @@ pub(super) fn exp(x: f64x4) -> f64x4 {
     // `c₂ᵢ + c₂ᵢ₊₁·r`, then pairs of those with r², then r⁴, then r⁸ — a chain a third as
     // long as Horner's rule.
     let c = |n: f64| f64x4::splat(1.0 / n);
-    let (r2, r4) = (r * r, r * r * (r * r));
+    let r2 = r * r;
+    let r4 = r2 * r2;
     let r8 = r4 * r4;
     let pair = |even: f64, odd: f64| c(even) + c(odd) * r;
     let low = (pair(2.0, 6.0) + pair(24.0, 120.0) * r2)

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use socnav_core::Vec2;
 
 use crate::Neighbour;
-use pedestrian_batch::BATCH;
+use pedestrian_batch::{first_lane, BATCH};
 
 /// Social force parameters (Helbing & Molnár 1995 defaults).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -115,16 +115,13 @@ impl SfmParams {
     /// Zero where the ellipse degenerates (`b = 0`: the agent exactly on the neighbour's next
     /// step, where `b` has no gradient). One lane of the batched force, so its bits.
     pub fn pedestrian_force(&self, r_a: Vec2, n: &Neighbour) -> Vec2 {
-        let (x, y) = self.pedestrian_force_lanes(r_a, std::slice::from_ref(n));
-        Vec2::new(x.to_array()[0], y.to_array()[0])
+        first_lane(self.pedestrian_force_lanes(r_a, std::slice::from_ref(n)))
     }
 
     /// Repulsive force on an agent at `r_a` from an obstacle's closest point `c`. One lane of
     /// the batched force, so its bits.
     pub fn obstacle_force(&self, r_a: Vec2, c: Vec2) -> Vec2 {
-        let mut out = [Vec2::ZERO];
-        self.obstacle_forces(r_a, &[c], &mut out);
-        out[0]
+        first_lane(self.obstacle_force_lanes(r_a, &[c]))
     }
 
     /// Whether `to_other` (from a person to someone) lies within the field of view around

@@ -41,8 +41,14 @@ fn reciprocal_or_zero(d: f64x4, below: f64) -> f64x4 {
     d.cmp_gt(f64x4::splat(below)).blend(f64x4::ONE / d, f64x4::ZERO)
 }
 
-/// Lanes `x`, `y` into `out[..len]`.
+/// The first lane of `(x, y)`: a force computed alone.
 #[inline]
+pub(super) fn first_lane((x, y): (f64x4, f64x4)) -> Vec2 {
+    Vec2::new(x.to_array()[0], y.to_array()[0])
+}
+
+/// Lanes `x`, `y` into `out[..len]`.
+#[cfg(test)]
 fn write(x: f64x4, y: f64x4, out: &mut [Vec2]) {
     let (x, y) = (x.to_array(), y.to_array());
     for (k, f) in out.iter_mut().enumerate() {
@@ -90,13 +96,15 @@ impl SfmParams {
     }
 
     /// The force on an agent at `r_a` from each obstacle's closest point in `points` (at most
-    /// [`BATCH`]) into `out[..points.len()]`: `(U0/R)·exp(−|r_aB|/R)·r̂_aB`, zero on the point.
+    /// [`BATCH`]) into `out[..points.len()]`.
+    #[cfg(test)]
     pub(super) fn obstacle_forces(&self, r_a: Vec2, points: &[Vec2], out: &mut [Vec2]) {
         let (x, y) = self.obstacle_force_lanes(r_a, points);
         write(x, y, &mut out[..points.len()]);
     }
 
-    /// [`Self::obstacle_forces`] as lanes `(x, y)`.
+    /// The force on an agent at `r_a` from each obstacle's closest point in `points` (at most
+    /// [`BATCH`]), as lanes `(x, y)`: `(U0/R)·exp(−|r_aB|/R)·r̂_aB`, zero on the point.
     #[inline]
     pub(super) fn obstacle_force_lanes(&self, r_a: Vec2, points: &[Vec2]) -> (f64x4, f64x4) {
         debug_assert!(points.len() <= BATCH);
