@@ -5,8 +5,9 @@
 //! local plan — is optimised as weighted least squares (see [`optimizer`]): follow the plan,
 //! keep `min_obstacle_dist` from static obstacles and `dynamic_obstacle_dist` from every
 //! forecast pedestrian *at the band's own time*, respect speed and acceleration limits and the
-//! non-holonomic kinematics, and be fast. Levenberg–Marquardt solves it by faer's Cholesky
-//! (dense for the usual band, sparse for very long ones; see `normal_solver`); the band is resized between outer iterations by `dt_ref` / `dt_hysteresis`.
+//! non-holonomic kinematics, and be fast. Levenberg–Marquardt solves it by a banded Cholesky
+//! in the order that makes the normal equations banded (see `normal_solver`); the band is
+//! resized between outer iterations by `dt_ref` / `dt_hysteresis`.
 //! Several candidates are optimised each cycle (see `candidates`): the straight band, the same
 //! band timed to yield, bands bent left and right of the nearest person or obstacle, and last
 //! cycle's band (warm start, favoured by `selection_cost_hysteresis`). The cheapest whose first
@@ -35,7 +36,7 @@ pub fn register(r: &mut Registry) {
     r.add::<kind::Kinematic>(
         PluginInfo::new::<TebParams>(
             "teb",
-            "Timed Elastic Band (teb_local_planner) with forecast pedestrians, LM on faer",
+            "Timed Elastic Band (teb_local_planner) with forecast pedestrians, banded LM",
         )
         .without_scan(),
         |cfg| Ok(Box::new(TebPlanner::from_config(cfg)?)),

@@ -2,11 +2,13 @@
 //! Levenberg–Marquardt on the normal equations (`levenberg_marquardt.rs`; `normal_solver.rs`).
 //! Every term touches at most three consecutive poses and their intervals, except the start
 //! time of a segment, which the pedestrian terms read: by the intervals (the default) that
-//! couples each segment with every interval before it, and the matrix, far from banded, is
-//! solved dense. With `time_variables = "cumulative"` (the time at each pose as the
-//! variable, `cumulative_times.rs`) or with `fix_pedestrian_times` (teb_local_planner's way:
-//! the start times taken when an outer iteration builds its terms) it is banded, and solved
-//! banded.
+//! couples each segment with every interval before it, and the matrix is far from banded. By
+//! the cumulative times (the time at each pose, `cumulative_times.rs`) every term reads
+//! consecutive times, so the default's step is solved by them, damped as by the intervals
+//! (the same step; `levenberg_marquardt.rs`). With `time_variables = "cumulative"` the steps
+//! themselves are by the times; with `fix_pedestrian_times` (teb_local_planner's way: the
+//! start times taken when an outer iteration builds its terms) the intervals' matrix is
+//! banded as it is. Each is solved banded.
 //!
 //! Terms (residuals, each multiplied by √weight): via-points of the local plan; static
 //! clearance `max(0, min_obstacle_dist − (d − r))` at each pose and each segment's midpoint,
@@ -26,7 +28,7 @@ use socnav_core::geometry::beyond_reach;
 use socnav_core::{normalize_angle, Forecast, Pose2, Vec2};
 
 use crate::band::Band;
-use crate::normal_solver::NormalSolver;
+use crate::normal_solver::{BandedMatrix, NormalSolver};
 use crate::params::TebParams;
 use crate::variables::{dt_var, pose_var};
 
@@ -35,6 +37,8 @@ mod cumulative_times;
 mod forecast_box;
 mod jacobian;
 mod levenberg_marquardt;
+#[cfg(test)]
+mod test_scenes;
 
 pub use forecast_box::ForecastBox;
 
@@ -117,14 +121,16 @@ pub struct Workspace {
     list: TermList,
     jac: Vec<(usize, [f64; 2])>,
     grad: Vec<f64>,
-    hess: Vec<f64>,
+    matrix: BandedMatrix,
     solver: NormalSolver,
     step: Vec<f64>,
     trial: Band,
-    /// Each variable's place in the banded order.
-    order: Vec<usize>,
     /// Scratch for a term's derivatives by the intervals (cumulative times).
     intervals: Vec<(usize, [f64; 2])>,
+    /// The diagonal of the normal equations by the intervals, which damps them.
+    interval_diagonal: Vec<f64>,
+    /// The people far from the band ([`Scene::far_people`]), by forecast index.
+    far: Vec<bool>,
 }
 
 /// One group of residuals and the variables it reads.
@@ -194,6 +200,25 @@ impl Scene<'_> {
             );
         }
         out.push(Term::StartAcceleration, pv(1).chain([dt_var(n, 0)]));
+    }
+
+    /// Marks in `far` (by forecast index) each person whose forecast box lies beyond their
+    /// terms' reach from the box of the whole band `b`: every one of their pedestrian terms
+    /// is then zero by [`Self::eval`]'s own shortcut (a segment's box lies within the band's,
+    /// so it is no nearer), and need not be evaluated.
+    fn far_people(&self, b: &Band, far: &mut Vec<bool>) {
+        far.clear();
+        far.resize(self.forecast.agents.len(), false);
+        let Some(first) = b.poses.first() else { return };
+        let (mut lo, mut hi) = (first.position, first.position);
+        for q in &b.poses {
+            lo = Vec2::new(lo.x.min(q.position.x), lo.y.min(q.position.y));
+            hi = Vec2::new(hi.x.max(q.position.x), hi.y.max(q.position.y));
+        }
+        for &j in self.relevant {
+            let reach = self.p.dynamic_obstacle_dist + self.radius_m + self.forecast.agents[j].radius_m;
+            far[j] = self.boxes.get(j).is_some_and(|bx| beyond_reach(bx.distance_sq_to_box(lo, hi), reach));
+        }
     }
 
     fn eval(&self, t: &Term, b: &Band, r: &mut [f64; 2]) -> usize {
@@ -286,20 +311,44 @@ impl Scene<'_> {
     pub fn cost(&self, b: &Band) -> f64 {
         let mut list = TermList::default();
         self.terms(b, &mut list);
-        self.cost_of(&list.terms, b)
+        self.cost_of(&list.terms, b, &mut Vec::new())
     }
 
-    /// Σ r² over `terms` (built for `b`'s size).
-    fn cost_of(&self, terms: &[(Term, std::ops::Range<usize>)], b: &Band) -> f64 {
-        let mut r = [0.0; 2];
-        terms
-            .iter()
-            .map(|(t, _)| {
-                let m = self.eval(t, b, &mut r);
-                r[..m].iter().map(|x| x * x).sum::<f64>()
-            })
-            .sum()
+    /// Σ r² over `terms` (built for `b`'s size); `far` is scratch for [`Self::far_people`].
+    fn cost_of(&self, terms: &[(Term, std::ops::Range<usize>)], b: &Band, far: &mut Vec<bool>) -> f64 {
+        self.cost_below(terms, b, f64::INFINITY, far).unwrap_or(f64::INFINITY)
     }
+
+    /// [`Self::cost_of`] if it is below `bound`, else `None` — as soon as the sum so far
+    /// reaches `bound`: a sum of squares never shrinks as terms are added, rounded or not,
+    /// so the rest cannot bring it back under. (A sum that is not a number is returned.)
+    fn cost_below(
+        &self,
+        terms: &[(Term, std::ops::Range<usize>)],
+        b: &Band,
+        bound: f64,
+        far: &mut Vec<bool>,
+    ) -> Option<f64> {
+        self.far_people(b, far);
+        let mut r = [0.0; 2];
+        let mut sum = 0.0;
+        for (t, _) in terms {
+            if is_far(t, far) {
+                continue; // its residual is zero: adding it would change nothing
+            }
+            let m = self.eval(t, b, &mut r);
+            sum += r[..m].iter().map(|x| x * x).sum::<f64>();
+            if sum >= bound {
+                return None;
+            }
+        }
+        Some(sum)
+    }
+}
+
+/// Whether `t` is a pedestrian term of a person [`Scene::far_people`] marked far.
+fn is_far(t: &Term, far: &[bool]) -> bool {
+    matches!(*t, Term::Pedestrian(_, j, _) if far.get(j).copied().unwrap_or(false))
 }
 
 #[cfg(test)]

@@ -76,16 +76,16 @@ pub struct TebParams {
     /// Each segment's start time against people's forecasts fixed when an outer iteration
     /// builds its terms, as teb_local_planner's dynamic obstacle edges take each pose's time
     /// when the graph is built, instead of moving with every interval before it inside the
-    /// iteration. A pedestrian term then reads only its own segment, the normal equations are
-    /// banded, and they are solved banded (`nv · 10²` rather than dense `nv³`). Off by default:
-    /// with analytic derivatives, on the Francis suite's tuning seeds it collided more (README,
-    /// "Measured").
+    /// iteration. A pedestrian term then reads only its own segment, and the normal equations
+    /// are banded by the intervals themselves. Off by default: with analytic derivatives, on
+    /// the Francis suite's tuning seeds it collided more (README, "Measured").
     pub fix_pedestrian_times: bool,
     /// What the optimiser steps in for the band's times: `"intervals"` (each segment's ΔT,
     /// teb's vertices; the default) or `"cumulative"` (the time at each pose: the same cost,
-    /// but a pedestrian term reads two times rather than every interval before it, so the
-    /// normal equations are banded and solved banded: with analytic derivatives a cycle about
-    /// half as long, but on the Francis suite fewer successes; README, "Measured").
+    /// but Levenberg–Marquardt's damping falls on the times instead of the intervals, and so
+    /// do its steps; on the Francis suite fewer successes; README, "Measured"). Either way the
+    /// system is solved by the cumulative times, in which it is banded; by the intervals with
+    /// their own damping carried over.
     pub time_variables: TimeVariables,
 }
 

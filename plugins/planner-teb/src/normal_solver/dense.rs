@@ -1,6 +1,5 @@
-//! The normal equations of a band of up to [`super::DENSE_UP_TO`] variables solved by faer's
-//! dense Cholesky (`LLᵀ`, in place) in buffers kept from call to call: once they have grown to
-//! the largest such band, a solve allocates nothing and has no symbolic analysis to redo.
+//! The normal equations solved by faer's dense Cholesky (`LLᵀ`, in place): how TEB solved the
+//! default's system until 2026-12-25, now the reference the banded solve is tested against.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::{factor, solve};

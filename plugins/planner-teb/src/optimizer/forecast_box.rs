@@ -27,8 +27,15 @@ impl ForecastBox {
 
     /// The squared distance between this box and the box of the segment `a`–`b`.
     pub(super) fn distance_sq_to_segment_box(&self, a: Vec2, b: Vec2) -> f64 {
-        let dx = (self.lo.x - a.x.max(b.x)).max(a.x.min(b.x) - self.hi.x).max(0.0);
-        let dy = (self.lo.y - a.y.max(b.y)).max(a.y.min(b.y) - self.hi.y).max(0.0);
+        self.distance_sq_to_box(Vec2::new(a.x.min(b.x), a.y.min(b.y)), Vec2::new(a.x.max(b.x), a.y.max(b.y)))
+    }
+
+    /// The squared distance between this box and the box from `lo` to `hi`. Never larger
+    /// for a box that holds another, in floating point too (each step is monotone): so a
+    /// band's box beyond a term's reach puts every segment's box beyond it.
+    pub(super) fn distance_sq_to_box(&self, lo: Vec2, hi: Vec2) -> f64 {
+        let dx = (self.lo.x - hi.x).max(lo.x - self.hi.x).max(0.0);
+        let dy = (self.lo.y - hi.y).max(lo.y - self.hi.y).max(0.0);
         dx * dx + dy * dy
     }
 }

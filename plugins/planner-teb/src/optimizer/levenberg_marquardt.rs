@@ -1,15 +1,26 @@
 //! [`Scene::optimize`]: Levenberg–Marquardt on the band's normal equations, built from each
-//! term's derivatives (central differences or analytic), by the intervals or, with
-//! `time_variables = "cumulative"`, by the cumulative times ([`super::cumulative_times`]), and
-//! solved dense, sparse or banded ([`crate::normal_solver`]).
+//! term's derivatives (central differences or analytic), by the intervals or by the cumulative
+//! times ([`super::cumulative_times`]), and solved banded ([`crate::normal_solver`]). The
+//! step is by the intervals unless `time_variables = "cumulative"`; by the cumulative times it
+//! is solved in either case unless the pedestrian times are fixed, because only then is the
+//! matrix by the intervals banded.
 
-use faer::MatMut;
 use socnav_core::normalize_angle;
 
 use super::central_differences::DIFFERENCE_STEP;
 use super::cumulative_times::{by_cumulative_times, step_intervals};
-use super::{Scene, Workspace};
+use super::{is_far, Scene, TermList, Workspace};
+
+/// The buffers [`Scene::normal_equations`] fills: the matrix into `matrix`.
+struct NormalEquations<'a, A> {
+    jac: &'a mut Vec<(usize, [f64; 2])>,
+    far: &'a mut Vec<bool>,
+    intervals: &'a mut Vec<(usize, [f64; 2])>,
+    grad: &'a mut Vec<f64>,
+    matrix: &'a mut A,
+}
 use crate::band::Band;
+use crate::normal_solver::{Accumulate, BandedMatrix};
 use crate::params::{Derivatives, TimeVariables};
 use crate::variables::{band_position, get, pose_vars, set};
 
@@ -17,91 +28,62 @@ impl Scene<'_> {
     /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
     /// final cost.
     pub fn optimize(&self, band: &mut Band, iterations: usize, ws: &mut Workspace) -> f64 {
-        let Workspace { list, jac, grad, hess, solver, step, trial, order, intervals } = ws;
+        let Workspace { list, jac, grad, matrix, solver, step, trial, intervals, interval_diagonal, far } =
+            ws;
         let n = band.poses.len();
         self.terms(band, list);
-        let terms = &list.terms;
         if n < 3 {
-            return self.cost_of(terms, band);
+            return self.cost_of(&list.terms, band, far);
         }
         let nv = pose_vars(n) + (n - 1);
-        // Banded where every term reads consecutive poses and times only (the pedestrian
-        // times fixed, or the times cumulative): the order that makes it so.
+        // Every term reads consecutive poses and times only, so the matrix is banded in the
+        // order that puts each time beside its poses: by the intervals when the pedestrian
+        // times are fixed, else by the cumulative times. By the intervals with the pedestrian
+        // times read from the band (the default), a term on segment k reads every interval
+        // before it and the matrix is dense; its step is then solved by the cumulative times,
+        // damped as by the intervals (`damping_by_intervals`), which is the same step.
         let cumulative = self.p.time_variables == TimeVariables::Cumulative;
-        let banded = cumulative || self.p.fix_pedestrian_times;
-        if banded {
-            order.clear();
-            order.extend((0..nv).map(|v| band_position(n, v)));
-        }
+        let by_times = cumulative || !self.p.fix_pedestrian_times;
+        let damped_by_intervals = by_times && !cumulative;
+        matrix.set_order(nv, |v| band_position(n, v));
         let mut lambda = 1e-2;
-        let mut cost = self.cost_of(terms, band);
+        let mut cost = self.cost_of(&list.terms, band, far);
         for _ in 0..iterations {
-            // Normal equations JᵀJ δ = −Jᵀr: the lower triangle accumulated densely (153 × 153
-            // at the default 40 poses) and handed to `NormalSolver`.
-            hess.clear();
-            hess.resize(nv * nv, 0.0);
-            grad.clear();
-            grad.resize(nv, 0.0);
-            let mut r0 = [0.0; 2];
-            let mut band_width = 0;
-            for (t, range) in terms {
-                let m = self.eval(t, band, &mut r0);
-                // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
-                if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
-                    continue;
-                }
-                jac.clear();
-                match self.p.derivatives {
-                    Derivatives::CentralDifferences => {
-                        self.central_differences(t, &list.vars[range.clone()], band, DIFFERENCE_STEP, jac)
-                    }
-                    Derivatives::Analytic => self.jacobian(t, band, jac),
-                }
-                if cumulative {
-                    by_cumulative_times(n, jac, intervals);
-                }
-                if banded {
-                    // The term's entries of the matrix pair its variables: its span in the order.
-                    let places = jac.iter().map(|(v, _)| order[*v]);
-                    let (lo, hi) = places.fold((usize::MAX, 0), |(lo, hi), p| (lo.min(p), hi.max(p)));
-                    band_width = band_width.max(hi.saturating_sub(lo));
-                }
-                for (a, (va, da)) in jac.iter().enumerate() {
-                    for row in 0..m {
-                        grad[*va] += da[row] * r0[row];
-                    }
-                    for (vb, db) in &jac[..=a] {
-                        let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
-                        let (i, j) = if va >= vb { (*va, *vb) } else { (*vb, *va) };
-                        hess[i * nv + j] += s;
-                    }
-                }
-            }
+            let mut band_width = self.normal_equations(
+                band,
+                list,
+                by_times,
+                NormalEquations { jac, far, intervals, grad, matrix },
+            );
             let mut accepted = false;
-            // The pattern is the same for every λ tried: the diagonal is always stored.
-            if banded {
-                solver.set_banded_pattern(nv, order, band_width);
-            } else {
-                solver.set_pattern(hess, nv);
+            if damped_by_intervals {
+                intervals_diagonal(matrix, n, interval_diagonal);
+                // The damping couples consecutive times, 4 apart in the order.
+                band_width = band_width.max(4);
             }
             for _ in 0..12 {
                 step.clear();
                 step.extend(grad.iter().map(|g| -g));
                 let damped = |diag: f64| diag + lambda * (diag + 1e-6) + 1e-9;
-                let rhs = MatMut::from_column_major_slice_mut(step, nv, 1);
-                if solver.solve(hess, nv, damped, rhs).is_err() {
+                let solved = if damped_by_intervals {
+                    let (diagonal, coupling) = damping_by_intervals(n, lambda, interval_diagonal);
+                    solver.solve(matrix, band_width, diagonal, coupling, step)
+                } else {
+                    solver.solve(matrix, band_width, |_, d| damped(d), [], step)
+                };
+                if solved.is_err() {
                     lambda *= 10.0;
                     continue;
                 }
                 trial.clone_from(band);
-                let stepped = if cumulative { pose_vars(n) } else { nv };
+                let stepped = if by_times { pose_vars(n) } else { nv };
                 for (v, &s) in step[..stepped].iter().enumerate() {
                     if s.is_finite() {
                         let x = get(trial, v);
                         set(trial, v, x + s);
                     }
                 }
-                if cumulative {
+                if by_times {
                     step_intervals(n, step, trial);
                 }
                 for dt in &mut trial.dts {
@@ -110,7 +92,8 @@ impl Scene<'_> {
                 for pose in &mut trial.poses {
                     pose.theta_rad = normalize_angle(pose.theta_rad);
                 }
-                let c = self.cost_of(terms, trial);
+                // Only a cheaper trial is taken: the sum stops where it reaches the cost.
+                let c = self.cost_below(&list.terms, trial, cost, far).unwrap_or(f64::INFINITY);
                 if c.is_finite() && c < cost {
                     band.clone_from(trial);
                     cost = c;
@@ -126,4 +109,106 @@ impl Scene<'_> {
         }
         cost
     }
+
+    /// The Gauss–Newton model of `list`'s terms at `band`: `JᵀJ` into `eq.matrix` and `Jᵀr`
+    /// into `eq.grad`, by the intervals or, `by_times`, by the cumulative times. Returns the
+    /// matrix's half-width in [`band_position`]'s order.
+    fn normal_equations<A: Accumulate>(
+        &self,
+        band: &mut Band,
+        list: &TermList,
+        by_times: bool,
+        eq: NormalEquations<'_, A>,
+    ) -> usize {
+        let NormalEquations { jac, far, intervals, grad, matrix } = eq;
+        let n = band.poses.len();
+        let nv = pose_vars(n) + (n - 1);
+        matrix.reset(nv);
+        grad.clear();
+        grad.resize(nv, 0.0);
+        self.far_people(band, far);
+        let mut r0 = [0.0; 2];
+        let mut band_width = 0;
+        for (t, range) in &list.terms {
+            if is_far(t, far) {
+                continue; // a zero hinge, as below
+            }
+            let m = self.eval(t, band, &mut r0);
+            // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
+            if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
+                continue;
+            }
+            jac.clear();
+            match self.p.derivatives {
+                Derivatives::CentralDifferences => {
+                    self.central_differences(t, &list.vars[range.clone()], band, DIFFERENCE_STEP, jac)
+                }
+                Derivatives::Analytic => self.jacobian(t, band, jac),
+            }
+            if by_times {
+                by_cumulative_times(n, jac, intervals);
+            }
+            // The term's entries of the matrix pair its variables: its span in the order.
+            let places = jac.iter().map(|(v, _)| band_position(n, *v));
+            let (lo, hi) = places.fold((usize::MAX, 0), |(lo, hi), p| (lo.min(p), hi.max(p)));
+            band_width = band_width.max(hi.saturating_sub(lo));
+            for (a, (va, da)) in jac.iter().enumerate() {
+                for row in 0..m {
+                    grad[*va] += da[row] * r0[row];
+                }
+                for (vb, db) in &jac[..=a] {
+                    let s: f64 = (0..m).map(|row| da[row] * db[row]).sum();
+                    matrix.add(*va, *vb, s);
+                }
+            }
+        }
+        band_width
+    }
 }
+
+/// The diagonal of `JᵀJ` by the intervals, from `matrix`, by the cumulative times of an
+/// `n`-pose band: interval `m` moves every time from `T_m` on, so its column of `J` is the sum
+/// of theirs and its diagonal entry the sum of the matrix over the times `T_m ..= T_{n−2}` in
+/// both indices (within the band, times at most two apart). Summed from the last interval back.
+fn intervals_diagonal(matrix: &BandedMatrix, n: usize, out: &mut Vec<f64>) {
+    let (first, times) = (pose_vars(n), n - 1);
+    out.clear();
+    out.resize(times, 0.0);
+    let mut sum = 0.0;
+    for m in (0..times).rev() {
+        let a = first + m;
+        let later: f64 = (m + 1..times.min(m + 3)).map(|q| matrix.get(first + q, a)).sum();
+        sum += matrix.get(a, a) + 2.0 * later;
+        out[m] = sum.max(0.0);
+    }
+}
+
+/// Levenberg–Marquardt's damping by the intervals, `Λ = diag(λ·(d_m + 10⁻⁶) + 10⁻⁹)` over each
+/// interval's diagonal entry `d_m` (and over the poses' own), written for the system by the
+/// cumulative times: with `ΔT = D·δT` (`D` the differences, `ΔT_m = T_m − T_{m−1}`) the
+/// damped system `(JᵀJ + Λ)·δΔT = −Jᵀr` by the intervals is `(J_TᵀJ_T + DᵀΛD)·δT = −J_Tᵀr`
+/// by the times, and `DᵀΛD` is tridiagonal: `Λ_q + Λ_{q+1}` on `T_q`'s diagonal, `−Λ_{q+1}`
+/// between `T_q` and `T_{q+1}`. So the step is the same and the matrix banded. Returns the
+/// banded solver's diagonal map and couplings.
+fn damping_by_intervals(
+    n: usize,
+    lambda: f64,
+    interval_diagonal: &[f64],
+) -> (impl Fn(usize, f64) -> f64 + '_, impl Iterator<Item = (usize, usize, f64)> + '_) {
+    let (first, times) = (pose_vars(n), n - 1);
+    let damping = move |diag: f64| lambda * (diag + 1e-6) + 1e-9;
+    let of_interval = move |m: usize| damping(interval_diagonal[m]);
+    let diagonal = move |v: usize, entry: f64| {
+        if v < first {
+            entry + damping(entry)
+        } else {
+            let q = v - first;
+            entry + of_interval(q) + if q + 1 < times { of_interval(q + 1) } else { 0.0 }
+        }
+    };
+    let couplings = (1..times).map(move |q| (first + q - 1, first + q, -of_interval(q)));
+    (diagonal, couplings)
+}
+
+#[cfg(test)]
+mod tests;

@@ -69,3 +69,56 @@ proptest! {
         prop_assert_eq!(r[0].to_bits(), full.to_bits(), "{} against {}", r[0], full);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+    /// The cost with the far people's terms left out ([`Scene::far_people`]) is the sum over
+    /// every term, bit for bit, for people near, far and at the edge of the band's reach.
+    #[test]
+    fn leaving_out_the_far_peoples_terms_changes_no_bit_of_the_cost(
+        wobble in proptest::collection::vec((-0.3f64..0.3, -0.3f64..0.3, -1.0f64..1.0, 0.05f64..0.8), 3..20),
+        people in proptest::collection::vec(((-6.0f64..10.0, -6.0f64..6.0), (-1.2f64..1.2, -1.2f64..1.2)), 1..6),
+        dist in 0.0f64..1.5,
+    ) {
+        use super::test_scenes::forecast;
+        let n = wobble.len();
+        let poses: Vec<Pose2> = wobble
+            .iter()
+            .enumerate()
+            .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
+            .collect();
+        let band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let p = TebParams { dynamic_obstacle_dist: dist, ..TebParams::default() };
+        let forecast = forecast(&people, 0.1);
+        let relevant: Vec<usize> = (0..people.len()).collect();
+        let boxes: Vec<ForecastBox> = forecast.as_slice().iter().map(ForecastBox::of).collect();
+        let field = DistanceField::default();
+        let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
+        let scene = Scene {
+            p: &p,
+            field: &field,
+            forecast: &forecast,
+            now_s: 5.0,
+            relevant: &relevant,
+            boxes: &boxes,
+            radius_m: 0.3,
+            start_velocity: (0.0, 0.0),
+            via: &via,
+            holonomic: false,
+        };
+        let mut list = super::TermList::default();
+        scene.terms(&band, &mut list);
+        let mut r = [0.0; 2];
+        let every_term: f64 = list
+            .terms
+            .iter()
+            .map(|(t, _)| {
+                let m = scene.eval(t, &band, &mut r);
+                r[..m].iter().map(|x| x * x).sum::<f64>()
+            })
+            .sum();
+        let mut far = Vec::new();
+        let cost = scene.cost_of(&list.terms, &band, &mut far);
+        prop_assert_eq!(cost.to_bits(), every_term.to_bits(), "{} against {}", cost, every_term);
+    }
+}
