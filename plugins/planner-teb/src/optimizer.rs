@@ -161,9 +161,9 @@ impl Scene<'_> {
         let n = band.poses.len();
         out.clear();
         let pv = |i: usize| (0..3).filter_map(move |c| pose_var(n, i, c));
-        let times = |i: usize| (0..i).map(move |k| dt_var(n, k));
         for i in 1..n - 1 {
-            out.push(Term::Via(i), pv(i));
+            // (A via-point reads the pose's position, not its heading.)
+            out.push(Term::Via(i), pv(i).take(2));
             if self.field.has_obstacles() {
                 out.push(Term::Obstacle(i), pv(i).take(2));
             }
@@ -176,20 +176,22 @@ impl Scene<'_> {
         for k in 0..n - 1 {
             // Fixed as teb_local_planner's dynamic obstacle edges fix it, the segment's start
             // time is taken now and the term reads its own interval only; else every one
-            // before it too.
+            // before it too, through their sum: the first of them stands for them all
+            // ([`shared_start`]).
             let start_s = self.p.fix_pedestrian_times.then(|| band.time_of(k));
-            let first_interval = if start_s.is_some() { k } else { 0 };
+            let shared = (start_s.is_none() && k > 0).then(|| dt_var(n, 0));
             for &j in self.relevant {
                 out.push(
                     Term::Pedestrian(k, j, start_s),
-                    pv(k).take(2).chain(pv(k + 1).take(2)).chain(times(k + 1).skip(first_interval)),
+                    pv(k).take(2).chain(pv(k + 1).take(2)).chain(shared).chain([dt_var(n, k)]),
                 );
             }
         }
         for k in 0..n - 1 {
             out.push(Term::Velocity(k), pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]));
             if !self.holonomic {
-                out.push(Term::Kinematics(k), pv(k).chain(pv(k + 1)).chain([dt_var(n, k)]));
+                // (The kinematics read both poses, not the interval.)
+                out.push(Term::Kinematics(k), pv(k).chain(pv(k + 1)));
             }
             out.push(Term::Time(k), [dt_var(n, k)]);
         }
@@ -343,6 +345,18 @@ impl Scene<'_> {
             }
         }
         Some(sum)
+    }
+}
+
+/// The segment of a pedestrian term whose start time is read from the band's intervals, if
+/// it has intervals before it: its derivatives (central differences and analytic alike) list
+/// the first interval, `ΔT_0`, for every interval before the segment, since the term reads
+/// them only through their sum and its derivative by each of them is one and the same.
+/// `cumulative_times.rs` writes them out or turns them into the times.
+fn shared_start(t: &Term) -> Option<usize> {
+    match *t {
+        Term::Pedestrian(k, _, None) if k > 0 => Some(k),
+        _ => None,
     }
 }
 

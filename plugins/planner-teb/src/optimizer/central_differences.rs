@@ -7,7 +7,7 @@
 
 use super::{Scene, Term};
 use crate::band::Band;
-use crate::variables::{dt_var, get, set};
+use crate::variables::{get, set};
 
 /// The relative step the optimiser differences with (`step · max(|x|, 1)`).
 pub(super) const DIFFERENCE_STEP: f64 = 1e-5;
@@ -15,6 +15,8 @@ pub(super) const DIFFERENCE_STEP: f64 = 1e-5;
 impl Scene<'_> {
     /// Appends to `jac` term `t`'s derivatives with respect to `vars` (its variables) where
     /// not zero, each a central difference of relative step `step`; `band` is restored exactly.
+    /// (A pedestrian term's first interval stands for every interval before its segment:
+    /// [`super::shared_start`].)
     pub(super) fn central_differences(
         &self,
         t: &Term,
@@ -23,22 +25,8 @@ impl Scene<'_> {
         step: f64,
         jac: &mut Vec<(usize, [f64; 2])>,
     ) {
-        let n = band.poses.len();
         let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
-        // A pedestrian term on segment k reads the intervals before k only through their sum
-        // (the segment's start time): one derivative serves them all.
-        let shared_before = match *t {
-            Term::Pedestrian(k, _, None) => Some(dt_var(n, k)),
-            _ => None,
-        };
-        let mut shared: Option<[f64; 2]> = None;
         for &v in vars {
-            if let (Some(end), Some(d)) = (shared_before, shared) {
-                if v >= dt_var(n, 0) && v < end {
-                    jac.push((v, d));
-                    continue;
-                }
-            }
             let x = get(band, v);
             let h = step * x.abs().max(1.0);
             set(band, v, x + h);
@@ -47,9 +35,6 @@ impl Scene<'_> {
             self.eval(t, band, &mut rm);
             set(band, v, x);
             let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-            if shared_before.is_some_and(|end| v >= dt_var(n, 0) && v < end) {
-                shared = Some(d);
-            }
             if d[0] != 0.0 || d[1] != 0.0 {
                 jac.push((v, d));
             }

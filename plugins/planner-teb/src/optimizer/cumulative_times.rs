@@ -51,6 +51,38 @@ pub(super) fn by_cumulative_times(
     }
 }
 
+/// [`by_cumulative_times`] for a pedestrian term on segment `k ≥ 1` whose derivatives list
+/// the first interval for every interval before the segment ([`super::shared_start`]): of
+/// those, only `T_{k−1}` (the segment's start) and `T_k` (its end) are left, the times before
+/// cancelling exactly. The same entries, bit for bit, as writing the intervals out first.
+pub(super) fn shared_start_by_cumulative_times(n: usize, k: usize, jac: &mut Vec<(usize, [f64; 2])>) {
+    let first = pose_vars(n);
+    let (mut before, mut own) = ([0.0; 2], [0.0; 2]);
+    jac.retain(|&(v, d)| {
+        if v == first {
+            before = d;
+        } else if v == first + k {
+            own = d;
+        }
+        v < first
+    });
+    for (q, d) in [(k - 1, [before[0] - own[0], before[1] - own[1]]), (k, [own[0] - 0.0, own[1] - 0.0])] {
+        if d != [0.0, 0.0] {
+            jac.push((first + q, d));
+        }
+    }
+}
+
+/// Writes out, for a pedestrian term on segment `k ≥ 1` ([`super::shared_start`]), the
+/// derivative its first interval stands for on every interval before the segment: the
+/// derivatives by the intervals in full.
+pub(super) fn write_out_shared_start(n: usize, k: usize, jac: &mut Vec<(usize, [f64; 2])>) {
+    let first = pose_vars(n);
+    if let Some(&(_, d)) = jac.iter().find(|(v, _)| *v == first) {
+        jac.extend((1..k).map(|m| (first + m, d)));
+    }
+}
+
 /// Applies a step by the cumulative times to `band`'s intervals: `ΔT_m += δT_m − δT_{m−1}`
 /// (a component that is not finite counts as no step, as for any other variable).
 pub(super) fn step_intervals(n: usize, step: &[f64], band: &mut Band) {
@@ -89,6 +121,31 @@ mod tests {
         by_cumulative_times(n, &mut jac, &mut Vec::new());
         // T_2 (the segment's start): g0 − g1; T_3 (its end): g1; nothing before.
         assert_eq!(jac, vec![(0, [1.0, 0.0]), (dt_var(n, 2), [0.25, 0.0]), (dt_var(n, 3), [0.25, 0.0])]);
+    }
+
+    proptest::proptest! {
+        /// A pedestrian term's derivatives listed with the first interval for all before its
+        /// segment, turned into the times, are those of the intervals written out, bit for bit.
+        #[test]
+        fn the_shared_start_by_the_times_is_the_written_out_one_bit_for_bit(
+            k in 1usize..12,
+            before in proptest::prop_oneof![proptest::strategy::Just(0.0), -2.0f64..2.0],
+            own in proptest::prop_oneof![proptest::strategy::Just(0.0), -2.0f64..2.0],
+        ) {
+            let n = 14;
+            let mut listed = vec![(0, [0.5, 0.0]), (1, [-0.25, 0.0])];
+            for (m, d) in [(0, before), (k, own)] {
+                if d != 0.0 {
+                    listed.push((dt_var(n, m), [d, 0.0]));
+                }
+            }
+            let mut written = listed.clone();
+            write_out_shared_start(n, k, &mut written);
+            by_cumulative_times(n, &mut written, &mut Vec::new());
+            shared_start_by_cumulative_times(n, k, &mut listed);
+            let bits = |j: &[(usize, [f64; 2])]| j.iter().map(|(v, d)| (*v, d[0].to_bits(), d[1].to_bits())).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&listed), bits(&written));
+        }
     }
 
     #[test]

@@ -236,13 +236,11 @@ impl Scene<'_> {
         let v1 = self.forecast.velocity_at_time(j, self.now_s, t1);
         // The person's positions enter with the opposite sign of the robot's.
         let d_t1 = -end.dot(v1);
-        // The intervals before the segment move its start, unless that is fixed.
-        if start_s.is_none() {
+        // The intervals before the segment move its start, unless that is fixed: one and the
+        // same derivative, listed once, by the first (`super::shared_start`).
+        if start_s.is_none() && k > 0 {
             let v0 = self.forecast.velocity_at_time(j, self.now_s, t0);
-            let d_t0 = -start.dot(v0) + d_t1;
-            for m in 0..k {
-                out.dt(m, [d_t0, 0.0]);
-            }
+            out.dt(0, [-start.dot(v0) + d_t1, 0.0]);
         }
         out.dt(k, [d_t1, 0.0]);
     }

@@ -8,8 +8,10 @@
 use socnav_core::normalize_angle;
 
 use super::central_differences::DIFFERENCE_STEP;
-use super::cumulative_times::{by_cumulative_times, step_intervals};
-use super::{is_far, Scene, TermList, Workspace};
+use super::cumulative_times::{
+    by_cumulative_times, shared_start_by_cumulative_times, step_intervals, write_out_shared_start,
+};
+use super::{is_far, shared_start, Scene, TermList, Workspace};
 
 /// The buffers [`Scene::normal_equations`] fills: the matrix into `matrix`.
 struct NormalEquations<'a, A> {
@@ -145,8 +147,11 @@ impl Scene<'_> {
                 }
                 Derivatives::Analytic => self.jacobian(t, band, jac),
             }
-            if by_times {
-                by_cumulative_times(n, jac, intervals);
+            match (shared_start(t), by_times) {
+                (Some(k), true) => shared_start_by_cumulative_times(n, k, jac),
+                (Some(k), false) => write_out_shared_start(n, k, jac),
+                (None, true) => by_cumulative_times(n, jac, intervals),
+                (None, false) => {}
             }
             // The term's entries of the matrix pair its variables: its span in the order.
             let places = jac.iter().map(|(v, _)| band_position(n, *v));
