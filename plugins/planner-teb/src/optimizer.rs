@@ -295,11 +295,7 @@ impl Scene<'_> {
             }
             Term::Kinematics(k) => {
                 let (a, c) = (b.poses[k], b.poses[k + 1]);
-                let d = c.position - a.position;
-                let nh = (a.theta_rad.cos() + c.theta_rad.cos()) * d.y
-                    - (a.theta_rad.sin() + c.theta_rad.sin()) * d.x;
-                r[0] = p.weight_kinematics_nh.sqrt() * nh;
-                r[1] = p.weight_kinematics_forward_drive.sqrt() * hinge(-d.dot(a.heading())) * 10.0;
+                *r = kinematics_residuals(p, a, c, a.theta_rad.sin_cos(), c.theta_rad.sin_cos());
                 2
             }
             Term::Time(k) => {
@@ -346,6 +342,22 @@ impl Scene<'_> {
         }
         Some(sum)
     }
+}
+
+/// The kinematics term of the segment from `a` to `c`, given `(sin, cos)` of each heading:
+/// the non-holonomic residual `(cos θ_a + cos θ_c)·Δy − (sin θ_a + sin θ_c)·Δx` and forward
+/// driving `max(0, −Δ·heading_a)`. (Central differences by a position reuse the headings'.)
+fn kinematics_residuals(
+    p: &TebParams,
+    a: Pose2,
+    c: Pose2,
+    (sa, ca): (f64, f64),
+    (sc, cc): (f64, f64),
+) -> [f64; 2] {
+    let d = c.position - a.position;
+    let nh = (ca + cc) * d.y - (sa + sc) * d.x;
+    let forward = (-d.dot(Vec2::new(ca, sa))).max(0.0);
+    [p.weight_kinematics_nh.sqrt() * nh, p.weight_kinematics_forward_drive.sqrt() * forward * 10.0]
 }
 
 /// The segment of a pedestrian term whose start time is read from the band's intervals, if
