@@ -2,8 +2,10 @@
 //! paths, and limits loose or tight enough that every hinge is met.
 
 use socnav_algorithms::distance_field::DistanceField;
-use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Vec2};
+use socnav_core::{Forecast, ForecastPoint, OccupancyImage, Pose2, Vec2};
 
+use super::{ForecastBox, Scene};
+use crate::band::Band;
 use crate::params::TebParams;
 
 /// A 6 × 6 m image with `cells` occupied (0.1 m cells, origin (−1, −3)).
@@ -53,4 +55,53 @@ pub(super) fn params(tight: bool) -> TebParams {
     p.min_obstacle_dist = 0.8;
     p.dynamic_obstacle_dist = 1.5;
     p
+}
+
+/// A band along +x: pose `i` at `(0.4·i + dx, dy, θ)` of `wobble[i] = (dx, dy, θ, ΔT)`, the
+/// intervals the first `n − 1` of the `ΔT`s.
+pub(super) fn wobbly_band(wobble: &[(f64, f64, f64, f64)]) -> Band {
+    let n = wobble.len();
+    let poses = wobble
+        .iter()
+        .enumerate()
+        .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
+        .collect();
+    Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() }
+}
+
+/// What a random scene's [`Scene`] borrows: everyone in the forecast relevant, with their
+/// boxes, and via-points along the band's line.
+pub(super) struct Fixture {
+    pub p: TebParams,
+    pub field: DistanceField,
+    pub forecast: Forecast,
+    pub relevant: Vec<usize>,
+    pub boxes: Vec<ForecastBox>,
+    pub via: Vec<Vec2>,
+}
+
+impl Fixture {
+    /// For an `n`-pose band.
+    pub fn new(p: TebParams, field: DistanceField, forecast: Forecast, n: usize) -> Self {
+        let relevant = (0..forecast.agents.len()).collect();
+        let boxes = forecast.as_slice().iter().map(ForecastBox::of).collect();
+        let via = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
+        Self { p, field, forecast, relevant, boxes, via }
+    }
+
+    /// The scene at t = 5 s for a robot of radius 0.3 m.
+    pub fn scene(&self, start_velocity: (f64, f64), holonomic: bool) -> Scene<'_> {
+        Scene {
+            p: &self.p,
+            field: &self.field,
+            forecast: &self.forecast,
+            now_s: 5.0,
+            relevant: &self.relevant,
+            boxes: &self.boxes,
+            radius_m: 0.3,
+            start_velocity,
+            via: &self.via,
+            holonomic,
+        }
+    }
 }

@@ -5,6 +5,7 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, Pose2, Vec2};
 
+use super::test_scenes::{forecast, wobbly_band, Fixture};
 use super::{closest_apart, ForecastBox, Scene, Term};
 use crate::band::Band;
 use crate::params::TebParams;
@@ -80,32 +81,11 @@ proptest! {
         people in proptest::collection::vec(((-6.0f64..10.0, -6.0f64..6.0), (-1.2f64..1.2, -1.2f64..1.2)), 1..6),
         dist in 0.0f64..1.5,
     ) {
-        use super::test_scenes::forecast;
         let n = wobble.len();
-        let poses: Vec<Pose2> = wobble
-            .iter()
-            .enumerate()
-            .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
-            .collect();
-        let band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let band = wobbly_band(&wobble);
         let p = TebParams { dynamic_obstacle_dist: dist, ..TebParams::default() };
-        let forecast = forecast(&people, 0.1);
-        let relevant: Vec<usize> = (0..people.len()).collect();
-        let boxes: Vec<ForecastBox> = forecast.as_slice().iter().map(ForecastBox::of).collect();
-        let field = DistanceField::default();
-        let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
-        let scene = Scene {
-            p: &p,
-            field: &field,
-            forecast: &forecast,
-            now_s: 5.0,
-            relevant: &relevant,
-            boxes: &boxes,
-            radius_m: 0.3,
-            start_velocity: (0.0, 0.0),
-            via: &via,
-            holonomic: false,
-        };
+        let fixture = Fixture::new(p, DistanceField::default(), forecast(&people, 0.1), n);
+        let scene = fixture.scene((0.0, 0.0), false);
         let mut list = super::TermList::default();
         scene.terms(&band, &mut list);
         let mut r = [0.0; 2];

@@ -2,12 +2,10 @@
 //! bands among walls and walking people, with limits low enough that every hinge is met.
 
 use proptest::prelude::*;
-use socnav_core::{Pose2, Vec2};
 
 use super::super::central_differences::DIFFERENCE_STEP;
-use super::super::test_scenes::{field, forecast, params};
-use super::super::{ForecastBox, Scene, TermList};
-use crate::band::Band;
+use super::super::test_scenes::{field, forecast, params, wobbly_band, Fixture};
+use super::super::TermList;
 
 /// The derivative `jac` holds for `var` (none: zero).
 fn entry(jac: &[(usize, [f64; 2])], var: usize) -> [f64; 2] {
@@ -35,31 +33,11 @@ proptest! {
         fixed_times in any::<bool>(),
     ) {
         let n = wobble.len();
-        let poses: Vec<Pose2> = wobble
-            .iter()
-            .enumerate()
-            .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
-            .collect();
-        let mut band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let mut band = wobbly_band(&wobble);
         let mut p = params(tight);
         p.fix_pedestrian_times = fixed_times;
-        let field = field(&cells);
-        let forecast = forecast(&people, age_s);
-        let relevant: Vec<usize> = (0..people.len()).collect();
-        let boxes: Vec<ForecastBox> = forecast.as_slice().iter().map(ForecastBox::of).collect();
-        let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
-        let scene = Scene {
-            p: &p,
-            field: &field,
-            forecast: &forecast,
-            now_s: 5.0,
-            relevant: &relevant,
-            boxes: &boxes,
-            radius_m: 0.3,
-            start_velocity,
-            via: &via,
-            holonomic,
-        };
+        let fixture = Fixture::new(p, field(&cells), forecast(&people, age_s), n);
+        let scene = fixture.scene(start_velocity, holonomic);
         let mut list = TermList::default();
         scene.terms(&band, &mut list);
         let mut checked = 0;

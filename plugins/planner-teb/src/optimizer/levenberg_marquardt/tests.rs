@@ -3,12 +3,10 @@
 
 use faer::MatMut;
 use proptest::prelude::*;
-use socnav_core::{Pose2, Vec2};
 
-use super::super::test_scenes::{field, forecast, params};
-use super::super::{ForecastBox, Scene, TermList, Workspace};
+use super::super::test_scenes::{field, forecast, params, wobbly_band, Fixture};
+use super::super::{TermList, Workspace};
 use super::{damping_by_intervals, intervals_diagonal, NormalEquations};
-use crate::band::Band;
 use crate::normal_solver::dense::DenseSolver;
 use crate::normal_solver::{Accumulate, BandedMatrix, NormalSolver};
 use crate::params::Derivatives;
@@ -47,33 +45,13 @@ proptest! {
         lambda in prop_oneof![Just(1e-7), 1e-4f64..10.0],
     ) {
         let n = wobble.len();
-        let poses: Vec<Pose2> = wobble
-            .iter()
-            .enumerate()
-            .map(|(i, &(dx, dy, th, _))| Pose2::new(0.4 * i as f64 + dx, dy, th))
-            .collect();
-        let mut band = Band { poses, dts: wobble[..n - 1].iter().map(|w| w.3).collect() };
+        let mut band = wobbly_band(&wobble);
         let mut p = params(tight);
         if analytic {
             p.derivatives = Derivatives::Analytic;
         }
-        let field = field(&cells);
-        let forecast = forecast(&people, 0.1);
-        let relevant: Vec<usize> = (0..people.len()).collect();
-        let boxes: Vec<ForecastBox> = forecast.as_slice().iter().map(ForecastBox::of).collect();
-        let via: Vec<Vec2> = (0..n).map(|i| Vec2::new(0.4 * i as f64, 0.1)).collect();
-        let scene = Scene {
-            p: &p,
-            field: &field,
-            forecast: &forecast,
-            now_s: 5.0,
-            relevant: &relevant,
-            boxes: &boxes,
-            radius_m: 0.3,
-            start_velocity,
-            via: &via,
-            holonomic: false,
-        };
+        let fixture = Fixture::new(p, field(&cells), forecast(&people, 0.1), n);
+        let scene = fixture.scene(start_velocity, false);
         let mut list = TermList::default();
         scene.terms(&band, &mut list);
         let nv = pose_vars(n) + n - 1;
