@@ -32,6 +32,7 @@ use crate::normal_solver::{BandedMatrix, NormalSolver};
 use crate::params::TebParams;
 use crate::variables::{dt_var, pose_var};
 
+mod band_cost;
 mod central_differences;
 mod cumulative_times;
 mod forecast_box;
@@ -40,6 +41,7 @@ mod levenberg_marquardt;
 #[cfg(test)]
 mod test_scenes;
 
+use band_cost::{is_far, Scratch};
 pub use forecast_box::ForecastBox;
 
 /// Everything the terms are evaluated against.
@@ -81,15 +83,35 @@ fn closest_apart(a0: Vec2, a1: Vec2, q0: Vec2, q1: Vec2) -> (f64, Vec2) {
     (s, r0 + dr * s)
 }
 
+/// The heading a segment from `a` is driven by: `a`'s own for a base that has one (a
+/// holonomic base's is never read).
+fn travel_heading(a: Pose2, holonomic: bool) -> Vec2 {
+    if holonomic {
+        Vec2::ZERO
+    } else {
+        a.heading()
+    }
+}
+
 /// A segment's displacement and its direction of travel along it (+1 forwards, −1 backwards
 /// for a base that has a heading).
 fn segment_direction(a: Pose2, b: Pose2, holonomic: bool) -> (Vec2, f64) {
+    segment_direction_by(a, b, travel_heading(a, holonomic), holonomic)
+}
+
+/// [`segment_direction`] with `a`'s [`travel_heading`] given.
+fn segment_direction_by(a: Pose2, b: Pose2, heading: Vec2, holonomic: bool) -> (Vec2, f64) {
     let d = b.position - a.position;
-    (d, if holonomic || d.dot(a.heading()) >= 0.0 { 1.0 } else { -1.0 })
+    (d, if holonomic || d.dot(heading) >= 0.0 { 1.0 } else { -1.0 })
 }
 
 fn segment_velocity(a: Pose2, b: Pose2, dt: f64, holonomic: bool) -> (f64, f64) {
-    let (d, dir) = segment_direction(a, b, holonomic);
+    segment_velocity_by(a, b, dt, travel_heading(a, holonomic), holonomic)
+}
+
+/// [`segment_velocity`] with `a`'s [`travel_heading`] given.
+fn segment_velocity_by(a: Pose2, b: Pose2, dt: f64, heading: Vec2, holonomic: bool) -> (f64, f64) {
+    let (d, dir) = segment_direction_by(a, b, heading, holonomic);
     (dir * d.norm() / dt.max(1e-3), normalize_angle(b.theta_rad - a.theta_rad) / dt.max(1e-3))
 }
 
@@ -129,8 +151,7 @@ pub struct Workspace {
     intervals: Vec<(usize, [f64; 2])>,
     /// The diagonal of the normal equations by the intervals, which damps them.
     interval_diagonal: Vec<f64>,
-    /// The people far from the band ([`Scene::far_people`]), by forecast index.
-    far: Vec<bool>,
+    scratch: Scratch,
 }
 
 /// One group of residuals and the variables it reads.
@@ -204,26 +225,87 @@ impl Scene<'_> {
         out.push(Term::StartAcceleration, pv(1).chain([dt_var(n, 0)]));
     }
 
-    /// Marks in `far` (by forecast index) each person whose forecast box lies beyond their
-    /// terms' reach from the box of the whole band `b`: every one of their pedestrian terms
-    /// is then zero by [`Self::eval`]'s own shortcut (a segment's box lies within the band's,
-    /// so it is no nearer), and need not be evaluated.
-    fn far_people(&self, b: &Band, far: &mut Vec<bool>) {
-        far.clear();
-        far.resize(self.forecast.agents.len(), false);
-        let Some(first) = b.poses.first() else { return };
-        let (mut lo, mut hi) = (first.position, first.position);
-        for q in &b.poses {
-            lo = Vec2::new(lo.x.min(q.position.x), lo.y.min(q.position.y));
-            hi = Vec2::new(hi.x.max(q.position.x), hi.y.max(q.position.y));
+    /// Where person `j` is forecast at the start and the end of band segment `k` (its start
+    /// time fixed, or read from the band's intervals).
+    fn forecast_over(&self, k: usize, j: usize, start_s: Option<f64>, b: &Band) -> (Vec2, Vec2) {
+        let t0 = start_s.unwrap_or_else(|| b.time_of(k));
+        let q0 = self.forecast.at_time(j, self.now_s, t0).position;
+        let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
+        (q0, q1)
+    }
+
+    /// The clearance residual of person `j` against the robot moving from `a0` to `a1`, the
+    /// person from `forecast().0` to `forecast().1` over the same time (read only when the
+    /// boxes leave it in doubt; central differences by a position reuse them).
+    fn pedestrian_residual(
+        &self,
+        j: usize,
+        a0: Vec2,
+        a1: Vec2,
+        forecast: impl FnOnce() -> (Vec2, Vec2),
+    ) -> f64 {
+        let p = self.p;
+        let a = &self.forecast.agents[j];
+        // Most people are far from most segments: a closest approach beyond the hinge's reach
+        // by more than rounding could blur gives the hinge's zero, as the full computation
+        // below would. First the boxes (no forecast reading), then the approach compared
+        // squared (no root).
+        let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
+        let beyond = |distance_sq: f64| beyond_reach(distance_sq, reach);
+        if self.boxes.get(j).is_some_and(|bx| beyond(bx.distance_sq_to_segment_box(a0, a1))) {
+            return 0.0;
         }
-        for &j in self.relevant {
-            let reach = self.p.dynamic_obstacle_dist + self.radius_m + self.forecast.agents[j].radius_m;
-            far[j] = self.boxes.get(j).is_some_and(|bx| beyond_reach(bx.distance_sq_to_box(lo, hi), reach));
+        let (q0, q1) = forecast();
+        let (_, apart) = closest_apart(a0, a1, q0, q1);
+        if beyond(apart.norm_squared()) {
+            return 0.0;
+        }
+        let gap = apart.norm() - self.radius_m - a.radius_m;
+        p.weight_dynamic_obstacle.sqrt() * (p.dynamic_obstacle_dist - gap).max(0.0)
+    }
+
+    /// The speed, turn-rate and acceleration limits' residuals of a [`Term::Velocity`],
+    /// [`Term::Acceleration`] or [`Term::StartAcceleration`] into `r`, pose `i`'s
+    /// [`travel_heading`] given by `heading(i)` (central differences reuse the headings a step
+    /// leaves as they are).
+    fn motion_residuals(&self, t: &Term, b: &Band, heading: impl Fn(usize) -> Vec2, r: &mut [f64; 2]) {
+        let p = self.p;
+        let hinge = |x: f64| x.max(0.0);
+        let velocity =
+            |i: usize| segment_velocity_by(b.poses[i], b.poses[i + 1], b.dts[i], heading(i), self.holonomic);
+        match *t {
+            Term::Velocity(k) => {
+                let (v, w) = velocity(k);
+                r[0] =
+                    p.weight_max_vel_x.sqrt() * (hinge(v - p.max_vel_x) + hinge(-v - p.max_vel_x_backwards));
+                r[1] = p.weight_max_vel_theta.sqrt() * hinge(w.abs() - p.max_vel_theta);
+            }
+            Term::Acceleration(k) => {
+                let (v0, w0) = velocity(k);
+                let (v1, w1) = velocity(k + 1);
+                let dt = 0.5 * (b.dts[k] + b.dts[k + 1]).max(1e-3);
+                r[0] = p.weight_acc_lim_x.sqrt() * hinge(((v1 - v0) / dt).abs() - p.acc_lim_x);
+                r[1] = p.weight_acc_lim_theta.sqrt() * hinge(((w1 - w0) / dt).abs() - p.acc_lim_theta);
+            }
+            Term::StartAcceleration => {
+                let (v, w) = velocity(0);
+                let dt = b.dts[0].max(1e-3);
+                r[0] =
+                    p.weight_acc_lim_x.sqrt() * hinge(((v - self.start_velocity.0) / dt).abs() - p.acc_lim_x);
+                r[1] = p.weight_acc_lim_theta.sqrt()
+                    * hinge(((w - self.start_velocity.1) / dt).abs() - p.acc_lim_theta);
+            }
+            _ => unreachable!("motion_residuals of {t:?}"),
         }
     }
 
     fn eval(&self, t: &Term, b: &Band, r: &mut [f64; 2]) -> usize {
+        self.eval_with(t, b, |i| b.poses[i].theta_rad.sin_cos(), r)
+    }
+
+    /// [`Self::eval`] with pose `i`'s heading's `(sin, cos)` given by `trig(i)` (a band's
+    /// evaluations take each once: [`Scratch::headings`]).
+    fn eval_with(&self, t: &Term, b: &Band, trig: impl Fn(usize) -> (f64, f64), r: &mut [f64; 2]) -> usize {
         let p = self.p;
         let hinge = |x: f64| x.max(0.0);
         match *t {
@@ -245,57 +327,26 @@ impl Scene<'_> {
                 1
             }
             Term::Pedestrian(k, j, start_s) => {
-                let a = &self.forecast.agents[j];
                 let (a0, a1) = (b.poses[k].position, b.poses[k + 1].position);
-                // Most people are far from most segments: a closest approach beyond the
-                // hinge's reach by more than rounding could blur gives the hinge's zero, as the
-                // full computation below would. First the boxes (no forecast reading), then
-                // the approach compared squared (no root).
-                let reach = p.dynamic_obstacle_dist + self.radius_m + a.radius_m;
-                let beyond = |distance_sq: f64| beyond_reach(distance_sq, reach);
-                if self.boxes.get(j).is_some_and(|bx| beyond(bx.distance_sq_to_segment_box(a0, a1))) {
-                    r[0] = 0.0;
-                    return 1;
-                }
-                let t0 = start_s.unwrap_or_else(|| b.time_of(k));
-                let q0 = self.forecast.at_time(j, self.now_s, t0).position;
-                let q1 = self.forecast.at_time(j, self.now_s, t0 + b.dts[k]).position;
-                let (_, apart) = closest_apart(a0, a1, q0, q1);
-                if beyond(apart.norm_squared()) {
-                    r[0] = 0.0;
-                    return 1;
-                }
-                let gap = apart.norm() - self.radius_m - a.radius_m;
-                r[0] = p.weight_dynamic_obstacle.sqrt() * hinge(p.dynamic_obstacle_dist - gap);
+                r[0] = self.pedestrian_residual(j, a0, a1, || self.forecast_over(k, j, start_s, b));
                 1
             }
-            Term::Velocity(k) => {
-                let (v, w) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k], self.holonomic);
-                r[0] =
-                    p.weight_max_vel_x.sqrt() * (hinge(v - p.max_vel_x) + hinge(-v - p.max_vel_x_backwards));
-                r[1] = p.weight_max_vel_theta.sqrt() * hinge(w.abs() - p.max_vel_theta);
-                2
-            }
-            Term::Acceleration(k) => {
-                let (v0, w0) = segment_velocity(b.poses[k], b.poses[k + 1], b.dts[k], self.holonomic);
-                let (v1, w1) = segment_velocity(b.poses[k + 1], b.poses[k + 2], b.dts[k + 1], self.holonomic);
-                let dt = 0.5 * (b.dts[k] + b.dts[k + 1]).max(1e-3);
-                r[0] = p.weight_acc_lim_x.sqrt() * hinge(((v1 - v0) / dt).abs() - p.acc_lim_x);
-                r[1] = p.weight_acc_lim_theta.sqrt() * hinge(((w1 - w0) / dt).abs() - p.acc_lim_theta);
-                2
-            }
-            Term::StartAcceleration => {
-                let (v, w) = segment_velocity(b.poses[0], b.poses[1], b.dts[0], self.holonomic);
-                let dt = b.dts[0].max(1e-3);
-                r[0] =
-                    p.weight_acc_lim_x.sqrt() * hinge(((v - self.start_velocity.0) / dt).abs() - p.acc_lim_x);
-                r[1] = p.weight_acc_lim_theta.sqrt()
-                    * hinge(((w - self.start_velocity.1) / dt).abs() - p.acc_lim_theta);
+            Term::Velocity(_) | Term::Acceleration(_) | Term::StartAcceleration => {
+                // A holonomic base's travel heading is never read (`travel_heading`).
+                let heading = |i: usize| {
+                    if self.holonomic {
+                        Vec2::ZERO
+                    } else {
+                        let (sin, cos) = trig(i);
+                        Vec2::new(cos, sin)
+                    }
+                };
+                self.motion_residuals(t, b, heading, r);
                 2
             }
             Term::Kinematics(k) => {
                 let (a, c) = (b.poses[k], b.poses[k + 1]);
-                *r = kinematics_residuals(p, a, c, a.theta_rad.sin_cos(), c.theta_rad.sin_cos());
+                *r = kinematics_residuals(p, a, c, trig(k), trig(k + 1));
                 2
             }
             Term::Time(k) => {
@@ -303,44 +354,6 @@ impl Scene<'_> {
                 1
             }
         }
-    }
-
-    /// Σ r² over every term.
-    pub fn cost(&self, b: &Band) -> f64 {
-        let mut list = TermList::default();
-        self.terms(b, &mut list);
-        self.cost_of(&list.terms, b, &mut Vec::new())
-    }
-
-    /// Σ r² over `terms` (built for `b`'s size); `far` is scratch for [`Self::far_people`].
-    fn cost_of(&self, terms: &[(Term, std::ops::Range<usize>)], b: &Band, far: &mut Vec<bool>) -> f64 {
-        self.cost_below(terms, b, f64::INFINITY, far).unwrap_or(f64::INFINITY)
-    }
-
-    /// [`Self::cost_of`] if it is below `bound`, else `None` — as soon as the sum so far
-    /// reaches `bound`: a sum of squares never shrinks as terms are added, rounded or not,
-    /// so the rest cannot bring it back under. (A sum that is not a number is returned.)
-    fn cost_below(
-        &self,
-        terms: &[(Term, std::ops::Range<usize>)],
-        b: &Band,
-        bound: f64,
-        far: &mut Vec<bool>,
-    ) -> Option<f64> {
-        self.far_people(b, far);
-        let mut r = [0.0; 2];
-        let mut sum = 0.0;
-        for (t, _) in terms {
-            if is_far(t, far) {
-                continue; // its residual is zero: adding it would change nothing
-            }
-            let m = self.eval(t, b, &mut r);
-            sum += r[..m].iter().map(|x| x * x).sum::<f64>();
-            if sum >= bound {
-                return None;
-            }
-        }
-        Some(sum)
     }
 }
 
@@ -370,11 +383,6 @@ fn shared_start(t: &Term) -> Option<usize> {
         Term::Pedestrian(k, _, None) if k > 0 => Some(k),
         _ => None,
     }
-}
-
-/// Whether `t` is a pedestrian term of a person [`Scene::far_people`] marked far.
-fn is_far(t: &Term, far: &[bool]) -> bool {
-    matches!(*t, Term::Pedestrian(_, j, _) if far.get(j).copied().unwrap_or(false))
 }
 
 #[cfg(test)]

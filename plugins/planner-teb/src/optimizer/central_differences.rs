@@ -5,9 +5,11 @@
 //!
 //! [`Derivatives::CentralDifferences`]: crate::params::Derivatives::CentralDifferences
 
-use super::{kinematics_residuals, Scene, Term};
+use socnav_core::Vec2;
+
+use super::{kinematics_residuals, travel_heading, Scene, Term};
 use crate::band::Band;
-use crate::variables::{get, pose_var, set};
+use crate::variables::{get, pose_var, pose_vars, set};
 
 /// The relative step the optimiser differences with (`step · max(|x|, 1)`).
 pub(super) const DIFFERENCE_STEP: f64 = 1e-5;
@@ -25,8 +27,15 @@ impl Scene<'_> {
         step: f64,
         jac: &mut Vec<(usize, [f64; 2])>,
     ) {
-        if let Term::Kinematics(k) = *t {
-            return self.kinematics_differences(k, vars, band, step, jac);
+        match *t {
+            Term::Kinematics(k) => return self.kinematics_differences(k, vars, band, step, jac),
+            Term::Velocity(_) | Term::Acceleration(_) | Term::StartAcceleration => {
+                return self.motion_differences(t, vars, band, step, jac)
+            }
+            Term::Pedestrian(k, j, start_s) => {
+                return self.pedestrian_differences(k, j, start_s, vars, band, step, jac)
+            }
+            _ => {}
         }
         let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
         for &v in vars {
@@ -69,6 +78,93 @@ impl Scene<'_> {
                 let a_trig = if heading_of(k) == Some(v) { trig(band, k) } else { start };
                 let c_trig = if heading_of(k + 1) == Some(v) { trig(band, k + 1) } else { end };
                 kinematics_residuals(self.p, band.poses[k], band.poses[k + 1], a_trig, c_trig)
+            };
+            let rp = at(band, x + h);
+            let rm = at(band, x - h);
+            set(band, v, x);
+            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+            if d[0] != 0.0 || d[1] != 0.0 {
+                jac.push((v, d));
+            }
+        }
+    }
+
+    /// [`Scene::central_differences`] of a speed or acceleration term, the same differences
+    /// bit for bit with fewer sines: a segment's travel heading is computed anew only where
+    /// its own angle is the variable stepped.
+    fn motion_differences(
+        &self,
+        t: &Term,
+        vars: &[usize],
+        band: &mut Band,
+        step: f64,
+        jac: &mut Vec<(usize, [f64; 2])>,
+    ) {
+        let n = band.poses.len();
+        let first = match *t {
+            Term::Velocity(k) | Term::Acceleration(k) => k,
+            _ => 0,
+        };
+        let heading_at = |band: &Band, i: usize| travel_heading(band.poses[i], self.holonomic);
+        let cached = [heading_at(band, first), heading_at(band, (first + 1).min(n - 1))];
+        for &v in vars {
+            let x = get(band, v);
+            let h = step * x.abs().max(1.0);
+            let at = |band: &mut Band, value: f64| {
+                set(band, v, value);
+                let band = &*band;
+                let heading = |i: usize| {
+                    if pose_var(n, i, 2) == Some(v) {
+                        heading_at(band, i)
+                    } else {
+                        cached[i - first]
+                    }
+                };
+                let mut r = [0.0; 2];
+                self.motion_residuals(t, band, heading, &mut r);
+                r
+            };
+            let rp = at(band, x + h);
+            let rm = at(band, x - h);
+            set(band, v, x);
+            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+            if d[0] != 0.0 || d[1] != 0.0 {
+                jac.push((v, d));
+            }
+        }
+    }
+
+    /// [`Scene::central_differences`] of a pedestrian term, the same differences bit for bit
+    /// with fewer forecast readings: a step in a position leaves the segment's times, and so
+    /// where the person is forecast then, as they are.
+    #[allow(clippy::too_many_arguments)]
+    fn pedestrian_differences(
+        &self,
+        k: usize,
+        j: usize,
+        start_s: Option<f64>,
+        vars: &[usize],
+        band: &mut Band,
+        step: f64,
+        jac: &mut Vec<(usize, [f64; 2])>,
+    ) {
+        let n = band.poses.len();
+        let mut at_start: Option<(Vec2, Vec2)> = None;
+        for &v in vars {
+            let x = get(band, v);
+            let h = step * x.abs().max(1.0);
+            let is_time = v >= pose_vars(n);
+            let mut at = |band: &mut Band, value: f64| {
+                set(band, v, value);
+                let band = &*band;
+                let (a0, a1) = (band.poses[k].position, band.poses[k + 1].position);
+                let fresh = || self.forecast_over(k, j, start_s, band);
+                let r = if is_time {
+                    self.pedestrian_residual(j, a0, a1, fresh)
+                } else {
+                    self.pedestrian_residual(j, a0, a1, || *at_start.get_or_insert_with(fresh))
+                };
+                [r, 0.0]
             };
             let rp = at(band, x + h);
             let rm = at(band, x - h);

@@ -11,12 +11,12 @@ use super::central_differences::DIFFERENCE_STEP;
 use super::cumulative_times::{
     by_cumulative_times, shared_start_by_cumulative_times, step_intervals, write_out_shared_start,
 };
-use super::{is_far, shared_start, Scene, TermList, Workspace};
+use super::{is_far, shared_start, Scene, Scratch, TermList, Workspace};
 
 /// The buffers [`Scene::normal_equations`] fills: the matrix into `matrix`.
 struct NormalEquations<'a, A> {
     jac: &'a mut Vec<(usize, [f64; 2])>,
-    far: &'a mut Vec<bool>,
+    scratch: &'a mut Scratch,
     intervals: &'a mut Vec<(usize, [f64; 2])>,
     grad: &'a mut Vec<f64>,
     matrix: &'a mut A,
@@ -30,12 +30,12 @@ impl Scene<'_> {
     /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
     /// final cost.
     pub fn optimize(&self, band: &mut Band, iterations: usize, ws: &mut Workspace) -> f64 {
-        let Workspace { list, jac, grad, matrix, solver, step, trial, intervals, interval_diagonal, far } =
+        let Workspace { list, jac, grad, matrix, solver, step, trial, intervals, interval_diagonal, scratch } =
             ws;
         let n = band.poses.len();
         self.terms(band, list);
         if n < 3 {
-            return self.cost_of(&list.terms, band, far);
+            return self.cost_of(&list.terms, band, scratch);
         }
         let nv = pose_vars(n) + (n - 1);
         // Every term reads consecutive poses and times only, so the matrix is banded in the
@@ -49,13 +49,13 @@ impl Scene<'_> {
         let damped_by_intervals = by_times && !cumulative;
         matrix.set_order(nv, |v| band_position(n, v));
         let mut lambda = 1e-2;
-        let mut cost = self.cost_of(&list.terms, band, far);
+        let mut cost = self.cost_of(&list.terms, band, scratch);
         for _ in 0..iterations {
             let mut band_width = self.normal_equations(
                 band,
                 list,
                 by_times,
-                NormalEquations { jac, far, intervals, grad, matrix },
+                NormalEquations { jac, scratch, intervals, grad, matrix },
             );
             let mut accepted = false;
             if damped_by_intervals {
@@ -95,7 +95,7 @@ impl Scene<'_> {
                     pose.theta_rad = normalize_angle(pose.theta_rad);
                 }
                 // Only a cheaper trial is taken: the sum stops where it reaches the cost.
-                let c = self.cost_below(&list.terms, trial, cost, far).unwrap_or(f64::INFINITY);
+                let c = self.cost_below(&list.terms, trial, cost, scratch).unwrap_or(f64::INFINITY);
                 if c.is_finite() && c < cost {
                     band.clone_from(trial);
                     cost = c;
@@ -122,20 +122,22 @@ impl Scene<'_> {
         by_times: bool,
         eq: NormalEquations<'_, A>,
     ) -> usize {
-        let NormalEquations { jac, far, intervals, grad, matrix } = eq;
+        let NormalEquations { jac, scratch, intervals, grad, matrix } = eq;
+        let Scratch { far, headings } = scratch;
         let n = band.poses.len();
         let nv = pose_vars(n) + (n - 1);
         matrix.reset(nv);
         grad.clear();
         grad.resize(nv, 0.0);
         self.far_people(band, far);
+        self.headings(band, headings);
         let mut r0 = [0.0; 2];
         let mut band_width = 0;
         for (t, range) in &list.terms {
             if is_far(t, far) {
                 continue; // a zero hinge, as below
             }
-            let m = self.eval(t, band, &mut r0);
+            let m = self.eval_with(t, band, |i| headings[i], &mut r0);
             // An inactive hinge (zero residual) adds nothing to the Gauss–Newton model.
             if t.is_hinge() && r0[..m].iter().all(|r| *r == 0.0) {
                 continue;

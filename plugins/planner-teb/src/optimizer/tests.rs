@@ -97,8 +97,7 @@ proptest! {
                 r[..m].iter().map(|x| x * x).sum::<f64>()
             })
             .sum();
-        let mut far = Vec::new();
-        let cost = scene.cost_of(&list.terms, &band, &mut far);
+        let cost = scene.cost_of(&list.terms, &band, &mut super::Scratch::default());
         prop_assert_eq!(cost.to_bits(), every_term.to_bits(), "{} against {}", cost, every_term);
     }
 }

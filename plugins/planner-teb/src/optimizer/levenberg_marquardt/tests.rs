@@ -60,7 +60,7 @@ proptest! {
 
         // By the intervals, dense.
         let mut dense = Dense::default();
-        let eq = NormalEquations { jac: &mut ws.jac, far: &mut ws.far, intervals: &mut ws.intervals, grad: &mut ws.grad, matrix: &mut dense };
+        let eq = NormalEquations { jac: &mut ws.jac, scratch: &mut ws.scratch, intervals: &mut ws.intervals, grad: &mut ws.grad, matrix: &mut dense };
         scene.normal_equations(&mut band, &list, false, eq);
         let (hess, grad) = (dense.hess, ws.grad.clone());
         let mut by_intervals: Vec<f64> = grad.iter().map(|g| -g).collect();
@@ -72,7 +72,7 @@ proptest! {
         // By the times, banded, damped as by the intervals.
         let mut matrix = BandedMatrix::default();
         matrix.set_order(nv, |v| band_position(n, v));
-        let eq = NormalEquations { jac: &mut ws.jac, far: &mut ws.far, intervals: &mut ws.intervals, grad: &mut ws.grad, matrix: &mut matrix };
+        let eq = NormalEquations { jac: &mut ws.jac, scratch: &mut ws.scratch, intervals: &mut ws.intervals, grad: &mut ws.grad, matrix: &mut matrix };
         let width = scene.normal_equations(&mut band, &list, true, eq).max(4);
         intervals_diagonal(&matrix, n, &mut ws.interval_diagonal);
         // Summed from the times' entries, which cancel: to rounding of the largest.
