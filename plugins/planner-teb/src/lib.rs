@@ -18,6 +18,7 @@
 
 pub mod band;
 mod candidates;
+mod escape;
 mod feasibility;
 mod normal_solver;
 pub mod optimizer;

@@ -8,19 +8,15 @@ use socnav_core::{
 };
 
 use crate::band::{plan_path, point_at, Band};
-use crate::candidates::{escape_bands, plan_candidates, warm_start, warm_starts, BandPool};
-use crate::feasibility::{first_collision_s, Feasibility};
+use crate::candidates::{plan_candidates, warm_start, warm_starts, BandPool};
 use crate::optimizer::{ForecastBox, Scene, Workspace};
 use crate::params::TebParams;
-
-/// No one: the forecast of a check against walls alone.
-static NO_PEOPLE: socnav_core::Forecast = socnav_core::Forecast::EMPTY;
 
 /// The Timed Elastic Band planner.
 pub struct TebPlanner {
     params: TebParams,
-    period_s: f64,
-    field: Box<DistanceField>,
+    pub(crate) period_s: f64,
+    pub(crate) field: Box<DistanceField>,
     /// The band chosen last cycle, if it is to warm-start this one (its memory kept either way).
     previous: Band,
     has_previous: bool,
@@ -29,16 +25,17 @@ pub struct TebPlanner {
     /// Each candidate's cost, and its index in `pool`, cheapest first.
     ranked: Vec<(f64, usize)>,
     /// When each ranked band first meets someone (escaping).
-    first_contact_s: Vec<f64>,
+    pub(crate) first_contact_s: Vec<f64>,
     /// The robot standing where it is (escaping), kept for its memory.
-    standing: Band,
+    pub(crate) standing: Band,
     path: Vec<Vec2>,
     via: Vec<Vec2>,
     relevant: Vec<usize>,
     /// Every forecast person's box, by index (for the pedestrian terms' shortcut).
     boxes: Vec<ForecastBox>,
     workspace: Workspace,
-    escape_heading_rad: Option<f64>,
+    /// The direction escaped in last cycle, if the robot escaped.
+    pub(crate) escape_heading_rad: Option<f64>,
 }
 
 impl std::fmt::Debug for TebPlanner {
@@ -144,78 +141,11 @@ impl KinematicPlanner for TebPlanner {
 
         // The cheapest band whose beginning is free of collisions (teb's feasibility check): a
         // soft-constraint optimum may still cut through a wall or a person.
-        let check_s = p.feasibility_check_lookahead_s;
-        let collides = |band: &Band, field: &DistanceField| {
-            let check = Feasibility {
-                lookahead_s: check_s,
-                radius_m: robot.radius_m,
-                field,
-                forecast: input.forecast,
-                now_s: robot.time_s,
-                sigma_scale: p.feasibility_check_sigma_scale,
-            };
-            first_collision_s(band, &check)
-        };
-        let mut escaping = false;
         let bands = pool.as_slice();
-        let mut chosen = ranked.iter().position(|&(_, i)| collides(&bands[i], &self.field).is_none());
-        if chosen.is_none() {
-            // Nothing along the plan is free: get out of the way. An escape band that stays
-            // free if one does; else whichever band meets someone latest, unless standing
-            // still meets them later still.
-            escaping = true;
-            let first_escape = ranked.len();
-            let first_escape_band = pool.as_slice().len();
-            let previous_escape = self.escape_heading_rad;
-            escape_bands(robot.pose, previous_escape, &p, &mut pool);
-            for (i, band) in pool.as_mut_slice().iter_mut().enumerate().skip(first_escape_band) {
-                let own_line = [band.poses[0].position, band.poses[band.poses.len() - 1].position];
-                let cost = self.optimise(&p, band, &own_line, input);
-                if cost.is_finite() {
-                    ranked.push((cost, i));
-                }
-            }
-            let bands = pool.as_slice();
-            // A wall is where it is; a forecast person may not be. So a band that touches a
-            // wall before the robot could still brake to a stop (and replan) is never taken,
-            // however late it meets someone — standing still never touches one. A contact
-            // later than that is left to the next cycles, as teb does.
-            let braking_s = robot.forward_speed_mps().abs() / p.acc_lim_x + 2.0 * self.period_s;
-            let hits_wall = |band: &Band| {
-                let walls = Feasibility {
-                    lookahead_s: braking_s.min(check_s),
-                    radius_m: robot.radius_m,
-                    field: &self.field,
-                    forecast: &NO_PEOPLE,
-                    now_s: robot.time_s,
-                    sigma_scale: 0.0,
-                };
-                first_collision_s(band, &walls).is_some()
-            };
-            let mut times = std::mem::take(&mut self.first_contact_s);
-            times.clear();
-            times.extend(ranked.iter().map(|&(_, i)| {
-                if hits_wall(&bands[i]) {
-                    f64::NEG_INFINITY
-                } else {
-                    collides(&bands[i], &self.field).unwrap_or(f64::INFINITY)
-                }
-            }));
-            // Keep escaping the same way while that stays free: turning back and forth between
-            // two ways out is slower than either.
-            let free = (first_escape..ranked.len()).filter(|&i| times[i] == f64::INFINITY);
-            let free_escape = match free.clone().next() {
-                Some(i) if previous_escape.is_some() && i == first_escape => Some(i),
-                _ => free.min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0)),
-            };
-            self.standing.poses.clear();
-            self.standing.poses.extend([robot.pose; 2]);
-            self.standing.dts.clear();
-            self.standing.dts.push(check_s);
-            let standing_s = collides(&self.standing, &self.field).unwrap_or(f64::INFINITY);
-            let latest = (0..ranked.len()).max_by(|&a, &b| times[a].total_cmp(&times[b]));
-            chosen = free_escape.or(latest.filter(|&i| times[i] > standing_s));
-            self.first_contact_s = times;
+        let mut chosen = ranked.iter().position(|&(_, i)| self.collides(&p, input, &bands[i]).is_none());
+        let escaping = chosen.is_none();
+        if escaping {
+            chosen = self.escape(&p, input, &mut pool, &mut ranked);
         }
         let chosen_band = chosen.map(|k| ranked[k].1);
         self.ranked = ranked;
@@ -271,7 +201,7 @@ impl TebPlanner {
 
     /// teb's outer loop on `band`: resize, spread the via-points along `via_path`, run
     /// Levenberg–Marquardt. Returns the final cost.
-    fn optimise(
+    pub(crate) fn optimise(
         &mut self,
         p: &TebParams,
         band: &mut Band,

@@ -13,6 +13,11 @@ use super::cumulative_times::{
 };
 use super::{is_far, shared_start, Scene, Scratch, TermList, Workspace};
 
+use crate::band::Band;
+use crate::normal_solver::{Accumulate, BandedMatrix};
+use crate::params::{Derivatives, TimeVariables};
+use crate::variables::{band_position, get, pose_vars, set};
+
 /// The buffers [`Scene::normal_equations`] fills: the matrix into `matrix`.
 struct NormalEquations<'a, A> {
     jac: &'a mut Vec<(usize, [f64; 2])>,
@@ -21,10 +26,6 @@ struct NormalEquations<'a, A> {
     grad: &'a mut Vec<f64>,
     matrix: &'a mut A,
 }
-use crate::band::Band;
-use crate::normal_solver::{Accumulate, BandedMatrix};
-use crate::params::{Derivatives, TimeVariables};
-use crate::variables::{band_position, get, pose_vars, set};
 
 impl Scene<'_> {
     /// Runs `iterations` Levenberg–Marquardt steps on `band` with `ws`'s buffers; returns the
