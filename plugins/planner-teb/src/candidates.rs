@@ -14,7 +14,7 @@ use crate::band::Band;
 use crate::params::TebParams;
 
 /// Directions tried by [`escape_bands`].
-const ESCAPE_DIRECTIONS: usize = 8;
+pub(crate) const ESCAPE_DIRECTIONS: usize = 8;
 /// Length of an escape band, m.
 const ESCAPE_LENGTH_M: f64 = 1.0;
 

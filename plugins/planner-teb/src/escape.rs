@@ -116,3 +116,6 @@ impl TebPlanner {
         chosen
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -21,9 +21,10 @@ pub struct TebPlanner {
     previous: Band,
     has_previous: bool,
     /// This cycle's candidate bands, in last cycle's memory.
-    pool: BandPool,
-    /// Each candidate's cost, and its index in `pool`, cheapest first.
-    ranked: Vec<(f64, usize)>,
+    pub(crate) pool: BandPool,
+    /// Each candidate's cost, and its index in `pool`, cheapest first (escape bands after
+    /// the others, in the order tried).
+    pub(crate) ranked: Vec<(f64, usize)>,
     /// When each ranked band first meets someone (escaping).
     pub(crate) first_contact_s: Vec<f64>,
     /// The robot standing where it is (escaping), kept for its memory.

@@ -26,12 +26,12 @@ const OPTIMISER_VARIANTS: [&str; 6] = [
     "derivatives = \"analytic\"\ntime_variables = \"cumulative\"",
 ];
 
-fn planner() -> TebPlanner {
+pub(crate) fn planner() -> TebPlanner {
     planner_with("")
 }
 
 /// The test base's limits plus `extra` TOML lines.
-fn planner_with(extra: &str) -> TebPlanner {
+pub(crate) fn planner_with(extra: &str) -> TebPlanner {
     let info = PipelineInfo { name: "t".into(), rate_hz: 10.0 };
     let body = format!(
         "plugin = \"teb\"\nmax_vel_x = 1.0\nmax_vel_theta = 2.0\nacc_lim_x = 1.5\nacc_lim_theta = 4.0\n{extra}"
@@ -39,7 +39,7 @@ fn planner_with(extra: &str) -> TebPlanner {
     TebPlanner::from_config(&StageConfig::from_toml_str(StageKind::Kinematic, &body, info).unwrap()).unwrap()
 }
 
-fn plan_to(from: Vec2, to: Vec2) -> LocalPlan {
+pub(crate) fn plan_to(from: Vec2, to: Vec2) -> LocalPlan {
     let mut plan = LocalPlan::EMPTY;
     for k in 1..=12 {
         plan.push(PlanPoint {
@@ -53,7 +53,7 @@ fn plan_to(from: Vec2, to: Vec2) -> LocalPlan {
     plan
 }
 
-fn robot(x: f64, y: f64, goal: Vec2, v: f64) -> RobotState {
+pub(crate) fn robot(x: f64, y: f64, goal: Vec2, v: f64) -> RobotState {
     RobotState {
         pose: Pose2::new(x, y, 0.0),
         velocity: Vec2::new(v, 0.0),
@@ -63,7 +63,7 @@ fn robot(x: f64, y: f64, goal: Vec2, v: f64) -> RobotState {
     }
 }
 
-fn command(
+pub(crate) fn command(
     t: &mut TebPlanner,
     r: &RobotState,
     plan: &LocalPlan,
@@ -97,7 +97,7 @@ fn push_walker(
 }
 
 /// One person walking from `start` at `velocity`, σ 0.
-fn walker(start: Vec2, velocity: Vec2) -> Forecast {
+pub(crate) fn walker(start: Vec2, velocity: Vec2) -> Forecast {
     let mut forecast = Forecast::EMPTY;
     push_walker(&mut forecast, 1, start, velocity, 0.0, 0.0);
     forecast
