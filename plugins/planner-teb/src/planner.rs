@@ -25,7 +25,8 @@ pub struct TebPlanner {
     /// Each candidate's cost, and its index in `pool`, cheapest first (escape bands after
     /// the others, in the order tried).
     pub(crate) ranked: Vec<(f64, usize)>,
-    /// When each ranked band first meets someone (escaping).
+    /// When each ranked band first meets someone, from the last escape that weighed every
+    /// way out (an escape kept up on last cycle's way leaves it as it was).
     pub(crate) first_contact_s: Vec<f64>,
     /// The robot standing where it is (escaping), kept for its memory.
     pub(crate) standing: Band,
