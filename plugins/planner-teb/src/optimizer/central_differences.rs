@@ -37,19 +37,35 @@ impl Scene<'_> {
             }
             _ => {}
         }
-        let (mut rp, mut rm) = ([0.0; 2], [0.0; 2]);
-        for &v in vars {
-            let x = get(band, v);
-            let h = step * x.abs().max(1.0);
-            set(band, v, x + h);
-            self.eval(t, band, &mut rp);
-            set(band, v, x - h);
-            self.eval(t, band, &mut rm);
-            set(band, v, x);
-            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-            if d[0] != 0.0 || d[1] != 0.0 {
-                jac.push((v, d));
-            }
+        differences_each(vars, band, step, jac, |band, _| {
+            let mut r = [0.0; 2];
+            self.eval(t, band, &mut r);
+            r
+        });
+    }
+}
+
+/// For each variable `v` of `vars`, the central difference of `residuals(band, v)` with `v`
+/// stepped by `± step · max(|x|, 1)`, appended to `jac` where not zero; `band` is restored
+/// exactly.
+fn differences_each(
+    vars: &[usize],
+    band: &mut Band,
+    step: f64,
+    jac: &mut Vec<(usize, [f64; 2])>,
+    mut residuals: impl FnMut(&Band, usize) -> [f64; 2],
+) {
+    for &v in vars {
+        let x = get(band, v);
+        let h = step * x.abs().max(1.0);
+        set(band, v, x + h);
+        let rp = residuals(band, v);
+        set(band, v, x - h);
+        let rm = residuals(band, v);
+        set(band, v, x);
+        let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
+        if d[0] != 0.0 || d[1] != 0.0 {
+            jac.push((v, d));
         }
     }
 }
@@ -70,23 +86,11 @@ impl Scene<'_> {
         let trig = |band: &Band, i: usize| band.poses[i].theta_rad.sin_cos();
         let (start, end) = (trig(band, k), trig(band, k + 1));
         let heading_of = |i: usize| pose_var(n, i, 2);
-        for &v in vars {
-            let x = get(band, v);
-            let h = step * x.abs().max(1.0);
-            let at = |band: &mut Band, value: f64| {
-                set(band, v, value);
-                let a_trig = if heading_of(k) == Some(v) { trig(band, k) } else { start };
-                let c_trig = if heading_of(k + 1) == Some(v) { trig(band, k + 1) } else { end };
-                kinematics_residuals(self.p, band.poses[k], band.poses[k + 1], a_trig, c_trig)
-            };
-            let rp = at(band, x + h);
-            let rm = at(band, x - h);
-            set(band, v, x);
-            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-            if d[0] != 0.0 || d[1] != 0.0 {
-                jac.push((v, d));
-            }
-        }
+        differences_each(vars, band, step, jac, |band, v| {
+            let a_trig = if heading_of(k) == Some(v) { trig(band, k) } else { start };
+            let c_trig = if heading_of(k + 1) == Some(v) { trig(band, k + 1) } else { end };
+            kinematics_residuals(self.p, band.poses[k], band.poses[k + 1], a_trig, c_trig)
+        });
     }
 
     /// [`Scene::central_differences`] of a speed or acceleration term, the same differences
@@ -107,31 +111,18 @@ impl Scene<'_> {
         };
         let heading_at = |band: &Band, i: usize| travel_heading(band.poses[i], self.holonomic);
         let cached = [heading_at(band, first), heading_at(band, (first + 1).min(n - 1))];
-        for &v in vars {
-            let x = get(band, v);
-            let h = step * x.abs().max(1.0);
-            let at = |band: &mut Band, value: f64| {
-                set(band, v, value);
-                let band = &*band;
-                let heading = |i: usize| {
-                    if pose_var(n, i, 2) == Some(v) {
-                        heading_at(band, i)
-                    } else {
-                        cached[i - first]
-                    }
-                };
-                let mut r = [0.0; 2];
-                self.motion_residuals(t, band, heading, &mut r);
-                r
+        differences_each(vars, band, step, jac, |band, v| {
+            let heading = |i: usize| {
+                if pose_var(n, i, 2) == Some(v) {
+                    heading_at(band, i)
+                } else {
+                    cached[i - first]
+                }
             };
-            let rp = at(band, x + h);
-            let rm = at(band, x - h);
-            set(band, v, x);
-            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-            if d[0] != 0.0 || d[1] != 0.0 {
-                jac.push((v, d));
-            }
-        }
+            let mut r = [0.0; 2];
+            self.motion_residuals(t, band, heading, &mut r);
+            r
+        });
     }
 
     /// [`Scene::central_differences`] of a pedestrian term, the same differences bit for bit
@@ -150,29 +141,15 @@ impl Scene<'_> {
     ) {
         let n = band.poses.len();
         let mut at_start: Option<(Vec2, Vec2)> = None;
-        for &v in vars {
-            let x = get(band, v);
-            let h = step * x.abs().max(1.0);
-            let is_time = v >= pose_vars(n);
-            let mut at = |band: &mut Band, value: f64| {
-                set(band, v, value);
-                let band = &*band;
-                let (a0, a1) = (band.poses[k].position, band.poses[k + 1].position);
-                let fresh = || self.forecast_over(k, j, start_s, band);
-                let r = if is_time {
-                    self.pedestrian_residual(j, a0, a1, fresh)
-                } else {
-                    self.pedestrian_residual(j, a0, a1, || *at_start.get_or_insert_with(fresh))
-                };
-                [r, 0.0]
+        differences_each(vars, band, step, jac, |band, v| {
+            let (a0, a1) = (band.poses[k].position, band.poses[k + 1].position);
+            let fresh = || self.forecast_over(k, j, start_s, band);
+            let r = if v >= pose_vars(n) {
+                self.pedestrian_residual(j, a0, a1, fresh)
+            } else {
+                self.pedestrian_residual(j, a0, a1, || *at_start.get_or_insert_with(fresh))
             };
-            let rp = at(band, x + h);
-            let rm = at(band, x - h);
-            set(band, v, x);
-            let d = [(rp[0] - rm[0]) / (2.0 * h), (rp[1] - rm[1]) / (2.0 * h)];
-            if d[0] != 0.0 || d[1] != 0.0 {
-                jac.push((v, d));
-            }
-        }
+            [r, 0.0]
+        });
     }
 }
