@@ -22,24 +22,3 @@ pub use banded_matrix::{Accumulate, BandedMatrix};
 /// The matrix was not numerically positive definite (the caller raises λ).
 #[derive(Debug)]
 pub struct NotPositiveDefinite;
-
-#[cfg(test)]
-pub(super) mod tests {
-    /// A banded SPD lower triangle, some off-diagonals zero, the rest pseudo-random.
-    pub(super) fn banded_system(nv: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
-        let mut hess = vec![0.0; nv * nv];
-        let mut x = seed as f64 * 0.37 + 0.1;
-        let mut next = || {
-            x = (x * 7.31 + 0.17).fract();
-            x
-        };
-        for i in 0..nv {
-            for j in i.saturating_sub(3)..i {
-                hess[i * nv + j] = if next() < 0.3 { 0.0 } else { next() - 0.5 };
-            }
-            hess[i * nv + i] = 2.0 + next();
-        }
-        let grad = (0..nv).map(|_| next() - 0.5).collect();
-        (hess, grad)
-    }
-}

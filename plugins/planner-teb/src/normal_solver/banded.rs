@@ -106,7 +106,7 @@ impl BandedSolver {
 #[cfg(test)]
 mod tests {
     use super::super::banded_matrix::Accumulate;
-    use super::super::dense::DenseSolver;
+    use super::super::dense::dense_solve;
     use super::*;
     use faer::MatMut;
 
@@ -163,9 +163,7 @@ mod tests {
                 .solve(&banded(&hess, nv, &position), w, |_, d| damped(d), [], &mut step)
                 .unwrap();
             let mut dense_step: Vec<f64> = grad.iter().map(|g| -g).collect();
-            DenseSolver::default()
-                .solve(&hess, nv, damped, MatMut::from_column_major_slice_mut(&mut dense_step, nv, 1))
-                .unwrap();
+            dense_solve(&hess, nv, damped, MatMut::from_column_major_slice_mut(&mut dense_step, nv, 1)).unwrap();
             for (b, d) in step.iter().zip(&dense_step) {
                 proptest::prop_assert!((b - d).abs() <= 1e-11 * (1.0 + d.abs()), "banded {b} vs dense {d}");
             }

@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use super::super::test_scenes::{field, forecast, params, wobbly_band, Fixture};
 use super::super::{TermList, Workspace};
 use super::{damping_by_intervals, intervals_diagonal, NormalEquations};
-use crate::normal_solver::dense::DenseSolver;
+use crate::normal_solver::dense::dense_solve;
 use crate::normal_solver::{Accumulate, BandedMatrix, NormalSolver};
 use crate::params::Derivatives;
 use crate::variables::{band_position, pose_vars};
@@ -64,7 +64,7 @@ proptest! {
         scene.normal_equations(&mut band, &list, false, eq);
         let (hess, grad) = (dense.hess, ws.grad.clone());
         let mut by_intervals: Vec<f64> = grad.iter().map(|g| -g).collect();
-        let solved = DenseSolver::default().solve(&hess, nv, damped, MatMut::from_column_major_slice_mut(&mut by_intervals, nv, 1));
+        let solved = dense_solve(&hess, nv, damped, MatMut::from_column_major_slice_mut(&mut by_intervals, nv, 1));
         prop_assume!(solved.is_ok());
         let first = pose_vars(n);
         let diagonal: Vec<f64> = (first..nv).map(|v| hess[v * nv + v]).collect();
