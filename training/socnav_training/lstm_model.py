@@ -24,6 +24,10 @@ step by step with an LSTM cell unrolled 12 times, each step reading the previous
 ``decoder="mlp"`` all 12 at once from the state through a two-layer perceptron — a few graph
 nodes, cheaper to run, but on the eth fold its validation ADE stayed near constant velocity's
 (0.445 against the LSTM decoder's 0.427). An untrained head is exactly constant velocity.
+``anchor="blend"`` (measured, not shipped: ``models/lstm/README.md``) replaces the last displacement
+in ``k · (last displacement)`` by a blend of the mean displacements of the last 1…7 steps, weighted
+by a gate that reads the encoder state and the track's jitter (the RMS of its second differences),
+so that a jittery track can be smoothed; untrained, the gate puts all but 0.2 % on the last step.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ OBS_LEN = 8
 PRED_LEN = 12
 MIN_SPEED_M = 1e-2  # per-step displacement under which the heading is undefined
 SIGMA_FLOOR_M = 1e-2
+JITTER_GAIN = 10.0  # per metre: a track's jitter (a few cm) read at order one
 
 
 def heading_frame(obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -59,6 +64,7 @@ def to_local(xy: torch.Tensor, cos: torch.Tensor, sin: torch.Tensor) -> torch.Te
 
 SOCIAL_MODES = ("none", "max-pool", "attention")
 DECODERS = ("mlp", "lstm")
+ANCHORS = ("last", "blend")
 
 
 class LstmForecaster(nn.Module):
@@ -70,6 +76,7 @@ class LstmForecaster(nn.Module):
         social: str = "none",
         heads: int = 4,
         decoder: str = "lstm",
+        anchor: str = "last",
     ):
         super().__init__()
         if social not in SOCIAL_MODES:
@@ -77,6 +84,21 @@ class LstmForecaster(nn.Module):
         if decoder not in DECODERS:
             raise ValueError(f"decoder must be one of {DECODERS}, not {decoder!r}")
         self.decoder_kind = decoder
+        if anchor not in ANCHORS:
+            raise ValueError(f"anchor must be one of {ANCHORS}, not {anchor!r}")
+        self.anchor = anchor
+        if anchor == "blend":
+            # Weights over the mean displacement of the last 1…7 steps, read from the encoder
+            # state; they start (nearly) all on the last step: constant velocity.
+            # The gate also reads the track's jitter (RMS of its second differences), and so
+            # does the decoder's initial state (through a layer that starts at zero).
+            self.blend = nn.Linear(hidden + 1, OBS_LEN - 1)
+            nn.init.zeros_(self.blend.weight)
+            with torch.no_grad():
+                self.blend.bias.copy_(torch.tensor([8.0] + [0.0] * (OBS_LEN - 2)))
+            self.jitter_to_state = nn.Linear(1, hidden)
+            nn.init.zeros_(self.jitter_to_state.weight)
+            nn.init.zeros_(self.jitter_to_state.bias)
         self.pred_len = pred_len
         self.social = social
         self.heads = heads
@@ -159,6 +181,15 @@ class LstmForecaster(nn.Module):
         if self.social != "none":
             h = h + self.neighbours(obs, mask, cos, sin, h.reshape(b, n, -1)).reshape(b * n, -1)
         last = disp[:, :, -1, :].reshape(b * n, 2)
+        if self.anchor == "blend":
+            flat = disp.reshape(b * n, t - 1, 2)
+            # mean of the last m displacements, m = 1 … t−1: [B·N, t−1, 2]
+            means = torch.stack([flat[:, t - 1 - m :, :].mean(dim=1) for m in range(1, t)], dim=1)
+            second = flat[:, 1:, :] - flat[:, :-1, :]
+            jitter = JITTER_GAIN * torch.sqrt((second * second).sum(-1).mean(-1, keepdim=True) + 1e-8)
+            weights = torch.softmax(self.blend(torch.cat((h, jitter), dim=-1)), dim=-1)
+            last = (weights[..., None] * means).sum(dim=1)
+            h = h + self.jitter_to_state(jitter)
         if self.decoder_kind == "mlp":
             out = self.head(self.decoder(h)).reshape(b * n, self.pred_len, 3)
             k = torch.arange(1, self.pred_len + 1, dtype=obs.dtype, device=obs.device)[None, :, None]

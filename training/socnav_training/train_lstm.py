@@ -23,7 +23,7 @@ import torch
 
 from . import eth_ucy
 from .export import add_training_args, export_onnx, parity_inputs, write_parity
-from .lstm_model import DECODERS, SOCIAL_MODES, LstmForecaster, gaussian_nll
+from .lstm_model import ANCHORS, DECODERS, SOCIAL_MODES, LstmForecaster, gaussian_nll
 
 
 def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[float, float]) -> torch.Tensor:
@@ -36,6 +36,16 @@ def augment(traj: torch.Tensor, generator: torch.Generator, scale_range: tuple[f
     mirror = torch.where(torch.rand(b, generator=generator) < 0.5, -1.0, 1.0)[:, None, None]
     x, y = traj[..., 0] * scale, traj[..., 1] * scale * mirror
     return torch.stack((c * x - s * y, s * x + c * y), dim=-1)
+
+
+def track_noise(shape: torch.Size, max_m: float, share: float, generator: torch.Generator) -> torch.Tensor:
+    """Annotation noise for observed positions ``[B, N, T, 2]``: white, on a random ``share`` of
+    the tracks, with a standard deviation drawn for each of them uniformly in ``[0, max_m]``, so
+    that a track's own jitter tells the model how much to smooth it (the biwi recordings jitter,
+    the UCY ones barely)."""
+    level = max_m * torch.rand(shape[:2] + (1, 1), generator=generator)
+    noisy = (torch.rand(shape[:2] + (1, 1), generator=generator) < share).to(level.dtype)
+    return level * noisy * torch.randn(shape, generator=generator)
 
 
 def scene_batches(windows: eth_ucy.Windows, max_agents: int) -> list[tuple[torch.Tensor, torch.Tensor]]:
@@ -106,9 +116,29 @@ def coverage(err: np.ndarray, sigma: np.ndarray) -> dict:
 def split_windows(args: argparse.Namespace, split: str) -> eth_ucy.Windows:
     """The fold's ``split``; for ``--scene all`` (the deployment model) every recording's
     ``train`` or ``val`` part once (each fold's folders hold the other scenes' parts), and no test."""
-    if args.scene != "all":
+    if args.scene == "all":
+        return eth_ucy.load_files(eth_ucy.all_recording_parts(args.data, split))
+    if not args.inner_test:
         return eth_ucy.load_split(args.data, args.scene, split)
-    return eth_ucy.load_files(eth_ucy.all_recording_parts(args.data, split))
+    return eth_ucy.load_files([f for f in fold_files(args, split) if not inner_test_file(args, f)])
+
+
+def fold_files(args: argparse.Namespace, split: str) -> list[str]:
+    directory = os.path.join(args.data, args.scene, split)
+    return [os.path.join(directory, n) for n in sorted(os.listdir(directory)) if n.endswith(".txt")]
+
+
+def inner_test_file(args: argparse.Namespace, path: str) -> bool:
+    return os.path.basename(path).startswith(args.inner_test)
+
+
+def inner_test_windows(args: argparse.Namespace) -> eth_ucy.Windows:
+    """Nested validation: the train and val parts of the recording ``--inner-test`` names, which
+    ``split_windows`` then leaves out of training and validation; the fold's test scene is not read."""
+    files = [f for split in ("train", "val") for f in fold_files(args, split) if inner_test_file(args, f)]
+    if not files:
+        raise SystemExit(f"--inner-test {args.inner_test}: no such recording in the {args.scene} fold's train/val folders")
+    return eth_ucy.load_files(files)
 
 
 def train(args: argparse.Namespace) -> dict:
@@ -118,8 +148,11 @@ def train(args: argparse.Namespace) -> dict:
     generator = torch.Generator().manual_seed(args.seed)
     train_w = split_windows(args, "train")
     val_w = split_windows(args, "val")
-    test_w = None if args.scene == "all" else eth_ucy.load_split(args.data, args.scene, "test")
-    model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social, decoder=args.decoder)
+    if args.inner_test:
+        test_w = inner_test_windows(args)
+    else:
+        test_w = None if args.scene == "all" else eth_ucy.load_split(args.data, args.scene, "test")
+    model = LstmForecaster(hidden=args.hidden, embed=args.embed, social=args.social, decoder=args.decoder, anchor=args.anchor)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
     train_batches = scene_batches(train_w, args.batch)
     # plateau: the rate halves when validation stops improving; onecycle: warm-up then
@@ -173,6 +206,8 @@ def train(args: argparse.Namespace) -> dict:
             obs, truth = traj[:, :, : eth_ucy.OBS_LEN], traj[:, :, eth_ucy.OBS_LEN :]
             if args.obs_noise_m > 0:
                 obs = obs + args.obs_noise_m * torch.randn(obs.shape, generator=generator)
+            if args.track_noise_max_m > 0:
+                obs = obs + track_noise(obs.shape, args.track_noise_max_m, args.track_noise_share, generator)
             pred, sigma = model.forward_scenes(obs, mask)
             valid = mask.bool()
             pred, sigma, truth = pred[valid], sigma[valid], truth[valid]
@@ -274,7 +309,7 @@ def train(args: argparse.Namespace) -> dict:
 
 def settings_of(args: argparse.Namespace) -> dict:
     """What a checkpoint must agree with to be resumed."""
-    keys = ("social", "decoder", "schedule", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "patience")
+    keys = ("social", "decoder", "anchor", "schedule", "hidden", "embed", "seed", "batch", "lr", "ade_weight", "scale_min", "scale_max", "obs_noise_m", "track_noise_max_m", "track_noise_share", "inner_test", "patience")
     return {k: getattr(args, k) for k in keys}
 
 
@@ -305,10 +340,28 @@ def parser() -> argparse.ArgumentParser:
         help="step by step (lstm) or all 12 steps at once (mlp: cheaper to run, measured worse on validation)",
     )
     p.add_argument(
+        "--anchor",
+        choices=ANCHORS,
+        default="last",
+        help="what the corrections are added to: constant velocity from the last displacement, or a learned blend of the last 1…7 steps' mean displacements",
+    )
+    p.add_argument(
         "--obs-noise-m",
         type=float,
         default=0.0,
         help="Gaussian noise added to observed positions while training, m (0.01 measured worse on the univ fold: it blurs the last displacement the predictions are anchored to)",
+    )
+    p.add_argument(
+        "--track-noise-max-m",
+        type=float,
+        default=0.0,
+        help="white noise added to each track's observed positions while training, its σ drawn per track in [0, this], m",
+    )
+    p.add_argument("--track-noise-share", type=float, default=1.0, help="share of the tracks that get --track-noise-max-m's noise")
+    p.add_argument(
+        "--inner-test",
+        default="",
+        help="nested validation: leave this recording (a file-name prefix, e.g. biwi_hotel) out of the fold's train and val and score it in the test scene's place",
     )
     p.add_argument("--hidden", type=int, default=64)
     p.add_argument("--embed", type=int, default=32)

@@ -62,6 +62,40 @@ class TrainExportTest(unittest.TestCase):
             single, _ = session.run(None, {"obs_xy": obs[2:3]})
             self.assertEqual(single.shape, (1, 12, 2))
 
+    def test_inner_test_leaves_its_recording_out_and_never_reads_the_test_scene(self):
+        with tempfile.TemporaryDirectory() as root:
+            for split in ("train", "val"):
+                os.makedirs(os.path.join(root, "hotel", split))
+                write_walks(os.path.join(root, "hotel", split, "walks.txt"), seed=1)
+                write_walks(os.path.join(root, "hotel", split, f"biwi_eth_{split}.txt"), seed=2, walkers=3)
+            # No hotel/test folder: nested validation must not need it.
+            args = train_lstm.parser().parse_args(["--data", root, "--scene", "hotel", "--inner-test", "biwi_eth"])
+            kept = train_lstm.split_windows(args, "train")
+            everything = eth_ucy.load_dir(os.path.join(root, "hotel", "train"))
+            self.assertEqual(len(kept), len(eth_ucy.load_files([os.path.join(root, "hotel", "train", "walks.txt")])))
+            self.assertLess(len(kept), len(everything))
+            inner = train_lstm.inner_test_windows(args)
+            biwi = [os.path.join(root, "hotel", s, f"biwi_eth_{s}.txt") for s in ("train", "val")]
+            self.assertEqual(len(inner), len(eth_ucy.load_files(biwi)))
+            args.inner_test = "nobody"
+            with self.assertRaises(SystemExit):
+                train_lstm.inner_test_windows(args)
+
+
+class NoiseTest(unittest.TestCase):
+    def test_track_noise_draws_one_level_per_track_on_its_share(self):
+        generator = torch.Generator().manual_seed(0)
+        shape = torch.Size((64, 8, 8, 2))
+        self.assertEqual(float(train_lstm.track_noise(shape, 0.05, 0.0, generator).abs().max()), 0.0)
+        noise = train_lstm.track_noise(shape, 0.05, 0.5, generator)
+        per_track = noise.reshape(64 * 8, -1).std(dim=1)
+        clean = float((per_track == 0).float().mean())
+        self.assertGreater(clean, 0.4)
+        self.assertLess(clean, 0.6)
+        self.assertLess(float(per_track.max()), 0.05 * 2)
+        noisy = per_track[per_track > 0]
+        self.assertGreater(float(noisy.max() - noisy.min()), 0.02)  # levels differ between tracks
+
 
 class ModelTest(unittest.TestCase):
     def test_social_variants_are_permutation_equivariant(self):
@@ -99,10 +133,25 @@ class ModelTest(unittest.TestCase):
             np.testing.assert_allclose(pred.detach().numpy(), cv, atol=1e-5)
             self.assertTrue(bool((sigma > 0).all()))
 
+    def test_untrained_blend_anchor_is_nearly_constant_velocity(self):
+        # Its gate starts with all but softmax([8, 0, …]) ≈ 0.2 % of the weight on the last step.
+        model = LstmForecaster(anchor="blend")
+        obs = torch.tensor([[[0.4 * k, 0.1 * k * k * 0.1] for k in range(8)], [[1.0, 2.0]] * 8], dtype=torch.float32)
+        pred, _ = model(obs)
+        cv = eth_ucy.constant_velocity(obs.numpy().astype(np.float64))
+        np.testing.assert_allclose(pred.detach().numpy(), cv, atol=0.01)
+        # Trained to the other end, it is the mean displacement of all seven steps.
+        with torch.no_grad():
+            model.blend.bias.copy_(torch.tensor([0.0] * 6 + [30.0]))
+        pred, _ = model(obs)
+        mean_step = (obs[:, -1] - obs[:, 0]) / 7
+        expected = obs[:, -1:, :] + mean_step[:, None, :] * torch.arange(1, 13, dtype=torch.float32)[None, :, None]
+        np.testing.assert_allclose(pred.detach().numpy(), expected.numpy(), atol=1e-4)
+
     def test_rotation_equivariant(self):
-        for decoder in ("mlp", "lstm"):
+        for decoder, anchor in (("mlp", "last"), ("lstm", "last"), ("lstm", "blend")):
             torch.manual_seed(0)
-            model = LstmForecaster(decoder=decoder, social="attention")
+            model = LstmForecaster(decoder=decoder, social="attention", anchor=anchor)
             for p in model.parameters():
                 torch.nn.init.normal_(p, std=0.1)
             obs = torch.cumsum(torch.rand(4, 8, 2) * 0.4, dim=1)
