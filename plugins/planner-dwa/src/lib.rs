@@ -24,6 +24,7 @@
 //! turn) until a trajectory is admissible again.
 #![warn(missing_docs)]
 
+mod choice;
 mod params;
 mod people;
 mod planner;

@@ -5,6 +5,7 @@ use socnav_core::{
     VelocityCmd, MAX_AGENTS,
 };
 
+use crate::choice::{choose, window, Axis, SampleWindow};
 use crate::params::DwaParams;
 use crate::people::PeopleSamples;
 use crate::scoring::{relevant_agents, Scene, Score};
@@ -21,17 +22,6 @@ pub struct DwaPlanner {
     recovering_ticks: u32,
     relevant: [u8; MAX_AGENTS],
     people: PeopleSamples,
-}
-
-/// `n` evenly spaced values over `[lo, hi]` (the midpoint when `n == 1`).
-fn samples(lo: f64, hi: f64, n: usize) -> impl Iterator<Item = f64> {
-    (0..n).map(move |i| if n == 1 { 0.5 * (lo + hi) } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 })
-}
-
-/// The window `[current − a·dt, current + a·dt]` clamped into `[min, max]`; never empty
-/// (a velocity outside the limits gives the reachable limit).
-fn window(current: f64, accel: f64, dt: f64, min: f64, max: f64) -> (f64, f64) {
-    ((current - accel * dt).clamp(min, max), (current + accel * dt).clamp(min, max))
 }
 
 impl DwaPlanner {
@@ -127,27 +117,12 @@ impl KinematicPlanner for DwaPlanner {
             socnav_core::geometry::hypot(vx_lo.abs().max(vx_hi.abs()), vy_lo.abs().max(vy_hi.abs()))
                 * (1.0 + 1e-9);
         self.people.begin_tick(robot.pose.position, robot.time_s, reach_mps);
-        let people = &mut self.people;
-        let mut best: Option<(Score, VelocityCmd)> = None;
-        let mut consider = |vx: f64, vy: f64, w: f64| {
-            let beat = best.as_ref().map_or(f64::INFINITY, |(b, _)| b.total);
-            if let Some(s) = scene.score(people, beat, vx, vy, w) {
-                if best.as_ref().is_none_or(|(b, _)| s.total < b.total) {
-                    best = Some((s, VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }));
-                }
-            }
+        let sampled = SampleWindow {
+            vx: Axis { lo: vx_lo, hi: vx_hi, n: p.vx_samples },
+            vy: Axis { lo: vy_lo, hi: vy_hi, n: vy_n },
+            omega: Axis { lo: w_lo, hi: w_hi, n: p.vth_samples },
         };
-        for vx in samples(vx_lo, vx_hi, p.vx_samples) {
-            for vy in samples(vy_lo, vy_hi, vy_n) {
-                for w in samples(w_lo, w_hi, p.vth_samples) {
-                    consider(vx, vy, w);
-                }
-                if w_lo < 0.0 && w_hi > 0.0 {
-                    consider(vx, vy, 0.0); // always try driving straight
-                }
-            }
-        }
-
+        let best = choose(&scene, &mut self.people, &sampled);
         match best {
             Some((score, cmd)) => {
                 *out = cmd;
@@ -313,13 +288,6 @@ mod tests {
         let away = RobotState { goal: Vec2::new(4.0, 1.0), ..at_goal };
         let cmd = command(&mut dwa, &away, &LocalPlan::EMPTY, &Forecast::EMPTY, &OccupancyImage::EMPTY);
         assert!(cmd.vx_mps > 0.0);
-    }
-
-    #[test]
-    fn window_is_never_empty() {
-        assert_eq!(window(0.0, 2.5, 0.1, 0.0, 1.0), (0.0, 0.25));
-        let (lo, hi) = window(2.0, 1.0, 0.1, 0.0, 1.0);
-        assert!(lo <= hi && hi <= 1.0);
     }
 
     #[test]

@@ -110,6 +110,40 @@ pub struct Scene<'a> {
     pub goal: Vec2,
 }
 
+/// What a trajectory must do to be chosen: cost less than the best so far (`total`), or as
+/// much when it comes before that one in the samples' order (`ties_win`), so that the choice
+/// is the first least total in that order whatever order the samples are scored in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Beat {
+    /// The best total so far.
+    pub total: f64,
+    /// Whether a trajectory costing exactly `total` would be chosen over it.
+    pub ties_win: bool,
+}
+
+impl Beat {
+    /// Nothing scored yet: any finite total is chosen.
+    pub const NOTHING: Beat = Beat { total: f64::INFINITY, ties_win: false };
+
+    /// Whether a trajectory whose total is at least `lower_bound` cannot be chosen.
+    pub fn ruled_out(self, lower_bound: f64) -> bool {
+        if self.ties_win {
+            lower_bound > self.total
+        } else {
+            lower_bound >= self.total
+        }
+    }
+}
+
+/// A lower bound, m, of how close a trajectory can come to a point `from_start_m` from its
+/// start when it drives at most `reach_m`: each step's chord is no longer than its arc, so
+/// the closest approach is at least `from_start_m − reach_m`. The micrometre (and a relative
+/// 10⁻⁹) to spare is far more than the roll-out's rounding, so the bound stays below the
+/// distance as computed.
+pub fn goal_distance_lower_bound_m(from_start_m: f64, reach_m: f64) -> f64 {
+    (from_start_m - reach_m * (1.0 + 1e-9) - 1e-6 - 1e-9 * from_start_m).max(0.0)
+}
+
 /// The robot keeping its arc after `sim_time` (`ped_arc_escape`): where it is at the latest
 /// braking check and the worst intrusion on the way.
 #[derive(Clone, Copy, Debug)]
@@ -147,20 +181,23 @@ impl Scene<'_> {
     /// obstacle.
     /// People are sampled through `people` (this tick's grids, see [`PeopleSamples`]).
     ///
-    /// Also `None`, abandoned early, once the trajectory cannot cost less than `beat` (the best
-    /// total so far): its obstacle and intrusion costs only grow along it, and the total adds
-    /// non-negative terms to them, so what it has gathered is a lower bound of its total as
-    /// computed (rounding is monotone). A trajectory abandoned this way would never have been
-    /// chosen; the choice is the same as scoring every one in full.
-    pub fn score(&self, people: &mut PeopleSamples, beat: f64, vx: f64, vy: f64, w: f64) -> Option<Score> {
+    /// Also `None`, abandoned early, once the trajectory cannot beat `beat` (the best so far):
+    /// its obstacle and intrusion costs only grow along it, its closest approach to the local
+    /// goal is at least the start's distance less the length it can drive
+    /// ([`goal_distance_lower_bound_m`]), and the total adds non-negative terms to them, so
+    /// what it has gathered is a lower bound of its total as computed (rounding is monotone).
+    /// A trajectory the bound alone rules out is not rolled out at all. A trajectory abandoned
+    /// this way would never have been chosen; the choice is the same as scoring every one in
+    /// full.
+    pub fn score(&self, people: &mut PeopleSamples, beat: Beat, vx: f64, vy: f64, w: f64) -> Option<Score> {
         let p = self.p;
         let speed = socnav_core::geometry::hypot(vx, vy);
         let steps = ((speed * p.sim_time / p.sim_granularity).ceil())
             .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
             .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize;
         let dt = p.sim_time / steps as f64;
-        let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
-        let people = &*people;
+        let goal_lower_bound_m =
+            goal_distance_lower_bound_m(self.start.position.distance(self.local_goal), speed * p.sim_time);
         let body = Vec2::new(vx, vy);
         let step = BodyStep::new(body, w, dt);
         let mut pose = self.start;
@@ -181,18 +218,26 @@ impl Scene<'_> {
         ]
         .iter()
         .all(|s| *s >= 0.0);
-        // The total with the terms not known yet at zero, summed in the total's order.
-        let cannot_win = |obstacle: f64, intrusion: f64| {
+        // The total with the terms not known yet at zero (the goal's at its lower bound), summed
+        // in the total's order.
+        let cannot_win = |goal_lower_bound_m: f64, obstacle: f64, intrusion: f64| {
             scales_non_negative
-                && 0.0
-                    + 0.0
-                    + p.occdist_scale * obstacle
-                    + p.peddist_scale * intrusion
-                    + 0.0
-                    + p.speed_bias * slowness
-                    + p.twirling_scale * w.abs()
-                    >= beat
+                && beat.ruled_out(
+                    0.0 + p.goal_distance_bias * goal_lower_bound_m
+                        + p.occdist_scale * obstacle
+                        + p.peddist_scale * intrusion
+                        + 0.0
+                        + p.speed_bias * slowness
+                        + p.twirling_scale * w.abs(),
+                )
         };
+        if cannot_win(goal_lower_bound_m, 0.0, 0.0) {
+            return None;
+        }
+        let mut goal_lower_bound_m = goal_lower_bound_m;
+        let step_reach_m = speed * dt;
+        let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
+        let people = &*people;
         // The closest approach to the local goal, compared squared (one root at the end).
         let mut closest_to_goal_sq = f64::INFINITY;
         let mut closest_point = self.start.position;
@@ -200,6 +245,18 @@ impl Scene<'_> {
         for k in 1..=steps {
             pose = step.apply(pose);
             simulated = k;
+            let to_local_goal = pose.position - self.local_goal;
+            let sq = to_local_goal.x * to_local_goal.x + to_local_goal.y * to_local_goal.y;
+            if sq < closest_to_goal_sq {
+                (closest_to_goal_sq, closest_point) = (sq, pose.position);
+            }
+            // The rest of the roll-out comes no closer than its length left.
+            let left_m = step_reach_m * (steps - k) as f64;
+            goal_lower_bound_m = goal_lower_bound_m
+                .max(goal_distance_lower_bound_m(closest_to_goal_sq.sqrt().min(sq.sqrt() - left_m), 0.0));
+            if cannot_win(goal_lower_bound_m, obstacle, intrusion) {
+                return None;
+            }
             if already_inside {
                 if self.field.interpolated_distance_m(pose.position) + 1e-3
                     < self.start_clearance_interpolated_m
@@ -217,13 +274,8 @@ impl Scene<'_> {
             let (i, c) = self.pedestrian_costs(pose.position, at.discount, at.people.iter().copied());
             intrusion = intrusion.max(i);
             comfort += c;
-            if cannot_win(obstacle, intrusion) {
+            if cannot_win(goal_lower_bound_m, obstacle, intrusion) {
                 return None;
-            }
-            let to_local_goal = pose.position - self.local_goal;
-            let sq = to_local_goal.x * to_local_goal.x + to_local_goal.y * to_local_goal.y;
-            if sq < closest_to_goal_sq {
-                (closest_to_goal_sq, closest_point) = (sq, pose.position);
             }
             let to_goal = pose.position - self.goal;
             if to_goal.x * to_goal.x + to_goal.y * to_goal.y <= goal_tolerance_sq
@@ -273,7 +325,7 @@ impl Scene<'_> {
                 };
                 brake_intrusion = brake_intrusion.max(i);
                 // Each way out's intrusion only grows, so the lesser of them is a lower bound.
-                if cannot_win(obstacle, intrusion.max(way_out(brake_intrusion, arc))) {
+                if cannot_win(goal_lower_bound_m, obstacle, intrusion.max(way_out(brake_intrusion, arc))) {
                     return None;
                 }
             }

@@ -122,7 +122,7 @@ fn head_on_intrusion(vx: f64, w: f64, arc_escape: bool, wall_y: Option<f64>) -> 
         scene_at_origin(&p, &field, &forecast, &[0], &plan, Vec2::new(3.0, 0.0), Vec2::new(12.0, 0.0));
     let mut people = crate::people::PeopleSamples::default();
     people.begin_tick(Vec2::ZERO, 0.0, 1.0);
-    scene.score(&mut people, f64::INFINITY, vx, 0.0, w).expect("no wall on the way").intrusion
+    scene.score(&mut people, Beat::NOTHING, vx, 0.0, w).expect("no wall on the way").intrusion
 }
 
 #[test]

@@ -1,0 +1,109 @@
+//! The velocity samples of one tick and the choice among them.
+//!
+//! The samples have an order (forward speed, then lateral speed, then turn rate, each from its
+//! window's low end, the straight sample after each row of turn rates) and the chosen one is
+//! the first of least total in that order. They are *scored* fastest first: a fast sample
+//! usually sets a good total early, and the slower ones, which cannot come as close to the
+//! local goal, are then ruled out by that alone before they are rolled out (`Scene::score`).
+//! [`Beat`]'s ties rule keeps the choice the first of least total whatever the scoring order;
+//! the tests below hold it to scoring every sample in full, in order.
+
+use socnav_core::VelocityCmd;
+
+use crate::people::PeopleSamples;
+use crate::scoring::{Beat, Scene, Score};
+
+/// `n` evenly spaced values over `[lo, hi]` (the midpoint when `n == 1`).
+pub fn samples(lo: f64, hi: f64, n: usize) -> impl DoubleEndedIterator<Item = f64> + ExactSizeIterator {
+    (0..n).map(move |i| if n == 1 { 0.5 * (lo + hi) } else { lo + (hi - lo) * i as f64 / (n - 1) as f64 })
+}
+
+/// The window `[current − a·dt, current + a·dt]` clamped into `[min, max]`; never empty
+/// (a velocity outside the limits gives the reachable limit).
+pub fn window(current: f64, accel: f64, dt: f64, min: f64, max: f64) -> (f64, f64) {
+    ((current - accel * dt).clamp(min, max), (current + accel * dt).clamp(min, max))
+}
+
+/// One axis of the dynamic window: `n` samples over `[lo, hi]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axis {
+    /// Lowest value.
+    pub lo: f64,
+    /// Highest value.
+    pub hi: f64,
+    /// Number of samples.
+    pub n: usize,
+}
+
+/// The dynamic window of one tick, sampled.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleWindow {
+    /// Forward speed, m/s.
+    pub vx: Axis,
+    /// Lateral speed, m/s (one sample of 0 on a differential drive).
+    pub vy: Axis,
+    /// Turn rate, rad/s.
+    pub omega: Axis,
+}
+
+impl SampleWindow {
+    /// Whether a straight sample (ω = 0) is added after each row of turn rates: when the turn
+    /// rates straddle zero (driving straight is always tried).
+    pub fn straight_too(&self) -> bool {
+        self.omega.lo < 0.0 && self.omega.hi > 0.0
+    }
+
+    /// Calls `f(order, vx, vy, ω)` for every sample, fastest forward speed first; `order` is
+    /// the sample's place in the window's order.
+    fn fastest_first(&self, mut f: impl FnMut(usize, f64, f64, f64)) {
+        let straight_too = self.straight_too();
+        let per_vy = self.omega.n + usize::from(straight_too);
+        for (i, vx) in samples(self.vx.lo, self.vx.hi, self.vx.n).enumerate().rev() {
+            for (j, vy) in samples(self.vy.lo, self.vy.hi, self.vy.n).enumerate() {
+                let first = (i * self.vy.n + j) * per_vy;
+                for (k, w) in samples(self.omega.lo, self.omega.hi, self.omega.n).enumerate() {
+                    f(first + k, vx, vy, w);
+                }
+                if straight_too {
+                    f(first + self.omega.n, vx, vy, 0.0);
+                }
+            }
+        }
+    }
+}
+
+/// The first sample of least total in the window's order, with its score; `None` when every
+/// sample meets a wall.
+pub fn choose(
+    scene: &Scene<'_>,
+    people: &mut PeopleSamples,
+    window: &SampleWindow,
+) -> Option<(Score, VelocityCmd)> {
+    choose_by(window, |beat, vx, vy, w| scene.score(people, beat, vx, vy, w))
+}
+
+/// [`choose`] with the scoring `score(beat, vx, vy, ω)` given: `None` for a sample that meets
+/// a wall or cannot win against `beat`.
+fn choose_by(
+    window: &SampleWindow,
+    mut score: impl FnMut(Beat, f64, f64, f64) -> Option<Score>,
+) -> Option<(Score, VelocityCmd)> {
+    let mut best: Option<(Score, VelocityCmd, usize)> = None;
+    window.fastest_first(|order, vx, vy, w| {
+        let beat = best
+            .as_ref()
+            .map_or(Beat::NOTHING, |(b, _, b_order)| Beat { total: b.total, ties_win: order < *b_order });
+        if let Some(s) = score(beat, vx, vy, w) {
+            let wins = best
+                .as_ref()
+                .is_none_or(|(b, _, b_order)| s.total < b.total || (s.total == b.total && order < *b_order));
+            if wins {
+                best = Some((s, VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }, order));
+            }
+        }
+    });
+    best.map(|(s, cmd, _)| (s, cmd))
+}
+
+#[cfg(test)]
+mod tests;

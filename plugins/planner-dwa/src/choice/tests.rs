@@ -1,0 +1,211 @@
+//! [`choose`] against scoring every sample in full, in the window's order, on random scenes:
+//! the same command and score, bit for bit, ties included.
+
+use super::*;
+use proptest::prelude::*;
+use socnav_algorithms::distance_field::DistanceField;
+use socnav_core::{Forecast, ForecastPoint, LocalPlan, OccupancyImage, PlanPoint, Pose2, Vec2};
+
+use crate::params::DwaParams;
+use crate::scoring::relevant_agents;
+
+/// Every sample of `window` in its order, as `(vx, vy, ω)`.
+fn in_order(window: &SampleWindow) -> Vec<(f64, f64, f64)> {
+    let mut all = Vec::new();
+    for vx in samples(window.vx.lo, window.vx.hi, window.vx.n) {
+        for vy in samples(window.vy.lo, window.vy.hi, window.vy.n) {
+            for w in samples(window.omega.lo, window.omega.hi, window.omega.n) {
+                all.push((vx, vy, w));
+            }
+            if window.straight_too() {
+                all.push((vx, vy, 0.0));
+            }
+        }
+    }
+    all
+}
+
+/// The choice as the planner made it before the scoring order and the goal bound: every
+/// sample scored in full (`score` with nothing to beat), in order, the first strictly least
+/// total kept.
+fn choose_scoring_every_sample(
+    window: &SampleWindow,
+    mut score: impl FnMut(Beat, f64, f64, f64) -> Option<Score>,
+) -> Option<(Score, VelocityCmd)> {
+    let mut best: Option<(Score, VelocityCmd)> = None;
+    for (vx, vy, w) in in_order(window) {
+        if let Some(s) = score(Beat::NOTHING, vx, vy, w) {
+            if best.as_ref().is_none_or(|(b, _)| s.total < b.total) {
+                best = Some((s, VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w }));
+            }
+        }
+    }
+    best
+}
+
+/// One random scene: a robot at the origin (heading `heading_rad`, moving at `speed_mps`
+/// along it), the local goal at `goal`, people walking straight, and a wall row at `wall_y`.
+struct Case {
+    heading_rad: f64,
+    speed_mps: f64,
+    goal: Vec2,
+    people: Vec<(Vec2, Vec2)>,
+    wall_y: Option<f64>,
+    /// Turn-rate samples.
+    vth_samples: usize,
+}
+
+/// Both choices on `case`: `choose`'s and scoring every sample's.
+fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
+    let p = DwaParams {
+        max_vel_x: 1.0,
+        max_vel_theta: 1.0,
+        acc_lim_x: 2.5,
+        acc_lim_theta: 3.2,
+        vx_samples: 6,
+        vth_samples: case.vth_samples,
+        sim_granularity: 0.05,
+        path_distance_bias: 32.0,
+        goal_distance_bias: 24.0,
+        occdist_scale: 0.01,
+        ped_horizon_s: 3.0,
+        ped_sigma_scale: 1.5,
+        ..DwaParams::default()
+    };
+    let mut forecast = Forecast::EMPTY;
+    forecast.dt_s = 0.4;
+    for (i, (at, v)) in case.people.iter().enumerate() {
+        let a = forecast.push_agent(i as u32, *at, 0.3).unwrap();
+        for k in 1..=12 {
+            let t = k as f64 * 0.4;
+            a.push(ForecastPoint { position: *at + *v * t, sigma_m: 0.05 * t }).unwrap();
+        }
+    }
+    let mut field = DistanceField::default();
+    if let Some(y) = case.wall_y {
+        let mut image = OccupancyImage::EMPTY;
+        image.reshape(100, 100, 0.1, Vec2::new(-5.0, -5.0)).unwrap();
+        let row = ((y + 5.0) / 0.1) as usize;
+        for ix in 0..100 {
+            image.cells[row * 100 + ix] = OccupancyImage::OCCUPIED;
+        }
+        field.update(&image, OccupancyImage::OCCUPIED);
+    }
+    let mut plan = LocalPlan::EMPTY;
+    for k in 1..=12 {
+        let position = case.goal * (k as f64 / 12.0);
+        plan.push(PlanPoint { position, sigma_m: 0.05, ..PlanPoint::default() }).unwrap();
+    }
+    let start = Pose2::new(0.0, 0.0, case.heading_rad);
+    let mut relevant = [0u8; socnav_core::MAX_AGENTS];
+    let n = relevant_agents(&p, start.position, 0.3, &forecast, &mut relevant);
+    let scene = Scene {
+        p: &p,
+        start,
+        now_s: 0.0,
+        radius_m: 0.3,
+        field: &field,
+        start_clearance_m: field.distance_m(start.position),
+        start_clearance_interpolated_m: field.interpolated_distance_m(start.position),
+        forecast: &forecast,
+        relevant: &relevant[..n],
+        plan: &plan,
+        local_goal: case.goal,
+        goal: case.goal * 3.0,
+    };
+    let (vx_lo, vx_hi) = window(case.speed_mps, p.acc_lim_x, 0.1, 0.0, p.max_vel_x);
+    let (w_lo, w_hi) = window(0.0, p.acc_lim_theta, 0.1, -p.max_vel_theta, p.max_vel_theta);
+    let sampled = SampleWindow {
+        vx: Axis { lo: vx_lo, hi: vx_hi, n: p.vx_samples },
+        vy: Axis { lo: 0.0, hi: 0.0, n: 1 },
+        omega: Axis { lo: w_lo, hi: w_hi, n: p.vth_samples },
+    };
+    let mut people = PeopleSamples::default();
+    people.begin_tick(start.position, 0.0, vx_hi * (1.0 + 1e-9));
+    let chosen = choose(&scene, &mut people, &sampled);
+    people.begin_tick(start.position, 0.0, vx_hi * (1.0 + 1e-9));
+    let expected =
+        choose_scoring_every_sample(&sampled, |beat, vx, vy, w| scene.score(&mut people, beat, vx, vy, w));
+    [chosen, expected]
+}
+
+fn bits(choice: &Option<(Score, VelocityCmd)>) -> Option<[u64; 4]> {
+    choice
+        .as_ref()
+        .map(|(s, c)| [s.total.to_bits(), c.vx_mps.to_bits(), c.vy_mps.to_bits(), c.omega_rad_s.to_bits()])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn the_choice_is_scoring_every_sample_in_full_in_order(
+        heading_rad in -3.1..3.1f64,
+        speed_mps in 0.0..1.0f64,
+        goal in (0.5..5.0f64, -3.0..3.0f64),
+        people in proptest::collection::vec(((-2.0..6.0f64, -4.0..4.0f64), (-1.3..1.3f64, -1.3..1.3f64)), 0..12),
+        wall_y in proptest::option::of(-2.0..-0.5f64),
+        vth_samples in prop_oneof![Just(2usize), Just(5), Just(21)],
+    ) {
+        let case = Case {
+            heading_rad,
+            speed_mps,
+            goal: Vec2::new(goal.0, goal.1),
+            people: people.iter().map(|((x, y), (vx, vy))| (Vec2::new(*x, *y), Vec2::new(*vx, *vy))).collect(),
+            wall_y,
+            vth_samples,
+        };
+        let [chosen, expected] = both_choices(&case);
+        prop_assert_eq!(bits(&chosen), bits(&expected));
+    }
+}
+
+/// Scores with many exact ties between different samples (the scene's totals are too rare
+/// in them to test the ties rule): each sample's total is drawn from a few values, and the
+/// scoring answers `None` when the total cannot win, as `Scene::score`'s bound does.
+#[test]
+fn a_tie_goes_to_the_first_sample_in_order() {
+    let window = SampleWindow {
+        vx: Axis { lo: 0.1, hi: 0.6, n: 6 },
+        vy: Axis { lo: 0.0, hi: 0.0, n: 1 },
+        omega: Axis { lo: -0.5, hi: 0.5, n: 7 },
+    };
+    let mut ties_seen = 0;
+    for seed in 0u64..500 {
+        // A small deterministic hash of the sample and the seed: totals in {0, 1, 2, 3}, or a wall.
+        let total_of = |vx: f64, w: f64| {
+            let h = (vx.to_bits() ^ w.to_bits().rotate_left(17) ^ seed.wrapping_mul(0x9e37_79b9_7f4a_7c15))
+                .wrapping_mul(0xff51_afd7_ed55_8ccd);
+            let v = (h >> 59) % 5;
+            (v < 4).then_some(v as f64)
+        };
+        let score = |beat: Beat, vx: f64, _vy: f64, w: f64| {
+            total_of(vx, w).filter(|t| !beat.ruled_out(*t)).map(|total| Score { total, ..Score::default() })
+        };
+        let chosen = choose_by(&window, score);
+        let expected = choose_scoring_every_sample(&window, score);
+        assert_eq!(bits(&chosen), bits(&expected), "seed {seed}");
+        let least = expected.map(|(s, _)| s.total);
+        let samples_at_least =
+            in_order(&window).iter().filter(|(vx, _, w)| total_of(*vx, *w) == least).count();
+        ties_seen += usize::from(samples_at_least > 1);
+    }
+    assert!(ties_seen > 100, "the draws are meant to tie often: {ties_seen}");
+}
+
+/// The bound on the closest approach to the goal is below what a roll-out reaches, on straight
+/// lines and arcs that end nearest to the goal.
+#[test]
+fn the_goal_bound_is_below_every_reached_distance() {
+    for (from_start_m, reach_m) in [(3.0, 1.7), (0.5, 1.7), (10.0, 0.0), (1.7, 1.7)] {
+        let bound = crate::scoring::goal_distance_lower_bound_m(from_start_m, reach_m);
+        assert!(bound <= (from_start_m - reach_m).max(0.0), "{bound}");
+        assert!(bound >= 0.0);
+    }
+}
+
+#[test]
+fn window_is_never_empty() {
+    assert_eq!(window(0.0, 2.5, 0.1, 0.0, 1.0), (0.0, 0.25));
+    let (lo, hi) = window(2.0, 1.0, 0.1, 0.0, 1.0);
+    assert!(lo <= hi && hi <= 1.0);
+}
