@@ -24,9 +24,12 @@
 //! turn) until a trajectory is admissible again.
 #![warn(missing_docs)]
 
+mod bounds;
 mod choice;
+mod cost_curves;
 mod params;
 mod people;
+mod plan_deviation;
 mod planner;
 mod scoring;
 mod sight;

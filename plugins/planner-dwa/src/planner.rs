@@ -19,6 +19,9 @@ pub struct DwaPlanner {
     period_s: f64,
     field: Box<DistanceField>,
     last_score: Option<Score>,
+    /// The command chosen last tick (`None` after a reset or a recovery): its nearest sample
+    /// is scored first.
+    last_cmd: Option<VelocityCmd>,
     recovering_ticks: u32,
     relevant: [u8; MAX_AGENTS],
     people: PeopleSamples,
@@ -32,6 +35,7 @@ impl DwaPlanner {
             period_s: cfg.pipeline().period_s(),
             field: Box::default(),
             last_score: None,
+            last_cmd: None,
             recovering_ticks: 0,
             relevant: [0; MAX_AGENTS],
             people: PeopleSamples::default(),
@@ -57,6 +61,7 @@ impl DwaPlanner {
 impl KinematicPlanner for DwaPlanner {
     fn reset(&mut self) {
         self.last_score = None;
+        self.last_cmd = None;
         self.recovering_ticks = 0;
     }
 
@@ -122,7 +127,8 @@ impl KinematicPlanner for DwaPlanner {
             vy: Axis { lo: vy_lo, hi: vy_hi, n: vy_n },
             omega: Axis { lo: w_lo, hi: w_hi, n: p.vth_samples },
         };
-        let best = choose(&scene, &mut self.people, &sampled);
+        let best = choose(&scene, &mut self.people, &sampled, self.last_cmd.as_ref());
+        self.last_cmd = best.map(|(_, cmd)| cmd);
         match best {
             Some((score, cmd)) => {
                 *out = cmd;

@@ -1,53 +1,14 @@
 //! Forward simulation and scoring of one DWA velocity sample.
 
-use socnav_core::geometry::{nearest_point_on_segment, BodyStep};
+use socnav_core::geometry::BodyStep;
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
+use crate::bounds::{goal_distance_lower_bound_m, Beat};
+use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
 use crate::people::{braking_times, free_of, sample, AtTime, PeopleSamples, PersonSample};
+use crate::plan_deviation::{plan_deviation, plan_deviation_at_least};
 use socnav_algorithms::distance_field::DistanceField;
-
-/// ROS costmap value inside an obstacle.
-pub const LETHAL: f64 = 254.0;
-/// ROS costmap value within the robot's inscribed radius of an obstacle.
-pub const INSCRIBED: f64 = 253.0;
-
-/// The ROS inflation curve: cost of a clearance `d` (centre to obstacle) for a robot of
-/// radius `r`.
-pub fn inflation_cost(d: f64, r: f64, scaling: f64, inflation_radius: f64) -> f64 {
-    if d <= 0.0 {
-        LETHAL
-    } else if d < r {
-        INSCRIBED
-    } else if d <= inflation_radius.max(r) {
-        252.0 * (-scaling * (d - r)).exp()
-    } else {
-        0.0
-    }
-}
-
-/// Cost of a predicted intrusion into a pedestrian's space (gap ≤ 0, the gap already
-/// counting radii, margin and σ): 253, growing linearly with the depth of the intrusion
-/// (+253 per 0.3 m, capped at 1 m) so that shallower or later intrusions are preferred.
-pub fn intrusion_cost(gap_m: f64) -> f64 {
-    if gap_m <= 0.0 {
-        INSCRIBED * (1.0 + (-gap_m).min(1.0) / 0.3)
-    } else {
-        0.0
-    }
-}
-
-/// Comfort cost of a positive gap to a pedestrian: the inflation curve `252·exp(−k·gap)` out
-/// to `inflation_radius`.
-pub fn comfort_cost(gap_m: f64, scaling: f64, inflation_radius: f64) -> f64 {
-    if gap_m <= 0.0 {
-        252.0
-    } else if gap_m < inflation_radius {
-        252.0 * (-scaling * gap_m).exp()
-    } else {
-        0.0
-    }
-}
 
 /// Writes into `out` the indices of the agents whose forecast comes close enough to what the
 /// robot can reach within `ped_horizon_s` to cost anything; returns how many. Agents that
@@ -108,40 +69,6 @@ pub struct Scene<'a> {
     /// The navigation goal: a trajectory that reaches it (within `xy_goal_tolerance`) ends
     /// there, because the robot stops at its goal.
     pub goal: Vec2,
-}
-
-/// What a trajectory must do to be chosen: cost less than the best so far (`total`), or as
-/// much when it comes before that one in the samples' order (`ties_win`), so that the choice
-/// is the first least total in that order whatever order the samples are scored in.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Beat {
-    /// The best total so far.
-    pub total: f64,
-    /// Whether a trajectory costing exactly `total` would be chosen over it.
-    pub ties_win: bool,
-}
-
-impl Beat {
-    /// Nothing scored yet: any finite total is chosen.
-    pub const NOTHING: Beat = Beat { total: f64::INFINITY, ties_win: false };
-
-    /// Whether a trajectory whose total is at least `lower_bound` cannot be chosen.
-    pub fn ruled_out(self, lower_bound: f64) -> bool {
-        if self.ties_win {
-            lower_bound > self.total
-        } else {
-            lower_bound >= self.total
-        }
-    }
-}
-
-/// A lower bound, m, of how close a trajectory can come to a point `from_start_m` from its
-/// start when it drives at most `reach_m`: each step's chord is no longer than its arc, so
-/// the closest approach is at least `from_start_m − reach_m`. The micrometre (and a relative
-/// 10⁻⁹) to spare is far more than the roll-out's rounding, so the bound stays below the
-/// distance as computed.
-pub fn goal_distance_lower_bound_m(from_start_m: f64, reach_m: f64) -> f64 {
-    (from_start_m - reach_m * (1.0 + 1e-9) - 1e-6 - 1e-9 * from_start_m).max(0.0)
 }
 
 /// The robot keeping its arc after `sim_time` (`ped_arc_escape`): where it is at the latest
@@ -220,16 +147,25 @@ impl Scene<'_> {
         .all(|s| *s >= 0.0);
         // The total with the terms not known yet at zero (the goal's at its lower bound), summed
         // in the total's order.
+        let cannot_win_with =
+            |path_lower_bound_m: f64, goal_lower_bound_m: f64, obstacle: f64, intrusion: f64| {
+                scales_non_negative
+                    && beat.ruled_out(
+                        p.path_distance_bias * path_lower_bound_m
+                            + p.goal_distance_bias * goal_lower_bound_m
+                            + p.occdist_scale * obstacle
+                            + p.peddist_scale * intrusion
+                            + 0.0
+                            + p.speed_bias * slowness
+                            + p.twirling_scale * w.abs(),
+                    )
+            };
+        if cannot_win_with(0.0, goal_lower_bound_m, 0.0, 0.0) {
+            return None;
+        }
+        let path_lower_bound_m = self.path_lower_bound_m(body, w, speed * p.sim_time);
         let cannot_win = |goal_lower_bound_m: f64, obstacle: f64, intrusion: f64| {
-            scales_non_negative
-                && beat.ruled_out(
-                    0.0 + p.goal_distance_bias * goal_lower_bound_m
-                        + p.occdist_scale * obstacle
-                        + p.peddist_scale * intrusion
-                        + 0.0
-                        + p.speed_bias * slowness
-                        + p.twirling_scale * w.abs(),
-                )
+            cannot_win_with(path_lower_bound_m, goal_lower_bound_m, obstacle, intrusion)
         };
         if cannot_win(goal_lower_bound_m, 0.0, 0.0) {
             return None;
@@ -333,10 +269,7 @@ impl Scene<'_> {
         }
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
-        // As ROS: the forward point keeps the heading aligned with the plan, except close to
-        // the goal, where only reaching it matters.
-        let near_goal = self.start.position.distance(self.local_goal) <= p.forward_point_distance * 2.0;
-        let path_m = if near_goal {
+        let path_m = if self.near_local_goal() {
             self.plan_deviation(end)
         } else {
             self.plan_deviation(end).max(self.plan_deviation(forward))
@@ -351,6 +284,42 @@ impl Scene<'_> {
             + p.speed_bias * slowness
             + p.twirling_scale * w.abs();
         Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
+    }
+
+    /// As ROS: the forward point keeps the heading aligned with the plan, except close to the
+    /// goal, where only reaching it matters.
+    pub(crate) fn near_local_goal(&self) -> bool {
+        self.start.position.distance(self.local_goal) <= self.p.forward_point_distance * 2.0
+    }
+
+    /// A lower bound of the path term's distance (`Score::path_m`) of the trajectory
+    /// `(body, ω)` that drives at most `reach_m`, before it is rolled out.
+    ///
+    /// The roll-out's steps compose to the arc of the whole `sim_time`, so its end is that
+    /// arc's end taken in one step, to rounding (micrometres to spare, far more than the steps'
+    /// rounding). The plan deviation there, less those micrometres and the σ of each segment
+    /// that could be the nearest, bounds the deviation at the roll-out's end from below; the
+    /// forward point likewise. A trajectory that could stop early at the navigation goal ends
+    /// elsewhere: 0 (no bound) for it.
+    pub fn path_lower_bound_m(&self, body: Vec2, w: f64, reach_m: f64) -> f64 {
+        let p = self.p;
+        let slack_m = 1e-6 * (1.0 + reach_m + self.start.position.x.abs().max(self.start.position.y.abs()));
+        if self.start.position.distance(self.goal) <= p.xy_goal_tolerance + reach_m + slack_m {
+            return 0.0;
+        }
+        let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
+        let at_end = plan_deviation_at_least(self.start.position, self.plan, end.position, slack_m);
+        if self.near_local_goal() {
+            at_end
+        } else {
+            let forward = end.position + end.heading() * p.forward_point_distance;
+            at_end.max(plan_deviation_at_least(self.start.position, self.plan, forward, slack_m))
+        }
+    }
+
+    /// Distance from `q` to the plan beyond the nearest waypoint's σ ([`plan_deviation`]).
+    pub(crate) fn plan_deviation(&self, q: Vec2) -> f64 {
+        plan_deviation(self.start.position, self.plan, q)
     }
 
     /// The static obstacle cost of the robot at `q` (the ROS curve; ≥ [`INSCRIBED`]: blocked).
@@ -394,43 +363,6 @@ impl Scene<'_> {
             comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
         }
         (intrusion, comfort)
-    }
-
-    /// Distance from `q` to the plan polyline (starting at the robot), less the σ of the
-    /// nearest waypoint, never negative.
-    ///
-    /// The nearest segment is the first whose distance is least. Squared distances (no root)
-    /// find the few that can be: a segment whose square exceeds the least square by more than a
-    /// relative 1e-9 (and an absolute `f64::MIN_POSITIVE`, for squares that underflow) is
-    /// farther by far more than the distances' rounding; only the others get their distance,
-    /// in order, compared as before — the same segment, distance and σ, bit for bit, as taking
-    /// every segment's distance (`plan_deviation_is_the_nearest_segments_bit_for_bit`).
-    fn plan_deviation(&self, q: Vec2) -> f64 {
-        let pts = self.plan.as_slice();
-        if pts.is_empty() {
-            return 0.0;
-        }
-        // From `q` to each segment's nearest point: its square picks the candidates, its
-        // length (`closest_point_on_segment`'s distance, the same expression) decides.
-        let mut offsets = [Vec2::ZERO; socnav_core::MAX_PLAN_POINTS];
-        let mut least = f64::INFINITY;
-        let mut prev = self.start.position;
-        for (offset, wp) in offsets.iter_mut().zip(pts) {
-            *offset = q - nearest_point_on_segment(q, prev, wp.position);
-            least = least.min(offset.norm_squared());
-            prev = wp.position;
-        }
-        let candidate = least * (1.0 + 1e-9) + f64::MIN_POSITIVE;
-        let mut best = (f64::INFINITY, 0.0);
-        for (offset, wp) in offsets.iter().zip(pts) {
-            if offset.norm_squared() <= candidate {
-                let d = offset.norm();
-                if d < best.0 {
-                    best = (d, wp.sigma_m);
-                }
-            }
-        }
-        (best.0 - best.1).max(0.0)
     }
 }
 

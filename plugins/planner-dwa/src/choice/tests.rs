@@ -6,6 +6,7 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, LocalPlan, OccupancyImage, PlanPoint, Pose2, Vec2};
 
+use crate::bounds::goal_distance_lower_bound_m;
 use crate::params::DwaParams;
 use crate::scoring::relevant_agents;
 
@@ -53,6 +54,13 @@ struct Case {
     wall_y: Option<f64>,
     /// Turn-rate samples.
     vth_samples: usize,
+    /// The plan's sideways bend (m at its middle) and each point's σ.
+    bend_m: f64,
+    sigmas_m: [f64; 12],
+    /// Whether the navigation goal is the plan's end (else three times as far).
+    goal_at_plan_end: bool,
+    /// The last command, whose nearest sample is scored first.
+    hint: Option<VelocityCmd>,
 }
 
 /// Both choices on `case`: `choose`'s and scoring every sample's.
@@ -92,9 +100,11 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
         field.update(&image, OccupancyImage::OCCUPIED);
     }
     let mut plan = LocalPlan::EMPTY;
+    let side = Vec2::new(-case.goal.y, case.goal.x).normalized_or_zero();
     for k in 1..=12 {
-        let position = case.goal * (k as f64 / 12.0);
-        plan.push(PlanPoint { position, sigma_m: 0.05, ..PlanPoint::default() }).unwrap();
+        let s = k as f64 / 12.0;
+        let position = case.goal * s + side * (case.bend_m * 4.0 * s * (1.0 - s));
+        plan.push(PlanPoint { position, sigma_m: case.sigmas_m[k - 1], ..PlanPoint::default() }).unwrap();
     }
     let start = Pose2::new(0.0, 0.0, case.heading_rad);
     let mut relevant = [0u8; socnav_core::MAX_AGENTS];
@@ -111,7 +121,7 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
         relevant: &relevant[..n],
         plan: &plan,
         local_goal: case.goal,
-        goal: case.goal * 3.0,
+        goal: if case.goal_at_plan_end { case.goal } else { case.goal * 3.0 },
     };
     let (vx_lo, vx_hi) = window(case.speed_mps, p.acc_lim_x, 0.1, 0.0, p.max_vel_x);
     let (w_lo, w_hi) = window(0.0, p.acc_lim_theta, 0.1, -p.max_vel_theta, p.max_vel_theta);
@@ -122,10 +132,20 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
     };
     let mut people = PeopleSamples::default();
     people.begin_tick(start.position, 0.0, vx_hi * (1.0 + 1e-9));
-    let chosen = choose(&scene, &mut people, &sampled);
+    let chosen = choose(&scene, &mut people, &sampled, case.hint.as_ref());
     people.begin_tick(start.position, 0.0, vx_hi * (1.0 + 1e-9));
     let expected =
         choose_scoring_every_sample(&sampled, |beat, vx, vy, w| scene.score(&mut people, beat, vx, vy, w));
+    // The bounds the scoring rules samples out by, against each sample's terms in full.
+    for (vx, vy, w) in in_order(&sampled) {
+        if let Some(s) = scene.score(&mut people, Beat::NOTHING, vx, vy, w) {
+            let reach_m = socnav_core::geometry::hypot(vx, vy) * p.sim_time;
+            let path_bound = scene.path_lower_bound_m(Vec2::new(vx, vy), w, reach_m);
+            assert!(path_bound <= s.path_m, "({vx}, {w}): path bound {path_bound} > {}", s.path_m);
+            let goal_bound = goal_distance_lower_bound_m(case.goal.norm(), reach_m);
+            assert!(goal_bound <= s.goal_m, "({vx}, {w}): goal bound {goal_bound} > {}", s.goal_m);
+        }
+    }
     [chosen, expected]
 }
 
@@ -141,10 +161,14 @@ proptest! {
     fn the_choice_is_scoring_every_sample_in_full_in_order(
         heading_rad in -3.1..3.1f64,
         speed_mps in 0.0..1.0f64,
-        goal in (0.5..5.0f64, -3.0..3.0f64),
+        goal in (0.3..5.0f64, -2.0..2.0f64),
         people in proptest::collection::vec(((-2.0..6.0f64, -4.0..4.0f64), (-1.3..1.3f64, -1.3..1.3f64)), 0..12),
         wall_y in proptest::option::of(-2.0..-0.5f64),
         vth_samples in prop_oneof![Just(2usize), Just(5), Just(21)],
+        bend_m in -1.5..1.5f64,
+        sigmas_m in proptest::array::uniform12(prop_oneof![Just(0.0f64), 0.0..0.6f64]),
+        goal_at_plan_end in any::<bool>(),
+        hint in proptest::option::of((-0.2..1.2f64, prop_oneof![Just(0.0f64), -1.2..1.2f64])),
     ) {
         let case = Case {
             heading_rad,
@@ -153,6 +177,10 @@ proptest! {
             people: people.iter().map(|((x, y), (vx, vy))| (Vec2::new(*x, *y), Vec2::new(*vx, *vy))).collect(),
             wall_y,
             vth_samples,
+            bend_m,
+            sigmas_m,
+            goal_at_plan_end,
+            hint: hint.map(|(vx, w)| VelocityCmd { vx_mps: vx, vy_mps: 0.0, omega_rad_s: w }),
         };
         let [chosen, expected] = both_choices(&case);
         prop_assert_eq!(bits(&chosen), bits(&expected));
@@ -181,7 +209,13 @@ fn a_tie_goes_to_the_first_sample_in_order() {
         let score = |beat: Beat, vx: f64, _vy: f64, w: f64| {
             total_of(vx, w).filter(|t| !beat.ruled_out(*t)).map(|total| Score { total, ..Score::default() })
         };
-        let chosen = choose_by(&window, score);
+        // Half the draws score a hinted sample first, as after a tick.
+        let hint = VelocityCmd {
+            vx_mps: 0.1 * (seed % 7) as f64,
+            vy_mps: 0.0,
+            omega_rad_s: 0.2 * (seed % 5) as f64 - 0.4,
+        };
+        let chosen = choose_by(&window, (seed % 2 == 0).then_some(&hint), score);
         let expected = choose_scoring_every_sample(&window, score);
         assert_eq!(bits(&chosen), bits(&expected), "seed {seed}");
         let least = expected.map(|(s, _)| s.total);
@@ -197,7 +231,7 @@ fn a_tie_goes_to_the_first_sample_in_order() {
 #[test]
 fn the_goal_bound_is_below_every_reached_distance() {
     for (from_start_m, reach_m) in [(3.0, 1.7), (0.5, 1.7), (10.0, 0.0), (1.7, 1.7)] {
-        let bound = crate::scoring::goal_distance_lower_bound_m(from_start_m, reach_m);
+        let bound = crate::bounds::goal_distance_lower_bound_m(from_start_m, reach_m);
         assert!(bound <= (from_start_m - reach_m).max(0.0), "{bound}");
         assert!(bound >= 0.0);
     }
@@ -208,4 +242,20 @@ fn window_is_never_empty() {
     assert_eq!(window(0.0, 2.5, 0.1, 0.0, 1.0), (0.0, 0.25));
     let (lo, hi) = window(2.0, 1.0, 0.1, 0.0, 1.0);
     assert!(lo <= hi && hi <= 1.0);
+}
+
+#[test]
+fn each_place_in_the_order_is_its_sample_and_a_sample_is_nearest_to_itself() {
+    for straddles in [true, false] {
+        let window = SampleWindow {
+            vx: Axis { lo: 0.1, hi: 0.6, n: 6 },
+            vy: Axis { lo: -0.1, hi: 0.1, n: 3 },
+            omega: if straddles { Axis { lo: -0.5, hi: 0.5, n: 4 } } else { Axis { lo: 0.1, hi: 0.5, n: 4 } },
+        };
+        for (order, (vx, vy, w)) in in_order(&window).into_iter().enumerate() {
+            assert_eq!(window.at(order), (vx, vy, w), "{order}");
+            let cmd = VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w };
+            assert_eq!(window.at(window.nearest_order(&cmd)), (vx, vy, w), "{order}");
+        }
+    }
 }

@@ -2,6 +2,8 @@
 //! segment's distance.
 
 use super::*;
+use crate::bounds::Beat;
+use crate::cost_curves::LETHAL;
 use proptest::prelude::*;
 use socnav_core::geometry::closest_point_on_segment;
 use socnav_core::PlanPoint;
