@@ -6,7 +6,7 @@ use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 use crate::bounds::{goal_distance_lower_bound_m, Beat};
 use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
-use crate::people::{braking_times, free_of, sample, AtTime, PeopleSamples, PersonSample};
+use crate::people::{braking_times, free_of, sample, AtTime, Grid, PeopleSamples, PersonSample};
 use crate::plan_deviation::{plan_deviation, plan_deviation_at_least};
 use socnav_algorithms::distance_field::DistanceField;
 
@@ -119,9 +119,7 @@ impl Scene<'_> {
     pub fn score(&self, people: &mut PeopleSamples, beat: Beat, vx: f64, vy: f64, w: f64) -> Option<Score> {
         let p = self.p;
         let speed = socnav_core::geometry::hypot(vx, vy);
-        let steps = ((speed * p.sim_time / p.sim_granularity).ceil())
-            .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
-            .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize;
+        let steps = self.steps(speed, w);
         let dt = p.sim_time / steps as f64;
         let goal_lower_bound_m =
             goal_distance_lower_bound_m(self.start.position.distance(self.local_goal), speed * p.sim_time);
@@ -174,6 +172,17 @@ impl Scene<'_> {
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
         let people = &*people;
+        // Half way and at the end, where people coming closer meet the trajectory.
+        let probed = self.intrusion_lower_bound(
+            people,
+            grid,
+            (body, w, dt),
+            speed * p.sim_time,
+            &[steps.div_ceil(2), steps],
+        );
+        if cannot_win(goal_lower_bound_m, 0.0, probed) {
+            return None;
+        }
         // The closest approach to the local goal, compared squared (one root at the end).
         let mut closest_to_goal_sq = f64::INFINITY;
         let mut closest_point = self.start.position;
@@ -190,7 +199,7 @@ impl Scene<'_> {
             let left_m = step_reach_m * (steps - k) as f64;
             goal_lower_bound_m = goal_lower_bound_m
                 .max(goal_distance_lower_bound_m(closest_to_goal_sq.sqrt().min(sq.sqrt() - left_m), 0.0));
-            if cannot_win(goal_lower_bound_m, obstacle, intrusion) {
+            if cannot_win(goal_lower_bound_m, obstacle, intrusion.max(probed)) {
                 return None;
             }
             if already_inside {
@@ -207,10 +216,10 @@ impl Scene<'_> {
                 obstacle = obstacle.max(c);
             }
             let at = people.at(grid, k);
-            let (i, c) = self.pedestrian_costs(pose.position, at.discount, at.people.iter().copied());
+            let (i, c) = self.pedestrian_costs(pose.position, 0.0, at.discount, at.people.iter().copied());
             intrusion = intrusion.max(i);
             comfort += c;
-            if cannot_win(goal_lower_bound_m, obstacle, intrusion) {
+            if cannot_win(goal_lower_bound_m, obstacle, intrusion.max(probed)) {
                 return None;
             }
             let to_goal = pose.position - self.goal;
@@ -248,7 +257,7 @@ impl Scene<'_> {
                 let (i, _) = if simulated == steps {
                     let at = people.at(grid, steps + k);
                     arc = arc.and_then(|a| self.keep_arc(a, &at));
-                    self.pedestrian_costs(q, at.discount, at.people.iter().copied())
+                    self.pedestrian_costs(q, 0.0, at.discount, at.people.iter().copied())
                 } else {
                     // Stopped at the goal early: times no other trajectory shares.
                     let t = end_time + tau;
@@ -257,11 +266,15 @@ impl Scene<'_> {
                         .relevant
                         .iter()
                         .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, self.now_s, t));
-                    self.pedestrian_costs(q, discount, at_t)
+                    self.pedestrian_costs(q, 0.0, discount, at_t)
                 };
                 brake_intrusion = brake_intrusion.max(i);
                 // Each way out's intrusion only grows, so the lesser of them is a lower bound.
-                if cannot_win(goal_lower_bound_m, obstacle, intrusion.max(way_out(brake_intrusion, arc))) {
+                if cannot_win(
+                    goal_lower_bound_m,
+                    obstacle,
+                    probed.max(intrusion.max(way_out(brake_intrusion, arc))),
+                ) {
                     return None;
                 }
             }
@@ -303,8 +316,8 @@ impl Scene<'_> {
     /// elsewhere: 0 (no bound) for it.
     pub fn path_lower_bound_m(&self, body: Vec2, w: f64, reach_m: f64) -> f64 {
         let p = self.p;
-        let slack_m = 1e-6 * (1.0 + reach_m + self.start.position.x.abs().max(self.start.position.y.abs()));
-        if self.start.position.distance(self.goal) <= p.xy_goal_tolerance + reach_m + slack_m {
+        let slack_m = self.arc_slack_m(reach_m);
+        if self.may_stop_at_goal(reach_m) {
             return 0.0;
         }
         let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
@@ -315,6 +328,66 @@ impl Scene<'_> {
             let forward = end.position + end.heading() * p.forward_point_distance;
             at_end.max(plan_deviation_at_least(self.start.position, self.plan, forward, slack_m))
         }
+    }
+
+    /// The simulation steps of a trajectory at `speed` m/s turning at `w` rad/s.
+    fn steps(&self, speed: f64, w: f64) -> usize {
+        let p = self.p;
+        ((speed * p.sim_time / p.sim_granularity).ceil())
+            .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
+            .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize
+    }
+
+    /// The probes' intrusion bound of `(vx, vy, ω)` as `score` takes it, for the tests that
+    /// hold it below the intrusion scored in full.
+    #[cfg(test)]
+    pub(crate) fn probed_intrusion(&self, people: &mut PeopleSamples, vx: f64, vy: f64, w: f64) -> f64 {
+        let speed = socnav_core::geometry::hypot(vx, vy);
+        let steps = self.steps(speed, w);
+        let dt = self.p.sim_time / steps as f64;
+        let grid = people.grid(self.p, self.forecast, self.relevant, self.radius_m, steps);
+        let probes = [steps.div_ceil(2), steps];
+        self.intrusion_lower_bound(people, grid, (Vec2::new(vx, vy), w, dt), speed * self.p.sim_time, &probes)
+    }
+
+    /// How far, m, a roll-out driving at most `reach_m` may be from the same arc taken in one
+    /// step: micrometres, far more than the steps' rounding.
+    fn arc_slack_m(&self, reach_m: f64) -> f64 {
+        1e-6 * (1.0 + reach_m + self.start.position.x.abs().max(self.start.position.y.abs()))
+    }
+
+    /// Whether a roll-out driving at most `reach_m` could reach the navigation goal and stop
+    /// there early (then it does not end where its arc does).
+    fn may_stop_at_goal(&self, reach_m: f64) -> bool {
+        self.start.position.distance(self.goal)
+            <= self.p.xy_goal_tolerance + reach_m + self.arc_slack_m(reach_m)
+    }
+
+    /// A lower bound of the worst intrusion along the roll-out of `(body, ω)`, before it is
+    /// rolled out: the intrusion at a few of its times (`probe_steps`), with the robot where the
+    /// arc taken in one step puts it and its gaps widened by the micrometres that may differ
+    /// from the roll-out. The worst intrusion is at least each of them. 0 for a trajectory that
+    /// may stop early at the goal.
+    fn intrusion_lower_bound(
+        &self,
+        people: &PeopleSamples,
+        grid: Grid,
+        step: (Vec2, f64, f64),
+        reach_m: f64,
+        probe_steps: &[usize],
+    ) -> f64 {
+        let (body, w, dt) = step;
+        if self.may_stop_at_goal(reach_m) {
+            return 0.0;
+        }
+        let slack_m = self.arc_slack_m(reach_m);
+        let mut bound = 0.0f64;
+        for &k in probe_steps {
+            let q = BodyStep::new(body, w, k as f64 * dt).apply(self.start).position;
+            let at = people.at(grid, k);
+            bound = bound.max(self.pedestrian_costs(q, slack_m, at.discount, at.people.iter().copied()).0);
+        }
+        bound
     }
 
     /// Distance from `q` to the plan beyond the nearest waypoint's σ ([`plan_deviation`]).
@@ -334,17 +407,19 @@ impl Scene<'_> {
         if self.wall_cost(arc.pose.position) >= INSCRIBED {
             return None;
         }
-        let (i, _) = self.pedestrian_costs(arc.pose.position, at.discount, at.people.iter().copied());
+        let (i, _) = self.pedestrian_costs(arc.pose.position, 0.0, at.discount, at.people.iter().copied());
         arc.intrusion = arc.intrusion.max(i);
         Some(arc)
     }
 
     /// The discounted intrusion cost and the comfort cost of the robot at `q` among `people`
-    /// (each at one time, whose discount is `discount`). A person clear of every cost is
-    /// skipped: it would add nothing.
+    /// (each at one time, whose discount is `discount`), each gap widened by `gap_slack_m` (0
+    /// but for a bound: `x + 0.0` is `x`, and `−0.0` costs what `0.0` does). A person clear of
+    /// every cost is skipped: it would add nothing.
     fn pedestrian_costs(
         &self,
         q: Vec2,
+        gap_slack_m: f64,
         discount: f64,
         people: impl Iterator<Item = PersonSample>,
     ) -> (f64, f64) {
@@ -358,7 +433,8 @@ impl Scene<'_> {
                 - self.radius_m
                 - s.radius_m
                 - p.ped_margin_m
-                - p.ped_sigma_scale * s.at.sigma_m.min(p.ped_sigma_cap_m);
+                - p.ped_sigma_scale * s.at.sigma_m.min(p.ped_sigma_cap_m)
+                + gap_slack_m;
             intrusion = intrusion.max(discount * intrusion_cost(gap));
             comfort += comfort_cost(gap, p.ped_cost_scaling_factor, p.ped_inflation_radius);
         }

@@ -142,6 +142,8 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
             let reach_m = socnav_core::geometry::hypot(vx, vy) * p.sim_time;
             let path_bound = scene.path_lower_bound_m(Vec2::new(vx, vy), w, reach_m);
             assert!(path_bound <= s.path_m, "({vx}, {w}): path bound {path_bound} > {}", s.path_m);
+            let probed = scene.probed_intrusion(&mut people, vx, vy, w);
+            assert!(probed <= s.intrusion, "({vx}, {w}): intrusion bound {probed} > {}", s.intrusion);
             let goal_bound = goal_distance_lower_bound_m(case.goal.norm(), reach_m);
             assert!(goal_bound <= s.goal_m, "({vx}, {w}): goal bound {goal_bound} > {}", s.goal_m);
         }
