@@ -31,6 +31,7 @@ mod params;
 mod people;
 mod plan_deviation;
 mod planner;
+mod scene_bounds;
 mod scoring;
 mod sight;
 

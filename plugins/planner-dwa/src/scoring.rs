@@ -3,11 +3,11 @@
 use socnav_core::geometry::BodyStep;
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
-use crate::bounds::{goal_distance_lower_bound_m, Beat};
+use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m, Beat};
 use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
-use crate::people::{braking_times, free_of, sample, AtTime, Grid, PeopleSamples, PersonSample};
-use crate::plan_deviation::{plan_deviation, plan_deviation_at_least};
+use crate::people::{braking_times, free_of, sample, AtTime, PeopleSamples, PersonSample};
+use crate::plan_deviation::plan_deviation;
 use socnav_algorithms::distance_field::DistanceField;
 
 /// Writes into `out` the indices of the agents whose forecast comes close enough to what the
@@ -121,8 +121,21 @@ impl Scene<'_> {
         let speed = socnav_core::geometry::hypot(vx, vy);
         let steps = self.steps(speed, w);
         let dt = p.sim_time / steps as f64;
-        let goal_lower_bound_m =
-            goal_distance_lower_bound_m(self.start.position.distance(self.local_goal), speed * p.sim_time);
+        let reach_m = speed * p.sim_time;
+        let mut goal_lower_bound_m =
+            goal_distance_lower_bound_m(self.start.position.distance(self.local_goal), reach_m);
+        if vy == 0.0 {
+            // The arc itself, nearer the truth than a straight run at the goal.
+            let arc_m = arc_distance_lower_bound_m(
+                self.start,
+                vx,
+                w,
+                p.sim_time,
+                self.local_goal,
+                self.arc_slack_m(reach_m),
+            );
+            goal_lower_bound_m = goal_lower_bound_m.max(arc_m);
+        }
         let body = Vec2::new(vx, vy);
         let step = BodyStep::new(body, w, dt);
         let mut pose = self.start;
@@ -168,7 +181,6 @@ impl Scene<'_> {
         if cannot_win(goal_lower_bound_m, 0.0, 0.0) {
             return None;
         }
-        let mut goal_lower_bound_m = goal_lower_bound_m;
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
         let people = &*people;
@@ -305,89 +317,12 @@ impl Scene<'_> {
         self.start.position.distance(self.local_goal) <= self.p.forward_point_distance * 2.0
     }
 
-    /// A lower bound of the path term's distance (`Score::path_m`) of the trajectory
-    /// `(body, ω)` that drives at most `reach_m`, before it is rolled out.
-    ///
-    /// The roll-out's steps compose to the arc of the whole `sim_time`, so its end is that
-    /// arc's end taken in one step, to rounding (micrometres to spare, far more than the steps'
-    /// rounding). The plan deviation there, less those micrometres and the σ of each segment
-    /// that could be the nearest, bounds the deviation at the roll-out's end from below; the
-    /// forward point likewise. A trajectory that could stop early at the navigation goal ends
-    /// elsewhere: 0 (no bound) for it.
-    pub fn path_lower_bound_m(&self, body: Vec2, w: f64, reach_m: f64) -> f64 {
-        let p = self.p;
-        let slack_m = self.arc_slack_m(reach_m);
-        if self.may_stop_at_goal(reach_m) {
-            return 0.0;
-        }
-        let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
-        let at_end = plan_deviation_at_least(self.start.position, self.plan, end.position, slack_m);
-        if self.near_local_goal() {
-            at_end
-        } else {
-            let forward = end.position + end.heading() * p.forward_point_distance;
-            at_end.max(plan_deviation_at_least(self.start.position, self.plan, forward, slack_m))
-        }
-    }
-
     /// The simulation steps of a trajectory at `speed` m/s turning at `w` rad/s.
-    fn steps(&self, speed: f64, w: f64) -> usize {
+    pub(crate) fn steps(&self, speed: f64, w: f64) -> usize {
         let p = self.p;
         ((speed * p.sim_time / p.sim_granularity).ceil())
             .max((w.abs() * p.sim_time / p.angular_sim_granularity).ceil())
             .clamp(1.0, crate::params::MAX_SIM_STEPS as f64) as usize
-    }
-
-    /// The probes' intrusion bound of `(vx, vy, ω)` as `score` takes it, for the tests that
-    /// hold it below the intrusion scored in full.
-    #[cfg(test)]
-    pub(crate) fn probed_intrusion(&self, people: &mut PeopleSamples, vx: f64, vy: f64, w: f64) -> f64 {
-        let speed = socnav_core::geometry::hypot(vx, vy);
-        let steps = self.steps(speed, w);
-        let dt = self.p.sim_time / steps as f64;
-        let grid = people.grid(self.p, self.forecast, self.relevant, self.radius_m, steps);
-        let probes = [steps.div_ceil(2), steps];
-        self.intrusion_lower_bound(people, grid, (Vec2::new(vx, vy), w, dt), speed * self.p.sim_time, &probes)
-    }
-
-    /// How far, m, a roll-out driving at most `reach_m` may be from the same arc taken in one
-    /// step: micrometres, far more than the steps' rounding.
-    fn arc_slack_m(&self, reach_m: f64) -> f64 {
-        1e-6 * (1.0 + reach_m + self.start.position.x.abs().max(self.start.position.y.abs()))
-    }
-
-    /// Whether a roll-out driving at most `reach_m` could reach the navigation goal and stop
-    /// there early (then it does not end where its arc does).
-    fn may_stop_at_goal(&self, reach_m: f64) -> bool {
-        self.start.position.distance(self.goal)
-            <= self.p.xy_goal_tolerance + reach_m + self.arc_slack_m(reach_m)
-    }
-
-    /// A lower bound of the worst intrusion along the roll-out of `(body, ω)`, before it is
-    /// rolled out: the intrusion at a few of its times (`probe_steps`), with the robot where the
-    /// arc taken in one step puts it and its gaps widened by the micrometres that may differ
-    /// from the roll-out. The worst intrusion is at least each of them. 0 for a trajectory that
-    /// may stop early at the goal.
-    fn intrusion_lower_bound(
-        &self,
-        people: &PeopleSamples,
-        grid: Grid,
-        step: (Vec2, f64, f64),
-        reach_m: f64,
-        probe_steps: &[usize],
-    ) -> f64 {
-        let (body, w, dt) = step;
-        if self.may_stop_at_goal(reach_m) {
-            return 0.0;
-        }
-        let slack_m = self.arc_slack_m(reach_m);
-        let mut bound = 0.0f64;
-        for &k in probe_steps {
-            let q = BodyStep::new(body, w, k as f64 * dt).apply(self.start).position;
-            let at = people.at(grid, k);
-            bound = bound.max(self.pedestrian_costs(q, slack_m, at.discount, at.people.iter().copied()).0);
-        }
-        bound
     }
 
     /// Distance from `q` to the plan beyond the nearest waypoint's σ ([`plan_deviation`]).
@@ -416,7 +351,7 @@ impl Scene<'_> {
     /// (each at one time, whose discount is `discount`), each gap widened by `gap_slack_m` (0
     /// but for a bound: `x + 0.0` is `x`, and `−0.0` costs what `0.0` does). A person clear of
     /// every cost is skipped: it would add nothing.
-    fn pedestrian_costs(
+    pub(crate) fn pedestrian_costs(
         &self,
         q: Vec2,
         gap_slack_m: f64,

@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
 use socnav_core::{Forecast, ForecastPoint, LocalPlan, OccupancyImage, PlanPoint, Pose2, Vec2};
 
-use crate::bounds::goal_distance_lower_bound_m;
+use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m};
 use crate::params::DwaParams;
 use crate::scoring::relevant_agents;
 
@@ -144,6 +144,9 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
             assert!(path_bound <= s.path_m, "({vx}, {w}): path bound {path_bound} > {}", s.path_m);
             let probed = scene.probed_intrusion(&mut people, vx, vy, w);
             assert!(probed <= s.intrusion, "({vx}, {w}): intrusion bound {probed} > {}", s.intrusion);
+            let slack_m = 1e-6 * (1.0 + reach_m);
+            let arc_bound = arc_distance_lower_bound_m(start, vx, w, p.sim_time, case.goal, slack_m);
+            assert!(arc_bound <= s.goal_m, "({vx}, {w}): arc bound {arc_bound} > {}", s.goal_m);
             let goal_bound = goal_distance_lower_bound_m(case.goal.norm(), reach_m);
             assert!(goal_bound <= s.goal_m, "({vx}, {w}): goal bound {goal_bound} > {}", s.goal_m);
         }
@@ -259,5 +262,31 @@ fn each_place_in_the_order_is_its_sample_and_a_sample_is_nearest_to_itself() {
             let cmd = VelocityCmd { vx_mps: vx, vy_mps: vy, omega_rad_s: w };
             assert_eq!(window.at(window.nearest_order(&cmd)), (vx, vy, w), "{order}");
         }
+    }
+}
+
+proptest! {
+    /// The arc bound against the arc sampled densely: never above its closest approach, and
+    /// within a millimetre of it (so that it is a bound worth having, not 0).
+    #[test]
+    fn the_arc_bound_is_the_arcs_closest_approach(
+        start in (-5.0..5.0f64, -5.0..5.0f64, -3.2..3.2f64),
+        vx in -0.5..1.5f64,
+        w in prop_oneof![Just(0.0f64), -1e-3..1e-3f64, -2.0..2.0f64],
+        point in (-6.0..6.0f64, -6.0..6.0f64),
+    ) {
+        let start = Pose2::new(start.0, start.1, start.2);
+        let point = Vec2::new(point.0, point.1);
+        let duration_s = 1.7;
+        let bound = arc_distance_lower_bound_m(start, vx, w, duration_s, point, 1e-6);
+        let n = 20_000;
+        let closest = (0..=n)
+            .map(|i| {
+                let t = duration_s * i as f64 / n as f64;
+                socnav_core::geometry::integrate_body_velocity(start, Vec2::new(vx, 0.0), w, t).position.distance(point)
+            })
+            .fold(f64::INFINITY, f64::min);
+        prop_assert!(bound <= closest, "bound {} above the arc's closest approach {}", bound, closest);
+        prop_assert!(bound >= closest - 1e-3, "bound {} far below the arc's closest approach {}", bound, closest);
     }
 }
