@@ -267,7 +267,8 @@ fn each_place_in_the_order_is_its_sample_and_a_sample_is_nearest_to_itself() {
 
 proptest! {
     /// The arc bound against the arc sampled densely: never above its closest approach, and
-    /// within a millimetre of it (so that it is a bound worth having, not 0).
+    /// within a millimetre of it beyond the sagitta allowed a nearly straight arc (so that it
+    /// is a bound worth having, not 0).
     #[test]
     fn the_arc_bound_is_the_arcs_closest_approach(
         start in (-5.0..5.0f64, -5.0..5.0f64, -3.2..3.2f64),
@@ -287,6 +288,8 @@ proptest! {
             })
             .fold(f64::INFINITY, f64::min);
         prop_assert!(bound <= closest, "bound {} above the arc's closest approach {}", bound, closest);
-        prop_assert!(bound >= closest - 1e-3, "bound {} far below the arc's closest approach {}", bound, closest);
+        // Tight to a millimetre, beyond the sagitta a nearly straight arc is allowed.
+        let allowance_m = 1e-3 + vx.abs() * duration_s * (w * duration_s).abs() / 4.0;
+        prop_assert!(bound >= closest - allowance_m, "bound {} far below the arc's closest approach {}", bound, closest);
     }
 }
