@@ -105,12 +105,12 @@ impl SampleWindow {
         };
         for (i, vx) in samples(self.vx.lo, self.vx.hi, self.vx.n).enumerate().rev() {
             for (j, vy) in samples(self.vy.lo, self.vy.hi, self.vy.n).enumerate() {
-                let first = (i * self.vy.n + j) * per_vy;
+                let row_start = (i * self.vy.n + j) * per_vy;
                 for (k, w) in samples(self.omega.lo, self.omega.hi, self.omega.n).enumerate() {
-                    g(first + k, vx, vy, w);
+                    g(row_start + k, vx, vy, w);
                 }
                 if straight_too {
-                    g(first + self.omega.n, vx, vy, 0.0);
+                    g(row_start + self.omega.n, vx, vy, 0.0);
                 }
             }
         }

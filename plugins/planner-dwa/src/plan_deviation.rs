@@ -21,13 +21,7 @@ pub fn plan_deviation(start: Vec2, plan: &LocalPlan, q: Vec2) -> f64 {
     // From `q` to each segment's nearest point: its square picks the candidates, its
     // length (`closest_point_on_segment`'s distance, the same expression) decides.
     let mut offsets = [Vec2::ZERO; socnav_core::MAX_PLAN_POINTS];
-    let mut least = f64::INFINITY;
-    let mut prev = start;
-    for (offset, wp) in offsets.iter_mut().zip(pts) {
-        *offset = q - nearest_point_on_segment(q, prev, wp.position);
-        least = least.min(offset.norm_squared());
-        prev = wp.position;
-    }
+    let least = segment_offsets(start, plan, q, &mut offsets);
     let candidate = least * (1.0 + 1e-9) + f64::MIN_POSITIVE;
     let mut best = (f64::INFINITY, 0.0);
     for (offset, wp) in offsets.iter().zip(pts) {
@@ -50,20 +44,32 @@ pub fn plan_deviation_at_least(start: Vec2, plan: &LocalPlan, q: Vec2, slack_m: 
     if pts.is_empty() {
         return 0.0;
     }
-    let mut distances = [0.0; socnav_core::MAX_PLAN_POINTS];
-    let mut least = f64::INFINITY;
-    let mut prev = start;
-    for (d, wp) in distances.iter_mut().zip(pts) {
-        let offset = q - nearest_point_on_segment(q, prev, wp.position);
-        *d = (offset.x * offset.x + offset.y * offset.y).sqrt();
-        least = least.min(*d);
-        prev = wp.position;
-    }
+    let mut offsets = [Vec2::ZERO; socnav_core::MAX_PLAN_POINTS];
+    let least = segment_offsets(start, plan, q, &mut offsets).sqrt();
     let mut bound = f64::INFINITY;
-    for (d, wp) in distances.iter().zip(pts) {
-        if *d <= least + 2.0 * slack_m {
-            bound = bound.min(*d - slack_m - wp.sigma_m);
+    for (offset, wp) in offsets.iter().zip(pts) {
+        let d = offset.norm_squared().sqrt();
+        if d <= least + 2.0 * slack_m {
+            bound = bound.min(d - slack_m - wp.sigma_m);
         }
     }
     bound.max(0.0)
+}
+
+/// Writes into `offsets` the vector from each plan segment's nearest point to `q` (the plan
+/// starting at `start`) and returns the least squared length.
+fn segment_offsets(
+    start: Vec2,
+    plan: &LocalPlan,
+    q: Vec2,
+    offsets: &mut [Vec2; socnav_core::MAX_PLAN_POINTS],
+) -> f64 {
+    let mut least = f64::INFINITY;
+    let mut prev = start;
+    for (offset, wp) in offsets.iter_mut().zip(plan.as_slice()) {
+        *offset = q - nearest_point_on_segment(q, prev, wp.position);
+        least = least.min(offset.norm_squared());
+        prev = wp.position;
+    }
+    least
 }

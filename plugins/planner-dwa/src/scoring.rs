@@ -122,18 +122,16 @@ impl Scene<'_> {
         let steps = self.steps(speed, w);
         let dt = p.sim_time / steps as f64;
         let reach_m = speed * p.sim_time;
-        let mut goal_lower_bound_m =
-            goal_distance_lower_bound_m(self.start.position.distance(self.local_goal), reach_m);
+        let to_local_goal_m = self.start.position.distance(self.local_goal);
+        // As ROS: the forward point keeps the heading aligned with the plan, except close to
+        // the goal, where only reaching it matters.
+        let near_local_goal = to_local_goal_m <= p.forward_point_distance * 2.0;
+        let slack_m = self.arc_slack_m(reach_m);
+        let ends_on_arc = self.ends_on_arc(reach_m, slack_m);
+        let mut goal_lower_bound_m = goal_distance_lower_bound_m(to_local_goal_m, reach_m);
         if vy == 0.0 {
             // The arc itself, nearer the truth than a straight run at the goal.
-            let arc_m = arc_distance_lower_bound_m(
-                self.start,
-                vx,
-                w,
-                p.sim_time,
-                self.local_goal,
-                self.arc_slack_m(reach_m),
-            );
+            let arc_m = arc_distance_lower_bound_m(self.start, vx, w, p.sim_time, self.local_goal, slack_m);
             goal_lower_bound_m = goal_lower_bound_m.max(arc_m);
         }
         let body = Vec2::new(vx, vy);
@@ -174,7 +172,8 @@ impl Scene<'_> {
         if cannot_win_with(0.0, goal_lower_bound_m, 0.0, 0.0) {
             return None;
         }
-        let path_lower_bound_m = self.path_lower_bound_m(body, w, speed * p.sim_time);
+        let path_lower_bound_m =
+            if ends_on_arc { self.path_lower_bound_m(body, w, near_local_goal, slack_m) } else { 0.0 };
         let cannot_win = |goal_lower_bound_m: f64, obstacle: f64, intrusion: f64| {
             cannot_win_with(path_lower_bound_m, goal_lower_bound_m, obstacle, intrusion)
         };
@@ -184,14 +183,8 @@ impl Scene<'_> {
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
         let people = &*people;
-        // Half way and at the end, where people coming closer meet the trajectory.
-        let probed = self.intrusion_lower_bound(
-            people,
-            grid,
-            (body, w, dt),
-            speed * p.sim_time,
-            &[steps.div_ceil(2), steps],
-        );
+        let probed =
+            if ends_on_arc { self.intrusion_lower_bound(people, grid, body, w, slack_m) } else { 0.0 };
         if cannot_win(goal_lower_bound_m, 0.0, probed) {
             return None;
         }
@@ -294,7 +287,7 @@ impl Scene<'_> {
         }
         let end = pose.position;
         let forward = end + pose.heading() * p.forward_point_distance;
-        let path_m = if self.near_local_goal() {
+        let path_m = if near_local_goal {
             self.plan_deviation(end)
         } else {
             self.plan_deviation(end).max(self.plan_deviation(forward))
@@ -309,12 +302,6 @@ impl Scene<'_> {
             + p.speed_bias * slowness
             + p.twirling_scale * w.abs();
         Some(Score { total, path_m, goal_m, obstacle, intrusion, comfort })
-    }
-
-    /// As ROS: the forward point keeps the heading aligned with the plan, except close to the
-    /// goal, where only reaching it matters.
-    pub(crate) fn near_local_goal(&self) -> bool {
-        self.start.position.distance(self.local_goal) <= self.p.forward_point_distance * 2.0
     }
 
     /// The simulation steps of a trajectory at `speed` m/s turning at `w` rad/s.

@@ -139,12 +139,22 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
     // The bounds the scoring rules samples out by, against each sample's terms in full.
     for (vx, vy, w) in in_order(&sampled) {
         if let Some(s) = scene.score(&mut people, Beat::NOTHING, vx, vy, w) {
-            let reach_m = socnav_core::geometry::hypot(vx, vy) * p.sim_time;
-            let path_bound = scene.path_lower_bound_m(Vec2::new(vx, vy), w, reach_m);
+            let speed = socnav_core::geometry::hypot(vx, vy);
+            let reach_m = speed * p.sim_time;
+            let slack_m = scene.arc_slack_m(reach_m);
+            // As `score` takes them: only for a trajectory that ends where its arc does.
+            let (path_bound, probed) = if scene.ends_on_arc(reach_m, slack_m) {
+                let near_local_goal = case.goal.norm() <= p.forward_point_distance * 2.0;
+                let grid = people.grid(&p, &forecast, &relevant[..n], 0.3, scene.steps(speed, w));
+                (
+                    scene.path_lower_bound_m(Vec2::new(vx, vy), w, near_local_goal, slack_m),
+                    scene.intrusion_lower_bound(&people, grid, Vec2::new(vx, vy), w, slack_m),
+                )
+            } else {
+                (0.0, 0.0)
+            };
             assert!(path_bound <= s.path_m, "({vx}, {w}): path bound {path_bound} > {}", s.path_m);
-            let probed = scene.probed_intrusion(&mut people, vx, vy, w);
             assert!(probed <= s.intrusion, "({vx}, {w}): intrusion bound {probed} > {}", s.intrusion);
-            let slack_m = 1e-6 * (1.0 + reach_m);
             let arc_bound = arc_distance_lower_bound_m(start, vx, w, p.sim_time, case.goal, slack_m);
             assert!(arc_bound <= s.goal_m, "({vx}, {w}): arc bound {arc_bound} > {}", s.goal_m);
             let goal_bound = goal_distance_lower_bound_m(case.goal.norm(), reach_m);
