@@ -84,12 +84,17 @@ def windows_of_rows(rows: np.ndarray, obs_len: int = OBS_LEN, pred_len: int = PR
     return Windows(traj=traj, seq_start=np.asarray(starts, dtype=np.int64))
 
 
+def txt_files(directory: str) -> list[str]:
+    """The paths of a folder's ``*.txt`` files, sorted by name."""
+    return [os.path.join(directory, n) for n in sorted(os.listdir(directory)) if n.endswith(".txt")]
+
+
 def load_dir(directory: str, obs_len: int = OBS_LEN, pred_len: int = PRED_LEN) -> Windows:
     """Windows of every ``*.txt`` file of a folder (sorted by name)."""
-    names = sorted(n for n in os.listdir(directory) if n.endswith(".txt"))
-    if not names:
+    paths = txt_files(directory)
+    if not paths:
         raise FileNotFoundError(f"{directory}: no .txt trajectory files")
-    return load_files([os.path.join(directory, n) for n in names], obs_len, pred_len)
+    return load_files(paths, obs_len, pred_len)
 
 
 def all_recording_parts(data_root: str, split: str) -> list[str]:
@@ -97,9 +102,8 @@ def all_recording_parts(data_root: str, split: str) -> list[str]:
     of the other scenes' recordings, so each file name appears in four folds; the first is kept."""
     seen: dict[str, str] = {}
     for scene in SCENES:
-        directory = os.path.join(data_root, scene, split)
-        for name in sorted(n for n in os.listdir(directory) if n.endswith(".txt")):
-            seen.setdefault(name, os.path.join(directory, name))
+        for path in txt_files(os.path.join(data_root, scene, split)):
+            seen.setdefault(os.path.basename(path), path)
     return [seen[n] for n in sorted(seen)]
 
 

@@ -124,8 +124,7 @@ def split_windows(args: argparse.Namespace, split: str) -> eth_ucy.Windows:
 
 
 def fold_files(args: argparse.Namespace, split: str) -> list[str]:
-    directory = os.path.join(args.data, args.scene, split)
-    return [os.path.join(directory, n) for n in sorted(os.listdir(directory)) if n.endswith(".txt")]
+    return eth_ucy.txt_files(os.path.join(args.data, args.scene, split))
 
 
 def inner_test_file(args: argparse.Namespace, path: str) -> bool:
