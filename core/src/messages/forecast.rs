@@ -68,17 +68,22 @@ impl AgentForecast {
     /// Predicted position and σ at `t_s` after the forecast time, linearly interpolated
     /// between points (`dt_s` apart) and held constant after the last one.
     pub fn at(&self, t_s: f64, dt_s: f64) -> ForecastPoint {
+        self.at_instant(&ForecastInstant::new(t_s, dt_s))
+    }
+
+    /// [`at`](Self::at) at a time whose place along the points is worked out already (the
+    /// same for every agent of a forecast): the same point, bit for bit.
+    #[inline]
+    pub fn at_instant(&self, instant: &ForecastInstant) -> ForecastPoint {
         let n = self.len();
-        if n == 0 || dt_s <= 0.0 || t_s <= 0.0 {
-            let sigma_m = if n > 0 && t_s > 0.0 { self.points[0].sigma_m } else { 0.0 };
+        if n == 0 || !instant.after_start {
+            let sigma_m = if n > 0 && instant.t_positive { self.points[0].sigma_m } else { 0.0 };
             return ForecastPoint { position: self.start, sigma_m };
         }
-        let k = t_s / dt_s; // 0 = start, 1 = points[0], ...
-        if k >= n as f64 {
+        if instant.k >= n as f64 {
             return self.points[n - 1];
         }
-        let i = k.floor() as usize;
-        let frac = k - i as f64;
+        let (i, frac) = (instant.i, instant.frac);
         let (a, a_sigma) = if i == 0 {
             (self.start, 0.0)
         } else {
@@ -104,6 +109,36 @@ impl AgentForecast {
         let i = k.floor() as usize;
         let a = if i == 0 { self.start } else { self.points[i - 1].position };
         (self.points[i].position - a) / dt_s
+    }
+}
+
+/// Where a time `t_s` after the forecast time falls along points `dt_s` apart: the point
+/// index and the fraction between points, worked out once and read for each agent that shares
+/// `dt_s` ([`AgentForecast::at_instant`]), instead of a division and a floor per agent.
+#[derive(Clone, Copy, Debug)]
+pub struct ForecastInstant {
+    /// `t_s > 0`.
+    t_positive: bool,
+    /// Neither `t_s ≤ 0` nor `dt_s ≤ 0`: the time is along the points, not at their start.
+    after_start: bool,
+    /// `t_s / dt_s`: 0 at the start, 1 at the first point.
+    k: f64,
+    /// `⌊k⌋` (saturating; read only when `k` is within the points).
+    i: usize,
+    /// `k − ⌊k⌋`.
+    frac: f64,
+}
+
+impl ForecastInstant {
+    /// The place of `t_s` along points `dt_s` apart.
+    pub fn new(t_s: f64, dt_s: f64) -> Self {
+        let t_positive = t_s > 0.0;
+        if dt_s <= 0.0 || t_s <= 0.0 {
+            return Self { t_positive, after_start: false, k: 0.0, i: 0, frac: 0.0 };
+        }
+        let k = t_s / dt_s;
+        let i = k.floor() as usize;
+        Self { t_positive, after_start: true, k, i, frac: k - i as f64 }
     }
 }
 
@@ -157,8 +192,20 @@ impl Forecast {
     /// `agents[index].at(ahead_s, dt_s)` exactly. An index past the valid agents reads as no
     /// forecast: the start of an empty one.
     pub fn at_time(&self, index: usize, now_s: f64, ahead_s: f64) -> ForecastPoint {
+        self.at_instant(index, &self.instant(now_s, ahead_s))
+    }
+
+    /// Where `ahead_s` after `now_s` falls along this forecast's points, for
+    /// [`at_instant`](Self::at_instant): worked out once for every agent.
+    pub fn instant(&self, now_s: f64, ahead_s: f64) -> ForecastInstant {
+        ForecastInstant::new(ahead_s + self.age_s(now_s), self.dt_s)
+    }
+
+    /// [`at_time`](Self::at_time) at an `instant` of this forecast: the same point, bit for bit.
+    #[inline]
+    pub fn at_instant(&self, index: usize, instant: &ForecastInstant) -> ForecastPoint {
         match self.as_slice().get(index) {
-            Some(agent) => agent.at(ahead_s + self.age_s(now_s), self.dt_s),
+            Some(agent) => agent.at_instant(instant),
             None => ForecastPoint::default(),
         }
     }
@@ -244,116 +291,4 @@ impl CheckMessage for Forecast {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn interpolates_between_start_and_points() {
-        let mut f = Forecast::EMPTY;
-        f.dt_s = 0.5;
-        let a = f.push_agent(7, Vec2::new(0.0, 0.0), 0.3).unwrap();
-        a.push(ForecastPoint { position: Vec2::new(1.0, 0.0), sigma_m: 0.2 }).unwrap();
-        a.push(ForecastPoint { position: Vec2::new(2.0, 0.0), sigma_m: 0.4 }).unwrap();
-        let a = &f.as_slice()[0];
-        assert_eq!(a.at(0.0, 0.5).position, Vec2::new(0.0, 0.0));
-        let mid = a.at(0.25, 0.5);
-        assert!((mid.position.x - 0.5).abs() < 1e-12 && (mid.sigma_m - 0.1).abs() < 1e-12);
-        let mid = a.at(0.75, 0.5);
-        assert!((mid.position.x - 1.5).abs() < 1e-12 && (mid.sigma_m - 0.3).abs() < 1e-12);
-        assert_eq!(a.at(9.0, 0.5).position, Vec2::new(2.0, 0.0));
-        assert!((f.horizon_s() - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn counts_past_capacity_are_faults_not_panics() {
-        let mut f = Forecast::EMPTY;
-        f.dt_s = 0.4;
-        f.count = 1000;
-        assert!(matches!(f.first_fault(), Some(MessageFault::OverCapacity { field: "forecast.count", .. })));
-        assert_eq!(f.as_slice().len(), MAX_AGENTS);
-        f.count = 1;
-        f.agents[0].count = 1000;
-        assert!(matches!(
-            f.first_fault(),
-            Some(MessageFault::OverCapacity { field: "forecast.agents.count", count: 1000, .. })
-        ));
-        assert_eq!(f.agents[0].points().len(), MAX_FORECAST_POINTS);
-        let _ = f.agents[0].at(100.0, 0.4);
-        assert_eq!(f.horizon_s(), MAX_FORECAST_POINTS as f64 * 0.4);
-    }
-
-    #[test]
-    fn a_zero_time_step_with_points_is_refused() {
-        let mut f = Forecast::EMPTY;
-        let a = f.push_agent(1, Vec2::ZERO, 0.3).unwrap();
-        a.push(ForecastPoint { position: Vec2::new(1.0, 0.0), sigma_m: 0.1 }).unwrap();
-        assert!(matches!(f.first_fault(), Some(MessageFault::OutOfRange { field: "forecast.dt_s", .. })));
-        f.dt_s = 0.4;
-        assert_eq!(f.first_fault(), None);
-        // No points at all (e.g. the `static` forecaster's people) needs no time step.
-        let mut none = Forecast::EMPTY;
-        none.push_agent(1, Vec2::ZERO, 0.3).unwrap();
-        assert_eq!(none.first_fault(), None);
-    }
-
-    #[test]
-    fn capacity_is_enforced() {
-        let mut f = Forecast::EMPTY;
-        for i in 0..MAX_AGENTS {
-            f.push_agent(i as u32, Vec2::ZERO, 0.3).unwrap();
-        }
-        assert!(f.push_agent(99, Vec2::ZERO, 0.3).is_err());
-    }
-
-    #[test]
-    fn a_forecast_is_read_at_the_readers_time_not_its_own() {
-        let mut f = Forecast { time_s: 10.0, dt_s: 0.5, ..Forecast::EMPTY };
-        let a = f.push_agent(4, Vec2::ZERO, 0.3).unwrap();
-        for k in 1..=4 {
-            a.push(ForecastPoint { position: Vec2::new(k as f64 * 0.5, 0.0), sigma_m: 0.1 * k as f64 })
-                .unwrap();
-        }
-        // Of the same tick: exactly the agent's own reading.
-        for ahead in [0.0, 0.3, 0.75, 1.9, 5.0] {
-            assert_eq!(f.at_time(0, 10.0, ahead), f.agents[0].at(ahead, 0.5));
-        }
-        // Made 0.4 s before the reader's now (a lagging real-time forecaster): 0.5 s ahead of
-        // now is 0.9 s into the forecast, not 0.5.
-        let late = f.at_time(0, 10.4, 0.5);
-        assert!((late.position.x - 0.9).abs() < 1e-12, "{late:?}");
-        assert_eq!(f.age_s(10.4), 10.4 - 10.0);
-        // An index past the valid agents is no forecast, not a panic.
-        assert_eq!(f.at_time(7, 10.0, 1.0).position, Vec2::ZERO);
-    }
-
-    proptest::proptest! {
-        /// The velocity is the position's time derivative: central differences of `at_time`
-        /// agree with it away from the points' times (where the slope changes), before the
-        /// start, inside the forecast and past its end, also for a forecast made earlier.
-        #[test]
-        fn the_velocity_is_the_positions_time_derivative(
-            xs in proptest::collection::vec((-5.0f64..5.0, -5.0f64..5.0), 1..12),
-            ahead in -1.0f64..8.0,
-            age in 0.0f64..0.3,
-        ) {
-            let mut f = Forecast { time_s: 3.0, dt_s: 0.4, ..Forecast::EMPTY };
-            let a = f.push_agent(1, Vec2::new(0.5, -0.5), 0.3).unwrap();
-            for &(x, y) in &xs {
-                a.push(ForecastPoint { position: Vec2::new(x, y), sigma_m: 0.1 }).unwrap();
-            }
-            let now = 3.0 + age;
-            let k = (ahead + age) / 0.4;
-            proptest::prop_assume!((k - k.round()).abs() > 1e-3);
-            let h = 1e-7;
-            let fd = (f.at_time(0, now, ahead + h).position - f.at_time(0, now, ahead - h).position) / (2.0 * h);
-            let v = f.velocity_at_time(0, now, ahead);
-            proptest::prop_assert!((v - fd).norm() < 1e-5, "{v:?} vs {fd:?}");
-        }
-    }
-
-    #[test]
-    fn an_agent_past_the_valid_ones_stands_still() {
-        let f = Forecast { dt_s: 0.4, ..Forecast::EMPTY };
-        assert_eq!(f.velocity_at_time(3, 0.0, 1.0), Vec2::ZERO);
-    }
-}
+mod tests;

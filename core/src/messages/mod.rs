@@ -19,7 +19,7 @@ mod tracks;
 mod velocity_cmd;
 
 pub use check::{CheckMessage, MessageFault};
-pub use forecast::{AgentForecast, Forecast, ForecastPoint};
+pub use forecast::{AgentForecast, Forecast, ForecastInstant, ForecastPoint};
 pub use laser_scan::LaserScan;
 pub use local_plan::{LocalPlan, PlanPoint};
 pub use observation::{Observation, Perceived};

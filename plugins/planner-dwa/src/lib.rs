@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod bounds;
+mod braking;
 mod choice;
 mod cost_curves;
 mod params;

@@ -16,8 +16,9 @@
 //! costs are the same. The buffers keep their capacity from tick to tick: after the first ticks
 //! DWA allocates nothing (`tests/no_allocation.rs` counts it).
 
-use socnav_core::{Forecast, ForecastPoint, Vec2};
+use socnav_core::{Forecast, ForecastInstant, ForecastPoint, Vec2};
 
+use crate::braking::braking_times;
 use crate::params::{DwaParams, MAX_SIM_STEPS};
 
 /// One person at one time.
@@ -80,27 +81,18 @@ impl Default for PeopleSamples {
     }
 }
 
-/// The braking checks after a trajectory that ran `steps` of `dt` (as `Scene::score` spaces
-/// them): the end time, the time after it to cover, and how many checks.
-pub fn braking_times(p: &DwaParams, simulated: usize, dt: f64) -> (f64, f64, usize) {
-    let end_time = simulated as f64 * dt;
-    let extra = p.ped_horizon_s - end_time;
-    let extra_steps = if extra > 0.0 { (extra / 0.1).ceil().max(1.0) as usize } else { 0 };
-    (end_time, extra, extra_steps)
-}
-
-/// Where person `a` of the forecast is `t` after `now_s` (the robot state's time), and the
-/// squared distance beyond which it costs nothing for a robot of `radius_m`.
+/// Where person `a` of the forecast is at `instant` (`forecast.instant(now_s, t)`: `t` after
+/// the robot state's time `now_s`), and the squared distance beyond which it costs nothing for
+/// a robot of `radius_m`.
 pub fn sample(
     p: &DwaParams,
     forecast: &Forecast,
     a: usize,
     radius_m: f64,
-    now_s: f64,
-    t: f64,
+    instant: &ForecastInstant,
 ) -> PersonSample {
     let agent = &forecast.agents[a];
-    let at = forecast.at_time(a, now_s, t);
+    let at = forecast.at_instant(a, instant);
     let free = radius_m
         + agent.radius_m
         + p.ped_margin_m
@@ -144,8 +136,9 @@ impl PeopleSamples {
         let add_time = |t: f64, s: &mut Self| {
             let first = s.samples.len() as u32;
             let reach_m = s.reach_mps * t + 1e-6;
+            let instant = forecast.instant(s.now_s, t);
             for &i in relevant {
-                let person = sample(p, forecast, i as usize, radius_m, s.now_s, t);
+                let person = sample(p, forecast, i as usize, radius_m, &instant);
                 let d = person.at.position - s.start;
                 let bound = reach_m + person.free_beyond_m;
                 if d.x * d.x + d.y * d.y <= bound * bound {

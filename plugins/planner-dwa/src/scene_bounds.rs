@@ -5,6 +5,7 @@
 use socnav_core::geometry::BodyStep;
 use socnav_core::Vec2;
 
+use crate::braking::{braking_times, BrakingPath};
 use crate::people::{Grid, PeopleSamples};
 use crate::plan_deviation::plan_deviation_at_least;
 use crate::scoring::Scene;
@@ -44,9 +45,15 @@ impl Scene<'_> {
 
     /// A lower bound of the worst intrusion along the roll-out of `(body, ω)` on `grid`'s
     /// times, before it is rolled out, for a trajectory that ends where its arc does: the
-    /// intrusion half way and at the end, where people coming closer meet it, with the robot
-    /// where the arc taken in one step puts it and each gap widened by `slack_m`. The worst
-    /// intrusion is at least each of them.
+    /// intrusion at a few of its times, with the robot where the arc taken in one step puts it
+    /// and each gap widened by `slack_m`. The worst intrusion is at least each of them.
+    ///
+    /// The times probed, in this order: the arc's end and, unless the robot may keep its arc
+    /// instead of braking (`ped_arc_escape`), the braking path's end, where crowds closing in
+    /// meet it; then half way along each. (Two more, a quarter and three quarters along the
+    /// arc, measured no faster in `socnav bench --planners`.) The probing stops as soon as the
+    /// bound so far is `enough` (the caller then rules the sample out; `|_| false` probes
+    /// every time).
     pub(crate) fn intrusion_lower_bound(
         &self,
         people: &PeopleSamples,
@@ -54,13 +61,44 @@ impl Scene<'_> {
         body: Vec2,
         w: f64,
         slack_m: f64,
+        enough: impl Fn(f64) -> bool,
     ) -> f64 {
-        let dt = self.p.sim_time / grid.steps as f64;
+        /// A time probed: the `k`-th along the arc or along the braking path.
+        enum Probe {
+            Arc(usize),
+            Braking(usize),
+        }
+        let p = self.p;
+        let steps = grid.steps;
+        let dt = p.sim_time / steps as f64;
+        let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
+        let (_, extra, brake_steps) = braking_times(p, steps, dt);
+        let braking = (!p.ped_arc_escape && brake_steps > 0).then(|| BrakingPath::new(end, body));
+        let probes = [
+            Probe::Arc(steps),
+            Probe::Braking(brake_steps),
+            Probe::Arc(steps.div_ceil(2)),
+            Probe::Braking(brake_steps.div_ceil(2)),
+        ];
         let mut bound = 0.0f64;
-        for k in [grid.steps.div_ceil(2), grid.steps] {
-            let q = BodyStep::new(body, w, k as f64 * dt).apply(self.start).position;
+        for probe in probes {
+            let (q, k, slack_m) = match (probe, &braking) {
+                (Probe::Arc(k), _) => {
+                    (BodyStep::new(body, w, k as f64 * dt).apply(self.start).position, k, slack_m)
+                }
+                (Probe::Braking(k), Some(braking)) => {
+                    let (q, travelled_m) = braking.at(p, k as f64 * extra / brake_steps as f64);
+                    // The roll-out's heading at its end differs from the arc's by rounding,
+                    // which moves the braking point by far less than a nanometre per metre.
+                    (q, steps + k, slack_m + 1e-9 * (1.0 + travelled_m))
+                }
+                (Probe::Braking(_), None) => continue,
+            };
             let at = people.at(grid, k);
             bound = bound.max(self.pedestrian_costs(q, slack_m, at.discount, at.people.iter().copied()).0);
+            if enough(bound) {
+                break;
+            }
         }
         bound
     }

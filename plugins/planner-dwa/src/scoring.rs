@@ -4,9 +4,10 @@ use socnav_core::geometry::BodyStep;
 use socnav_core::{Forecast, LocalPlan, Pose2, Vec2};
 
 use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m, Beat};
+use crate::braking::{braking_times, BrakingPath};
 use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
-use crate::people::{braking_times, free_of, sample, AtTime, PeopleSamples, PersonSample};
+use crate::people::{free_of, sample, AtTime, PeopleSamples, PersonSample};
 use crate::plan_deviation::plan_deviation;
 use socnav_algorithms::distance_field::DistanceField;
 
@@ -183,8 +184,13 @@ impl Scene<'_> {
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
         let people = &*people;
-        let probed =
-            if ends_on_arc { self.intrusion_lower_bound(people, grid, body, w, slack_m) } else { 0.0 };
+        let probed = if ends_on_arc {
+            self.intrusion_lower_bound(people, grid, body, w, slack_m, |bound| {
+                cannot_win(goal_lower_bound_m, 0.0, bound)
+            })
+        } else {
+            0.0
+        };
         if cannot_win(goal_lower_bound_m, 0.0, probed) {
             return None;
         }
@@ -240,9 +246,7 @@ impl Scene<'_> {
         // way to stop without being run into (Fox et al.'s admissibility, for moving people).
         let (end_time, extra, extra_steps) = braking_times(p, simulated, dt);
         if extra_steps > 0 {
-            let v_world = body.rotated(pose.theta_rad);
-            let speed = v_world.norm();
-            let dir = v_world.normalized_or_zero();
+            let braking = BrakingPath::new(pose, body);
             // With `ped_arc_escape`, the robot may instead keep its arc after sim_time: the end
             // state is admissible if either way out stays clear (a swerve that would be run
             // into were the robot to brake, but not were it to keep swerving). Not when it
@@ -255,10 +259,7 @@ impl Scene<'_> {
             let mut brake_intrusion = 0.0f64;
             for k in 1..=extra_steps {
                 let tau = k as f64 * extra / extra_steps as f64;
-                let t_stop = speed / p.acc_lim_x;
-                let tb = tau.min(t_stop);
-                let travelled = speed * tb - 0.5 * p.acc_lim_x * tb * tb;
-                let q = pose.position + dir * travelled;
+                let (q, _) = braking.at(p, tau);
                 let (i, _) = if simulated == steps {
                     let at = people.at(grid, steps + k);
                     arc = arc.and_then(|a| self.keep_arc(a, &at));
@@ -267,10 +268,11 @@ impl Scene<'_> {
                     // Stopped at the goal early: times no other trajectory shares.
                     let t = end_time + tau;
                     let discount = (-t / p.ped_time_constant_s).exp();
+                    let instant = self.forecast.instant(self.now_s, t);
                     let at_t = self
                         .relevant
                         .iter()
-                        .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, self.now_s, t));
+                        .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, &instant));
                     self.pedestrian_costs(q, 0.0, discount, at_t)
                 };
                 brake_intrusion = brake_intrusion.max(i);

@@ -148,7 +148,7 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
                 let grid = people.grid(&p, &forecast, &relevant[..n], 0.3, scene.steps(speed, w));
                 (
                     scene.path_lower_bound_m(Vec2::new(vx, vy), w, near_local_goal, slack_m),
-                    scene.intrusion_lower_bound(&people, grid, Vec2::new(vx, vy), w, slack_m),
+                    scene.intrusion_lower_bound(&people, grid, Vec2::new(vx, vy), w, slack_m, |_| false),
                 )
             } else {
                 (0.0, 0.0)

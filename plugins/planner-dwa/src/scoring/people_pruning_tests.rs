@@ -2,8 +2,9 @@
 //! leaves out or skips would have cost nothing.
 
 use super::{comfort_cost, intrusion_cost};
+use crate::braking::braking_times;
 use crate::params::DwaParams;
-use crate::people::{braking_times, free_of, sample, PeopleSamples, PersonSample};
+use crate::people::{free_of, sample, PeopleSamples, PersonSample};
 use proptest::prelude::*;
 use socnav_core::{Forecast, ForecastPoint, Vec2};
 
@@ -53,7 +54,7 @@ proptest! {
         // Somewhere the robot can be at t: at most reach × t from its start.
         let (angle, fraction) = robot;
         let q = Vec2::new(angle.cos(), angle.sin()) * (reach_mps * t * fraction);
-        let full = sample(&p, &forecast, 0, radius_m, 0.0, t);
+        let full = sample(&p, &forecast, 0, radius_m, &forecast.instant(0.0, t));
         let kept = samples.at(grid, k).people;
         if kept.is_empty() || free_of(q, &kept[0]) {
             prop_assert_eq!(costs(&p, radius_m, q, &full), (0.0, 0.0));
