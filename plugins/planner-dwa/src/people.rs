@@ -50,12 +50,21 @@ pub struct AtTime<'a> {
     pub people: &'a [PersonSample],
 }
 
+/// The braking checks' times of the trajectories that stopped at the goal after the same
+/// number of steps: where they start in [`PeopleSamples`].
+#[derive(Clone, Copy, Debug)]
+pub struct StopTimes {
+    first_time: usize,
+}
+
 /// The grids of one tick.
 #[derive(Debug)]
 pub struct PeopleSamples {
     /// Per step count, the index of its grid this tick (`u32::MAX`: none yet).
     grid_of_steps: Vec<u32>,
     grids: Vec<Grid>,
+    /// Per (steps, steps simulated before stopping at the goal), its braking checks this tick.
+    stops: Vec<((u32, u32), StopTimes)>,
     /// Per grid and time: the discount and where its people start and end in `samples`.
     times: Vec<(f64, u32, u32)>,
     samples: Vec<PersonSample>,
@@ -72,6 +81,7 @@ impl Default for PeopleSamples {
         Self {
             grid_of_steps: vec![u32::MAX; MAX_SIM_STEPS + 1],
             grids: Vec::new(),
+            stops: Vec::new(),
             times: Vec::new(),
             samples: Vec::new(),
             start: Vec2::ZERO,
@@ -111,6 +121,7 @@ impl PeopleSamples {
             self.grid_of_steps[g.steps] = u32::MAX;
         }
         self.grids.clear();
+        self.stops.clear();
         self.times.clear();
         self.samples.clear();
         self.start = start;
@@ -131,29 +142,11 @@ impl PeopleSamples {
             return self.grids[slot as usize];
         }
         let dt = p.sim_time / steps as f64;
-        let (end_time, extra, brake_steps) = braking_times(p, steps, dt);
         let grid = Grid { steps, first_time: self.times.len() };
-        let add_time = |t: f64, s: &mut Self| {
-            let first = s.samples.len() as u32;
-            let reach_m = s.reach_mps * t + 1e-6;
-            let instant = forecast.instant(s.now_s, t);
-            for &i in relevant {
-                let person = sample(p, forecast, i as usize, radius_m, &instant);
-                let d = person.at.position - s.start;
-                let bound = reach_m + person.free_beyond_m;
-                if d.x * d.x + d.y * d.y <= bound * bound {
-                    s.samples.push(person);
-                }
-            }
-            s.times.push(((-t / p.ped_time_constant_s).exp(), first, s.samples.len() as u32));
-        };
         for k in 1..=steps {
-            add_time(k as f64 * dt, self);
+            self.add_time(p, forecast, relevant, radius_m, k as f64 * dt);
         }
-        for k in 1..=brake_steps {
-            let tau = k as f64 * extra / brake_steps as f64;
-            add_time(end_time + tau, self);
-        }
+        self.add_braking_times(p, forecast, relevant, radius_m, steps, dt);
         self.grid_of_steps[steps] = self.grids.len() as u32;
         self.grids.push(grid);
         grid
@@ -163,6 +156,68 @@ impl PeopleSamples {
     pub fn at(&self, grid: Grid, k: usize) -> AtTime<'_> {
         let (discount, first, end) = self.times[grid.first_time + k - 1];
         AtTime { discount, people: &self.samples[first as usize..end as usize] }
+    }
+
+    /// The braking checks' times of a trajectory of `steps` steps that stopped at the goal
+    /// after `simulated` of them, computed on first use this tick: every such trajectory with
+    /// the same two counts is checked at the same times.
+    pub fn after_stop(
+        &mut self,
+        p: &DwaParams,
+        forecast: &Forecast,
+        relevant: &[u8],
+        radius_m: f64,
+        steps: usize,
+        simulated: usize,
+    ) -> StopTimes {
+        let key = (steps as u32, simulated as u32);
+        if let Some((_, times)) = self.stops.iter().find(|(k, _)| *k == key) {
+            return *times;
+        }
+        let times = StopTimes { first_time: self.times.len() };
+        self.add_braking_times(p, forecast, relevant, radius_m, simulated, p.sim_time / steps as f64);
+        self.stops.push((key, times));
+        times
+    }
+
+    /// Braking check `k` (1…) of `stop`.
+    pub fn at_stop(&self, stop: StopTimes, k: usize) -> AtTime<'_> {
+        self.at(Grid { steps: 0, first_time: stop.first_time }, k)
+    }
+
+    /// The braking checks' times after a trajectory that ran `simulated` steps of `dt`
+    /// ([`braking_times`]), each added as [`Self::add_time`] does.
+    fn add_braking_times(
+        &mut self,
+        p: &DwaParams,
+        forecast: &Forecast,
+        relevant: &[u8],
+        radius_m: f64,
+        simulated: usize,
+        dt: f64,
+    ) {
+        let (end_time, extra, brake_steps) = braking_times(p, simulated, dt);
+        for k in 1..=brake_steps {
+            let tau = k as f64 * extra / brake_steps as f64;
+            self.add_time(p, forecast, relevant, radius_m, end_time + tau);
+        }
+    }
+
+    /// Samples every relevant person `t` after the robot state's time, leaving out those no
+    /// trajectory can come close enough to by then to cost anything.
+    fn add_time(&mut self, p: &DwaParams, forecast: &Forecast, relevant: &[u8], radius_m: f64, t: f64) {
+        let first = self.samples.len() as u32;
+        let reach_m = self.reach_mps * t + 1e-6;
+        let instant = forecast.instant(self.now_s, t);
+        for &i in relevant {
+            let person = sample(p, forecast, i as usize, radius_m, &instant);
+            let d = person.at.position - self.start;
+            let bound = reach_m + person.free_beyond_m;
+            if d.x * d.x + d.y * d.y <= bound * bound {
+                self.samples.push(person);
+            }
+        }
+        self.times.push(((-t / p.ped_time_constant_s).exp(), first, self.samples.len() as u32));
     }
 }
 

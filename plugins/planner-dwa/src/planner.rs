@@ -105,7 +105,6 @@ impl KinematicPlanner for DwaPlanner {
         let scene = Scene {
             p,
             start: robot.pose,
-            now_s: robot.time_s,
             radius_m: robot.radius_m,
             field: &self.field,
             start_clearance_m: self.field.distance_m(robot.pose.position),

@@ -5,6 +5,7 @@
 use socnav_core::geometry::BodyStep;
 use socnav_core::Vec2;
 
+use crate::bounds::arc_distance_lower_bound_m;
 use crate::braking::{braking_times, BrakingPath};
 use crate::people::{Grid, PeopleSamples};
 use crate::plan_deviation::plan_deviation_at_least;
@@ -37,10 +38,16 @@ impl Scene<'_> {
         1e-6 * (1.0 + reach_m + self.start.position.x.abs().max(self.start.position.y.abs()))
     }
 
-    /// Whether a roll-out driving at most `reach_m` ends where its arc does: it cannot reach
-    /// the navigation goal and stop there early (`slack_m`: [`Self::arc_slack_m`]).
-    pub(crate) fn ends_on_arc(&self, reach_m: f64, slack_m: f64) -> bool {
-        self.start.position.distance(self.goal) > self.p.xy_goal_tolerance + reach_m + slack_m
+    /// Whether the roll-out of `(vx, vy, ω)`, driving at most `reach_m`, ends where its arc
+    /// does: it cannot reach the navigation goal and stop there early (`slack_m`:
+    /// [`Self::arc_slack_m`]). Either the goal is beyond its reach, or, near the goal, the
+    /// arc itself (without lateral speed) passes farther from it than the goal's tolerance.
+    pub(crate) fn ends_on_arc(&self, (vx, vy, w): (f64, f64, f64), reach_m: f64, slack_m: f64) -> bool {
+        let tolerance_m = self.p.xy_goal_tolerance;
+        self.start.position.distance(self.goal) > tolerance_m + reach_m + slack_m
+            || (vy == 0.0
+                && arc_distance_lower_bound_m(self.start, vx, w, self.p.sim_time, self.goal, slack_m)
+                    > tolerance_m)
     }
 
     /// A lower bound of the worst intrusion along the roll-out of `(body, ω)` on `grid`'s

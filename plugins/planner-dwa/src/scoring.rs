@@ -7,7 +7,7 @@ use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m, Bea
 use crate::braking::{braking_times, BrakingPath};
 use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
-use crate::people::{free_of, sample, AtTime, PeopleSamples, PersonSample};
+use crate::people::{free_of, AtTime, PeopleSamples, PersonSample};
 use crate::plan_deviation::plan_deviation;
 use socnav_algorithms::distance_field::DistanceField;
 
@@ -44,8 +44,6 @@ pub struct Scene<'a> {
     pub p: &'a DwaParams,
     /// Start pose.
     pub start: Pose2,
-    /// The robot state's time, s (forecasts are read relative to it).
-    pub now_s: f64,
     /// Robot radius, m.
     pub radius_m: f64,
     /// Static distance field.
@@ -128,7 +126,7 @@ impl Scene<'_> {
         // the goal, where only reaching it matters.
         let near_local_goal = to_local_goal_m <= p.forward_point_distance * 2.0;
         let slack_m = self.arc_slack_m(reach_m);
-        let ends_on_arc = self.ends_on_arc(reach_m, slack_m);
+        let ends_on_arc = self.ends_on_arc((vx, vy, w), reach_m, slack_m);
         let mut goal_lower_bound_m = goal_distance_lower_bound_m(to_local_goal_m, reach_m);
         if vy == 0.0 {
             // The arc itself, nearer the truth than a straight run at the goal.
@@ -183,7 +181,6 @@ impl Scene<'_> {
         }
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
-        let people = &*people;
         let probed = if ends_on_arc {
             self.intrusion_lower_bound(people, grid, body, w, slack_m, |bound| {
                 cannot_win(goal_lower_bound_m, 0.0, bound)
@@ -244,7 +241,7 @@ impl Scene<'_> {
         // Beyond sim_time the robot is assumed to brake to a stop (at acc_lim_x, straight on)
         // and people are checked against it until ped_horizon_s: the end state must leave a
         // way to stop without being run into (Fox et al.'s admissibility, for moving people).
-        let (end_time, extra, extra_steps) = braking_times(p, simulated, dt);
+        let (_, extra, extra_steps) = braking_times(p, simulated, dt);
         if extra_steps > 0 {
             let braking = BrakingPath::new(pose, body);
             // With `ped_arc_escape`, the robot may instead keep its arc after sim_time: the end
@@ -256,24 +253,23 @@ impl Scene<'_> {
                 pose,
                 intrusion: 0.0,
             });
+            // Stopped at the goal early: times only trajectories stopping after as many steps share.
+            let stop = (simulated < steps)
+                .then(|| people.after_stop(p, self.forecast, self.relevant, self.radius_m, steps, simulated));
             let mut brake_intrusion = 0.0f64;
             for k in 1..=extra_steps {
                 let tau = k as f64 * extra / extra_steps as f64;
                 let (q, _) = braking.at(p, tau);
-                let (i, _) = if simulated == steps {
-                    let at = people.at(grid, steps + k);
-                    arc = arc.and_then(|a| self.keep_arc(a, &at));
-                    self.pedestrian_costs(q, 0.0, at.discount, at.people.iter().copied())
-                } else {
-                    // Stopped at the goal early: times no other trajectory shares.
-                    let t = end_time + tau;
-                    let discount = (-t / p.ped_time_constant_s).exp();
-                    let instant = self.forecast.instant(self.now_s, t);
-                    let at_t = self
-                        .relevant
-                        .iter()
-                        .map(|&a| sample(p, self.forecast, a as usize, self.radius_m, &instant));
-                    self.pedestrian_costs(q, 0.0, discount, at_t)
+                let (i, _) = match stop {
+                    None => {
+                        let at = people.at(grid, steps + k);
+                        arc = arc.and_then(|a| self.keep_arc(a, &at));
+                        self.pedestrian_costs(q, 0.0, at.discount, at.people.iter().copied())
+                    }
+                    Some(stop) => {
+                        let at = people.at_stop(stop, k);
+                        self.pedestrian_costs(q, 0.0, at.discount, at.people.iter().copied())
+                    }
                 };
                 brake_intrusion = brake_intrusion.max(i);
                 // Each way out's intrusion only grows, so the lesser of them is a lower bound.

@@ -112,7 +112,6 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
     let scene = Scene {
         p: &p,
         start,
-        now_s: 0.0,
         radius_m: 0.3,
         field: &field,
         start_clearance_m: field.distance_m(start.position),
@@ -143,7 +142,7 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
             let reach_m = speed * p.sim_time;
             let slack_m = scene.arc_slack_m(reach_m);
             // As `score` takes them: only for a trajectory that ends where its arc does.
-            let (path_bound, probed) = if scene.ends_on_arc(reach_m, slack_m) {
+            let (path_bound, probed) = if scene.ends_on_arc((vx, vy, w), reach_m, slack_m) {
                 let near_local_goal = case.goal.norm() <= p.forward_point_distance * 2.0;
                 let grid = people.grid(&p, &forecast, &relevant[..n], 0.3, scene.steps(speed, w));
                 (

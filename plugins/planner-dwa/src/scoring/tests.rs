@@ -22,7 +22,6 @@ fn scene_at_origin<'a>(
     Scene {
         p,
         start: Pose2::new(0.0, 0.0, 0.0),
-        now_s: 0.0,
         radius_m: 0.3,
         field,
         start_clearance_m: f64::INFINITY,
