@@ -6,7 +6,13 @@
 //! velocity sample with the same number of steps uses the very same times, and a tick's ~130
 //! samples use only a few dozen step counts: so the forecast positions, σ and time discounts
 //! are computed once per step count (a *grid*) and shared — the same numbers, computed by the
-//! same expressions, as checking each trajectory on its own would give.
+//! same expressions, as checking each trajectory on its own would give. A trajectory that stops
+//! at the goal after `simulated` steps is checked along its braking path from there: those
+//! times too are shared, by every trajectory of as many steps stopping after as many
+//! ([`PeopleSamples::after_stop`]).
+//!
+//! The samples also remember where the last trajectory scored met its worst intrusion
+//! ([`IntrusionAt`]): the intrusion bound probes the next one there first.
 //!
 //! Each sample also holds the squared distance beyond which that person costs nothing at that
 //! time (the gap past `ped_inflation_radius`, with a micrometre to spare for rounding), so the
@@ -57,6 +63,17 @@ pub struct StopTimes {
     first_time: usize,
 }
 
+/// Where along a trajectory its worst intrusion so far was met: a share of the way along its
+/// roll-out, or along its braking path. The next sample is probed there first (neighbouring
+/// samples tend to meet the same person at about the same share of their way).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IntrusionAt {
+    /// At `k / steps` of the roll-out.
+    Arc(f64),
+    /// At `k / checks` of the braking path.
+    Braking(f64),
+}
+
 /// The grids of one tick.
 #[derive(Debug)]
 pub struct PeopleSamples {
@@ -68,6 +85,8 @@ pub struct PeopleSamples {
     /// Per grid and time: the discount and where its people start and end in `samples`.
     times: Vec<(f64, u32, u32)>,
     samples: Vec<PersonSample>,
+    /// Where the last trajectory scored met its worst intrusion, if it met one this tick.
+    last_intrusion: Option<IntrusionAt>,
     /// Where the robot starts this tick.
     start: Vec2,
     /// The robot state's time this tick, s.
@@ -82,6 +101,7 @@ impl Default for PeopleSamples {
             grid_of_steps: vec![u32::MAX; MAX_SIM_STEPS + 1],
             grids: Vec::new(),
             stops: Vec::new(),
+            last_intrusion: None,
             times: Vec::new(),
             samples: Vec::new(),
             start: Vec2::ZERO,
@@ -122,6 +142,7 @@ impl PeopleSamples {
         }
         self.grids.clear();
         self.stops.clear();
+        self.last_intrusion = None;
         self.times.clear();
         self.samples.clear();
         self.start = start;
@@ -150,6 +171,16 @@ impl PeopleSamples {
         self.grid_of_steps[steps] = self.grids.len() as u32;
         self.grids.push(grid);
         grid
+    }
+
+    /// Where the last trajectory scored met its worst intrusion (see [`IntrusionAt`]).
+    pub fn last_intrusion(&self) -> Option<IntrusionAt> {
+        self.last_intrusion
+    }
+
+    /// Notes where the trajectory being scored met its worst intrusion so far.
+    pub fn note_intrusion(&mut self, at: IntrusionAt) {
+        self.last_intrusion = Some(at);
     }
 
     /// Time `k` of `grid` (1…steps along the trajectory, then steps + 1… along the braking path).

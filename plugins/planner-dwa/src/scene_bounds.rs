@@ -7,7 +7,7 @@ use socnav_core::Vec2;
 
 use crate::bounds::arc_distance_lower_bound_m;
 use crate::braking::{braking_times, BrakingPath};
-use crate::people::{Grid, PeopleSamples};
+use crate::people::{Grid, IntrusionAt, PeopleSamples};
 use crate::plan_deviation::plan_deviation_at_least;
 use crate::scoring::Scene;
 
@@ -55,12 +55,13 @@ impl Scene<'_> {
     /// intrusion at a few of its times, with the robot where the arc taken in one step puts it
     /// and each gap widened by `slack_m`. The worst intrusion is at least each of them.
     ///
-    /// The times probed, in this order: the arc's end and, unless the robot may keep its arc
-    /// instead of braking (`ped_arc_escape`), the braking path's end, where crowds closing in
-    /// meet it; then half way along each. (Two more, a quarter and three quarters along the
-    /// arc, measured no faster in `socnav bench --planners`.) The probing stops as soon as the
-    /// bound so far is `enough` (the caller then rules the sample out; `|_| false` probes
-    /// every time).
+    /// The times probed, in this order: first where the last sample scored met its worst
+    /// intrusion, at the same share of the way (`PeopleSamples::last_intrusion`); then the
+    /// arc's end and, unless the robot may keep its arc instead of braking (`ped_arc_escape`),
+    /// the braking path's end, where crowds closing in meet it; then half way along each. (Two
+    /// more, a quarter and three quarters along the arc, measured no faster in `socnav bench
+    /// --planners`.) The probing stops as soon as the bound so far is `enough` (the caller then
+    /// rules the sample out; `|_| false` probes every time).
     pub(crate) fn intrusion_lower_bound(
         &self,
         people: &PeopleSamples,
@@ -81,6 +82,11 @@ impl Scene<'_> {
         let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
         let (_, extra, brake_steps) = braking_times(p, steps, dt);
         let braking = (!p.ped_arc_escape && brake_steps > 0).then(|| BrakingPath::new(end, body));
+        let share_of = |share: f64, n: usize| ((share * n as f64).round() as usize).clamp(1, n.max(1));
+        let where_the_last_intruded = people.last_intrusion().map(|at| match at {
+            IntrusionAt::Arc(share) => Probe::Arc(share_of(share, steps)),
+            IntrusionAt::Braking(share) => Probe::Braking(share_of(share, brake_steps)),
+        });
         let probes = [
             Probe::Arc(steps),
             Probe::Braking(brake_steps),
@@ -88,7 +94,7 @@ impl Scene<'_> {
             Probe::Braking(brake_steps.div_ceil(2)),
         ];
         let mut bound = 0.0f64;
-        for probe in probes {
+        for probe in where_the_last_intruded.into_iter().chain(probes) {
             let (q, k, slack_m) = match (probe, &braking) {
                 (Probe::Arc(k), _) => {
                     (BodyStep::new(body, w, k as f64 * dt).apply(self.start).position, k, slack_m)

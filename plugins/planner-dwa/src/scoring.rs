@@ -7,7 +7,7 @@ use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m, Bea
 use crate::braking::{braking_times, BrakingPath};
 use crate::cost_curves::{comfort_cost, inflation_cost, intrusion_cost, INSCRIBED};
 use crate::params::DwaParams;
-use crate::people::{free_of, AtTime, PeopleSamples, PersonSample};
+use crate::people::{free_of, AtTime, IntrusionAt, PeopleSamples, PersonSample};
 use crate::plan_deviation::plan_deviation;
 use socnav_algorithms::distance_field::DistanceField;
 
@@ -225,6 +225,9 @@ impl Scene<'_> {
             }
             let at = people.at(grid, k);
             let (i, c) = self.pedestrian_costs(pose.position, 0.0, at.discount, at.people.iter().copied());
+            if i > intrusion {
+                people.note_intrusion(IntrusionAt::Arc(k as f64 / steps as f64));
+            }
             intrusion = intrusion.max(i);
             comfort += c;
             if cannot_win(goal_lower_bound_m, obstacle, intrusion.max(probed)) {
@@ -271,6 +274,9 @@ impl Scene<'_> {
                         self.pedestrian_costs(q, 0.0, at.discount, at.people.iter().copied())
                     }
                 };
+                if i > brake_intrusion && stop.is_none() {
+                    people.note_intrusion(IntrusionAt::Braking(k as f64 / extra_steps as f64));
+                }
                 brake_intrusion = brake_intrusion.max(i);
                 // Each way out's intrusion only grows, so the lesser of them is a lower bound.
                 if cannot_win(

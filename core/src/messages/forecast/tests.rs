@@ -152,7 +152,8 @@ proptest::proptest! {
             let a = f.push_agent(id as u32, Vec2::new(seed, -seed), 0.3).unwrap();
             for k in 0..n.min(MAX_FORECAST_POINTS) {
                 let x = (k as f64 + seed) * 0.37;
-                a.push(ForecastPoint { position: Vec2::new(x.sin() * 3.0, x * 0.9), sigma_m: 0.05 * x }).unwrap();
+                let position = Vec2::new(x.sin() * 3.0, x * 0.9);
+                a.push(ForecastPoint { position, sigma_m: 0.05 * x }).unwrap();
             }
         }
         let instant = ForecastInstant::new(t_s, dt_s);
