@@ -185,8 +185,7 @@ impl PeopleSamples {
 
     /// Time `k` of `grid` (1…steps along the trajectory, then steps + 1… along the braking path).
     pub fn at(&self, grid: Grid, k: usize) -> AtTime<'_> {
-        let (discount, first, end) = self.times[grid.first_time + k - 1];
-        AtTime { discount, people: &self.samples[first as usize..end as usize] }
+        self.time(grid.first_time, k)
     }
 
     /// The braking checks' times of a trajectory of `steps` steps that stopped at the goal
@@ -213,7 +212,13 @@ impl PeopleSamples {
 
     /// Braking check `k` (1…) of `stop`.
     pub fn at_stop(&self, stop: StopTimes, k: usize) -> AtTime<'_> {
-        self.at(Grid { steps: 0, first_time: stop.first_time }, k)
+        self.time(stop.first_time, k)
+    }
+
+    /// Time `k` (1…) of the times that start at `first_time`.
+    fn time(&self, first_time: usize, k: usize) -> AtTime<'_> {
+        let (discount, first, end) = self.times[first_time + k - 1];
+        AtTime { discount, people: &self.samples[first as usize..end as usize] }
     }
 
     /// The braking checks' times after a trajectory that ran `simulated` steps of `dt`

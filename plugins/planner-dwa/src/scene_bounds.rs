@@ -3,7 +3,7 @@
 //! rules samples out by them before their roll-out; `choice::tests` hold them below the terms).
 
 use socnav_core::geometry::BodyStep;
-use socnav_core::Vec2;
+use socnav_core::{Pose2, Vec2};
 
 use crate::bounds::arc_distance_lower_bound_m;
 use crate::braking::{braking_times, BrakingPath};
@@ -12,17 +12,17 @@ use crate::plan_deviation::plan_deviation_at_least;
 use crate::scoring::Scene;
 
 impl Scene<'_> {
-    /// A lower bound of the path term's distance (`Score::path_m`) of the trajectory
-    /// `(body, ω)`, before it is rolled out, for a trajectory that ends where its arc does
-    /// ([`Self::ends_on_arc`]); `near_local_goal`: whether the path term reads the end alone.
+    /// A lower bound of the path term's distance (`Score::path_m`) of a trajectory, before it
+    /// is rolled out, for a trajectory that ends where its arc does ([`Self::ends_on_arc`]);
+    /// `end`: that arc's end, the arc of the whole `sim_time` taken in one step;
+    /// `near_local_goal`: whether the path term reads the end alone.
     ///
     /// The roll-out's steps compose to the arc of the whole `sim_time`, so its end is that
     /// arc's end taken in one step, to rounding (`slack_m`, micrometres). The plan deviation
     /// there, less those micrometres and the σ of each segment that could be the nearest,
     /// bounds the deviation at the roll-out's end from below; the forward point likewise.
-    pub fn path_lower_bound_m(&self, body: Vec2, w: f64, near_local_goal: bool, slack_m: f64) -> f64 {
+    pub fn path_lower_bound_m(&self, end: Pose2, near_local_goal: bool, slack_m: f64) -> f64 {
         let p = self.p;
-        let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
         let at_end = plan_deviation_at_least(self.start.position, self.plan, end.position, slack_m);
         if near_local_goal {
             at_end
@@ -51,7 +51,8 @@ impl Scene<'_> {
     }
 
     /// A lower bound of the worst intrusion along the roll-out of `(body, ω)` on `grid`'s
-    /// times, before it is rolled out, for a trajectory that ends where its arc does: the
+    /// times, before it is rolled out, for a trajectory that ends where its arc does (at
+    /// `end`, as [`Self::path_lower_bound_m`] takes it): the
     /// intrusion at a few of its times, with the robot where the arc taken in one step puts it
     /// and each gap widened by `slack_m`. The worst intrusion is at least each of them.
     ///
@@ -66,8 +67,8 @@ impl Scene<'_> {
         &self,
         people: &PeopleSamples,
         grid: Grid,
-        body: Vec2,
-        w: f64,
+        (body, w): (Vec2, f64),
+        end: Pose2,
         slack_m: f64,
         enough: impl Fn(f64) -> bool,
     ) -> f64 {
@@ -79,7 +80,6 @@ impl Scene<'_> {
         let p = self.p;
         let steps = grid.steps;
         let dt = p.sim_time / steps as f64;
-        let end = BodyStep::new(body, w, p.sim_time).apply(self.start);
         let (_, extra, brake_steps) = braking_times(p, steps, dt);
         let braking = (!p.ped_arc_escape && brake_steps > 0).then(|| BrakingPath::new(end, body));
         let share_of = |share: f64, n: usize| ((share * n as f64).round() as usize).clamp(1, n.max(1));

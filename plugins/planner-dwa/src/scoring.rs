@@ -171,8 +171,11 @@ impl Scene<'_> {
         if cannot_win_with(0.0, goal_lower_bound_m, 0.0, 0.0) {
             return None;
         }
+        // Where the roll-out ends, to rounding, when it ends where its arc does: the arc of the
+        // whole `sim_time` taken in one step, which both scene bounds read.
+        let arc_end = ends_on_arc.then(|| BodyStep::new(body, w, p.sim_time).apply(self.start));
         let path_lower_bound_m =
-            if ends_on_arc { self.path_lower_bound_m(body, w, near_local_goal, slack_m) } else { 0.0 };
+            arc_end.map_or(0.0, |end| self.path_lower_bound_m(end, near_local_goal, slack_m));
         let cannot_win = |goal_lower_bound_m: f64, obstacle: f64, intrusion: f64| {
             cannot_win_with(path_lower_bound_m, goal_lower_bound_m, obstacle, intrusion)
         };
@@ -181,13 +184,11 @@ impl Scene<'_> {
         }
         let step_reach_m = speed * dt;
         let grid = people.grid(p, self.forecast, self.relevant, self.radius_m, steps);
-        let probed = if ends_on_arc {
-            self.intrusion_lower_bound(people, grid, body, w, slack_m, |bound| {
+        let probed = arc_end.map_or(0.0, |end| {
+            self.intrusion_lower_bound(people, grid, (body, w), end, slack_m, |bound| {
                 cannot_win(goal_lower_bound_m, 0.0, bound)
             })
-        } else {
-            0.0
-        };
+        });
         if cannot_win(goal_lower_bound_m, 0.0, probed) {
             return None;
         }

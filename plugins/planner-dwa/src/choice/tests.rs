@@ -4,6 +4,7 @@
 use super::*;
 use proptest::prelude::*;
 use socnav_algorithms::distance_field::DistanceField;
+use socnav_core::geometry::BodyStep;
 use socnav_core::{Forecast, ForecastPoint, LocalPlan, OccupancyImage, PlanPoint, Pose2, Vec2};
 
 use crate::bounds::{arc_distance_lower_bound_m, goal_distance_lower_bound_m};
@@ -145,9 +146,12 @@ fn both_choices(case: &Case) -> [Option<(Score, VelocityCmd)>; 2] {
             let (path_bound, probed) = if scene.ends_on_arc((vx, vy, w), reach_m, slack_m) {
                 let near_local_goal = case.goal.norm() <= p.forward_point_distance * 2.0;
                 let grid = people.grid(&p, &forecast, &relevant[..n], 0.3, scene.steps(speed, w));
+                let end = BodyStep::new(Vec2::new(vx, vy), w, p.sim_time).apply(start);
                 (
-                    scene.path_lower_bound_m(Vec2::new(vx, vy), w, near_local_goal, slack_m),
-                    scene.intrusion_lower_bound(&people, grid, Vec2::new(vx, vy), w, slack_m, |_| false),
+                    scene.path_lower_bound_m(end, near_local_goal, slack_m),
+                    scene.intrusion_lower_bound(&people, grid, (Vec2::new(vx, vy), w), end, slack_m, |_| {
+                        false
+                    }),
                 )
             } else {
                 (0.0, 0.0)
